@@ -1,0 +1,40 @@
+# Shaders: compiled at build time, embedded as SPIR-V words (cmake/GloamShaders.cmake).
+gloam_add_shaders(TARGET gloam_shaders
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
+    ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag
+    ${PROJECT_SOURCE_DIR}/shaders/preview_shade.comp
+    ${PROJECT_SOURCE_DIR}/shaders/preview_shade.comp@HDR32
+  INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
+
+add_library(gloam STATIC
+  src/vk/check.cpp
+  src/vk/context.cpp
+  src/vk/device.cpp
+  src/vk/memory.cpp
+  src/vk/program.cpp
+  src/vk/resources.cpp
+  src/vk/sync.cpp
+  src/vk/timestamps.cpp
+  src/passes/gbuffer_pass.cpp
+  src/passes/preview_shade_pass.cpp
+  src/frame/frame_plan.cpp
+  src/frame/readback.cpp
+  src/frame/renderer.cpp
+  src/frame/settings.cpp
+  src/scene/scene.cpp
+  src/scene/mesh_builders.cpp
+  src/scene/demo_courtyard.cpp
+  src/scene/gpu_scene.cpp
+  src/io/exr.cpp
+  src/io/png.cpp
+  src/io/frame.cpp)
+add_library(Gloam::gloam ALIAS gloam)
+target_include_directories(gloam
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(gloam
+  PUBLIC Vulkan::Vulkan glm::glm
+  PRIVATE gloam_shaders OpenEXR::OpenEXR PNG::PNG Threads::Threads
+          $<BUILD_INTERFACE:gloam_warnings>)

@@ -1,0 +1,74 @@
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gloam {
+
+enum class MessageSeverity { Info, Warning, Error };
+
+struct ValidationMessage {
+  MessageSeverity severity = MessageSeverity::Info;
+  std::string vuid;  // the message ID name, e.g. "VUID-vkCmdDraw-None-02859" or "SYNC-HAZARD-..."
+  std::string text;
+};
+
+struct ContextOptions {
+  // Enable VK_LAYER_KHRONOS_validation with synchronization validation. Also switched on by
+  // the environment variable GLOAM_VALIDATION=1. Creation fails if the layer is missing.
+  bool validation = false;
+  // Pick the first device whose name contains this substring (case-insensitive). Empty:
+  // the environment variable GLOAM_DEVICE, else the first discrete, integrated, then CPU.
+  std::string deviceName;
+  // Receives every warning and error the validation layer reports (the CLI prints them
+  // with their VUID). Called from the driver's thread; keep it short.
+  std::function<void(const ValidationMessage&)> onMessage;
+};
+
+// Handles a host application owns and lends to Gloam. Gloam never destroys them.
+// The device must be Vulkan 1.3 with dynamicRendering, synchronization2 and maintenance4
+// enabled (see docs/embedding.md); createHeadless() enables exactly these.
+struct BorrowedDevice {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;  // must support graphics + compute
+  uint32_t queueFamilyIndex = 0;
+  bool debugUtilsEnabled = false;  // the host enabled VK_EXT_debug_utils on its instance
+};
+
+namespace vk {
+class Device;
+}
+
+class Context {
+ public:
+  static std::shared_ptr<Context> createHeadless(const ContextOptions& options = {});
+  static std::shared_ptr<Context> borrow(const BorrowedDevice& host,
+                                         const ContextOptions& options = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const std::string& deviceName() const;
+  const std::string& driverInfo() const;
+  bool validationEnabled() const;
+  bool ownsDevice() const;
+  // Validation warnings and errors seen so far (tests assert this stays 0).
+  uint32_t validationMessageCount() const;
+  std::vector<ValidationMessage> validationMessages() const;
+
+  vk::Device& device();  // the thin Vulkan layer, for engine code
+
+ private:
+  Context();
+  struct State;
+  std::unique_ptr<State> state_;
+  std::unique_ptr<vk::Device> device_;
+};
+
+}  // namespace gloam

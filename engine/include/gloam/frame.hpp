@@ -1,0 +1,57 @@
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "settings.hpp"
+
+namespace gloam {
+
+enum class PixelType { Half, Float };
+
+// A CPU image: interleaved float pixels, channel names as EXR writes them within a layer
+// ("R","G","B","A" / "X","Y","Z" / "Y" / "Z").
+struct ImageData {
+  std::string layer;  // "" for the beauty layer, else "albedo", "normal", ...
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<std::string> channels;
+  PixelType type = PixelType::Half;
+  std::vector<float> pixels;  // width * height * channels.size(), row 0 = top
+
+  size_t channelCount() const { return channels.size(); }
+  float at(uint32_t x, uint32_t y, uint32_t c) const {
+    return pixels[(size_t(y) * width + x) * channels.size() + c];
+  }
+};
+
+struct PassTiming {
+  std::string name;  // a bench JSON pass key: "gbuffer", "shading", ...
+  double ms = 0.0;   // GPU time from timestamps
+};
+
+struct Stats {
+  std::vector<std::string> plannedPasses;  // in recording order
+  std::vector<PassTiming> passes;          // passes that ran, GPU ms each
+  double frameMs = 0.0;                    // first pass start to last pass end (GPU)
+  uint64_t bytesAllocated = 0;             // device memory held for this frame's images
+  uint64_t sceneBytes = 0;                 // device memory held for the scene
+  uint64_t triangles = 0;
+  uint32_t drawsSkipped = 0;               // draws no planned pass can render yet
+  std::vector<std::string> notes;          // human-readable planning decisions
+  std::map<std::string, double> counters;
+};
+
+struct Frame {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  ImageData beauty;                // linear HDR RGBA
+  std::map<Aov, ImageData> aovs;   // the AOVs requested in Settings::aovs
+  std::vector<uint8_t> ldrRgba8;   // tonemapped sRGB beauty, for PNG / display
+  Stats stats;
+
+  const ImageData* find(Aov aov) const;
+};
+
+}  // namespace gloam

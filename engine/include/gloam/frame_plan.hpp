@@ -1,0 +1,48 @@
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene.hpp"
+#include "settings.hpp"
+
+namespace gloam {
+
+// The passes a frame may record, in pipeline order (DESIGN.md §1). Only passes that
+// exist in this version are listed; the plan never names a pass that cannot run.
+enum class PassId { GBuffer, PreviewShade };
+std::string_view toString(PassId pass);  // the bench JSON key
+
+// The images a frame may need.
+enum class ImageId { Depth, GBuffer0, GBuffer1, GBuffer2, Hdr, Count };
+std::string_view toString(ImageId image);
+
+struct ImagePlan {
+  ImageId id;
+  VkFormat format;
+  uint32_t width;
+  uint32_t height;
+  uint32_t bytesPerPixel;
+  uint64_t bytes() const { return uint64_t(width) * height * bytesPerPixel; }
+};
+
+struct FramePlan {
+  std::vector<PassId> passes;
+  std::vector<ImagePlan> images;
+  AovSet aovs;                     // what will be read back
+  uint32_t skippedDraws = 0;       // draws no planned pass renders (reported, never silent)
+  std::vector<std::string> notes;  // why a pass is in or out
+
+  bool has(PassId p) const;
+  const ImagePlan* image(ImageId id) const;
+  uint64_t imageBytes() const;
+};
+
+// Pure: the ordered passes and the images they need for these features and settings.
+// Throws gloam::Error for invalid settings or an AOV that no pass can produce yet.
+FramePlan planFrame(const SceneFeatures& features, const Settings& settings);
+
+}  // namespace gloam

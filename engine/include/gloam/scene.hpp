@@ -1,0 +1,148 @@
+#pragma once
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gloam {
+
+struct Vertex {
+  glm::vec3 position{0.0f};
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};
+  glm::vec2 uv{0.0f};
+  glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
+};
+
+// One triangle list with one material (a glTF primitive).
+struct Mesh {
+  std::string name;
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> indices;
+};
+
+enum class AlphaMode { Opaque, Mask, Blend };
+
+// glTF 2.0 metallic-roughness material.
+struct Material {
+  std::string name;
+  glm::vec4 baseColorFactor{1.0f};
+  float metallic = 1.0f;
+  float roughness = 1.0f;
+  glm::vec3 emissiveFactor{0.0f};
+  float emissiveStrength = 1.0f;  // KHR_materials_emissive_strength
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;
+  bool doubleSided = false;
+  int32_t baseColorTexture = -1;  // index into Scene::textures, -1: none
+};
+
+// 8-bit RGBA texture, row-major, top row first.
+struct Texture {
+  std::string name;
+  uint32_t width = 0;
+  uint32_t height = 0;
+  bool srgb = true;
+  std::vector<uint8_t> rgba;
+};
+
+enum class LightType { Point, Spot, Directional };
+
+// KHR_lights_punctual: intensity in candela (point/spot) or lux (directional); range 0 means
+// "none given" (the lighting issue derives a cutoff from intensity).
+struct Light {
+  LightType type = LightType::Point;
+  glm::vec3 position{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // the direction light travels
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+  float range = 0.0f;
+  float innerConeAngle = 0.0f;
+  float outerConeAngle = 0.785398163f;
+};
+
+// Perspective camera; zFar <= 0 is an infinite far plane (reversed-Z, DESIGN.md §2).
+struct Camera {
+  std::string name;
+  glm::mat4 world{1.0f};  // camera-to-world; the camera looks down its local -Z
+  float yfov = 0.8f;      // radians
+  float zNear = 0.05f;
+  float zFar = 0.0f;
+
+  static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0},
+                       float yfov = 0.8f, float zNear = 0.05f, float zFar = 0.0f);
+  glm::vec3 position() const { return glm::vec3(world[3]); }
+  glm::mat4 view() const;
+  // Vulkan clip space (y down), reversed-Z depth in [0, 1].
+  glm::mat4 projection(float aspect) const;
+};
+
+// A placed mesh. (glTF nodes are flattened into draws at load time.)
+struct Draw {
+  uint32_t mesh = 0;
+  uint32_t material = 0;
+  glm::mat4 transform{1.0f};
+};
+
+struct Bounds {
+  glm::vec3 min{1e30f};
+  glm::vec3 max{-1e30f};
+  bool empty() const { return min.x > max.x; }
+  void extend(glm::vec3 p) {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+};
+
+// What a frame has to be able to render; planFrame() derives passes and memory from it.
+struct SceneFeatures {
+  uint32_t opaqueDraws = 0;
+  uint32_t maskDraws = 0;
+  uint32_t blendDraws = 0;
+  uint32_t lights = 0;
+  uint32_t texturedMaterials = 0;
+  float minRoughness = 1.0f;  // over drawn opaque/mask materials
+  bool emissive = false;
+};
+
+struct DemoOptions {
+  uint32_t lights = 64;  // coloured point lights placed by a seeded generator
+  uint32_t seed = 1;
+};
+
+class Scene {
+ public:
+  // Built-in procedural scenes, deterministic for given options. Known: "courtyard".
+  static Scene demo(std::string_view name, const DemoOptions& options = {});
+  static std::vector<std::string> demoNames();
+
+  std::string name;
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
+  std::vector<Draw> draws;
+  std::vector<Light> lights;
+  std::vector<Camera> cameras;
+
+  // Identifies this scene's geometry for the renderer's upload cache; fresh per Scene
+  // object. Call touchGeometry() after editing meshes, materials, textures or draws.
+  uint64_t geometryId() const { return geometryId_; }
+  void touchGeometry();
+
+  Bounds bounds() const;
+  SceneFeatures features() const;
+  size_t triangleCount() const;
+  // Checks indices, material/texture references and finite positions; throws gloam::Error
+  // naming the first bad element.
+  void validate() const;
+  // A camera framing the bounds (used when the scene has none).
+  Camera defaultCamera() const;
+
+  Scene();
+
+ private:
+  uint64_t geometryId_ = 0;
+};
+
+}  // namespace gloam

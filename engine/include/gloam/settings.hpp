@@ -1,0 +1,66 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gloam {
+
+enum class Preset { Fast, Balanced, Quality, Reference };
+enum class LightingMode { Forward, Deferred, Tiled };
+
+// Named outputs of a frame (EXR layers, DESIGN.md §3).
+enum class Aov : uint32_t {
+  Beauty,
+  Albedo,
+  Normal,
+  Depth,
+  Roughness,
+  Metallic,
+  Ao,
+  AoRaw,
+  Reflection,
+  Lights,
+  Emissive,
+  Count
+};
+
+std::string_view toString(Aov aov);
+std::optional<Aov> parseAov(std::string_view name);
+std::string_view toString(Preset preset);
+std::optional<Preset> parsePreset(std::string_view name);
+std::string_view toString(LightingMode mode);
+std::optional<LightingMode> parseLightingMode(std::string_view name);
+
+// A set of AOVs as a bit mask.
+struct AovSet {
+  // Set by all() / "all": every AOV this build's passes can produce, without an error for
+  // those not implemented yet (an explicit request for one of those is an error).
+  static constexpr uint32_t kAllAvailable = 1u << 31;
+  uint32_t bits = 0;
+  static AovSet all();
+  static AovSet of(std::initializer_list<Aov> aovs);
+  bool has(Aov a) const { return bits & (1u << static_cast<uint32_t>(a)); }
+  void add(Aov a) { bits |= 1u << static_cast<uint32_t>(a); }
+  std::vector<Aov> list() const;
+};
+// Parses "albedo,normal" or "all"; throws gloam::Error naming an unknown AOV.
+AovSet parseAovList(std::string_view list);
+
+inline constexpr uint32_t kMaxImageDimension = 16384;  // lavapipe's maxImageDimension2D
+
+struct Settings {
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  Preset preset = Preset::Balanced;
+  LightingMode mode = LightingMode::Tiled;
+  bool hdr32 = false;  // RGBA32F HDR target (the accuracy setting) instead of RGBA16F
+  // Outputs to read back after the frame. Beauty is always produced.
+  AovSet aovs = AovSet::of({Aov::Beauty});
+};
+
+// Throws gloam::Error naming the bad value (zero or absurd size, ...).
+void validate(const Settings& settings, uint32_t maxDimension = kMaxImageDimension);
+
+}  // namespace gloam

@@ -1,0 +1,105 @@
+#include "frame/readback.h"
+
+#include <glm/gtc/packing.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "shared/depth.h"
+#include "shared/octahedral.h"
+
+namespace gloam::readback {
+
+float srgbToLinear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+float linearToSrgb(float c) {
+  c = std::clamp(c, 0.0f, 1.0f);
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace {
+ImageData make(const char* layer, uint32_t w, uint32_t h, std::vector<std::string> ch,
+               PixelType type = PixelType::Half) {
+  ImageData d;
+  d.layer = layer;
+  d.width = w;
+  d.height = h;
+  d.channels = std::move(ch);
+  d.type = type;
+  d.pixels.resize(size_t(w) * h * d.channels.size());
+  return d;
+}
+}  // namespace
+
+ImageData albedo(const uint8_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("albedo", w, h, {"R", "G", "B"});
+  for (size_t i = 0; i < size_t(w) * h; ++i)
+    for (int c = 0; c < 3; ++c) d.pixels[i * 3 + c] = srgbToLinear(p[i * 4 + c] / 255.0f);
+  return d;
+}
+
+ImageData normal(const int16_t* p, const float* depth, uint32_t w, uint32_t h) {
+  ImageData d = make("normal", w, h, {"X", "Y", "Z"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    // SNORM decode per the Vulkan spec: max(c / 32767, -1).
+    glm::vec2 e(std::max(p[i * 2] / 32767.0f, -1.0f), std::max(p[i * 2 + 1] / 32767.0f, -1.0f));
+    glm::vec3 n = depth[i] > 0.0f ? shared::octDecode(e) : glm::vec3(0.0f);
+    d.pixels[i * 3 + 0] = n.x;
+    d.pixels[i * 3 + 1] = n.y;
+    d.pixels[i * 3 + 2] = n.z;
+  }
+  return d;
+}
+
+ImageData roughness(const uint8_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("roughness", w, h, {"Y"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 0] / 255.0f;
+  return d;
+}
+
+ImageData metallic(const uint8_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("metallic", w, h, {"Y"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 1] / 255.0f;
+  return d;
+}
+
+ImageData depth(const float* p, uint32_t w, uint32_t h, float zNear, float zFar) {
+  ImageData d = make("depth", w, h, {"Z"}, PixelType::Float);
+  for (size_t i = 0; i < size_t(w) * h; ++i)
+    d.pixels[i] = p[i] > 0.0f ? shared::linearizeReversedZ(p[i], zNear, zFar) : 0.0f;
+  return d;
+}
+
+ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::string& layer,
+              std::vector<std::string> channels) {
+  ImageData d = make("", w, h, std::move(channels));
+  d.layer = layer;
+  const size_t nc = d.channels.size();
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    for (size_t c = 0; c < nc; ++c) {
+      float v = is32 ? static_cast<const float*>(pixels)[i * 4 + c]
+                     : glm::unpackHalf1x16(static_cast<const uint16_t*>(pixels)[i * 4 + c]);
+      d.pixels[i * nc + c] = v;
+    }
+  }
+  return d;
+}
+
+std::vector<uint8_t> toLdr(const ImageData& beauty) {
+  std::vector<uint8_t> out(size_t(beauty.width) * beauty.height * 4);
+  const size_t nc = beauty.channels.size();
+  for (size_t i = 0; i < size_t(beauty.width) * beauty.height; ++i) {
+    for (size_t c = 0; c < 3; ++c) {
+      float v = beauty.pixels[i * nc + c];
+      if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
+      // Reinhard, x / (1 + x): keeps a sun-lit floor from clipping until TonemapPass lands.
+      out[i * 4 + c] = uint8_t(std::lround(linearToSrgb(v / (1.0f + v)) * 255.0f));
+    }
+    out[i * 4 + 3] = 255;
+  }
+  return out;
+}
+
+}  // namespace gloam::readback

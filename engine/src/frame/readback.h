@@ -1,0 +1,28 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "gloam/frame.hpp"
+#include "gloam/scene.hpp"
+
+namespace gloam::readback {
+
+// Decoders from the raw bytes of G-buffer images to AOVs (CPU side of docs/gbuffer.md).
+// Kept separate from the renderer so unit tests can check them without a GPU.
+ImageData albedo(const uint8_t* rgba8srgb, uint32_t w, uint32_t h);
+// `depth` (raw reversed-Z) marks sky pixels, whose normal is written as 0.
+ImageData normal(const int16_t* rg16snorm, const float* depth, uint32_t w, uint32_t h);
+ImageData roughness(const uint8_t* rgba8, uint32_t w, uint32_t h);
+ImageData metallic(const uint8_t* rgba8, uint32_t w, uint32_t h);
+// Linear view depth (metres along -Z); 0 where nothing was drawn (reversed-Z clear value).
+ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFar);
+// RGBA16F or RGBA32F pixels to float RGBA; `layer` "" for beauty.
+ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::string& layer,
+              std::vector<std::string> channels);
+
+float srgbToLinear(float c);
+float linearToSrgb(float c);
+// Placeholder display transform until TonemapPass: Reinhard x / (1 + x), sRGB encode.
+std::vector<uint8_t> toLdr(const ImageData& beauty);
+
+}  // namespace gloam::readback

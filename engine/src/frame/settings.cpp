@@ -1,0 +1,92 @@
+#include "gloam/settings.hpp"
+
+#include <array>
+#include <string>
+
+#include "gloam/error.hpp"
+
+namespace gloam {
+
+namespace {
+constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
+    "beauty",     "albedo", "normal", "depth",  "roughness", "metallic",
+    "ao",         "ao_raw", "reflection", "lights", "emissive"};
+constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
+                                                          "reference"};
+constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
+}  // namespace
+
+std::string_view toString(Aov aov) { return kAovNames.at(size_t(aov)); }
+std::optional<Aov> parseAov(std::string_view name) {
+  for (size_t i = 0; i < kAovNames.size(); ++i)
+    if (kAovNames[i] == name) return Aov(i);
+  return std::nullopt;
+}
+std::string_view toString(Preset p) { return kPresetNames.at(size_t(p)); }
+std::optional<Preset> parsePreset(std::string_view name) {
+  for (size_t i = 0; i < kPresetNames.size(); ++i)
+    if (kPresetNames[i] == name) return Preset(i);
+  return std::nullopt;
+}
+std::string_view toString(LightingMode m) { return kModeNames.at(size_t(m)); }
+std::optional<LightingMode> parseLightingMode(std::string_view name) {
+  for (size_t i = 0; i < kModeNames.size(); ++i)
+    if (kModeNames[i] == name) return LightingMode(i);
+  return std::nullopt;
+}
+
+AovSet AovSet::all() {
+  AovSet s;
+  for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i) s.add(Aov(i));
+  s.bits |= kAllAvailable;
+  return s;
+}
+
+AovSet AovSet::of(std::initializer_list<Aov> aovs) {
+  AovSet s;
+  for (Aov a : aovs) s.add(a);
+  return s;
+}
+
+std::vector<Aov> AovSet::list() const {
+  std::vector<Aov> out;
+  for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i)
+    if (has(Aov(i))) out.push_back(Aov(i));
+  return out;
+}
+
+AovSet parseAovList(std::string_view list) {
+  AovSet set = AovSet::of({Aov::Beauty});
+  size_t start = 0;
+  while (start <= list.size()) {
+    size_t comma = list.find(',', start);
+    std::string_view item = list.substr(start, comma == std::string_view::npos
+                                                   ? std::string_view::npos
+                                                   : comma - start);
+    if (item == "all") {
+      set.bits |= AovSet::all().bits;
+    } else if (!item.empty()) {
+      auto aov = parseAov(item);
+      if (!aov) {
+        std::string known;
+        for (std::string_view n : kAovNames) known += (known.empty() ? "" : ", ") + std::string(n);
+        throw Error("unknown AOV '" + std::string(item) + "' (known: " + known + ", all)");
+      }
+      set.add(*aov);
+    }
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return set;
+}
+
+void validate(const Settings& s, uint32_t maxDimension) {
+  if (s.width == 0 || s.height == 0)
+    throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                " is invalid: width and height must be at least 1");
+  if (s.width > maxDimension || s.height > maxDimension)
+    throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                " exceeds the maximum " + std::to_string(maxDimension) + " per side");
+}
+
+}  // namespace gloam

@@ -1,0 +1,41 @@
+#pragma once
+#include "gloam/scene.hpp"
+#include "scene/gpu_scene.h"
+#include "vk/program.h"
+#include "vk/resources.h"
+
+namespace gloam {
+
+// Raster pass: opaque and alpha-masked draws into the compact G-buffer (docs/gbuffer.md),
+// reversed-Z depth (clear 0, GREATER), emissive into the HDR target.
+struct GBufferPass {
+  struct Inputs {
+    const GpuScene& scene;
+    VkDescriptorSet frameSet;  // set 0: camera UBO, materials SSBO
+  };
+  struct Outputs {
+    vk::Image& depth;
+    vk::Image& gbuffer0;
+    vk::Image& gbuffer1;
+    vk::Image& gbuffer2;
+    vk::Image& hdr;
+  };
+
+  static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+  static constexpr VkFormat kGBuffer0Format = VK_FORMAT_R8G8B8A8_SRGB;
+  static constexpr VkFormat kGBuffer1Format = VK_FORMAT_R16G16_SNORM;
+  static constexpr VkFormat kGBuffer2Format = VK_FORMAT_R8G8B8A8_UNORM;
+
+  // Builds the opaque pipeline, and the alpha-mask variant only when the scene has masked
+  // draws (a specialization constant turns the discard on).
+  static GBufferPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat);
+  static vk::SetLayout frameSetLayout();
+
+  void record(vk::Device& device, VkCommandBuffer cmd, const Inputs& in,
+              const Outputs& out) const;
+
+  vk::Program opaque;
+  vk::Program mask;
+};
+
+}  // namespace gloam

@@ -1,0 +1,337 @@
+// The built-in "courtyard": a 20 m x 20 m stone court that exercises every stage of the frame
+// -- a wall corner and stacked boxes for AO, a floating box for SSAO's range check, fluted
+// columns and arches for fine normals, two sphere rows sweeping roughness for the BRDF and
+// reflections, an alpha-mask grille, two blended panes, an emissive lamp and many coloured
+// point lights for tiled culling. Deterministic for given DemoOptions.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "gloam/error.hpp"
+#include "gloam/scene.hpp"
+#include "scene/mesh_builders.h"
+
+namespace gloam {
+
+namespace {
+
+using scene::addArch;
+using scene::addBox;
+using scene::addFlutedColumn;
+using scene::addPlane;
+using scene::addQuad;
+using scene::addSteps;
+using scene::addUvSphere;
+using scene::transformVertices;
+
+constexpr float kPi = 3.14159265358979f;
+
+// PCG32 (O'Neill): a few lines, and unlike std:: distributions its output is the same on
+// every standard library, so a seed names the same scene everywhere.
+class Pcg32 {
+ public:
+  explicit Pcg32(uint64_t seed) {
+    next();
+    state_ += seed;
+    next();
+  }
+  uint32_t next() {
+    const uint64_t old = state_;
+    state_ = old * 6364136223846793005ull + kIncrement;
+    const auto xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
+    const auto rot = static_cast<uint32_t>(old >> 59u);
+    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+  }
+  // Uniform in [lo, hi), from the top 24 bits (exactly representable in a float).
+  float uniform(float lo, float hi) {
+    return lo + (hi - lo) * static_cast<float>(next() >> 8) * (1.0f / 16777216.0f);
+  }
+
+ private:
+  static constexpr uint64_t kIncrement = 1442695040888963407ull;
+  uint64_t state_ = 0;
+};
+
+glm::vec3 hsvToRgb(float h, float s, float v) {
+  const glm::vec3 phase = glm::fract(glm::vec3(h) + glm::vec3(1.0f, 2.0f / 3.0f, 1.0f / 3.0f));
+  const glm::vec3 k = glm::abs(phase * 6.0f - 3.0f);
+  return v * glm::mix(glm::vec3(1.0f), glm::clamp(k - 1.0f, 0.0f, 1.0f), s);
+}
+
+Material material(std::string name, glm::vec4 baseColor, float metallic, float roughness) {
+  Material m;
+  m.name = std::move(name);
+  m.baseColorFactor = baseColor;
+  m.metallic = metallic;
+  m.roughness = roughness;
+  return m;
+}
+
+glm::mat4 translate(glm::vec3 t) {
+  return glm::translate(glm::mat4(1.0f), t);
+}
+glm::mat4 rotateY(float radians) {
+  return glm::rotate(glm::mat4(1.0f), radians, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// Dark iron with an 8 x 8 grid of round holes (alpha 0): the one alpha-mask surface.
+Texture grilleTexture() {
+  constexpr uint32_t kSize = 64;
+  constexpr uint32_t kCell = 8;
+  constexpr float kHoleRadius = 2.9f;
+  Texture t;
+  t.name = "grille_holes";
+  t.width = kSize;
+  t.height = kSize;
+  t.srgb = true;
+  t.rgba.resize(size_t{kSize} * kSize * 4);
+  for (uint32_t y = 0; y < kSize; ++y) {
+    for (uint32_t x = 0; x < kSize; ++x) {
+      const glm::vec2 inCell(float(x % kCell) + 0.5f, float(y % kCell) + 0.5f);
+      const bool hole = glm::length(inCell - glm::vec2(kCell * 0.5f)) < kHoleRadius;
+      uint8_t* px = &t.rgba[(size_t{y} * kSize + x) * 4];
+      px[0] = 92;
+      px[1] = 94;
+      px[2] = 100;
+      px[3] = hole ? 0 : 255;
+    }
+  }
+  return t;
+}
+
+class CourtyardBuilder {
+ public:
+  explicit CourtyardBuilder(Scene& s) : s_(s) {}
+
+  uint32_t add(Material m) {
+    s_.materials.push_back(std::move(m));
+    return static_cast<uint32_t>(s_.materials.size() - 1);
+  }
+  uint32_t add(Mesh m) {
+    s_.meshes.push_back(std::move(m));
+    return static_cast<uint32_t>(s_.meshes.size() - 1);
+  }
+  void draw(uint32_t mesh, uint32_t mat, const glm::mat4& transform = glm::mat4(1.0f)) {
+    s_.draws.push_back({mesh, mat, transform});
+  }
+  // Opaque geometry built in world space, one mesh and one draw per material.
+  void drawStatic(Mesh m, Material mat) { draw(add(std::move(m)), add(std::move(mat))); }
+
+ private:
+  Scene& s_;
+};
+
+Mesh named(const char* name) {
+  Mesh m;
+  m.name = name;
+  return m;
+}
+
+// Layout (metres, y up): the floor spans x, z in [-10, 10]; the back wall stands behind
+// z = -10 and the left wall behind x = -10, meeting in the corner at (-10, -10).
+constexpr float kHalf = 10.0f;
+constexpr float kWallHeight = 6.0f;
+constexpr float kWallThickness = 0.6f;
+constexpr float kColumnRadius = 0.35f;
+constexpr float kColumnHeight = 4.0f;
+constexpr float kColonnadeLine = -8.5f;  // z of the back row, x of the left row
+constexpr float kColumnStations[] = {-5.5f, -2.5f, 0.5f, 3.5f};
+
+void buildArchitecture(CourtyardBuilder& b) {
+  Mesh floor = named("floor");
+  addPlane(floor, {-kHalf, 0.0f, kHalf}, {2.0f * kHalf, 0.0f, 0.0f}, {0.0f, 0.0f, -2.0f * kHalf},
+           80, 80);
+  b.drawStatic(std::move(floor), material("floor_stone", {0.46f, 0.45f, 0.43f, 1}, 0.0f, 0.6f));
+
+  // Two thick walls that meet without overlapping, so no coplanar faces can fight.
+  Mesh walls = named("walls");
+  const float hw = kWallThickness * 0.5f;
+  addBox(walls, {0.0f, kWallHeight * 0.5f, -kHalf - hw},
+         {kHalf + kWallThickness, kWallHeight * 0.5f, hw});
+  addBox(walls, {-kHalf - hw, kWallHeight * 0.5f, 0.0f}, {hw, kWallHeight * 0.5f, kHalf});
+  b.drawStatic(std::move(walls), material("wall_plaster", {0.74f, 0.67f, 0.57f, 1}, 0.0f, 0.85f));
+
+  // One column mesh and one arch mesh, placed by draw transforms so the renderer's
+  // per-draw transforms are exercised.
+  Mesh column = named("fluted_column");
+  addFlutedColumn(column, glm::vec3(0.0f), kColumnRadius, kColumnHeight, 24, 6, 16, 0.08f);
+  const uint32_t columnMesh = b.add(std::move(column));
+  const uint32_t marble = b.add(material("column_marble", {0.86f, 0.85f, 0.81f, 1}, 0.0f, 0.35f));
+  for (float station : kColumnStations) {
+    b.draw(columnMesh, marble, translate({station, 0.0f, kColonnadeLine}));
+    b.draw(columnMesh, marble, translate({kColonnadeLine, 0.0f, station}));
+  }
+
+  // The arch ring's mid radius is half the column spacing, so its feet sit on the capitals.
+  const float spacing = kColumnStations[1] - kColumnStations[0];
+  constexpr float kArchThickness = 0.4f;
+  Mesh arch = named("arch");
+  addArch(arch, glm::vec3(0.0f), spacing - kArchThickness, kArchThickness, 0.8f, 64);
+  const uint32_t archMesh = b.add(std::move(arch));
+  const uint32_t archStone = b.add(material("arch_stone", {0.68f, 0.6f, 0.5f, 1}, 0.0f, 0.7f));
+  for (int i : {0, 1, 2}) {  // every bay of the back row
+    const float mid = 0.5f * (kColumnStations[i] + kColumnStations[i + 1]);
+    b.draw(archMesh, archStone, translate({mid, kColumnHeight, kColonnadeLine}));
+  }
+  for (int i : {0, 2}) {  // alternate bays of the left row, turned to run along z
+    const float mid = 0.5f * (kColumnStations[i] + kColumnStations[i + 1]);
+    b.draw(archMesh, archStone,
+           translate({kColonnadeLine, kColumnHeight, mid}) * rotateY(0.5f * kPi));
+  }
+
+  // Three steps up to a raised platform in the back-right corner, with the lamp's pedestal.
+  constexpr float kStepH = 0.15f;
+  constexpr float kStepD = 0.35f;
+  constexpr float kPlatformFront = -5.0f;
+  const float platformH = 4.0f * kStepH;
+  Mesh steps = named("steps_platform");
+  addSteps(steps, {5.5f, 0.0f, kPlatformFront + 3.0f * kStepD}, 3, 3.5f, kStepH, kStepD);
+  addBox(steps, {7.5f, platformH * 0.5f, 0.5f * (kPlatformFront - kHalf)},
+         {2.5f, platformH * 0.5f, 0.5f * (kHalf + kPlatformFront)});
+  addBox(steps, {7.5f, platformH + 0.4f, -7.5f}, {0.25f, 0.4f, 0.25f});
+  b.drawStatic(std::move(steps), material("steps_stone", {0.55f, 0.53f, 0.5f, 1}, 0.0f, 0.7f));
+}
+
+void buildProps(CourtyardBuilder& b) {
+  // Boxes resting on the floor and on each other: contact creases for AO.
+  Mesh crates = named("crates");
+  addBox(crates, {-5.5f, 0.5f, 6.5f}, glm::vec3(0.5f));
+  size_t first = crates.vertices.size();
+  addBox(crates, glm::vec3(0.0f), glm::vec3(0.3f));
+  transformVertices(crates, first, translate({-5.4f, 1.3f, 6.6f}) * rotateY(0.35f));
+  first = crates.vertices.size();
+  addBox(crates, glm::vec3(0.0f), {0.7f, 0.35f, 0.4f});
+  transformVertices(crates, first, translate({-4.0f, 0.35f, 7.5f}) * rotateY(-0.2f));
+  b.drawStatic(std::move(crates), material("crate_terracotta", {0.62f, 0.25f, 0.14f, 1}, 0, 0.5f));
+
+  Mesh blocks = named("blocks");
+  addBox(blocks, {-7.2f, 1.0f, 7.8f}, {0.4f, 1.0f, 0.4f});
+  addBox(blocks, {-1.5f, 0.25f, -6.2f}, {0.6f, 0.25f, 0.35f});
+  addBox(blocks, {2.8f, 0.4f, -5.8f}, glm::vec3(0.4f));   // seen through the grille
+  addBox(blocks, {-9.4f, 0.3f, -9.4f}, glm::vec3(0.3f));  // tucked into the wall corner
+  b.drawStatic(std::move(blocks), material("slate_blocks", {0.2f, 0.24f, 0.3f, 1}, 0.0f, 0.45f));
+
+  // Its underside is 1 m above the floor: SSAO must not darken the floor beneath it.
+  Mesh floating = named("floating_box");
+  addBox(floating, glm::vec3(0.0f), {0.45f, 0.4f, 0.45f});
+  b.draw(b.add(std::move(floating)),
+         b.add(material("floating_green", {0.2f, 0.55f, 0.25f, 1}, 0.0f, 0.45f)),
+         translate({6.0f, 1.4f, 2.2f}) * rotateY(0.6f));
+
+  // Two rows of eight spheres sweeping roughness 0 -> 1: dielectric in front (+z), gold behind.
+  constexpr float kSphereRadius = 0.4f;
+  Mesh sphere = named("sphere");
+  addUvSphere(sphere, glm::vec3(0.0f), kSphereRadius, 32, 64);
+  const uint32_t sphereMesh = b.add(std::move(sphere));
+  for (int row = 0; row < 2; ++row) {
+    const bool metal = row == 1;
+    for (int i = 0; i < 8; ++i) {
+      const float roughness = float(i) / 7.0f;
+      char name[48];
+      std::snprintf(name, sizeof name, "%s_r%.2f", metal ? "gold" : "dielectric", roughness);
+      const glm::vec4 base =
+          metal ? glm::vec4(1.0f, 0.78f, 0.34f, 1) : glm::vec4(0.9f, 0.9f, 0.88f, 1);
+      b.draw(sphereMesh, b.add(material(name, base, metal ? 1.0f : 0.0f, roughness)),
+             translate({-3.5f + float(i), kSphereRadius, metal ? 1.2f : 2.8f}));
+    }
+  }
+
+  // The lamp on the platform's pedestal: emissive, and otherwise an ordinary surface.
+  Mesh lamp = named("lamp");
+  addUvSphere(lamp, glm::vec3(0.0f), 0.25f, 16, 32);
+  Material glow = material("lamp_emissive", {1.0f, 0.85f, 0.6f, 1}, 0.0f, 0.4f);
+  const glm::vec3 emission(4.0f, 2.0f, 0.8f);
+  glow.emissiveFactor = glm::normalize(emission);
+  glow.emissiveStrength = glm::length(emission);
+  b.draw(b.add(std::move(lamp)), b.add(std::move(glow)), translate({7.5f, 1.65f, -7.5f}));
+}
+
+void buildCutoutAndGlass(Scene& s, CourtyardBuilder& b) {
+  s.textures.push_back(grilleTexture());
+  Mesh grille = named("grille");
+  addQuad(grille, {1.5f, 0.0f, -3.0f}, {2.5f, 0.0f, 0.0f}, {0.0f, 2.5f, 0.0f});
+  Material iron = material("grille_iron", glm::vec4(1.0f), 0.0f, 0.5f);
+  iron.alphaMode = AlphaMode::Mask;
+  iron.alphaCutoff = 0.5f;
+  iron.doubleSided = true;  // a single sheet, seen from both sides
+  iron.baseColorTexture = static_cast<int32_t>(s.textures.size() - 1);
+  b.draw(b.add(std::move(grille)), b.add(std::move(iron)));
+
+  Mesh pane = named("glass_pane");
+  addQuad(pane, {-1.0f, 0.0f, 0.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 2.2f, 0.0f});
+  const uint32_t paneMesh = b.add(std::move(pane));
+  auto glass = [](const char* name, glm::vec3 tint) {
+    Material m = material(name, glm::vec4(tint, 0.35f), 0.0f, 0.05f);
+    m.alphaMode = AlphaMode::Blend;
+    m.doubleSided = true;
+    return m;
+  };
+  b.draw(paneMesh, b.add(glass("glass_blue", {0.55f, 0.75f, 1.0f})), translate({-3.5f, 0, 5.0f}));
+  b.draw(paneMesh, b.add(glass("glass_green", {0.6f, 1.0f, 0.7f})),
+         translate({5.0f, 0.0f, 5.5f}) * rotateY(-0.5f));
+}
+
+void buildLights(Scene& s, const DemoOptions& options) {
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
+  sun.color = {1.0f, 0.95f, 0.85f};
+  sun.intensity = 3.0f;
+  s.lights.push_back(sun);
+
+  Pcg32 rng(options.seed);
+  for (uint32_t i = 0; i < options.lights; ++i) {
+    Light l;
+    l.type = LightType::Point;
+    // Separate statements fix the order of the draws (argument order is unspecified).
+    const float x = rng.uniform(-kHalf + 0.5f, kHalf - 0.5f);
+    const float y = rng.uniform(0.3f, 4.0f);
+    const float z = rng.uniform(-kHalf + 0.5f, kHalf - 0.5f);
+    l.position = {x, y, z};
+    const float hue = rng.uniform(0.0f, 1.0f);
+    const float saturation = rng.uniform(0.7f, 1.0f);
+    l.color = hsvToRgb(hue, saturation, 1.0f);
+    l.intensity = rng.uniform(5.0f, 20.0f);
+    l.range = rng.uniform(4.0f, 8.0f);
+    s.lights.push_back(l);
+  }
+}
+
+Scene courtyard(const DemoOptions& options) {
+  Scene s;
+  s.name = "courtyard";
+  CourtyardBuilder b(s);
+  buildArchitecture(b);
+  buildProps(b);
+  buildCutoutAndGlass(s, b);
+  buildLights(s, options);
+
+  Camera overview =
+      Camera::lookAt({11.0f, 7.5f, 13.0f}, {-2.0f, 1.0f, -3.0f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+  overview.name = "overview";
+  s.cameras.push_back(overview);
+  // High enough that the gold row shows above the dielectric row in front of it.
+  Camera spheres =
+      Camera::lookAt({0.0f, 4.0f, 8.2f}, {0.0f, 0.3f, 2.0f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+  spheres.name = "spheres";
+  s.cameras.push_back(spheres);
+
+  s.validate();
+  return s;
+}
+
+}  // namespace
+
+Scene Scene::demo(std::string_view name, const DemoOptions& options) {
+  if (name == "courtyard") return courtyard(options);
+  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard)");
+}
+
+std::vector<std::string> Scene::demoNames() {
+  return {"courtyard"};
+}
+
+}  // namespace gloam

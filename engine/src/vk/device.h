@@ -1,0 +1,89 @@
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "gloam/context.hpp"
+#include "vk/memory.h"
+
+namespace gloam::vk {
+
+// The instance/device Gloam renders with, owned or borrowed, plus what every pass needs
+// from it: the allocator, a command pool, debug names and labels, validation messages.
+class Device {
+ public:
+  struct Owned {
+    bool instance = false;
+    bool device = false;
+  };
+
+  Device(VkInstance instance, VkPhysicalDevice physical, VkDevice device, VkQueue queue,
+         uint32_t queueFamily, Owned owned, bool debugUtils, const ContextOptions& options);
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physical() const { return physical_; }
+  VkDevice handle() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  uint32_t queueFamily() const { return queueFamily_; }
+  const VkPhysicalDeviceProperties& properties() const { return props_; }
+  const std::string& name() const { return name_; }
+  const std::string& driverInfo() const { return driver_; }
+  bool ownsDevice() const { return owned_.device; }
+  bool validation() const { return validation_; }
+  bool timestampsSupported() const { return timestampValidBits_ > 0; }
+  double timestampPeriodNs() const { return props_.limits.timestampPeriod; }
+  Allocator& allocator() { return *allocator_; }
+
+  // Debug utils (no-ops when the extension is not enabled).
+  void setName(VkObjectType type, uint64_t handle, const std::string& name) const;
+  template <class T>
+  void name(T handle, VkObjectType type, const std::string& n) const {
+    setName(type, reinterpret_cast<uint64_t>(handle), n);
+  }
+  void beginLabel(VkCommandBuffer cmd, const char* label) const;
+  void endLabel(VkCommandBuffer cmd) const;
+
+  // One-shot command buffer: record with `fn`, submit, wait. For uploads and headless frames.
+  void submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& name);
+
+  // Validation messages (warnings and errors) seen since creation.
+  void report(const ValidationMessage& message);
+  uint32_t messageCount() const;
+  std::vector<ValidationMessage> messages() const;
+
+ private:
+  void createMessenger(const ContextOptions& options);
+
+  VkInstance instance_;
+  VkPhysicalDevice physical_;
+  VkDevice device_;
+  VkQueue queue_;
+  uint32_t queueFamily_;
+  Owned owned_;
+  bool validation_ = false;
+  VkPhysicalDeviceProperties props_{};
+  uint32_t timestampValidBits_ = 0;
+  std::string name_, driver_;
+  std::unique_ptr<Allocator> allocator_;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+
+  PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
+  PFN_vkCmdBeginDebugUtilsLabelEXT beginLabel_ = nullptr;
+  PFN_vkCmdEndDebugUtilsLabelEXT endLabel_ = nullptr;
+  PFN_vkDestroyDebugUtilsMessengerEXT destroyMessenger_ = nullptr;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+
+  mutable std::mutex messagesMutex_;
+  std::vector<ValidationMessage> messages_;
+  std::function<void(const ValidationMessage&)> onMessage_;
+};
+
+}  // namespace gloam::vk

@@ -1,0 +1,292 @@
+#include "vk/program.h"
+
+#include <utility>
+
+#include "gloam/error.hpp"
+#include "vk/check.h"
+#include "vk/device.h"
+
+namespace gloam::vk {
+
+VkShaderModule createShaderModule(Device& device, spv::Blob blob, const std::string& name) {
+  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  info.codeSize = blob.bytes;
+  info.pCode = blob.words;
+  VkShaderModule m = VK_NULL_HANDLE;
+  check(vkCreateShaderModule(device.handle(), &info, nullptr, &m), "vkCreateShaderModule", name);
+  device.name(m, VK_OBJECT_TYPE_SHADER_MODULE, name);
+  return m;
+}
+
+namespace {
+struct SpecData {
+  std::vector<VkSpecializationMapEntry> entries;
+  std::vector<uint32_t> values;
+  VkSpecializationInfo info{};
+  explicit SpecData(const std::vector<SpecConstant>& spec) {
+    for (const SpecConstant& s : spec) {
+      entries.push_back({s.id, uint32_t(values.size() * 4), 4});
+      values.push_back(s.value);
+    }
+    info.mapEntryCount = uint32_t(entries.size());
+    info.pMapEntries = entries.data();
+    info.dataSize = values.size() * 4;
+    info.pData = values.data();
+  }
+  const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
+};
+
+struct ModuleGuard {
+  VkDevice d;
+  VkShaderModule m;
+  ~ModuleGuard() {
+    if (m) vkDestroyShaderModule(d, m, nullptr);
+  }
+};
+}  // namespace
+
+void Program::createLayouts(const std::vector<SetLayout>& sets, uint32_t pushBytes,
+                            VkShaderStageFlags pushStages) {
+  for (size_t s = 0; s < sets.size(); ++s) {
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    for (const Binding& b : sets[s]) bindings.push_back({b.binding, b.type, 1, b.stages, nullptr});
+    VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    info.bindingCount = uint32_t(bindings.size());
+    info.pBindings = bindings.data();
+    VkDescriptorSetLayout l = VK_NULL_HANDLE;
+    check(vkCreateDescriptorSetLayout(device_->handle(), &info, nullptr, &l),
+          "vkCreateDescriptorSetLayout", name_);
+    device_->name(l, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, name_ + ".set" + std::to_string(s));
+    setLayouts_.push_back(l);
+  }
+  VkPushConstantRange range{pushStages, 0, pushBytes};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = uint32_t(setLayouts_.size());
+  info.pSetLayouts = setLayouts_.data();
+  info.pushConstantRangeCount = pushBytes ? 1 : 0;
+  info.pPushConstantRanges = &range;
+  check(vkCreatePipelineLayout(device_->handle(), &info, nullptr, &layout_),
+        "vkCreatePipelineLayout", name_);
+  device_->name(layout_, VK_OBJECT_TYPE_PIPELINE_LAYOUT, name_ + ".layout");
+  pushStages_ = pushStages;
+}
+
+Program::Program(Device& device, const ComputeProgramDesc& desc)
+    : device_(&device), name_(desc.name) {
+  try {
+    createLayouts(desc.sets, desc.pushBytes, VK_SHADER_STAGE_COMPUTE_BIT);
+    ModuleGuard module{device.handle(), createShaderModule(device, desc.shader, desc.name)};
+    SpecData spec(desc.spec);
+    VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    info.stage.module = module.m;
+    info.stage.pName = "main";
+    info.stage.pSpecializationInfo = spec.get();
+    info.layout = layout_;
+    check(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr,
+                                   &pipeline_),
+          "vkCreateComputePipelines", desc.name);
+    device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
+    bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+Program::Program(Device& device, const GraphicsProgramDesc& desc)
+    : device_(&device), name_(desc.name) {
+  try {
+    createLayouts(desc.sets, desc.pushBytes, desc.pushStages);
+    ModuleGuard vs{device.handle(), createShaderModule(device, desc.vertex, desc.name + ".vert")};
+    ModuleGuard fs{device.handle(),
+                   createShaderModule(device, desc.fragment, desc.name + ".frag")};
+    SpecData spec(desc.fragmentSpec);
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = vs.m;
+    stages[0].pName = "main";
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = fs.m;
+    stages[1].pName = "main";
+    stages[1].pSpecializationInfo = spec.get();
+
+    VkPipelineVertexInputStateCreateInfo vi{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vi.vertexBindingDescriptionCount = uint32_t(desc.vertexLayout.bindings.size());
+    vi.pVertexBindingDescriptions = desc.vertexLayout.bindings.data();
+    vi.vertexAttributeDescriptionCount = uint32_t(desc.vertexLayout.attributes.size());
+    vi.pVertexAttributeDescriptions = desc.vertexLayout.attributes.data();
+    VkPipelineInputAssemblyStateCreateInfo ia{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = desc.depthFormat != VK_FORMAT_UNDEFINED;
+    ds.depthWriteEnable = desc.depthWrite;
+    ds.depthCompareOp = desc.depthCompare;
+    std::vector<VkPipelineColorBlendAttachmentState> blends(desc.colorFormats.size());
+    for (auto& b : blends) b.colorWriteMask = 0xF;
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = uint32_t(blends.size());
+    cb.pAttachments = blends.data();
+    VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                            VK_DYNAMIC_STATE_CULL_MODE, VK_DYNAMIC_STATE_FRONT_FACE};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 4;
+    dy.pDynamicStates = dyn;
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = uint32_t(desc.colorFormats.size());
+    rendering.pColorAttachmentFormats = desc.colorFormats.data();
+    rendering.depthAttachmentFormat = desc.depthFormat;
+
+    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    info.pNext = &rendering;
+    info.stageCount = 2;
+    info.pStages = stages;
+    info.pVertexInputState = &vi;
+    info.pInputAssemblyState = &ia;
+    info.pViewportState = &vp;
+    info.pRasterizationState = &rs;
+    info.pMultisampleState = &ms;
+    info.pDepthStencilState = &ds;
+    info.pColorBlendState = &cb;
+    info.pDynamicState = &dy;
+    info.layout = layout_;
+    check(vkCreateGraphicsPipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr,
+                                    &pipeline_),
+          "vkCreateGraphicsPipelines", desc.name);
+    device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
+    bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+Program::~Program() { destroy(); }
+
+Program& Program::operator=(Program&& o) noexcept {
+  if (this != &o) {
+    destroy();
+    device_ = std::exchange(o.device_, nullptr);
+    name_ = std::move(o.name_);
+    setLayouts_ = std::move(o.setLayouts_);
+    o.setLayouts_.clear();
+    layout_ = std::exchange(o.layout_, VK_NULL_HANDLE);
+    pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
+    bindPoint_ = o.bindPoint_;
+    pushStages_ = o.pushStages_;
+  }
+  return *this;
+}
+
+void Program::destroy() {
+  if (!device_) return;
+  VkDevice d = device_->handle();
+  if (pipeline_) vkDestroyPipeline(d, pipeline_, nullptr);
+  if (layout_) vkDestroyPipelineLayout(d, layout_, nullptr);
+  for (VkDescriptorSetLayout l : setLayouts_) vkDestroyDescriptorSetLayout(d, l, nullptr);
+  setLayouts_.clear();
+  pipeline_ = VK_NULL_HANDLE;
+  layout_ = VK_NULL_HANDLE;
+  device_ = nullptr;
+}
+
+void Program::push(VkCommandBuffer cmd, const void* data, uint32_t bytes) const {
+  vkCmdPushConstants(cmd, layout_, pushStages_, 0, bytes, data);
+}
+
+void Program::bindSet(VkCommandBuffer cmd, uint32_t index, VkDescriptorSet set) const {
+  vkCmdBindDescriptorSets(cmd, bindPoint_, layout_, index, 1, &set, 0, nullptr);
+}
+
+DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t maxSets)
+    : device_(&device) {
+  VkDescriptorPoolSize sizes[] = {
+      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, maxSets * 2},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, maxSets * 4},
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 4},
+      {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, maxSets * 4},
+      {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
+  };
+  VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  info.maxSets = maxSets;
+  info.poolSizeCount = uint32_t(std::size(sizes));
+  info.pPoolSizes = sizes;
+  check(vkCreateDescriptorPool(device.handle(), &info, nullptr, &pool_), "vkCreateDescriptorPool",
+        name);
+  device.name(pool_, VK_OBJECT_TYPE_DESCRIPTOR_POOL, name);
+}
+
+DescriptorPool::~DescriptorPool() {
+  if (device_ && pool_) vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+}
+
+DescriptorPool& DescriptorPool::operator=(DescriptorPool&& o) noexcept {
+  if (this != &o) {
+    if (device_ && pool_) vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+    device_ = std::exchange(o.device_, nullptr);
+    pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
+  }
+  return *this;
+}
+
+VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, const std::string& name) {
+  VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  info.descriptorPool = pool_;
+  info.descriptorSetCount = 1;
+  info.pSetLayouts = &layout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  check(vkAllocateDescriptorSets(device_->handle(), &info, &set), "vkAllocateDescriptorSets",
+        name);
+  device_->name(set, VK_OBJECT_TYPE_DESCRIPTOR_SET, name);
+  return set;
+}
+
+DescriptorWriter& DescriptorWriter::image(uint32_t binding, VkDescriptorType type,
+                                          VkImageView view, VkImageLayout layout,
+                                          VkSampler sampler) {
+  images_.push_back({sampler, view, layout});
+  pending_.push_back({binding, type, true, images_.size() - 1});
+  return *this;
+}
+
+DescriptorWriter& DescriptorWriter::buffer(uint32_t binding, VkDescriptorType type,
+                                           VkBuffer buffer, VkDeviceSize range) {
+  buffers_.push_back({buffer, 0, range});
+  pending_.push_back({binding, type, false, buffers_.size() - 1});
+  return *this;
+}
+
+void DescriptorWriter::commit(VkDevice device) {
+  std::vector<VkWriteDescriptorSet> writes;
+  for (const Pending& p : pending_) {
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set_;
+    w.dstBinding = p.binding;
+    w.descriptorCount = 1;
+    w.descriptorType = p.type;
+    if (p.isImage)
+      w.pImageInfo = &images_[p.index];
+    else
+      w.pBufferInfo = &buffers_[p.index];
+    writes.push_back(w);
+  }
+  vkUpdateDescriptorSets(device, uint32_t(writes.size()), writes.data(), 0, nullptr);
+}
+
+}  // namespace gloam::vk

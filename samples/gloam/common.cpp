@@ -1,0 +1,69 @@
+#include "common.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace gloam::cli {
+
+std::shared_ptr<Context> makeContext() {
+  ContextOptions options;
+  options.onMessage = [](const ValidationMessage& m) {
+    std::fprintf(stderr, "gloam: validation %s [%s]: %s\n",
+                 m.severity == MessageSeverity::Error ? "error" : "warning", m.vuid.c_str(),
+                 m.text.c_str());
+  };
+  return Context::createHeadless(options);
+}
+
+int validationExitCode(const Context& ctx) {
+  const uint32_t n = ctx.validationMessageCount();
+  if (n == 0) return 0;
+  std::fprintf(stderr, "gloam: %u validation message(s); failing\n", n);
+  return 3;
+}
+
+Scene loadScene(const SceneArgs& args) {
+  if (!args.scene.empty())
+    throw Error("--scene '" + args.scene +
+                "': glTF loading is not implemented yet (use --demo courtyard)");
+  DemoOptions o;
+  o.lights = args.lights;
+  return Scene::demo(args.demo, o);
+}
+
+Camera pickCamera(const Scene& scene, int index) {
+  if (scene.cameras.empty()) {
+    if (index != 0)
+      throw Error("--camera " + std::to_string(index) + ": scene '" + scene.name +
+                  "' has no cameras");
+    return scene.defaultCamera();
+  }
+  if (index < 0 || size_t(index) >= scene.cameras.size())
+    throw Error("--camera " + std::to_string(index) + " out of range: scene '" + scene.name +
+                "' has " + std::to_string(scene.cameras.size()) + " camera(s)");
+  return scene.cameras[size_t(index)];
+}
+
+void checkWritable(const std::string& path, const char* what) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(std::string(what) + " '" + path + "': directory '" + dir.string() +
+                "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw Error(std::string(what) + " '" + path + "': directory '" + dir.string() +
+                "' is not writable");
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text << '\n';
+  if (!f) throw Error("cannot write '" + path + "'");
+}
+
+}  // namespace gloam::cli

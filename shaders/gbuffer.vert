@@ -1,0 +1,23 @@
+#version 460
+// GBufferPass vertex stage: world-space position, normal and tangent for the fragment stage.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/gpu_types.h"
+
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
+
+layout(location = 0) in vec4 inPositionU;
+layout(location = 1) in vec4 inNormalV;
+layout(location = 2) in vec4 inTangent;
+
+layout(location = 0) out vec3 outNormal;
+layout(location = 1) out vec2 outUv;
+
+void main() {
+  vec4 world = draw.model * vec4(inPositionU.xyz, 1.0);
+  mat3 normalMatrix = transpose(mat3(draw.normalMatrix[0].xyz, draw.normalMatrix[1].xyz,
+                                     draw.normalMatrix[2].xyz));
+  outNormal = normalMatrix * inNormalV.xyz;
+  outUv = vec2(inPositionU.w, inNormalV.w);
+  gl_Position = camera.viewProj * world;
+}

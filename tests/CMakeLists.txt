@@ -1,0 +1,85 @@
+# Test labels: unit (no GPU), gpu (lavapipe + validation + sync validation), cli, consumer.
+set(GLOAM_TEST_OUTPUT_DIR ${CMAKE_BINARY_DIR}/test-output)
+file(MAKE_DIRECTORY ${GLOAM_TEST_OUTPUT_DIR})
+include(GoogleTest)
+
+# Every GPU test runs with the Khronos validation layer and synchronization validation;
+# lavapipe's thread count is pinned so CI timings and behaviour do not depend on the host.
+set(GLOAM_GPU_ENV
+  GLOAM_VALIDATION=1
+  LP_NUM_THREADS=2
+  GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
+  GLOAM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared)
+
+add_executable(gloam_unit_tests
+  unit/octahedral_test.cpp
+  unit/depth_test.cpp
+  unit/sync_test.cpp
+  unit/frame_plan_test.cpp
+  unit/settings_test.cpp
+  unit/readback_test.cpp
+  unit/scene_test.cpp
+  unit/layout_test.cpp
+  unit/exr_test.cpp)
+target_include_directories(gloam_unit_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
+target_compile_definitions(gloam_unit_tests PRIVATE
+  GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(gloam_unit_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
+  ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}" DISCOVERY_TIMEOUT 60)
+
+add_executable(gloam_gpu_tests
+  gpu/gpu_fixture.cpp
+  gpu/context_test.cpp
+  gpu/gbuffer_test.cpp
+  gpu/render_test.cpp)
+target_include_directories(gloam_gpu_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(gloam_gpu_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+
+# CLI on bad input: a message naming the problem, exit != 0, no crash, no validation message.
+function(gloam_cli_fail name expect)
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DEXPECT=${expect}
+            "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_fail.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}")
+endfunction()
+set(small --width;32;--height;18)
+gloam_cli_fail(width_zero "width and height must be at least 1" render;--width;0)
+gloam_cli_fail(absurd_size "exceeds the maximum 16384" render;--width;100000;--height;100000)
+gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
+gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
+gloam_cli_fail(unimplemented_aov "AOV 'ao' cannot be produced" render;--aov;ao;${small})
+gloam_cli_fail(unwritable_out "/nonexistent-dir/x.exr" render;--out;/nonexistent-dir/x.exr)
+gloam_cli_fail(unwritable_png "/etc/passwd/x.png" render;--png;/etc/passwd/x.png)
+gloam_cli_fail(unknown_demo "unknown demo scene 'nowhere'" render;--demo;nowhere;${small})
+gloam_cli_fail(bad_camera "--camera 7 out of range" render;--camera;7;${small})
+gloam_cli_fail(bad_repeats "--repeats must be at least 1" bench;--repeats;0)
+gloam_cli_fail(bad_number "--width" render;--width;abc)
+
+# A successful CLI render with validation on: writes the EXR + PNG + stats, exit 0.
+add_test(NAME cli.render_small
+  COMMAND gloam_cli render --width 160 --height 90 --lights 8
+          --out ${GLOAM_TEST_OUTPUT_DIR}/cli_render.exr --png ${GLOAM_TEST_OUTPUT_DIR}/cli_render.png
+          --stats ${GLOAM_TEST_OUTPUT_DIR}/cli_render.json)
+set_tests_properties(cli.render_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+add_test(NAME cli.bench_small
+  COMMAND gloam_cli bench --width 160 --height 90 --lights 1,16 --repeats 2
+          --json ${GLOAM_TEST_OUTPUT_DIR}/cli_bench.json)
+set_tests_properties(cli.bench_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+
+# A host project: install Gloam into a temporary prefix, build tests/consumer against it
+# with find_package(Gloam), run it (it creates its own device and borrows it to Gloam).
+add_test(NAME consumer.find_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/consumer-test
+          -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer.find_package PROPERTIES LABELS consumer
+  ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 900)

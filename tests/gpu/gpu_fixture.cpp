@@ -1,0 +1,55 @@
+#include "gpu_fixture.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace gloam::test {
+
+std::shared_ptr<Context> GpuTest::ctx;
+
+void GpuTest::SetUpTestSuite() {
+  if (ctx) return;
+  ContextOptions o;
+  o.validation = true;  // regardless of the environment
+  o.onMessage = [](const ValidationMessage& m) {
+    std::fprintf(stderr, "validation %s [%s]: %s\n",
+                 m.severity == MessageSeverity::Error ? "error" : "warning", m.vuid.c_str(),
+                 m.text.c_str());
+  };
+  ctx = Context::createHeadless(o);
+}
+
+void GpuTest::TearDownTestSuite() { ctx.reset(); }
+
+void GpuTest::SetUp() { messagesBefore_ = ctx->validationMessageCount(); }
+
+void GpuTest::TearDown() {
+  const uint32_t n = ctx->validationMessageCount() - messagesBefore_;
+  EXPECT_EQ(n, 0u) << n << " validation message(s) during this test (see stderr)";
+}
+
+std::string outputPath(const std::string& file) {
+  const char* dir = std::getenv("GLOAM_TEST_OUTPUT_DIR");
+  std::filesystem::path p = dir && *dir ? dir : std::filesystem::temp_directory_path().string();
+  std::filesystem::create_directories(p);
+  return (p / file).string();
+}
+
+Scene quadScene(float x0, float x1, float y0, float y1, float z, const Material& m) {
+  Scene s;
+  s.name = "quad";
+  Mesh mesh;
+  mesh.name = "quad";
+  const glm::vec3 n(0, 0, 1);
+  mesh.vertices = {{{x0, y0, z}, n, {0, 1}, {1, 0, 0, 1}},
+                   {{x1, y0, z}, n, {1, 1}, {1, 0, 0, 1}},
+                   {{x1, y1, z}, n, {1, 0}, {1, 0, 0, 1}},
+                   {{x0, y1, z}, n, {0, 0}, {1, 0, 0, 1}}};
+  mesh.indices = {0, 1, 2, 0, 2, 3};  // counter-clockwise seen from +Z
+  s.meshes.push_back(mesh);
+  s.materials.push_back(m);
+  s.draws.push_back({0, 0, glm::mat4(1.0f)});
+  return s;
+}
+
+}  // namespace gloam::test

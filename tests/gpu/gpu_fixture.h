@@ -1,0 +1,30 @@
+#pragma once
+// GPU tests: lavapipe (or GLOAM_DEVICE) with VK_LAYER_KHRONOS_validation and
+// synchronization validation; any validation warning or error fails the test.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "gloam/gloam.hpp"
+
+namespace gloam::test {
+
+class GpuTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite();
+  static void TearDownTestSuite();
+  void SetUp() override;
+  void TearDown() override;
+  static std::shared_ptr<Context> ctx;
+  uint32_t messagesBefore_ = 0;
+};
+
+// Where tests write EXR/PNG outputs (GLOAM_TEST_OUTPUT_DIR, kept by CI).
+std::string outputPath(const std::string& file);
+
+// A scene of one axis-aligned quad in the plane z = zPlane facing +Z, spanning
+// [x0,x1]x[y0,y1], with one material.
+Scene quadScene(float x0, float x1, float y0, float y1, float zPlane, const Material& m);
+
+}  // namespace gloam::test

@@ -1,0 +1,112 @@
+// The whole frame on the demo scene at small sizes: every planned AOV present and finite,
+// the EXR round trip, determinism, odd and tiny sizes, and the accuracy setting.
+#include <cmath>
+#include <filesystem>
+
+#include "gpu_fixture.h"
+
+using namespace gloam;
+using gloam::test::GpuTest;
+using gloam::test::outputPath;
+
+namespace {
+void expectFinite(const ImageData& img, const std::string& what) {
+  size_t bad = 0;
+  for (float v : img.pixels) bad += !std::isfinite(v);
+  EXPECT_EQ(bad, 0u) << what << ": non-finite values";
+}
+}  // namespace
+
+TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
+  Scene scene = Scene::demo("courtyard");
+  Settings st;
+  st.width = 160;
+  st.height = 90;
+  st.aovs = AovSet::all();
+  Renderer r(ctx, st);
+  Frame f = r.render(scene, scene.cameras.at(0));
+  expectFinite(f.beauty, "beauty");
+  for (Aov a : {Aov::Albedo, Aov::Normal, Aov::Depth, Aov::Roughness, Aov::Metallic,
+                Aov::Emissive}) {
+    const ImageData* img = f.find(a);
+    ASSERT_NE(img, nullptr) << toString(a);
+    expectFinite(*img, std::string(toString(a)));
+  }
+  // The overview camera sees mostly geometry, some sky.
+  size_t drawn = 0;
+  const ImageData* depth = f.find(Aov::Depth);
+  for (float d : depth->pixels) drawn += d > 0.0f;
+  EXPECT_GT(drawn, depth->pixels.size() / 2);
+  EXPECT_LT(drawn, depth->pixels.size());
+  // Normals are unit length where something was drawn.
+  const ImageData* n = f.find(Aov::Normal);
+  for (size_t i = 0; i < depth->pixels.size(); ++i) {
+    if (depth->pixels[i] <= 0.0f) continue;
+    float len = std::sqrt(n->pixels[i * 3] * n->pixels[i * 3] +
+                          n->pixels[i * 3 + 1] * n->pixels[i * 3 + 1] +
+                          n->pixels[i * 3 + 2] * n->pixels[i * 3 + 2]);
+    ASSERT_NEAR(len, 1.0f, 1e-3f);
+  }
+  ASSERT_EQ(f.stats.plannedPasses.size(), 2u);
+  EXPECT_EQ(f.stats.plannedPasses[0], "gbuffer");
+  ASSERT_EQ(f.stats.passes.size(), 2u);
+  EXPECT_GT(f.stats.passes[0].ms, 0.0);
+  EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
+  EXPECT_EQ(f.stats.drawsSkipped, 2u);  // the translucent panes, reported
+
+  const std::string path = outputPath("courtyard_160x90.exr");
+  writeExr(path, f, AovSet::all());
+  writePng(outputPath("courtyard_160x90.png"), f.width, f.height, f.ldrRgba8);
+  ExrImage e = readExr(path);
+  EXPECT_EQ(e.width, 160u);
+  for (const char* ch : {"R", "G", "B", "A", "albedo.R", "normal.X", "depth.Z", "roughness.Y",
+                         "metallic.Y", "emissive.R"})
+    EXPECT_TRUE(e.has(ch)) << ch;
+  EXPECT_EQ(e.channels.at("depth.Z").type, PixelType::Float);
+  EXPECT_EQ(e.channels.at("R").type, PixelType::Half);
+  EXPECT_FLOAT_EQ(e.at("depth.Z", 80, 60), depth->at(80, 60, 0));
+}
+
+TEST_F(GpuTest, FramesAreDeterministic) {
+  Scene scene = Scene::demo("courtyard");
+  Settings st;
+  st.width = 96;
+  st.height = 54;
+  Renderer r(ctx, st);
+  Frame a = r.render(scene, scene.cameras.at(0));
+  Frame b = r.render(scene, scene.cameras.at(0));
+  EXPECT_EQ(a.beauty.pixels, b.beauty.pixels);
+}
+
+TEST_F(GpuTest, TinyAndOddSizesRender) {
+  Scene scene = Scene::demo("courtyard");
+  for (auto [w, h] : {std::pair{1u, 1u}, {2u, 1u}, {1u, 2u}, {17u, 9u}}) {
+    Settings st;
+    st.width = w;
+    st.height = h;
+    st.aovs = AovSet::all();
+    Renderer r(ctx, st);
+    Frame f = r.render(scene, scene.cameras.at(0));
+    EXPECT_EQ(f.beauty.width, w);
+    EXPECT_EQ(f.beauty.pixels.size(), size_t(w) * h * 4);
+    expectFinite(f.beauty, "beauty " + std::to_string(w) + "x" + std::to_string(h));
+  }
+}
+
+TEST_F(GpuTest, ResizingAndHdr32ReuseOneRenderer) {
+  Scene scene = Scene::demo("courtyard");
+  Settings st;
+  st.width = 64;
+  st.height = 36;
+  Renderer r(ctx, st);
+  Frame a = r.render(scene, scene.cameras.at(0));
+  st.hdr32 = true;
+  st.width = 32;
+  st.height = 18;
+  r.setSettings(st);
+  Frame b = r.render(scene, scene.cameras.at(0));
+  EXPECT_EQ(b.width, 32u);
+  expectFinite(b.beauty, "hdr32");
+  EXPECT_EQ(r.plan().image(ImageId::Hdr)->format, VK_FORMAT_R32G32B32A32_SFLOAT);
+  (void)a;
+}

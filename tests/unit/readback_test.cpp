@@ -1,0 +1,57 @@
+// CPU decoders of the read-back G-buffer (docs/gbuffer.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "frame/readback.h"
+#include "shared/octahedral.h"
+
+using namespace gloam;
+
+TEST(Readback, SrgbRoundTripOverAllBytes) {
+  for (int i = 0; i < 256; ++i) {
+    float lin = readback::srgbToLinear(i / 255.0f);
+    EXPECT_EQ(std::lround(readback::linearToSrgb(lin) * 255.0f), i);
+  }
+  EXPECT_FLOAT_EQ(readback::linearToSrgb(-1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(readback::linearToSrgb(1e9f), 1.0f);
+}
+
+TEST(Readback, NormalDecodeAndSkyMask) {
+  glm::vec3 n = glm::normalize(glm::vec3(0.3f, -0.5f, -0.8f));
+  glm::vec2 e = shared::octEncode(n);
+  int16_t px[4] = {int16_t(std::lround(e.x * 32767)), int16_t(std::lround(e.y * 32767)), 0, 0};
+  float depth[2] = {0.5f, 0.0f};
+  ImageData d = readback::normal(px, depth, 2, 1);
+  EXPECT_NEAR(d.at(0, 0, 0), n.x, 1e-4);
+  EXPECT_NEAR(d.at(0, 0, 1), n.y, 1e-4);
+  EXPECT_NEAR(d.at(0, 0, 2), n.z, 1e-4);
+  EXPECT_EQ(d.at(1, 0, 2), 0.0f);  // sky: no normal
+}
+
+TEST(Readback, DepthIsLinearViewDistanceAndZeroForSky) {
+  float d[3] = {1.0f, 0.1f / 7.5f, 0.0f};
+  ImageData img = readback::depth(d, 3, 1, 0.1f, 0.0f);
+  EXPECT_EQ(img.type, PixelType::Float);
+  EXPECT_NEAR(img.at(0, 0, 0), 0.1f, 1e-6f);
+  EXPECT_NEAR(img.at(1, 0, 0), 7.5f, 1e-4f);
+  EXPECT_EQ(img.at(2, 0, 0), 0.0f);
+}
+
+TEST(Readback, LdrIsReinhardSrgbAndIgnoresNan) {
+  ImageData b;
+  b.width = 3;
+  b.height = 1;
+  b.channels = {"R", "G", "B", "A"};
+  // Reinhard x / (1 + x) then sRGB: 1 -> 0.5 -> 188; 1e4 -> ~1 -> 255; 0.2728 -> 0.2143 -> 128.
+  b.pixels = {0.0f, 1.0f, 1e4f, 1.0f, 1e4f, -1.0f, NAN, 1.0f, 0.2728f, 0.2728f, 0.2728f, 1.0f};
+  auto ldr = readback::toLdr(b);
+  EXPECT_EQ(ldr[0], 0);
+  EXPECT_EQ(ldr[1], 188);
+  EXPECT_EQ(ldr[2], 255);
+  EXPECT_EQ(ldr[4], 255);
+  EXPECT_EQ(ldr[5], 0);
+  EXPECT_EQ(ldr[6], 0);
+  EXPECT_EQ(ldr[8], 128);
+  EXPECT_EQ(ldr[3], 255);
+}

@@ -3,8 +3,12 @@ gloam_add_shaders(TARGET gloam_shaders
   SOURCES
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag
-    ${PROJECT_SOURCE_DIR}/shaders/preview_shade.comp
-    ${PROJECT_SOURCE_DIR}/shaders/preview_shade.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/forward.frag
+    ${PROJECT_SOURCE_DIR}/shaders/depth_pyramid.comp
+    ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp
+    ${PROJECT_SOURCE_DIR}/shaders/shading.comp
+    ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 add_library(gloam STATIC
@@ -17,8 +21,14 @@ add_library(gloam STATIC
   src/vk/sync.cpp
   src/vk/timestamps.cpp
   src/passes/gbuffer_pass.cpp
-  src/passes/preview_shade_pass.cpp
+  src/passes/scene_raster.cpp
+  src/passes/forward_pass.cpp
+  src/passes/depth_pyramid_pass.cpp
+  src/passes/light_culling_pass.cpp
+  src/passes/shading_pass.cpp
+  src/passes/tonemap_pass.cpp
   src/frame/frame_plan.cpp
+  src/frame/lights.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp
   src/frame/settings.cpp

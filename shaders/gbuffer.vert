@@ -1,5 +1,5 @@
 #version 460
-// GBufferPass vertex stage: world-space position, normal and tangent for the fragment stage.
+// GBufferPass and ForwardPass vertex stage: world-space position, normal and tangent for the fragment stage.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/gpu_types.h"
 
@@ -12,6 +12,7 @@ layout(location = 2) in vec4 inTangent;
 
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) out vec2 outUv;
+layout(location = 2) out vec3 outWorld;  // read by the forward pass only
 
 void main() {
   vec4 world = draw.model * vec4(inPositionU.xyz, 1.0);
@@ -19,5 +20,6 @@ void main() {
                                      draw.normalMatrix[2].xyz));
   outNormal = normalMatrix * inNormalV.xyz;
   outUv = vec2(inPositionU.w, inNormalV.w);
+  outWorld = world.xyz;
   gl_Position = camera.viewProj * world;
 }

@@ -25,7 +25,7 @@ target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gloam_unit_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
   ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}" DISCOVERY_TIMEOUT 60)
 
@@ -33,10 +33,11 @@ add_executable(gloam_gpu_tests
   gpu/gpu_fixture.cpp
   gpu/context_test.cpp
   gpu/gbuffer_test.cpp
-  gpu/render_test.cpp)
+  gpu/render_test.cpp
+  gpu/pyramid_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(gloam_gpu_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)
 gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -13,8 +14,16 @@ using namespace gloam::cli;
 
 namespace {
 
+struct LightingArgs {
+  uint32_t tileSize = 16;
+  uint32_t tileCapacity = 256;
+  float exposure = 1.0f;
+};
+
 struct RenderArgs {
   SceneArgs scene;
+  LightingArgs lighting;
+  std::string mode = "tiled";
   uint32_t width = 1280, height = 720;
   std::string preset = "balanced";
   std::string out = "gloam.exr";
@@ -24,7 +33,8 @@ struct RenderArgs {
   bool hdr32 = false;
 };
 
-Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32) {
+Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
+                      const LightingArgs& l) {
   Settings s;
   s.width = w;
   s.height = h;
@@ -32,8 +42,32 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (!p) throw Error("unknown preset '" + preset + "' (known: fast, balanced, quality, reference)");
   s.preset = *p;
   s.hdr32 = hdr32;
+  s.tileSize = l.tileSize;
+  s.tileCapacity = l.tileCapacity;
+  s.exposure = l.exposure;
   validate(s);
   return s;
+}
+
+LightingMode parseMode(const std::string& name) {
+  auto m = parseLightingMode(name);
+  if (!m) throw Error("unknown mode '" + name + "' (known: forward, deferred, tiled)");
+  return *m;
+}
+
+void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
+  cmd->add_option("--tile-size", l.tileSize, "light culling tile size: 8, 16 or 32");
+  cmd->add_option("--tile-capacity", l.tileCapacity, "lights per tile list (overflow is counted)");
+  cmd->add_option("--exposure", l.exposure, "linear exposure before the tonemap curve");
+}
+
+// Overflowing tile lists drop lights: never silently.
+void reportOverflow(const Frame& f) {
+  if (f.tiles.overflowTiles == 0) return;
+  std::fprintf(stderr,
+               "gloam: warning: %u tiles overflowed their %u-light lists (%u light-tile pairs "
+               "dropped, up to %u lights wanted); raise --tile-capacity\n",
+               f.tiles.overflowTiles, f.tiles.capacity, f.tiles.droppedPairs, f.tiles.maxWanted);
 }
 
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
@@ -48,7 +82,7 @@ std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {
   j.beginObject();
   j.value("device", ctx.deviceName()).value("driver", ctx.driverInfo());
   j.value("width", s.width).value("height", s.height);
-  j.value("preset", toString(s.preset));
+  j.value("preset", toString(s.preset)).value("mode", toString(s.mode));
   j.beginArray("passes_planned");
   for (const std::string& p : f.stats.plannedPasses) j.value("", p);
   j.endArray();
@@ -60,6 +94,9 @@ std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {
   j.value("scene_bytes", f.stats.sceneBytes);
   j.value("triangles", f.stats.triangles);
   j.value("draws_skipped", f.stats.drawsSkipped);
+  j.beginObject("counters");
+  for (const auto& [name, v] : f.stats.counters) j.value(name, v);
+  j.endObject();
   j.beginArray("aovs");
   for (const auto& [aov, img] : f.aovs) j.value("", toString(aov));
   j.endArray();
@@ -71,7 +108,8 @@ std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {
 }
 
 int runRender(const RenderArgs& a) {
-  Settings settings = makeSettings(a.width, a.height, a.preset, a.hdr32);
+  Settings settings = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
+  settings.mode = parseMode(a.mode);
   settings.aovs = parseAovList(a.aov);
   checkWritable(a.out, "--out");
   if (!a.png.empty()) checkWritable(a.png, "--png");
@@ -84,6 +122,7 @@ int runRender(const RenderArgs& a) {
   auto ctx = makeContext();
   Renderer renderer(ctx, settings);
   Frame frame = renderer.render(scene, camera);
+  reportOverflow(frame);
   writeExr(a.out, frame, settings.aovs);
   if (!a.png.empty()) writePng(a.png, frame.width, frame.height, frame.ldrRgba8);
   if (!a.stats.empty()) writeText(a.stats, statsJson(*ctx, settings, frame));
@@ -99,12 +138,15 @@ int runRender(const RenderArgs& a) {
 
 struct BenchArgs {
   SceneArgs scene;
+  LightingArgs lighting;
   uint32_t width = 1280, height = 720;
   std::string preset = "balanced";
+  std::vector<std::string> modes{"tiled"};
   std::vector<uint32_t> lights{64};
   uint32_t repeats = 5;
   std::string json;
   bool hdr32 = false;
+  bool reference = false;
 };
 
 struct Summary {
@@ -121,64 +163,113 @@ Summary summarize(std::vector<double> v) {
   return s;
 }
 
+// rgb_rmse_vs_forward (DESIGN.md §3): RMSE of (image - forward) over the RMS of forward,
+// on pixels covered by opaque geometry (`depth` > 0).
+double relativeRmse(const ImageData& img, const ImageData& fwd, const ImageData& depth) {
+  double err = 0, ref = 0;
+  for (size_t i = 0; i < depth.pixels.size(); ++i) {
+    if (!(depth.pixels[i] > 0.0f)) continue;
+    for (size_t c = 0; c < 3; ++c) {
+      const double a = img.pixels[i * 4 + c], b = fwd.pixels[i * 4 + c];
+      err += (a - b) * (a - b);
+      ref += b * b;
+    }
+  }
+  return ref > 0 ? std::sqrt(err / ref) : 0.0;
+}
+
 int runBench(const BenchArgs& a) {
-  Settings settings = makeSettings(a.width, a.height, a.preset, a.hdr32);
+  Settings base = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   if (a.repeats == 0) throw Error("--repeats must be at least 1");
+  std::vector<LightingMode> modes;
+  for (const std::string& m : a.modes) modes.push_back(parseMode(m));
   if (!a.json.empty()) checkWritable(a.json, "--json");
   auto ctx = makeContext();
   JsonWriter j;
   j.beginObject();
   j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
   j.beginArray("runs");
-  std::printf("%-10s %6s %9s %10s %10s %12s %12s\n", "scene", "lights", "size", "frame_ms",
-              "gbuffer", "preview", "bytes");
+  std::printf("%-10s %-8s %6s %10s  %s\n", "scene", "mode", "lights", "frame_ms",
+              "passes (median GPU ms)");
   for (uint32_t lights : a.lights) {
     SceneArgs sa = a.scene;
     sa.lights = lights;
     Scene scene = loadScene(sa);
     Camera camera = pickCamera(scene, sa.camera);
-    Renderer renderer(ctx, settings);
-    renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first-touch
-    std::vector<double> frameMs;
-    std::map<std::string, std::vector<double>> passMs;
-    Frame last;
-    for (uint32_t r = 0; r < a.repeats; ++r) {
-      last = renderer.render(scene, camera);
-      frameMs.push_back(last.stats.frameMs);
-      for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
+    // The reference for rgb_rmse_vs_forward: one forward frame, masked by opaque depth.
+    Frame forwardFrame, depthFrame;
+    if (a.reference) {
+      Settings fs = base;
+      fs.mode = LightingMode::Forward;
+      forwardFrame = Renderer(ctx, fs).render(scene, camera);
+      Settings ds = base;
+      ds.mode = LightingMode::Deferred;
+      ds.aovs = AovSet::of({Aov::Depth});
+      depthFrame = Renderer(ctx, ds).render(scene, camera);
     }
-    Summary fs = summarize(frameMs);
-    j.beginObject();
-    j.value("scene", scene.name).value("width", a.width).value("height", a.height);
-    j.value("mode", "preview").value("preset", toString(settings.preset));
-    j.value("lights", lights).value("repeats", a.repeats);
-    j.beginObject("frame_ms").value("median", fs.median).value("min", fs.min);
-    j.value("max", fs.max).endObject();
-    j.beginObject("passes");
-    for (const auto& [name, v] : passMs) {
-      Summary ps = summarize(v);
-      j.beginObject(name).value("median_ms", ps.median).value("min_ms", ps.min);
-      j.value("max_ms", ps.max).endObject();
+    for (LightingMode mode : modes) {
+      Settings settings = base;
+      settings.mode = mode;
+      Renderer renderer(ctx, settings);
+      renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
+      std::vector<double> frameMs;
+      std::map<std::string, std::vector<double>> passMs;
+      Frame last;
+      for (uint32_t r = 0; r < a.repeats; ++r) {
+        last = renderer.render(scene, camera);
+        frameMs.push_back(last.stats.frameMs);
+        for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
+      }
+      reportOverflow(last);
+      Summary fsum = summarize(frameMs);
+      j.beginObject();
+      j.value("scene", scene.name).value("width", a.width).value("height", a.height);
+      j.value("mode", toString(mode)).value("preset", toString(settings.preset));
+      j.value("lights", lights).value("repeats", a.repeats);
+      j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
+      j.value("max", fsum.max).endObject();
+      j.beginObject("passes");
+      std::string table;
+      for (const PassTiming& t : last.stats.passes) {
+        Summary ps = summarize(passMs[t.name]);
+        j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
+        j.value("max_ms", ps.max).endObject();
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
+        table += buf;
+      }
+      j.endObject();
+      j.beginObject("counters");
+      j.value("bytes_allocated", last.stats.bytesAllocated);
+      j.value("scene_bytes", last.stats.sceneBytes);
+      j.value("triangles", last.stats.triangles);
+      for (const char* key : {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
+        auto it = last.stats.counters.find(key);
+        j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
+      }
+      j.endObject();
+      if (a.reference) {
+        const double rmse = mode == LightingMode::Forward
+                                ? 0.0
+                                : relativeRmse(last.beauty, forwardFrame.beauty,
+                                               *depthFrame.find(Aov::Depth));
+        j.beginObject("error").value("rgb_rmse_vs_forward", rmse).endObject();
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
+        table += buf;
+      }
+      j.endObject();
+      std::printf("%-10s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
+                  std::string(toString(mode)).c_str(), lights, fsum.median, table.c_str());
+      std::fflush(stdout);
     }
-    j.endObject();
-    j.beginObject("counters");
-    j.value("bytes_allocated", last.stats.bytesAllocated);
-    j.value("scene_bytes", last.stats.sceneBytes);
-    j.value("triangles", last.stats.triangles);
-    j.endObject();
-    j.endObject();
-    char size[32];
-    std::snprintf(size, sizeof size, "%ux%u", a.width, a.height);
-    std::printf("%-10s %6u %9s %10.2f %10.2f %12.2f %12llu\n", scene.name.c_str(), lights, size,
-                fs.median, summarize(passMs["gbuffer"]).median,
-                summarize(passMs["preview_shade"]).median,
-                static_cast<unsigned long long>(last.stats.bytesAllocated));
   }
   j.endArray();
   j.endObject();
   if (!a.json.empty()) writeText(a.json, j.str());
-  std::printf("(GPU ms, medians of %u repeats after one warm-up frame; %s)\n", a.repeats,
-              ctx->deviceName().c_str());
+  std::printf("(%ux%u, GPU ms from timestamps, medians of %u repeats after one warm-up frame; "
+              "%s)\n",
+              a.width, a.height, a.repeats, ctx->deviceName().c_str());
   return validationExitCode(*ctx);
 }
 
@@ -191,6 +282,8 @@ int main(int argc, char** argv) {
   RenderArgs render;
   CLI::App* rc = app.add_subcommand("render", "render one frame to EXR (+ PNG)");
   addSceneOptions(rc, render.scene, true);
+  addLightingOptions(rc, render.lighting);
+  rc->add_option("--mode", render.mode, "lighting: forward, deferred or tiled");
   rc->add_option("--width", render.width, "image width");
   rc->add_option("--height", render.height, "image height");
   rc->add_option("--preset", render.preset, "fast|balanced|quality|reference");
@@ -203,6 +296,11 @@ int main(int argc, char** argv) {
   BenchArgs bench;
   CLI::App* bc = app.add_subcommand("bench", "GPU timings per pass (medians over repeats)");
   addSceneOptions(bc, bench.scene, false);
+  addLightingOptions(bc, bench.lighting);
+  bc->add_option("--modes", bench.modes, "lighting modes, e.g. forward,deferred,tiled")
+      ->delimiter(',');
+  bc->add_flag("--reference", bench.reference,
+               "add each run's error: rgb_rmse_vs_forward (relative to the forward image)");
   bc->add_option("--width", bench.width, "image width");
   bc->add_option("--height", bench.height, "image height");
   bc->add_option("--preset", bench.preset, "fast|balanced|quality|reference");

@@ -24,8 +24,11 @@ GLOAM_STRUCT(GpuCamera) {
   vec4 position;      // xyz world position, w unused
   vec4 depthParams;   // x = zNear, y = zFar (<= 0: infinite), zw = reversed-Z terms A, B
   vec4 viewport;      // x = width, y = height, z = 1/width, w = 1/height
+  vec4 ambientSky;    // rgb: hemispherical ambient from above (also the sky colour)
+  vec4 ambientGround; // rgb: hemispherical ambient from below
+  uvec4 lightCounts;  // x directional lights (first in the buffer), y all lights
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 3 * 16)
+GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 6 * 16)
 
 // Material as the G-buffer shader sees it (std430 SSBO, set 0 binding 1).
 #define GLOAM_ALPHA_OPAQUE 0u
@@ -66,6 +69,54 @@ GLOAM_STRUCT(GpuPreviewPush) {
 GLOAM_ASSERT_SIZE(GpuPreviewPush, 64)
 
 #define GLOAM_PREVIEW_GROUP 8
+#define GLOAM_HDR_MAX 65000.0
+
+// ShadingPass (push constants); ambient and light counts come from GpuCamera.
+GLOAM_STRUCT(GpuShadingPush) {
+  uvec4 extent;        // xy image size, zw tile grid size
+  uvec4 lights;        // x directional count, y total count, z tile capacity, w unused
+};
+GLOAM_ASSERT_SIZE(GpuShadingPush, 32)
+
+// Light culling (push constants).
+GLOAM_STRUCT(GpuCullPush) {
+  uvec4 extent;        // xy image size, zw tile grid size
+  uvec4 lights;        // x directional count, y total count, z tile capacity, w pyramid level
+  uvec4 pyramid;       // xy size of that pyramid level, z 1 if the level covers the whole image
+};
+GLOAM_ASSERT_SIZE(GpuCullPush, 48)
+
+// Depth pyramid reduction (push constants).
+GLOAM_STRUCT(GpuPyramidPush) {
+  uvec4 src;           // xy source size, z source mip level, w 1 if the source is the depth buffer
+  uvec4 dst;           // xy destination size
+};
+GLOAM_ASSERT_SIZE(GpuPyramidPush, 32)
+
+// Tonemapping (push constants). Curve: ACES filmic fit (Narkowicz 2015).
+GLOAM_STRUCT(GpuTonemapPush) {
+  vec4 params;         // x exposure (linear multiplier), yzw unused
+  uvec4 extent;
+};
+GLOAM_ASSERT_SIZE(GpuTonemapPush, 32)
+
+// Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
+#define GLOAM_TILE_HEADER_UINTS 4
+#define GLOAM_CULL_GROUP 64
+
+// A punctual light, packed for the GPU (engine/src/frame/lights.cpp). Directional lights
+// come first in the buffer; the rest are culled per tile by their bounding sphere.
+#define GLOAM_LIGHT_POINT 0.0
+#define GLOAM_LIGHT_SPOT 1.0
+#define GLOAM_LIGHT_DIRECTIONAL 2.0
+GLOAM_STRUCT(GpuLight) {
+  vec4 positionRange;   // xyz world position, w effective range (> 0; derived if none given)
+  vec4 directionType;   // xyz unit direction the light travels, w type (GLOAM_LIGHT_*)
+  vec4 colorIntensity;  // rgb colour x intensity (candela; lux for directional), w unused
+  vec4 spot;            // x cone scale, y cone offset (KHR_lights_punctual), zw unused
+  vec4 cullSphere;      // xyz world centre, w radius: bounds every point the light reaches
+};
+GLOAM_ASSERT_SIZE(GpuLight, 80)
 
 GLOAM_NAMESPACE_END
 #endif

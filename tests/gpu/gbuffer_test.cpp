@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "frame/readback.h"
+#include "shared/brdf.h"
 #include "gpu_fixture.h"
 
 using namespace gloam;
@@ -183,7 +184,10 @@ TEST_F(GpuTest, BackFacesAreCulledUnlessDoubleSided) {
   EXPECT_NEAR(both.find(Aov::Normal)->at(kW / 2, kH / 2, 2), 1.0f, 1e-4f);
 }
 
-TEST_F(GpuTest, PreviewBeautyIsAlbedoTimesSunPlusAmbientPlusEmissive) {
+TEST_F(GpuTest, ShadedQuadMatchesTheSharedBrdf) {
+  // One directional light and the hemispherical ambient on a quad of known material: the
+  // GPU's lit colour equals the same formulas evaluated on the CPU from the read-back
+  // G-buffer values (shaders/shared/brdf.h), to fp16 precision.
   Scene s = quadScene(-1.0f, 1.0f, -0.5f, 0.5f, -5.0f, knownMaterial());
   Light sun;
   sun.type = LightType::Directional;
@@ -191,17 +195,36 @@ TEST_F(GpuTest, PreviewBeautyIsAlbedoTimesSunPlusAmbientPlusEmissive) {
   sun.color = {1.0f, 0.9f, 0.8f};
   sun.intensity = 2.0f;
   s.lights.push_back(sun);
-  Frame f = renderAll(ctx, s, originCamera());
-  const ImageData* albedo = f.find(Aov::Albedo);
+  Settings st;
+  st.width = kW;
+  st.height = kH;
+  st.aovs = AovSet::all();
+  Renderer r(ctx, st);
+  Frame f = r.render(s, originCamera());
   const uint32_t cx = kW / 2, cy = kH / 2;
-  const float ndotl = glm::max(glm::dot(glm::vec3(0, 0, 1), -sun.direction), 0.0f);
-  const glm::vec3 ambient(0.15f, 0.17f, 0.2f);
-  const glm::vec3 emissive(2.0f, 0.0f, 0.5f);
-  for (int c = 0; c < 3; ++c) {
-    float expected = emissive[c] + albedo->at(cx, cy, c) * (ambient[c] +
-                                                            sun.color[c] * sun.intensity * ndotl);
-    EXPECT_NEAR(f.beauty.at(cx, cy, c), expected, expected * 2e-3f + 1e-4f) << "channel " << c;
-  }
-  // Sky pixels get the ambient colour, nothing else.
-  EXPECT_NEAR(f.beauty.at(0, 0, 2), 0.2f, 1e-3f);
+  const ImageData* albedo = f.find(Aov::Albedo);
+  const ImageData* rough = f.find(Aov::Roughness);
+  const ImageData* metal = f.find(Aov::Metallic);
+  const glm::vec3 base(albedo->at(cx, cy, 0), albedo->at(cx, cy, 1), albedo->at(cx, cy, 2));
+  const glm::vec3 n(0, 0, 1);
+  // The pixel centre's world position on the plane z = -5.
+  const double f0 = 1.0 / std::tan(0.4), aspect = double(kW) / kH;
+  const glm::vec3 p(float(((cx + 0.5) / kW * 2 - 1) * aspect / f0 * 5.0),
+                    float(-((cy + 0.5) / kH * 2 - 1) / f0 * 5.0), -5.0f);
+  const glm::vec3 v = glm::normalize(-p);
+  glm::vec3 expected = glm::vec3(2.0f, 0.0f, 0.5f);  // emissive
+  expected += shared::ambientEvaluate(n, base, metal->at(cx, cy, 0),
+                                      glm::vec3(st.ambientSky[0], st.ambientSky[1], st.ambientSky[2]),
+                                      glm::vec3(st.ambientGround[0], st.ambientGround[1],
+                                                st.ambientGround[2]),
+                                      1.0f);
+  expected += shared::lightEvaluate(p, n, v, base, metal->at(cx, cy, 0), rough->at(cx, cy, 0),
+                                    glm::vec3(0), sun.direction, 2.0f,
+                                    sun.color * sun.intensity, 0.0f, 0.0f, 0.0f);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(f.beauty.at(cx, cy, c), expected[c], expected[c] * 2e-3f + 1e-4f) << "channel " << c;
+  // Sky pixels get the ambient's sky colour, nothing else.
+  EXPECT_NEAR(f.beauty.at(0, 0, 2), st.ambientSky[2], 1e-3f);
+  // The display image is the ACES-fitted, sRGB-encoded beauty.
+  EXPECT_GT(f.ldrRgba8[(size_t(cy) * kW + cx) * 4], 200);
 }

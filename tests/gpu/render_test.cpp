@@ -47,9 +47,10 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
                           n->pixels[i * 3 + 2] * n->pixels[i * 3 + 2]);
     ASSERT_NEAR(len, 1.0f, 1e-3f);
   }
-  ASSERT_EQ(f.stats.plannedPasses.size(), 2u);
+  ASSERT_EQ(f.stats.plannedPasses.size(), 5u);
   EXPECT_EQ(f.stats.plannedPasses[0], "gbuffer");
-  ASSERT_EQ(f.stats.passes.size(), 2u);
+  EXPECT_EQ(f.stats.plannedPasses[2], "light_culling");
+  ASSERT_EQ(f.stats.passes.size(), 5u);
   EXPECT_GT(f.stats.passes[0].ms, 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 2u);  // the translucent panes, reported

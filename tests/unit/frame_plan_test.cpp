@@ -1,4 +1,5 @@
-// planFrame is pure: passes and images follow from the scene's features and the settings.
+// planFrame is pure: passes, images and buffers follow from the scene's features and the
+// settings, and nothing is planned that the frame does not need.
 #include <gtest/gtest.h>
 
 #include "gloam/error.hpp"
@@ -7,10 +8,10 @@
 using namespace gloam;
 
 namespace {
-SceneFeatures opaqueOnly() {
+SceneFeatures opaqueOnly(uint32_t lights = 4) {
   SceneFeatures f;
   f.opaqueDraws = 10;
-  f.lights = 4;
+  f.lights = lights;
   return f;
 }
 bool hasNote(const FramePlan& p, const std::string& needle) {
@@ -18,19 +19,25 @@ bool hasNote(const FramePlan& p, const std::string& needle) {
     if (n.find(needle) != std::string::npos) return true;
   return false;
 }
-}  // namespace
-
-TEST(FramePlan, OpaqueSceneRunsGBufferThenPreview) {
+std::vector<PassId> passesOf(LightingMode mode, uint32_t lights = 4) {
   Settings s;
   s.width = 320;
   s.height = 180;
-  FramePlan p = planFrame(opaqueOnly(), s);
-  ASSERT_EQ(p.passes.size(), 2u);
-  EXPECT_EQ(p.passes[0], PassId::GBuffer);
-  EXPECT_EQ(p.passes[1], PassId::PreviewShade);
-  EXPECT_EQ(p.skippedDraws, 0u);
-  EXPECT_TRUE(hasNote(p, "alpha-mask G-buffer variant not built"));
-  EXPECT_TRUE(hasNote(p, "placeholder"));
+  s.mode = mode;
+  return planFrame(opaqueOnly(lights), s).passes;
+}
+}  // namespace
+
+TEST(FramePlan, PassOrderPerMode) {
+  using P = PassId;
+  EXPECT_EQ(passesOf(LightingMode::Tiled),
+            (std::vector<P>{P::GBuffer, P::DepthPyramid, P::LightCulling, P::Shading, P::Tonemap}));
+  EXPECT_EQ(passesOf(LightingMode::Deferred),
+            (std::vector<P>{P::GBuffer, P::Shading, P::Tonemap}));
+  EXPECT_EQ(passesOf(LightingMode::Forward), (std::vector<P>{P::Forward, P::Tonemap}));
+  // No point or spot light: nothing to cull, so no pyramid and no tile lists.
+  EXPECT_EQ(passesOf(LightingMode::Tiled, 0),
+            (std::vector<P>{P::GBuffer, P::Shading, P::Tonemap}));
 }
 
 TEST(FramePlan, GBufferIsSixteenBytesPerPixelWithDepth) {
@@ -48,7 +55,58 @@ TEST(FramePlan, GBufferIsSixteenBytesPerPixelWithDepth) {
   EXPECT_EQ(gbuffer, 16u * 17 * 9);
   EXPECT_EQ(p.image(ImageId::Depth)->format, VK_FORMAT_D32_SFLOAT);
   EXPECT_EQ(p.image(ImageId::Hdr)->format, VK_FORMAT_R16G16B16A16_SFLOAT);
-  EXPECT_EQ(p.imageBytes(), (16u + 8u) * 17 * 9);
+}
+
+TEST(FramePlan, PyramidHasOnlyTheLevelsCullingUses) {
+  Settings s;
+  s.width = 1280;
+  s.height = 720;
+  FramePlan p = planFrame(opaqueOnly(), s);
+  const ImagePlan* pyr = p.image(ImageId::PyramidClosest);
+  ASSERT_NE(pyr, nullptr);
+  EXPECT_EQ(pyr->mipLevels, 4u);  // 2, 4, 8, 16 px per texel: one texel per 16 px tile
+  EXPECT_EQ(pyr->width, 1024u);   // power-of-two base >= ceil(1280 / 2)
+  EXPECT_EQ(pyr->height, 512u);
+  s.tileSize = 32;
+  EXPECT_EQ(planFrame(opaqueOnly(), s).image(ImageId::PyramidClosest)->mipLevels, 5u);
+  s.width = 3;
+  s.height = 2;  // the full chain is shorter than the tile: 2x1, 1x1
+  EXPECT_EQ(planFrame(opaqueOnly(), s).image(ImageId::PyramidClosest)->mipLevels, 2u);
+}
+
+TEST(FramePlan, ForwardModeAllocatesNoGBuffer) {
+  Settings s;
+  s.mode = LightingMode::Forward;
+  FramePlan p = planFrame(opaqueOnly(), s);
+  EXPECT_EQ(p.image(ImageId::GBuffer0), nullptr);
+  EXPECT_EQ(p.image(ImageId::PyramidClosest), nullptr);
+  EXPECT_EQ(p.tileBufferBytes, 0u);
+  s.aovs = AovSet::of({Aov::Albedo});
+  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+}
+
+TEST(FramePlan, TileListsAreSizedAndBounded) {
+  Settings s;
+  s.width = 1280;
+  s.height = 720;
+  FramePlan p = planFrame(opaqueOnly(), s);
+  EXPECT_EQ(p.tileBufferBytes, 4ull * (4 + 80 * 45 * 257));
+  // 8K with 16 px tiles just fits in 128 MiB; with 8 px tiles the plan refuses, by name.
+  s.width = 7680;
+  s.height = 4320;
+  EXPECT_NO_THROW(planFrame(opaqueOnly(), s));
+  s.tileSize = 8;
+  try {
+    planFrame(opaqueOnly(), s);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("128 MiB"), std::string::npos) << e.what();
+  }
+  s.tileSize = 12;
+  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  s.tileSize = 16;
+  s.tileCapacity = 0;
+  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
 }
 
 TEST(FramePlan, AccuracySettingUsesRgba32fHdr) {
@@ -81,11 +139,14 @@ TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {
   s.aovs = AovSet::all();
   FramePlan p = planFrame(opaqueOnly(), s);
   EXPECT_TRUE(p.aovs.has(Aov::Albedo));
-  EXPECT_TRUE(p.aovs.has(Aov::Depth));
+  EXPECT_TRUE(p.aovs.has(Aov::Lights));
   EXPECT_TRUE(p.aovs.has(Aov::Emissive));
   EXPECT_FALSE(p.aovs.has(Aov::Ao));
   EXPECT_FALSE(p.aovs.has(Aov::Reflection));
   EXPECT_TRUE(hasNote(p, "AOV 'ao' omitted"));
+  s.mode = LightingMode::Deferred;
+  s.aovs = AovSet::of({Aov::Lights});
+  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
 }
 
 TEST(FramePlan, InvalidSizesThrow) {

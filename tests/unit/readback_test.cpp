@@ -38,20 +38,15 @@ TEST(Readback, DepthIsLinearViewDistanceAndZeroForSky) {
   EXPECT_EQ(img.at(2, 0, 0), 0.0f);
 }
 
-TEST(Readback, LdrIsReinhardSrgbAndIgnoresNan) {
-  ImageData b;
-  b.width = 3;
-  b.height = 1;
-  b.channels = {"R", "G", "B", "A"};
-  // Reinhard x / (1 + x) then sRGB: 1 -> 0.5 -> 188; 1e4 -> ~1 -> 255; 0.2728 -> 0.2143 -> 128.
-  b.pixels = {0.0f, 1.0f, 1e4f, 1.0f, 1e4f, -1.0f, NAN, 1.0f, 0.2728f, 0.2728f, 0.2728f, 1.0f};
-  auto ldr = readback::toLdr(b);
-  EXPECT_EQ(ldr[0], 0);
-  EXPECT_EQ(ldr[1], 188);
-  EXPECT_EQ(ldr[2], 255);
-  EXPECT_EQ(ldr[4], 255);
-  EXPECT_EQ(ldr[5], 0);
-  EXPECT_EQ(ldr[6], 0);
-  EXPECT_EQ(ldr[8], 128);
-  EXPECT_EQ(ldr[3], 255);
+TEST(Readback, LightsAovRepeatsEachTilesCount) {
+  TileLists t;
+  t.tileSize = 2;
+  t.tilesX = 2;
+  t.tilesY = 1;
+  t.counts = {3, 7};
+  ImageData d = readback::tileLights(t, 3, 2);
+  EXPECT_EQ(d.at(0, 0, 0), 3.0f);
+  EXPECT_EQ(d.at(1, 1, 0), 3.0f);
+  EXPECT_EQ(d.at(2, 0, 0), 7.0f);
+  EXPECT_EQ(d.at(2, 1, 0), 7.0f);
 }

@@ -50,6 +50,8 @@ AovSet parseAovList(std::string_view list);
 
 inline constexpr uint32_t kMaxImageDimension = 16384;  // lavapipe's maxImageDimension2D
 
+inline constexpr uint64_t kMaxStorageBufferBytes = 128ull << 20;  // lavapipe's limit
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -58,6 +60,18 @@ struct Settings {
   bool hdr32 = false;  // RGBA32F HDR target (the accuracy setting) instead of RGBA16F
   // Outputs to read back after the frame. Beauty is always produced.
   AovSet aovs = AovSet::of({Aov::Beauty});
+
+  // Tiled light culling.
+  uint32_t tileSize = 16;       // 8, 16 or 32 pixels (a specialization constant)
+  uint32_t tileCapacity = 256;  // lights per tile list; more are counted as overflow
+  // Illuminance (scene units) at which a light without a range is cut off.
+  float lightCutoff = 0.01f;
+  // Hemispherical ambient (multiplied by AO); the sky colour is ambientSky.
+  float ambientSky[3] = {0.16f, 0.19f, 0.24f};
+  float ambientGround[3] = {0.07f, 0.065f, 0.06f};
+  float exposure = 1.0f;  // linear multiplier before the tonemap curve
+  // Read back every tile's light list into Frame::tiles (tests, debugging).
+  bool readTileLists = false;
 };
 
 // Throws gloam::Error naming the bad value (zero or absurd size, ...).

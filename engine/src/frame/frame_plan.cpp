@@ -1,16 +1,23 @@
 #include "gloam/frame_plan.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <string>
 
 #include "gloam/error.hpp"
+#include "passes/depth_pyramid_pass.h"
+#include "passes/light_culling_pass.h"
 
 namespace gloam {
 
 std::string_view toString(PassId p) {
   switch (p) {
     case PassId::GBuffer: return "gbuffer";
-    case PassId::PreviewShade: return "preview_shade";
+    case PassId::Forward: return "forward";
+    case PassId::DepthPyramid: return "depth_pyramid";
+    case PassId::LightCulling: return "light_culling";
+    case PassId::Shading: return "shading";
+    case PassId::Tonemap: return "tonemap";
   }
   return "?";
 }
@@ -22,9 +29,23 @@ std::string_view toString(ImageId i) {
     case ImageId::GBuffer1: return "gbuffer1";
     case ImageId::GBuffer2: return "gbuffer2";
     case ImageId::Hdr: return "hdr";
+    case ImageId::PyramidClosest: return "pyramid_closest";
+    case ImageId::PyramidFarthest: return "pyramid_farthest";
+    case ImageId::Ldr: return "ldr";
     case ImageId::Count: break;
   }
   return "?";
+}
+
+uint64_t ImagePlan::bytes() const {
+  uint64_t b = 0;
+  uint32_t w = width, h = height;
+  for (uint32_t m = 0; m < mipLevels; ++m) {
+    b += uint64_t(w) * h * bytesPerPixel;
+    w = std::max(1u, w / 2);
+    h = std::max(1u, h / 2);
+  }
+  return b;
 }
 
 bool FramePlan::has(PassId p) const {
@@ -44,44 +65,104 @@ uint64_t FramePlan::imageBytes() const {
 }
 
 namespace {
-// Which pass produces each AOV in this build; empty: none yet (and why).
-std::string_view missingProducer(Aov a) {
+
+// Why an AOV cannot come out of this plan; empty: it can.
+std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
+  const bool gbuffer = p.has(PassId::GBuffer);
   switch (a) {
+    case Aov::Beauty: return {};
     case Aov::Ao:
     case Aov::AoRaw: return "SsaoPass is not implemented yet";
     case Aov::Reflection: return "ReflectionPass is not implemented yet";
-    case Aov::Lights: return "LightCullingPass is not implemented yet";
-    default: return {};
+    case Aov::Lights:
+      if (mode != LightingMode::Tiled) return "only the tiled mode culls lights per tile";
+      return {};
+    default:
+      if (!gbuffer) return "the forward mode writes no G-buffer";
+      return {};
   }
 }
+
+void checkLightingSettings(const Settings& s) {
+  if (s.tileSize != 8 && s.tileSize != 16 && s.tileSize != 32)
+    throw Error("tile size " + std::to_string(s.tileSize) + " is not supported (8, 16 or 32)");
+  if (s.tileCapacity < 1 || s.tileCapacity > 4096)
+    throw Error("tile capacity " + std::to_string(s.tileCapacity) + " is out of range (1..4096)");
+  if (!(s.exposure > 0.0f) || !(s.exposure < 1e30f))
+    throw Error("exposure must be a positive finite number");
+  if (!(s.lightCutoff > 0.0f) || !(s.lightCutoff < 1e30f))
+    throw Error("light cutoff must be a positive finite number");
+}
+
 }  // namespace
 
 FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
   validate(s);
+  checkLightingSettings(s);
   FramePlan plan;
   const uint32_t w = s.width, h = s.height;
+  const VkFormat hdrFormat =
+      s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+  const uint32_t hdrBytes = s.hdr32 ? 16u : 8u;
+  const uint32_t localLights = f.lights;  // an upper bound: directional lights are not culled
 
-  // G-buffer: always, it is the frame's foundation (an empty scene still clears it).
-  plan.passes.push_back(PassId::GBuffer);
-  plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
-  plan.images.push_back({ImageId::GBuffer0, VK_FORMAT_R8G8B8A8_SRGB, w, h, 4});
-  plan.images.push_back({ImageId::GBuffer1, VK_FORMAT_R16G16_SNORM, w, h, 4});
-  plan.images.push_back({ImageId::GBuffer2, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
-  const bool hdr32 = s.hdr32;
-  plan.images.push_back({ImageId::Hdr,
-                         hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT,
-                         w, h, hdr32 ? 16u : 8u});
+  if (s.mode == LightingMode::Forward) {
+    // The conventional baseline: geometry shaded once per fragment with every light.
+    plan.passes.push_back(PassId::Forward);
+    plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
+    plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
+    plan.notes.push_back("forward: every fragment evaluates all " + std::to_string(f.lights) +
+                         " lights");
+  } else {
+    // G-buffer: rasterize opaque and masked surfaces once; lighting reads it.
+    plan.passes.push_back(PassId::GBuffer);
+    plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
+    plan.images.push_back({ImageId::GBuffer0, VK_FORMAT_R8G8B8A8_SRGB, w, h, 4});
+    plan.images.push_back({ImageId::GBuffer1, VK_FORMAT_R16G16_SNORM, w, h, 4});
+    plan.images.push_back({ImageId::GBuffer2, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
+    plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
+    const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
+    if (cull) {
+      // Culling needs the pyramid only down to one texel per tile (no reflections yet).
+      const uint32_t levels =
+          std::min(DepthPyramidPass::fullChainLevels(w, h),
+                   LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
+      // Vulkan mips halve with floor, the pyramid with ceil (to stay exact for odd sizes):
+      // a power-of-two base keeps every Vulkan mip at least as large as the pyramid needs.
+      const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
+      const uint32_t ph = std::bit_ceil(DepthPyramidPass::levelSize(h, 0));
+      plan.passes.push_back(PassId::DepthPyramid);
+      plan.images.push_back({ImageId::PyramidClosest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
+      plan.images.push_back({ImageId::PyramidFarthest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
+      plan.passes.push_back(PassId::LightCulling);
+      plan.tiledShading = true;
+      plan.tileBufferBytes =
+          LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
+      if (plan.tileBufferBytes > kMaxStorageBufferBytes)
+        throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
+                    " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
+                    std::to_string(s.tileCapacity) + " need " +
+                    std::to_string(plan.tileBufferBytes >> 20) +
+                    " MiB, over the 128 MiB storage-buffer limit: use larger tiles or a "
+                    "smaller capacity");
+      plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles, pyramid " +
+                           std::to_string(levels) + " mips (culling only)");
+    } else if (s.mode == LightingMode::Tiled) {
+      plan.notes.push_back("no point or spot lights: no pyramid, no culling");
+    } else {
+      plan.notes.push_back("deferred: every pixel evaluates all " + std::to_string(f.lights) +
+                           " lights");
+    }
+    plan.passes.push_back(PassId::Shading);
+  }
+  plan.passes.push_back(PassId::Tonemap);
+  plan.images.push_back({ImageId::Ldr, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
+
   if (f.maskDraws == 0)
-    plan.notes.push_back("no MASK materials: alpha-mask G-buffer variant not built");
+    plan.notes.push_back("no MASK materials: alpha-mask variant not built");
   else
     plan.notes.push_back(std::to_string(f.maskDraws) + " MASK draws: alpha-mask variant built");
-
-  // Beauty: a placeholder until ShadingPass exists (the Lighting issue).
-  plan.passes.push_back(PassId::PreviewShade);
-  plan.notes.push_back("beauty is preview_shade (albedo x one directional light + ambient), a "
-                       "placeholder until ShadingPass lands; " +
-                       std::to_string(f.lights) + " scene lights not evaluated");
-
+  plan.notes.push_back("AO input is 1: SsaoPass is not implemented yet");
   if (f.blendDraws > 0) {
     plan.skippedDraws = f.blendDraws;
     plan.notes.push_back(std::to_string(f.blendDraws) +
@@ -94,15 +175,13 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
   for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i) {
     Aov a = Aov(i);
     if (!s.aovs.has(a) || a == Aov::Beauty) continue;
-    std::string_view missing = missingProducer(a);
+    const std::string missing = missingProducer(a, plan, s.mode);
     if (missing.empty()) {
       plan.aovs.add(a);
     } else if (allAvailable) {
-      plan.notes.push_back("AOV '" + std::string(toString(a)) + "' omitted: " +
-                           std::string(missing));
+      plan.notes.push_back("AOV '" + std::string(toString(a)) + "' omitted: " + missing);
     } else {
-      throw Error("AOV '" + std::string(toString(a)) + "' cannot be produced: " +
-                  std::string(missing));
+      throw Error("AOV '" + std::string(toString(a)) + "' cannot be produced: " + missing);
     }
   }
   return plan;

@@ -87,19 +87,15 @@ ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::
   return d;
 }
 
-std::vector<uint8_t> toLdr(const ImageData& beauty) {
-  std::vector<uint8_t> out(size_t(beauty.width) * beauty.height * 4);
-  const size_t nc = beauty.channels.size();
-  for (size_t i = 0; i < size_t(beauty.width) * beauty.height; ++i) {
-    for (size_t c = 0; c < 3; ++c) {
-      float v = beauty.pixels[i * nc + c];
-      if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
-      // Reinhard, x / (1 + x): keeps a sun-lit floor from clipping until TonemapPass lands.
-      out[i * 4 + c] = uint8_t(std::lround(linearToSrgb(v / (1.0f + v)) * 255.0f));
+ImageData tileLights(const TileLists& t, uint32_t w, uint32_t h) {
+  ImageData d = make("lights", w, h, {"Y"});
+  if (t.counts.empty() || t.tileSize == 0) return d;  // nothing culled: no lights listed
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t tile = size_t(y / t.tileSize) * t.tilesX + x / t.tileSize;
+      d.pixels[size_t(y) * w + x] = float(t.counts[tile]);
     }
-    out[i * 4 + 3] = 255;
-  }
-  return out;
+  return d;
 }
 
 }  // namespace gloam::readback

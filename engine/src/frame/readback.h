@@ -20,9 +20,10 @@ ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFa
 ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::string& layer,
               std::vector<std::string> channels);
 
+// The `lights` AOV: each pixel holds the number of lights in its tile's list.
+ImageData tileLights(const TileLists& tiles, uint32_t w, uint32_t h);
+
 float srgbToLinear(float c);
 float linearToSrgb(float c);
-// Placeholder display transform until TonemapPass: Reinhard x / (1 + x), sRGB encode.
-std::vector<uint8_t> toLdr(const ImageData& beauty);
 
 }  // namespace gloam::readback

@@ -2,18 +2,25 @@
 // order (DESIGN.md §1) and reads back the outputs. The one place that orders passes.
 #include "gloam/renderer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <optional>
 
+#include "frame/lights.h"
 #include "frame/readback.h"
 #include "gloam/error.hpp"
+#include "passes/depth_pyramid_pass.h"
+#include "passes/forward_pass.h"
 #include "passes/gbuffer_pass.h"
-#include "passes/preview_shade_pass.h"
+#include "passes/light_culling_pass.h"
+#include "passes/shading_pass.h"
+#include "passes/tonemap_pass.h"
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "vk/device.h"
+#include "vk/check.h"
 #include "vk/timestamps.h"
 
 namespace gloam {
@@ -26,6 +33,9 @@ VkImageUsageFlags usageFor(ImageId id) {
     case ImageId::Depth: return readable | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
     case ImageId::Hdr:
       return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+    case ImageId::PyramidClosest:
+    case ImageId::PyramidFarthest: return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+    case ImageId::Ldr: return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     default: return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
   }
 }
@@ -34,8 +44,11 @@ VkImageUsageFlags usageFor(ImageId id) {
 struct ReadbackSlot {
   ImageId image;
   VkDeviceSize offset;
-  VkDeviceSize bytes;
 };
+
+VkDeviceSize align256(VkDeviceSize v) { return (v + 255) / 256 * 256; }
+
+glm::vec3 vec3Of(const float (&v)[3]) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 
@@ -44,94 +57,113 @@ struct Renderer::Impl {
   vk::Device& device;
   Settings settings;
   FramePlan plan;
-  bool haveFrameImages = false;
 
   std::array<vk::Image, size_t(ImageId::Count)> images;
+  vk::Image aoWhite;  // the AO input until SsaoPass exists: 1x1, value 1
   std::unique_ptr<GpuScene> scene;
-  vk::DescriptorPool pool;
   vk::Buffer cameraBuffer;
+  vk::Buffer lightsBuffer;
+  vk::Buffer tilesBuffer;
   vk::Buffer readbackBuffer;
-  VkDeviceSize emissiveOffset = 0;  // emissive copy of hdr, taken before shading
   std::vector<ReadbackSlot> slots;
+  VkDeviceSize emissiveOffset = 0, tilesOffset = 0, tilesReadBytes = 0;
+  PackedLights packed;
   vk::Timestamps timestamps;
 
   // Pipelines, rebuilt when the variant they were built for changes.
   struct PipelineKey {
     bool mask = false;
     bool hdr32 = false;
+    uint32_t tileSize = 16;
+    bool tiled = false;
+    LightingMode mode = LightingMode::Tiled;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
+  vk::DescriptorPool pool;
   GBufferPass gbuffer;
-  PreviewShadePass preview;
-  VkDescriptorSet frameSet = VK_NULL_HANDLE;
+  ForwardPass forward;
+  DepthPyramidPass pyramid;
+  LightCullingPass culling;
+  ShadingPass shading;
+  TonemapPass tonemap;
+  VkDescriptorSet gbufferSet = VK_NULL_HANDLE;
+  VkDescriptorSet forwardSet = VK_NULL_HANDLE;
 
   Impl(std::shared_ptr<Context> ctx, const Settings& s)
       : context(std::move(ctx)),
         device(context->device()),
         settings(s),
-        pool(device, "renderer.pool", 16),
         cameraBuffer(device, "frame.camera", sizeof(shared::GpuCamera),
                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true),
         timestamps(device, 32) {
     validate(settings, device.properties().limits.maxImageDimension2D);
+    aoWhite = vk::Image(device, {"frame.ao_white", VK_FORMAT_R8_UNORM, 1, 1, 1,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+    device.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          vk::BarrierBatch b;
+          aoWhite.use(b, vk::Use::TransferDst);
+          b.flush(cmd);
+          VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
+          VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+          vkCmdClearColorImage(cmd, aoWhite.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &one,
+                               1, &range);
+          aoWhite.use(b, vk::Use::SampledCompute);
+          b.flush(cmd);
+        },
+        "clear ao_white");
   }
 
   vk::Image& image(ImageId id) { return images[size_t(id)]; }
 
-  void prepare(const Scene& sc) {
-    validate(settings, device.properties().limits.maxImageDimension2D);
-    const SceneFeatures features = sc.features();
-    FramePlan next = planFrame(features, settings);
-
-    if (!scene || scene->geometryId != sc.geometryId()) {
-      scene.reset();
-      scene = GpuScene::upload(device, sc);
-      frameSet = VK_NULL_HANDLE;
+  void buildPipelines(const SceneFeatures& features) {
+    PipelineKey key{features.maskDraws > 0, settings.hdr32, settings.tileSize, plan.tiledShading,
+                    settings.mode};
+    if (pipelineKey && *pipelineKey == key) return;
+    vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
+    pool = vk::DescriptorPool(device, "renderer.pool", 16);
+    const VkFormat hdrFormat = plan.image(ImageId::Hdr)->format;
+    gbuffer = {};
+    forward = {};
+    if (plan.has(PassId::GBuffer)) {
+      gbuffer = GBufferPass::create(device, features, hdrFormat);
+      gbufferSet = pool.allocate(gbuffer.opaque.setLayout(0), "gbuffer.frame.set");
+      shading = ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32,
+                                    pool);
     }
-
-    PipelineKey key{features.maskDraws > 0, settings.hdr32};
-    if (!pipelineKey || !(*pipelineKey == key)) {
-      vkDeviceWaitIdle(device.handle());
-      pool = vk::DescriptorPool(device, "renderer.pool", 16);
-      frameSet = VK_NULL_HANDLE;
-      gbuffer = GBufferPass::create(device, features, next.image(ImageId::Hdr)->format);
-      preview = PreviewShadePass::create(device, settings.hdr32, pool);
-      pipelineKey = key;
-      haveFrameImages = false;
+    if (plan.has(PassId::Forward)) {
+      forward = ForwardPass::create(device, features, hdrFormat);
+      forwardSet = pool.allocate(forward.opaque.setLayout(0), "forward.frame.set");
     }
+    if (plan.has(PassId::DepthPyramid)) pyramid = DepthPyramidPass::create(device);
+    if (plan.has(PassId::LightCulling))
+      culling = LightCullingPass::create(device, settings.tileSize, pool);
+    tonemap = TonemapPass::create(device, pool);
+    pipelineKey = key;
+  }
 
-    // Images only for the plan; reallocated when their size or format changes.
-    bool imagesChanged = !haveFrameImages;
-    for (const ImagePlan& ip : next.images) {
+  void allocateImages() {
+    for (const ImagePlan& ip : plan.images) {
       vk::Image& img = image(ip.id);
       if (img && img.width() == ip.width && img.height() == ip.height &&
-          img.format() == ip.format)
+          img.format() == ip.format && img.mipLevels() == ip.mipLevels)
         continue;
       img = vk::Image(device, {"frame." + std::string(toString(ip.id)), ip.format, ip.width,
-                               ip.height, 1, usageFor(ip.id)});
-      imagesChanged = true;
+                               ip.height, ip.mipLevels, usageFor(ip.id)});
     }
-    for (size_t i = 0; i < images.size(); ++i) {
-      if (!next.image(ImageId(i)) && images[i]) {
-        images[i] = vk::Image();
-        imagesChanged = true;
-      }
-    }
-    plan = std::move(next);
-    if (imagesChanged) {
-      preview.bindImages(device, {image(ImageId::Depth), image(ImageId::GBuffer0),
-                                  image(ImageId::GBuffer1)},
-                         {image(ImageId::Hdr)});
-      allocateReadback();
-      haveFrameImages = true;
-    }
-    if (!frameSet) {
-      frameSet = pool.allocate(gbuffer.opaque.setLayout(0), "gbuffer.frame.set");
-      vk::DescriptorWriter(frameSet)
-          .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
-          .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, scene->materials.handle())
-          .commit(device.handle());
+    // Images only for the plan: anything the new plan does not need is released.
+    for (size_t i = 0; i < images.size(); ++i)
+      if (!plan.image(ImageId(i)) && images[i]) images[i] = vk::Image();
+    if (plan.tileBufferBytes > 0) {
+      if (!tilesBuffer || tilesBuffer.size() != plan.tileBufferBytes)
+        tilesBuffer = vk::Buffer(device, "frame.tile_lists", plan.tileBufferBytes,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                 false);
+    } else {
+      tilesBuffer = vk::Buffer();
     }
   }
 
@@ -139,22 +171,88 @@ struct Renderer::Impl {
     slots.clear();
     VkDeviceSize offset = 0;
     for (const ImagePlan& ip : plan.images) {
-      slots.push_back({ip.id, offset, ip.bytes()});
-      offset += (ip.bytes() + 255) / 256 * 256;
+      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest) continue;
+      slots.push_back({ip.id, offset});
+      offset += align256(ip.bytes());
     }
     emissiveOffset = offset;
-    offset += plan.image(ImageId::Hdr)->bytes();
-    readbackBuffer = vk::Buffer(device, "frame.readback", offset,
-                                VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    if (plan.aovs.has(Aov::Emissive)) offset += align256(plan.image(ImageId::Hdr)->bytes());
+    tilesOffset = offset;
+    tilesReadBytes = 0;
+    if (plan.tileBufferBytes > 0) {
+      const uint32_t tiles = tileCountX() * tileCountY();
+      tilesReadBytes = settings.readTileLists ? plan.tileBufferBytes
+                                              : 4ull * (GLOAM_TILE_HEADER_UINTS + tiles);
+      offset += align256(tilesReadBytes);
+    }
+    if (!readbackBuffer || readbackBuffer.size() < offset || readbackBuffer.size() > 2 * offset)
+      readbackBuffer =
+          vk::Buffer(device, "frame.readback", offset, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
   }
 
-  void copyToReadback(VkCommandBuffer cmd, vk::Image& img, VkDeviceSize offset) {
-    VkBufferImageCopy region{};
-    region.bufferOffset = offset;
-    region.imageSubresource = {img.aspect(), 0, 0, 1};
-    region.imageExtent = {img.width(), img.height(), 1};
-    vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           readbackBuffer.handle(), 1, &region);
+  uint32_t tileCountX() const { return (settings.width + settings.tileSize - 1) / settings.tileSize; }
+  uint32_t tileCountY() const { return (settings.height + settings.tileSize - 1) / settings.tileSize; }
+
+  void uploadLights(const Scene& sc) {
+    packed = packLights(sc.lights, settings.lightCutoff);
+    const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
+    if (!lightsBuffer || lightsBuffer.size() < bytes)
+      lightsBuffer = vk::Buffer(device, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                true);
+    if (!packed.lights.empty())
+      std::memcpy(lightsBuffer.mapped(), packed.lights.data(),
+                  packed.lights.size() * sizeof(shared::GpuLight));
+  }
+
+  // Descriptor sets point at this frame's images and buffers (cheap; the GPU is idle).
+  void bindDescriptors() {
+    if (plan.has(PassId::GBuffer)) {
+      vk::DescriptorWriter(gbufferSet)
+          .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
+          .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, scene->materials.handle())
+          .commit(device.handle());
+      VkBuffer tiles = tilesBuffer ? tilesBuffer.handle() : lightsBuffer.handle();
+      shading.bind(device,
+                   {cameraBuffer.handle(), lightsBuffer.handle(), tiles, image(ImageId::Depth),
+                    image(ImageId::GBuffer0), image(ImageId::GBuffer1), image(ImageId::GBuffer2),
+                    aoWhite},
+                   {image(ImageId::Hdr)});
+    }
+    if (plan.has(PassId::Forward)) {
+      vk::DescriptorWriter(forwardSet)
+          .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
+          .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, scene->materials.handle())
+          .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, lightsBuffer.handle())
+          .commit(device.handle());
+    }
+    if (plan.has(PassId::DepthPyramid))
+      pyramid.bindImages(device, {image(ImageId::Depth)},
+                         {image(ImageId::PyramidClosest), image(ImageId::PyramidFarthest)});
+    if (plan.has(PassId::LightCulling))
+      culling.bind(device,
+                   {cameraBuffer.handle(), lightsBuffer.handle(), image(ImageId::PyramidClosest),
+                    image(ImageId::PyramidFarthest)},
+                   {tilesBuffer.handle()});
+    tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
+  }
+
+  void prepare(const Scene& sc, const Camera& camera) {
+    validate(settings, device.properties().limits.maxImageDimension2D);
+    const SceneFeatures features = sc.features();
+    plan = planFrame(features, settings);
+    if (plan.tileBufferBytes > device.properties().limits.maxStorageBufferRange)
+      throw Error("tile light lists need " + std::to_string(plan.tileBufferBytes) +
+                  " bytes, over this device's maxStorageBufferRange");
+    if (!scene || scene->geometryId != sc.geometryId()) {
+      scene.reset();
+      scene = GpuScene::upload(device, sc);
+    }
+    uploadLights(sc);
+    updateCamera(camera);
+    buildPipelines(features);
+    allocateImages();
+    allocateReadback();
+    bindDescriptors();
   }
 
   void updateCamera(const Camera& camera) {
@@ -169,90 +267,173 @@ struct Renderer::Impl {
     c.depthParams = glm::vec4(camera.zNear, camera.zFar, ab.x, ab.y);
     c.viewport = glm::vec4(settings.width, settings.height, 1.0f / settings.width,
                            1.0f / settings.height);
+    c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
+    c.ambientGround = glm::vec4(vec3Of(settings.ambientGround), 0.0f);
+    c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
     std::memcpy(cameraBuffer.mapped(), &c, sizeof(c));
   }
 
-  PreviewShadePass::Settings previewLight(const Scene& sc) const {
-    PreviewShadePass::Settings s;
-    for (const Light& l : sc.lights) {
-      if (l.type == LightType::Directional) {
-        s.lightDirection = l.direction;
-        s.lightColor = l.color * l.intensity;
-        break;
-      }
-    }
-    return s;
+  void copyToReadback(VkCommandBuffer cmd, vk::Image& img, VkDeviceSize offset) {
+    VkBufferImageCopy region{};
+    region.bufferOffset = offset;
+    region.imageSubresource = {img.aspect(), 0, 0, 1};
+    region.imageExtent = {img.width(), img.height(), 1};
+    vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           readbackBuffer.handle(), 1, &region);
   }
 
   // The frame, in pipeline order. Only the passes in the plan are recorded.
-  void recordFrame(VkCommandBuffer cmd, const Scene& sc, bool wantEmissive) {
+  void recordFrame(VkCommandBuffer cmd) {
     vk::BarrierBatch barriers;
     timestamps.reset(cmd);
+    const uint32_t w = settings.width, h = settings.height;
     vk::Image& depth = image(ImageId::Depth);
-    vk::Image& gb0 = image(ImageId::GBuffer0);
-    vk::Image& gb1 = image(ImageId::GBuffer1);
-    vk::Image& gb2 = image(ImageId::GBuffer2);
     vk::Image& hdr = image(ImageId::Hdr);
+
+    // Forward baseline: one raster pass lights every fragment with every light.
+    if (plan.has(PassId::Forward)) {
+      hdr.use(barriers, vk::Use::Undefined);
+      hdr.use(barriers, vk::Use::ColorAttachment);
+      depth.use(barriers, vk::Use::Undefined);
+      depth.use(barriers, vk::Use::DepthAttachment);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "forward");
+      forward.record(cmd, {*scene, forwardSet}, {depth, hdr}, vec3Of(settings.ambientSky));
+    }
 
     // G-buffer: rasterize opaque and masked surfaces once; every later pass reads it
     // instead of re-running geometry (the point of deferred shading).
     if (plan.has(PassId::GBuffer)) {
-      for (vk::Image* img : {&gb0, &gb1, &gb2, &hdr}) {
-        img->use(barriers, vk::Use::Undefined);
-        img->use(barriers, vk::Use::ColorAttachment);
+      for (ImageId id : {ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2, ImageId::Hdr}) {
+        image(id).use(barriers, vk::Use::Undefined);
+        image(id).use(barriers, vk::Use::ColorAttachment);
       }
       depth.use(barriers, vk::Use::Undefined);
       depth.use(barriers, vk::Use::DepthAttachment);
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "gbuffer");
-      gbuffer.record(device, cmd, {*scene, frameSet}, {depth, gb0, gb1, gb2, hdr});
+      gbuffer.record(device, cmd, {*scene, gbufferSet},
+                     {depth, image(ImageId::GBuffer0), image(ImageId::GBuffer1),
+                      image(ImageId::GBuffer2), hdr});
     }
 
     // Emissive AOV: the HDR target holds only emissive until shading adds light to it.
-    if (wantEmissive) {
+    if (plan.aovs.has(Aov::Emissive)) {
       hdr.use(barriers, vk::Use::TransferSrc);
       barriers.flush(cmd);
       copyToReadback(cmd, hdr, emissiveOffset);
     }
 
-    // Preview shading: a stand-in beauty until ShadingPass exists.
-    if (plan.has(PassId::PreviewShade)) {
-      depth.use(barriers, vk::Use::SampledCompute);
-      gb0.use(barriers, vk::Use::SampledCompute);
-      gb1.use(barriers, vk::Use::SampledCompute);
-      hdr.use(barriers, vk::Use::StorageReadWriteCompute);
-      barriers.flush(cmd);
-      vk::PassScope scope(device, cmd, &timestamps, "preview_shade");
-      preview.record(cmd, {depth, gb0, gb1}, {hdr}, previewLight(sc));
+    // Depth pyramid: per-tile depth bounds for culling, without reading every pixel per tile.
+    if (plan.has(PassId::DepthPyramid)) {
+      vk::PassScope scope(device, cmd, &timestamps, "depth_pyramid");
+      pyramid.record(device, cmd, {depth},
+                     {image(ImageId::PyramidClosest), image(ImageId::PyramidFarthest)});
     }
 
-    // Read back every planned image for the CPU (AOVs, beauty, tests).
+    // Light culling: each tile keeps only the lights that can reach its depth range, so
+    // shading cost follows lights per tile instead of lights in the scene.
+    const LightCullingPass::Settings cull{settings.tileSize, settings.tileCapacity};
+    if (plan.has(PassId::LightCulling)) {
+      image(ImageId::PyramidClosest).use(barriers, vk::Use::SampledCompute);
+      image(ImageId::PyramidFarthest).use(barriers, vk::Use::SampledCompute);
+      // The previous frame's read-back of the lists must finish before they are reset.
+      barriers.addBuffer(tilesBuffer.handle(),
+                         VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                         VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      barriers.flush(cmd);
+      vkCmdFillBuffer(cmd, tilesBuffer.handle(), 0, 4 * GLOAM_TILE_HEADER_UINTS, 0);
+      barriers.addBuffer(tilesBuffer.handle(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                         VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "light_culling");
+      culling.record(cmd, {cameraBuffer.handle(), lightsBuffer.handle(),
+                           image(ImageId::PyramidClosest), image(ImageId::PyramidFarthest)},
+                     w, h, packed.directionalCount, uint32_t(packed.lights.size()), cull);
+    }
+
+    // Shading: every pixel loops over its tile's lights (or every light, untiled).
+    if (plan.has(PassId::Shading)) {
+      for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2})
+        image(id).use(barriers, vk::Use::SampledCompute);
+      hdr.use(barriers, vk::Use::StorageReadWriteCompute);
+      if (plan.tiledShading)
+        barriers.addBuffer(tilesBuffer.handle(), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "shading");
+      shading.record(cmd, w, h, packed.directionalCount, uint32_t(packed.lights.size()),
+                     settings.tileCapacity);
+    }
+
+    // Tonemap: the display image (PNG); the EXR keeps linear HDR.
+    {
+      hdr.use(barriers, vk::Use::SampledCompute);
+      image(ImageId::Ldr).use(barriers, vk::Use::Undefined);
+      image(ImageId::Ldr).use(barriers, vk::Use::StorageWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "tonemap");
+      tonemap.record(cmd, w, h, settings.exposure);
+    }
+
+    // Read back every planned image for the CPU (AOVs, beauty, tests) and the tile counts.
     for (const ReadbackSlot& slot : slots) image(slot.image).use(barriers, vk::Use::TransferSrc);
     barriers.flush(cmd);
     for (const ReadbackSlot& slot : slots) copyToReadback(cmd, image(slot.image), slot.offset);
+    if (tilesReadBytes > 0) {
+      VkBufferCopy region{0, tilesOffset, tilesReadBytes};
+      vkCmdCopyBuffer(cmd, tilesBuffer.handle(), readbackBuffer.handle(), 1, &region);
+    }
     barriers.addBuffer(readbackBuffer.handle(), VK_PIPELINE_STAGE_2_COPY_BIT,
                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                        VK_ACCESS_2_HOST_READ_BIT);
     barriers.flush(cmd);
   }
 
+  const uint8_t* mapped(VkDeviceSize offset) const {
+    return static_cast<const uint8_t*>(readbackBuffer.mapped()) + offset;
+  }
   const uint8_t* slotData(ImageId id) const {
     for (const ReadbackSlot& s : slots)
-      if (s.image == id) return static_cast<const uint8_t*>(readbackBuffer.mapped()) + s.offset;
+      if (s.image == id) return mapped(s.offset);
     return nullptr;
   }
 
-  Frame decode(const Camera& camera, bool wantEmissive) {
+  void decodeTiles(Frame& f) {
+    if (tilesReadBytes == 0) return;
+    TileLists& t = f.tiles;
+    t.tileSize = settings.tileSize;
+    t.tilesX = tileCountX();
+    t.tilesY = tileCountY();
+    t.capacity = settings.tileCapacity;
+    t.directionalLights = packed.directionalCount;
+    const uint32_t* words = reinterpret_cast<const uint32_t*>(mapped(tilesOffset));
+    t.overflowTiles = words[0];
+    t.droppedPairs = words[1];
+    t.maxWanted = words[2];
+    const size_t tiles = size_t(t.tilesX) * t.tilesY;
+    const uint32_t* counts = words + GLOAM_TILE_HEADER_UINTS;
+    t.counts.assign(counts, counts + tiles);
+    if (settings.readTileLists) t.indices.assign(counts + tiles, counts + tiles + tiles * t.capacity);
+  }
+
+  Frame decode(const Camera& camera) {
     Frame f;
     f.width = settings.width;
     f.height = settings.height;
     const uint32_t w = f.width, h = f.height;
     const bool is32 = settings.hdr32;
     f.beauty = readback::hdr(slotData(ImageId::Hdr), is32, w, h, "", {"R", "G", "B", "A"});
-    f.ldrRgba8 = readback::toLdr(f.beauty);
+    const uint8_t* ldr = slotData(ImageId::Ldr);
+    f.ldrRgba8.assign(ldr, ldr + size_t(w) * h * 4);
+    decodeTiles(f);
+    auto depth = reinterpret_cast<const float*>(slotData(ImageId::Depth));
     auto gb0 = slotData(ImageId::GBuffer0);
     auto gb2 = slotData(ImageId::GBuffer2);
-    auto depth = reinterpret_cast<const float*>(slotData(ImageId::Depth));
     if (plan.aovs.has(Aov::Albedo)) f.aovs[Aov::Albedo] = readback::albedo(gb0, w, h);
     if (plan.aovs.has(Aov::Normal))
       f.aovs[Aov::Normal] = readback::normal(
@@ -261,12 +442,43 @@ struct Renderer::Impl {
       f.aovs[Aov::Depth] = readback::depth(depth, w, h, camera.zNear, camera.zFar);
     if (plan.aovs.has(Aov::Roughness)) f.aovs[Aov::Roughness] = readback::roughness(gb2, w, h);
     if (plan.aovs.has(Aov::Metallic)) f.aovs[Aov::Metallic] = readback::metallic(gb2, w, h);
-    if (wantEmissive) {
-      const uint8_t* base = static_cast<const uint8_t*>(readbackBuffer.mapped());
+    if (plan.aovs.has(Aov::Emissive))
       f.aovs[Aov::Emissive] =
-          readback::hdr(base + emissiveOffset, is32, w, h, "emissive", {"R", "G", "B"});
-    }
+          readback::hdr(mapped(emissiveOffset), is32, w, h, "emissive", {"R", "G", "B"});
+    if (plan.aovs.has(Aov::Lights)) f.aovs[Aov::Lights] = readback::tileLights(f.tiles, w, h);
     return f;
+  }
+
+  void fillStats(Frame& f) {
+    Stats& st = f.stats;
+    st.passes = timestamps.read(&st.frameMs);
+    for (PassId p : plan.passes) st.plannedPasses.emplace_back(toString(p));
+    for (const vk::Image& img : images) st.bytesAllocated += img.bytes();
+    st.bytesAllocated += tilesBuffer.bytes() + lightsBuffer.bytes() + readbackBuffer.bytes() +
+                         cameraBuffer.bytes() + aoWhite.bytes();
+    st.sceneBytes = scene->bytes();
+    st.triangles = scene->triangles;
+    st.drawsSkipped = plan.skippedDraws;
+    st.notes = plan.notes;
+    st.counters["lights"] = double(packed.lights.size());
+    if (plan.has(PassId::GBuffer)) st.counters["gbuffer_bytes_per_pixel"] = 16;
+    if (!f.tiles.counts.empty()) {
+      double sum = 0;
+      uint32_t mx = 0;
+      for (uint32_t c : f.tiles.counts) {
+        sum += c;
+        mx = std::max(mx, c);
+      }
+      st.counters["lights_per_tile_mean"] = sum / double(f.tiles.counts.size());
+      st.counters["lights_per_tile_max"] = mx;
+      st.counters["tile_overflows"] = f.tiles.overflowTiles;
+      st.counters["tile_dropped_lights"] = f.tiles.droppedPairs;
+      if (f.tiles.overflowTiles > 0)
+        st.notes.push_back(std::to_string(f.tiles.overflowTiles) + " tiles overflowed their " +
+                           std::to_string(f.tiles.capacity) + "-light lists (" +
+                           std::to_string(f.tiles.droppedPairs) +
+                           " light-tile pairs dropped; raise the tile capacity)");
+    }
   }
 };
 
@@ -291,21 +503,10 @@ Frame Renderer::render(const Scene& scene, const Camera& camera) {
     throw Error("camera '" + camera.name + "': zNear must be > 0 and yfov in (0, pi)");
   if (camera.zFar > 0.0f && camera.zFar <= camera.zNear)
     throw Error("camera '" + camera.name + "': zFar must exceed zNear (or be 0 for infinite)");
-  r.prepare(scene);
-  r.updateCamera(camera);
-  const bool wantEmissive = r.plan.aovs.has(Aov::Emissive);
-  r.device.submitAndWait([&](VkCommandBuffer cmd) { r.recordFrame(cmd, scene, wantEmissive); },
-                         "frame");
-  Frame f = r.decode(camera, wantEmissive);
-  f.stats.passes = r.timestamps.read(&f.stats.frameMs);
-  for (PassId p : r.plan.passes) f.stats.plannedPasses.emplace_back(toString(p));
-  for (const vk::Image& img : r.images) f.stats.bytesAllocated += img.bytes();
-  f.stats.bytesAllocated += r.readbackBuffer.bytes() + r.cameraBuffer.bytes();
-  f.stats.sceneBytes = r.scene->bytes();
-  f.stats.triangles = r.scene->triangles;
-  f.stats.drawsSkipped = r.plan.skippedDraws;
-  f.stats.notes = r.plan.notes;
-  f.stats.counters["gbuffer_bytes_per_pixel"] = 16;
+  r.prepare(scene, camera);
+  r.device.submitAndWait([&](VkCommandBuffer cmd) { r.recordFrame(cmd); }, "frame");
+  Frame f = r.decode(camera);
+  r.fillStats(f);
   return f;
 }
 

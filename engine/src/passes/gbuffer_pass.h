@@ -30,6 +30,8 @@ struct GBufferPass {
   // draws (a specialization constant turns the discard on).
   static GBufferPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat);
   static vk::SetLayout frameSetLayout();
+  // Reversed-Z depth attachment, cleared to 0 (the far plane).
+  static VkRenderingAttachmentInfo depthAttachment(const vk::Image& depth);
 
   void record(vk::Device& device, VkCommandBuffer cmd, const Inputs& in,
               const Outputs& out) const;

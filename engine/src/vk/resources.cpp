@@ -69,6 +69,17 @@ Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(de
     vi.subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1};
     check(vkCreateImageView(d, &vi, nullptr, &view_), "vkCreateImageView", desc.name);
     device.name(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
+    if (desc.mipLevels > 1) {
+      for (uint32_t m = 0; m < desc.mipLevels; ++m) {
+        vi.subresourceRange = {aspect(), m, 1, 0, 1};
+        VkImageView v = VK_NULL_HANDLE;
+        check(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView", desc.name);
+        mipViews_.push_back(v);
+        device.name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".mip" + std::to_string(m));
+      }
+    } else {
+      mipViews_.push_back(view_);
+    }
   } catch (...) {
     destroy();
     throw;
@@ -84,6 +95,8 @@ Image& Image::operator=(Image&& o) noexcept {
     desc_ = std::move(o.desc_);
     image_ = std::exchange(o.image_, VK_NULL_HANDLE);
     view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+    mipViews_ = std::move(o.mipViews_);
+    o.mipViews_.clear();
     alloc_ = std::exchange(o.alloc_, {});
     sync_ = o.sync_;
   }
@@ -92,6 +105,9 @@ Image& Image::operator=(Image&& o) noexcept {
 
 void Image::destroy() {
   if (!device_) return;
+  for (VkImageView v : mipViews_)
+    if (v != view_) vkDestroyImageView(device_->handle(), v, nullptr);
+  mipViews_.clear();
   if (view_) vkDestroyImageView(device_->handle(), view_, nullptr);
   if (image_) vkDestroyImage(device_->handle(), image_, nullptr);
   device_->allocator().free(alloc_);

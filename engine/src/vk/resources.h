@@ -2,6 +2,7 @@
 #include <vulkan/vulkan.h>
 
 #include <string>
+#include <vector>
 
 #include "vk/memory.h"
 #include "vk/sync.h"
@@ -27,7 +28,9 @@ class Image {
   Image& operator=(Image&& o) noexcept;
 
   VkImage handle() const { return image_; }
-  VkImageView view() const { return view_; }
+  VkImageView view() const { return view_; }  // all mips
+  VkImageView mipView(uint32_t level) const { return mipViews_.at(level); }
+  uint32_t mipLevels() const { return desc_.mipLevels; }
   VkFormat format() const { return desc_.format; }
   uint32_t width() const { return desc_.width; }
   uint32_t height() const { return desc_.height; }
@@ -46,6 +49,7 @@ class Image {
   ImageDesc desc_;
   VkImage image_ = VK_NULL_HANDLE;
   VkImageView view_ = VK_NULL_HANDLE;
+  std::vector<VkImageView> mipViews_;  // one per level, for storage writes of a mip chain
   Allocation alloc_;
   ImageSyncState sync_;
 };

@@ -43,6 +43,10 @@ UseInfo useInfo(Use use) {
       return {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
               VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
               VK_IMAGE_LAYOUT_GENERAL, true};
+    case Use::SampledStorageCompute:
+      return {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+              VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+              VK_IMAGE_LAYOUT_GENERAL, true};
     case Use::Count:
       break;
   }
@@ -63,6 +67,7 @@ std::string_view toString(Use use) {
     case Use::StorageReadCompute: return "StorageReadCompute";
     case Use::StorageWriteCompute: return "StorageWriteCompute";
     case Use::StorageReadWriteCompute: return "StorageReadWriteCompute";
+    case Use::SampledStorageCompute: return "SampledStorageCompute";
     case Use::Count: break;
   }
   return "?";

@@ -21,6 +21,7 @@ enum class Use {
   StorageReadCompute,
   StorageWriteCompute,
   StorageReadWriteCompute,
+  SampledStorageCompute,  // one mip sampled while another is written (pyramid builds)
   Count
 };
 

@@ -1,0 +1,66 @@
+#include "passes/scene_raster.h"
+
+#include "gloam_spv.h"
+#include "shared/gpu_types.h"
+
+namespace gloam {
+
+vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragment,
+                                        vk::SetLayout frameSet,
+                                        std::vector<VkFormat> colorFormats) {
+  vk::GraphicsProgramDesc desc;
+  desc.name = name;
+  desc.vertex = spv::gbuffer_vert;
+  desc.fragment = fragment;
+  desc.sets = {std::move(frameSet),
+               {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}}};
+  desc.pushBytes = sizeof(shared::GpuDrawPush);
+  desc.vertexLayout.bindings = {{0, sizeof(shared::GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  desc.vertexLayout.attributes = {
+      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, positionU)},
+      {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, normalV)},
+      {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)}};
+  desc.colorFormats = std::move(colorFormats);
+  desc.depthFormat = VK_FORMAT_D32_SFLOAT;
+  desc.fragmentSpec = {{0, 0}};
+  return desc;
+}
+
+void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
+               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
+  VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+  VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  // World triangles are counter-clockwise from outside; the projection flips y for Vulkan,
+  // which keeps them counter-clockwise in framebuffer space.
+  vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  VkDeviceSize offset = 0;
+  VkBuffer vb = scene.vertices.handle();
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+  vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+
+  const vk::Program* bound = nullptr;
+  for (const GpuScene::DrawRange& d : scene.draws) {
+    if (d.alphaMode == AlphaMode::Blend) continue;  // the translucent pass's job
+    const vk::Program* program = d.alphaMode == AlphaMode::Mask ? &mask : &opaque;
+    if (!*program) continue;  // planFrame did not ask for this variant
+    if (program != bound) {
+      program->bind(cmd);
+      program->bindSet(cmd, 0, frameSet);
+      bound = program;
+    }
+    program->bindSet(cmd, 1, scene.materialSets[d.material]);
+    vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+    shared::GpuDrawPush push{};
+    push.model = d.model;
+    glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(d.model)));
+    // Rows of the normal matrix (the shader transposes them back).
+    for (int r = 0; r < 3; ++r) push.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
+    push.materialIndex = d.material;
+    program->push(cmd, &push, sizeof(push));
+    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+  }
+}
+
+}  // namespace gloam

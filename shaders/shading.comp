@@ -1,0 +1,65 @@
+#version 460
+// ShadingPass: deferred lighting in compute. Tiled mode loops over the pixel's tile list
+// (LightCullingPass); deferred mode loops over every light (the untiled baseline).
+// hdr holds emissive on entry (written by GBufferPass) and the lit colour on exit.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+#include "lib/lighting.glsl"
+#include "shared/depth.h"
+#include "shared/octahedral.h"
+
+layout(constant_id = 0) const uint kTileSize = 16;
+layout(constant_id = 1) const bool kTiled = true;
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(set = 0, binding = 1, std430) readonly buffer Lights { GpuLight lights[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Tiles { uint header[GLOAM_TILE_HEADER_UINTS]; uint data[]; };
+layout(set = 0, binding = 3) uniform texture2D depthImage;
+layout(set = 0, binding = 4) uniform texture2D gbuffer0;
+layout(set = 0, binding = 5) uniform texture2D gbuffer1;
+layout(set = 0, binding = 6) uniform texture2D gbuffer2;
+layout(set = 0, binding = 7) uniform texture2D aoImage;
+#ifdef HDR32
+layout(set = 0, binding = 8, rgba32f) uniform image2D hdr;
+#else
+layout(set = 0, binding = 8, rgba16f) uniform image2D hdr;
+#endif
+layout(push_constant, std430) uniform Push { GpuShadingPush pc; };
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+  float d = texelFetch(depthImage, p, 0).r;
+  if (!(d > 0.0)) {
+    imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
+    return;
+  }
+  vec3 baseColor = texelFetch(gbuffer0, p, 0).rgb;
+  vec3 n = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  vec2 rm = texelFetch(gbuffer2, p, 0).rg;
+  float ao = texelFetch(aoImage, min(p, textureSize(aoImage, 0) - 1), 0).r;
+  // World position from depth: the pixel centre through the inverse view-projection.
+  vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+  vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
+  vec3 pos = w.xyz / w.w;
+  vec3 v = normalize(camera.position.xyz - pos);
+
+  vec3 color = imageLoad(hdr, p).rgb;  // emissive
+  color += ambientEvaluate(n, baseColor, rm.y, camera.ambientSky.rgb, camera.ambientGround.rgb, ao);
+  for (uint i = 0u; i < pc.lights.x; ++i)
+    color += evalPackedLight(lights[i], pos, n, v, baseColor, rm.y, rm.x);
+  if (kTiled) {
+    uvec2 tile = uvec2(p) / kTileSize;
+    uint tileIndex = tile.y * pc.extent.z + tile.x;
+    uint tiles = pc.extent.z * pc.extent.w;
+    uint count = data[tileIndex];
+    uint base = tiles + tileIndex * pc.lights.z;
+    for (uint i = 0u; i < count; ++i)
+      color += evalPackedLight(lights[data[base + i]], pos, n, v, baseColor, rm.y, rm.x);
+  } else {
+    for (uint i = pc.lights.x; i < pc.lights.y; ++i)
+      color += evalPackedLight(lights[i], pos, n, v, baseColor, rm.y, rm.x);
+  }
+  imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
+}

@@ -1,0 +1,138 @@
+// DepthPyramidPass against a CPU reduction of the same depth buffer, at sizes that are
+// square, odd, tiny and just over a power of two. Every mip of both pyramids must match
+// exactly (min/max of floats is exact).
+#include <bit>
+#include <cstring>
+#include <random>
+
+#include "gpu_fixture.h"
+#include "passes/depth_pyramid_pass.h"
+#include "vk/device.h"
+
+using namespace gloam;
+using gloam::test::GpuTest;
+
+namespace {
+
+struct CpuPyramid {
+  std::vector<std::vector<float>> closest, farthest;
+  std::vector<std::pair<uint32_t, uint32_t>> sizes;
+};
+
+// The definition, written independently of the shader: mip k texel covers every depth
+// pixel in [x * 2^(k+1), (x + 1) * 2^(k+1)) x [...] that exists.
+CpuPyramid reduce(const std::vector<float>& depth, uint32_t w, uint32_t h, uint32_t levels) {
+  CpuPyramid p;
+  for (uint32_t k = 0; k < levels; ++k) {
+    const uint32_t span = 2u << k;
+    const uint32_t lw = (w + span - 1) / span, lh = (h + span - 1) / span;
+    std::vector<float> c(size_t(lw) * lh, 0.0f), f(size_t(lw) * lh, 2.0f);
+    for (uint32_t y = 0; y < h; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        const float d = depth[size_t(y) * w + x];
+        float& cc = c[size_t(y / span) * lw + x / span];
+        float& ff = f[size_t(y / span) * lw + x / span];
+        cc = std::max(cc, d);
+        if (d > 0.0f) ff = std::min(ff, d);
+      }
+    p.closest.push_back(c);
+    p.farthest.push_back(f);
+    p.sizes.push_back({lw, lh});
+  }
+  return p;
+}
+
+void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
+  SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+  std::mt19937 rng(w * 7919u + h);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> depth(size_t(w) * h);
+  for (float& d : depth) d = u(rng) < 0.15f ? 0.0f : u(rng);  // some sky (cleared) pixels
+  const uint32_t levels = DepthPyramidPass::fullChainLevels(w, h);
+  const CpuPyramid ref = reduce(depth, w, h, levels);
+  ASSERT_EQ(ref.sizes.back(), (std::pair<uint32_t, uint32_t>{1, 1}));
+
+  vk::Image depthImage(device, {"test.depth", VK_FORMAT_D32_SFLOAT, w, h, 1,
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
+  const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
+  const uint32_t ph = std::bit_ceil(DepthPyramidPass::levelSize(h, 0));
+  const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                                  VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  vk::Image closest(device, {"test.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
+  vk::Image farthest(device, {"test.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
+  vk::Buffer upload(device, "test.depth_upload", depth.size() * 4,
+                    VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  std::memcpy(upload.mapped(), depth.data(), depth.size() * 4);
+  size_t readBytes = 0;
+  std::vector<size_t> offsets;
+  for (auto [lw, lh] : ref.sizes) {
+    offsets.push_back(readBytes);
+    readBytes += size_t(lw) * lh * 4 * 2;
+  }
+  vk::Buffer readback(device, "test.pyramid_readback", readBytes,
+                      VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+
+  DepthPyramidPass pass = DepthPyramidPass::create(device);
+  pass.bindImages(device, {depthImage}, {closest, farthest});
+  device.submitAndWait(
+      [&](VkCommandBuffer cmd) {
+        vk::BarrierBatch b;
+        depthImage.use(b, vk::Use::TransferDst);
+        b.flush(cmd);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+        region.imageExtent = {w, h, 1};
+        vkCmdCopyBufferToImage(cmd, upload.handle(), depthImage.handle(),
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        pass.record(device, cmd, {depthImage}, {closest, farthest});
+        closest.use(b, vk::Use::TransferSrc);
+        farthest.use(b, vk::Use::TransferSrc);
+        b.flush(cmd);
+        for (uint32_t k = 0; k < levels; ++k) {
+          auto [lw, lh] = ref.sizes[k];
+          VkBufferImageCopy r{};
+          r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, k, 0, 1};
+          r.imageExtent = {lw, lh, 1};
+          r.bufferOffset = offsets[k];
+          vkCmdCopyImageToBuffer(cmd, closest.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                 readback.handle(), 1, &r);
+          r.bufferOffset = offsets[k] + size_t(lw) * lh * 4;
+          vkCmdCopyImageToBuffer(cmd, farthest.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                 readback.handle(), 1, &r);
+        }
+        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_HOST_READ_BIT);
+        b.flush(cmd);
+      },
+      "pyramid test");
+  const float* data = static_cast<const float*>(readback.mapped());
+  for (uint32_t k = 0; k < levels; ++k) {
+    auto [lw, lh] = ref.sizes[k];
+    const float* c = data + offsets[k] / 4;
+    const float* f = c + size_t(lw) * lh;
+    size_t bad = 0;
+    for (size_t i = 0; i < size_t(lw) * lh; ++i)
+      bad += c[i] != ref.closest[k][i] || f[i] != ref.farthest[k][i];
+    EXPECT_EQ(bad, 0u) << "mip " << k << " (" << lw << "x" << lh << ")";
+  }
+}
+
+}  // namespace
+
+TEST_F(GpuTest, DepthPyramidMatchesCpuReductionAtOddAndTinySizes) {
+  for (auto [w, h] : {std::pair{1u, 1u}, {2u, 2u}, {7u, 5u}, {17u, 9u}, {320u, 180u},
+                      {1921u, 1079u}})
+    checkSize(ctx->device(), w, h);
+}
+
+TEST(DepthPyramid, LevelSizesAreCeilHalvings) {
+  EXPECT_EQ(DepthPyramidPass::levelSize(1921, 0), 961u);
+  EXPECT_EQ(DepthPyramidPass::levelSize(1921, 1), 481u);
+  EXPECT_EQ(DepthPyramidPass::levelSize(1, 0), 1u);
+  EXPECT_EQ(DepthPyramidPass::fullChainLevels(1, 1), 1u);
+  EXPECT_EQ(DepthPyramidPass::fullChainLevels(2, 2), 1u);
+  EXPECT_EQ(DepthPyramidPass::fullChainLevels(3, 1), 2u);
+  EXPECT_EQ(DepthPyramidPass::fullChainLevels(1921, 1079), 11u);
+}

@@ -34,7 +34,8 @@ add_executable(gloam_gpu_tests
   gpu/context_test.cpp
   gpu/gbuffer_test.cpp
   gpu/render_test.cpp
-  gpu/pyramid_test.cpp)
+  gpu/pyramid_test.cpp
+  gpu/lighting_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)
@@ -84,3 +85,18 @@ add_test(NAME consumer.find_package
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer
   ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 900)
+
+# Golden images (idiff from openimageio-tools; thresholds in golden/compare.cmake).
+find_program(GLOAM_IDIFF idiff)
+if(GLOAM_IDIFF)
+  add_test(NAME golden.courtyard_320x180
+    COMMAND ${CMAKE_COMMAND} -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
+            -DNAME=courtyard_320x180 -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/golden
+            -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/golden/courtyard_320x180.exr
+            "-DARGS=--width;320;--height;180;--lights;64;--aov;all"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare.cmake)
+  set_tests_properties(golden.courtyard_320x180 PROPERTIES LABELS golden
+    ENVIRONMENT "${GLOAM_GPU_ENV}" FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
+else()
+  message(WARNING "idiff not found (Debian: openimageio-tools): golden tests are not built")
+endif()

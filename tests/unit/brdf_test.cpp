@@ -54,8 +54,12 @@ struct Rng {
 
 // The inputs both precisions share are the float-rounded values, so a difference measures
 // the float arithmetic, not the rounding of the inputs.
-dvec3 f2d(vec3 v) { return dvec3(v); }
-vec3 d2f(dvec3 v) { return vec3(v); }
+dvec3 f2d(vec3 v) {
+  return dvec3(v);
+}
+vec3 d2f(dvec3 v) {
+  return vec3(v);
+}
 
 dvec3 brdfF(dvec3 n, dvec3 v, dvec3 l, dvec3 bc, double m, double r) {
   return f2d(gloam::shared::brdfEvaluate(d2f(n), d2f(v), d2f(l), d2f(bc), float(m), float(r)));
@@ -76,14 +80,14 @@ dvec3 lightF(const gloam::shared::GpuLight& L, const Shading& s) {
       L.positionRange.w, L.spot.x, L.spot.y));
 }
 dvec3 lightD(const gloam::shared::GpuLight& L, const Shading& s) {
-  return gloam::shared_d::lightEvaluate(
-      s.p, s.n, s.v, s.baseColor, s.metallic, s.roughness, f2d(vec3(L.positionRange)),
-      f2d(vec3(L.directionType)), L.directionType.w, f2d(vec3(L.colorIntensity)),
-      L.positionRange.w, L.spot.x, L.spot.y);
+  return gloam::shared_d::lightEvaluate(s.p, s.n, s.v, s.baseColor, s.metallic, s.roughness,
+                                        f2d(vec3(L.positionRange)), f2d(vec3(L.directionType)),
+                                        L.directionType.w, f2d(vec3(L.colorIntensity)),
+                                        L.positionRange.w, L.spot.x, L.spot.y);
 }
 
-gloam::shared::GpuLight rawLight(double type, dvec3 pos, dvec3 dir, double intensity,
-                                 double range, double scale = 1.0, double offset = 0.0) {
+gloam::shared::GpuLight rawLight(double type, dvec3 pos, dvec3 dir, double intensity, double range,
+                                 double scale = 1.0, double offset = 0.0) {
   gloam::shared::GpuLight L{};
   L.positionRange = glm::vec4(d2f(pos), float(range));
   L.directionType = glm::vec4(d2f(dir), float(type));
@@ -157,9 +161,10 @@ TEST(BrdfPrecision, FloatMatchesDoubleBrdfEvaluate) {
     }
     if (NoL > 0.01) worstPlain = std::max(worstPlain, e);
   }
-  std::printf("brdfEvaluate float vs double: max relative error %.3g (NoL > 0.01), "
-              "max error / tolerance %.3g\n",
-              worstPlain, worstRatio);
+  std::printf(
+      "brdfEvaluate float vs double: max relative error %.3g (NoL > 0.01), "
+      "max error / tolerance %.3g\n",
+      worstPlain, worstRatio);
   RecordProperty("max_relative_error", std::to_string(worstPlain));
   EXPECT_LE(worstRatio, 1.0) << "worst: " << worstCase;
 }
@@ -183,16 +188,15 @@ TEST(BrdfPrecision, FloatMatchesDoubleLightEvaluate) {
 
     gloam::Light light;
     const int type = (i / 3) % 3;
-    light.type = type == 0 ? gloam::LightType::Point
+    light.type = type == 0   ? gloam::LightType::Point
                  : type == 1 ? gloam::LightType::Spot
                              : gloam::LightType::Directional;
     light.color = d2f(dvec3(rng.uniform(), rng.uniform(), rng.uniform()));
     light.intensity = float(rng.uniform(0.0, 100.0));
     light.range = i % 4 == 0 ? 0.0f : float(rng.uniform(0.5, 30.0));
-    const double effectiveRange =
-        light.range > 0 ? light.range
-                        : gloam::shared::lightRangeFromIntensity(light.color * light.intensity,
-                                                                 0.01f);
+    const double effectiveRange = light.range > 0 ? light.range
+                                                  : gloam::shared::lightRangeFromIntensity(
+                                                        light.color * light.intensity, 0.01f);
     const dvec3 toLight = rng.hemisphere(s.n);
     // Up to 1.1 x the range, so the window's edge and the outside are both exercised.
     light.position = d2f(s.p + toLight * (effectiveRange * 1.1 * std::cbrt(rng.uniform())));
@@ -201,9 +205,8 @@ TEST(BrdfPrecision, FloatMatchesDoubleLightEvaluate) {
       light.outerConeAngle = float(rng.uniform(0.01, kPi / 2));
       light.innerConeAngle = float(light.outerConeAngle * rng.uniform());
       // Aim within 1.2 x the outer angle of the point: inside, the ramp, and just outside.
-      const dvec3 axis = glm::normalize(rng.unit() * std::tan(light.outerConeAngle * 1.2 *
-                                                              rng.uniform()) -
-                                        toLight);
+      const dvec3 axis = glm::normalize(
+          rng.unit() * std::tan(light.outerConeAngle * 1.2 * rng.uniform()) - toLight);
       light.direction = d2f(glm::any(glm::isnan(axis)) ? -toLight : axis);
     }
     const gloam::shared::GpuLight L = packOne(light);
@@ -250,20 +253,21 @@ TEST(BrdfPrecision, FloatMatchesDoubleLightEvaluate) {
       worstRatio = e / tol;
       char b[512];
       std::snprintf(b, sizeof b,
-                    "p=%s n=%s v=%s roughness %.9g metallic %.9g light type %g pos %s dir %s range %.9g spot (%.9g, %.9g) "
+                    "p=%s n=%s v=%s roughness %.9g metallic %.9g light type %g pos %s dir %s range "
+                    "%.9g spot (%.9g, %.9g) "
                     "float %s double %s (relative %.3g, tolerance %.3g)",
                     str(s.p).c_str(), str(s.n).c_str(), str(s.v).c_str(), s.roughness, s.metallic,
-                    L.directionType.w,
-                    str(f2d(vec3(L.positionRange))).c_str(),
-                    str(f2d(vec3(L.directionType))).c_str(), L.positionRange.w, L.spot.x,
-                    L.spot.y, str(f).c_str(), str(d).c_str(), e, tol);
+                    L.directionType.w, str(f2d(vec3(L.positionRange))).c_str(),
+                    str(f2d(vec3(L.directionType))).c_str(), L.positionRange.w, L.spot.x, L.spot.y,
+                    str(f).c_str(), str(d).c_str(), e, tol);
       worstCase = b;
     }
     if (tol < 2e-4) worstPlain = std::max(worstPlain, e);
   }
-  std::printf("lightEvaluate float vs double: max relative error %.3g (well-conditioned "
-              "inputs), max error / tolerance %.3g, %d of 100000 lit\n",
-              worstPlain, worstRatio, lit);
+  std::printf(
+      "lightEvaluate float vs double: max relative error %.3g (well-conditioned "
+      "inputs), max error / tolerance %.3g, %d of 100000 lit\n",
+      worstPlain, worstRatio, lit);
   RecordProperty("max_relative_error", std::to_string(worstPlain));
   EXPECT_GT(lit, 50000);  // the sampling must mostly produce light, not zeros
   EXPECT_LE(worstRatio, 1.0) << "worst: " << worstCase;
@@ -276,15 +280,15 @@ TEST(BrdfExtremes, BrdfEvaluateFiniteAndNonNegative) {
   const dvec3 n(0, 0, 1);
   const double s = std::sqrt(0.5);
   const std::vector<dvec3> dirs = {
-      n,                        // normal incidence
-      dvec3(1, 0, 0),           // tangent: NoV / NoL = 0
-      dvec3(s, 0, s),           // 45°
-      dvec3(-s, 0, s),          // mirror of the above (l == reflect(v))
-      dvec3(0, 1, 1e-7),        // just above the surface
-      dvec3(0, 1, -1e-7),       // just below
-      dvec3(0.6, 0, -0.8),      // below
-      -dvec3(0.6, 0, -0.8),     // its negation (l == -v pairs)
-      -n,                       // straight down
+      n,                     // normal incidence
+      dvec3(1, 0, 0),        // tangent: NoV / NoL = 0
+      dvec3(s, 0, s),        // 45°
+      dvec3(-s, 0, s),       // mirror of the above (l == reflect(v))
+      dvec3(0, 1, 1e-7),     // just above the surface
+      dvec3(0, 1, -1e-7),    // just below
+      dvec3(0.6, 0, -0.8),   // below
+      -dvec3(0.6, 0, -0.8),  // its negation (l == -v pairs)
+      -n,                    // straight down
   };
   const std::vector<double> roughness = {0.0, 1e-8, 0.03, 0.1, 0.5, 1.0};
   const std::vector<double> metallic = {0.0, 0.5, 1.0};
@@ -298,10 +302,10 @@ TEST(BrdfExtremes, BrdfEvaluateFiniteAndNonNegative) {
             ++cases;
             dvec3 f = brdfF(n, v, l, bc, m, r);
             dvec3 d = brdfD(n, v, l, bc, m, r);
-            EXPECT_TRUE(finiteNonNegative(f)) << "float v " << str(v) << " l " << str(l)
-                                              << " r " << r << " m " << m << " bc " << str(bc);
-            EXPECT_TRUE(finiteNonNegative(d)) << "double v " << str(v) << " l " << str(l)
-                                              << " r " << r << " m " << m << " bc " << str(bc);
+            EXPECT_TRUE(finiteNonNegative(f)) << "float v " << str(v) << " l " << str(l) << " r "
+                                              << r << " m " << m << " bc " << str(bc);
+            EXPECT_TRUE(finiteNonNegative(d)) << "double v " << str(v) << " l " << str(l) << " r "
+                                              << r << " m " << m << " bc " << str(bc);
             if (glm::dot(n, l) <= 0.0) {
               EXPECT_EQ(f, dvec3(0.0));  // no light from below, exactly
               EXPECT_EQ(d, dvec3(0.0));
@@ -311,6 +315,14 @@ TEST(BrdfExtremes, BrdfEvaluateFiniteAndNonNegative) {
   // l == v == n: h = 2n before normalization; l == -v: h = 0 falls back to n.
   EXPECT_TRUE(finiteNonNegative(brdfF(n, n, n, dvec3(1), 1, 0)));
   EXPECT_TRUE(finiteNonNegative(brdfF(n, -dvec3(s, 0, s), dvec3(s, 0, s), dvec3(1), 0, 0)));
+  // h close to -n: l just above the horizon, v just below it on the other side, so v + l
+  // points down (the half vector's NoH clamps to 0).
+  for (double r : roughness) {
+    const dvec3 l(std::sin(89.9 * kDeg), 0, std::cos(89.9 * kDeg));
+    const dvec3 v(-std::sin(89.8 * kDeg), 0, -std::cos(89.8 * kDeg));
+    EXPECT_TRUE(finiteNonNegative(brdfF(n, v, l, dvec3(1), 1, r))) << r;
+    EXPECT_TRUE(finiteNonNegative(brdfD(n, v, l, dvec3(1), 1, r))) << r;
+  }
   // Black dielectric: only the 4% specular remains, and it is not negative.
   EXPECT_GT(brdfD(n, n, n, dvec3(0), 0, 0.5).x, 0.0);
 }
@@ -323,26 +335,23 @@ TEST(BrdfExtremes, LightEvaluateFiniteAndNonNegative) {
   std::vector<std::pair<std::string, gloam::shared::GpuLight>> lights = {
       {"point above", rawLight(0, above, dvec3(0, 0, -1), 1, 10)},
       {"point at the surface point", rawLight(0, base.p, dvec3(0, 0, -1), 1, 10)},
-      {"spot at the surface point", rawLight(1, base.p, dvec3(0, 0, -1), 1, 10, 1000,
-                                             -1000 * std::cos(0.5))},
+      {"spot at the surface point",
+       rawLight(1, base.p, dvec3(0, 0, -1), 1, 10, 1000, -1000 * std::cos(0.5))},
       {"point range 0", rawLight(0, above, dvec3(0, 0, -1), 1, 0)},
       {"point range 1e6", rawLight(0, above, dvec3(0, 0, -1), 1, 1e6)},
-      {"point range 1e6 far away", rawLight(0, base.p + dvec3(0, 0, 9e5), dvec3(0, 0, -1), 1,
-                                            1e6)},
+      {"point range 1e6 far away", rawLight(0, base.p + dvec3(0, 0, 9e5), dvec3(0, 0, -1), 1, 1e6)},
       {"point intensity 0", rawLight(0, above, dvec3(0, 0, -1), 0, 10)},
       {"point intensity 1e6", rawLight(0, above, dvec3(0, 0, -1), 1e6, 10)},
       {"point intensity 1e6 at the surface", rawLight(0, base.p, dvec3(0, 0, -1), 1e6, 10)},
       {"point below the surface", rawLight(0, base.p - dvec3(0, 0, 1), dvec3(0, 0, 1), 1, 10)},
       {"point in the tangent plane", rawLight(0, base.p + dvec3(1, 0, 0), dvec3(0), 1, 10)},
-      {"spot", rawLight(1, above, glm::normalize(base.p - above), 1, 10, spotScale,
-                        spotOffset)},
-      {"spot inner == outer", rawLight(1, above, glm::normalize(base.p - above), 1, 10, 1000,
-                                       -1000 * std::cos(0.5))},
+      {"spot", rawLight(1, above, glm::normalize(base.p - above), 1, 10, spotScale, spotOffset)},
+      {"spot inner == outer",
+       rawLight(1, above, glm::normalize(base.p - above), 1, 10, 1000, -1000 * std::cos(0.5))},
       {"directional", rawLight(2, dvec3(0), dvec3(0, 0, -1), 1, 0)},
       {"directional grazing", rawLight(2, dvec3(0), dvec3(-1, 0, 0), 1, 0)},
       {"directional from below", rawLight(2, dvec3(0), dvec3(0, 0, 1), 1, 0)},
-      {"directional intensity 1e6", rawLight(2, dvec3(0), glm::normalize(dvec3(1, 0, -1)),
-                                             1e6, 0)},
+      {"directional intensity 1e6", rawLight(2, dvec3(0), glm::normalize(dvec3(1, 0, -1)), 1e6, 0)},
   };
   const std::vector<dvec3> views = {dvec3(0, 0.6, 0.8), dvec3(0, 1, 0), dvec3(0, 0.6, -0.8),
                                     dvec3(0, 0, 1)};
@@ -361,8 +370,8 @@ TEST(BrdfExtremes, LightEvaluateFiniteAndNonNegative) {
             EXPECT_TRUE(finiteNonNegative(d)) << name << ": double, v " << str(v) << " r " << r;
           }
   // Range 0 reaches nothing (d^2 < 0 fails), even at the light's own position.
-  for (const auto& L : {rawLight(0, above, dvec3(0, 0, -1), 1, 0),
-                        rawLight(0, base.p, dvec3(0, 0, -1), 1, 0)}) {
+  for (const auto& L :
+       {rawLight(0, above, dvec3(0, 0, -1), 1, 0), rawLight(0, base.p, dvec3(0, 0, -1), 1, 0)}) {
     EXPECT_EQ(lightF(L, base), dvec3(0.0));
     EXPECT_EQ(lightD(L, base), dvec3(0.0));
   }
@@ -380,16 +389,15 @@ TEST(BrdfExtremes, AmbientFiniteAndNonNegative) {
       for (double c : {0.0, 1.0})
         for (double ao : {0.0, 1.0}) {
           dvec3 d = gloam::shared_d::ambientEvaluate(n, dvec3(c), m, dvec3(1e6), dvec3(0), ao);
-          dvec3 f = f2d(gloam::shared::ambientEvaluate(d2f(n), vec3(float(c)), float(m),
-                                                       vec3(1e6f), vec3(0.0f), float(ao)));
+          dvec3 f = f2d(gloam::shared::ambientEvaluate(d2f(n), vec3(float(c)), float(m), vec3(1e6f),
+                                                       vec3(0.0f), float(ao)));
           EXPECT_TRUE(finiteNonNegative(d));
           EXPECT_TRUE(finiteNonNegative(f));
         }
   // Straight up sees only the sky, straight down only the ground.
   EXPECT_EQ(gloam::shared_d::ambientEvaluate(dvec3(0, 1, 0), dvec3(1), 0, dvec3(2), dvec3(3), 1),
             dvec3(2));
-  EXPECT_EQ(gloam::shared_d::ambientEvaluate(dvec3(0, -1, 0), dvec3(1), 0, dvec3(2), dvec3(3),
-                                             1),
+  EXPECT_EQ(gloam::shared_d::ambientEvaluate(dvec3(0, -1, 0), dvec3(1), 0, dvec3(2), dvec3(3), 1),
             dvec3(3));
 }
 
@@ -483,7 +491,7 @@ TEST(BrdfEnergy, WhiteFurnaceMetal) {
     const double exact = 1.0 - c * std::log((1.0 + c) / c);
     std::printf("white furnace: metal baseColor 1 roughness 1.0 view %2.0f°: %.6f (exact %.6f)\n",
                 theta, e, exact);
-    EXPECT_NEAR(e, exact, 1e-5) << "view " << theta;
+    EXPECT_NEAR(e, exact, 1e-4) << "view " << theta;  // 3e-5 quadrature error at 89°
     EXPECT_GT(e, 0.3) << "view " << theta;
     EXPECT_LE(e, 1.0) << "view " << theta;
   }
@@ -491,8 +499,8 @@ TEST(BrdfEnergy, WhiteFurnaceMetal) {
   for (double r : {0.03, 0.1, 0.5}) {
     for (double theta : {0.0, 30.0, 60.0, 80.0}) {
       const double e = albedo(viewAt(theta), dvec3(1), 1.0, r);
-      std::printf("white furnace: metal baseColor 1 roughness %.2f view %2.0f°: %.6f\n", r,
-                  theta, e);
+      std::printf("white furnace: metal baseColor 1 roughness %.2f view %2.0f°: %.6f\n", r, theta,
+                  e);
       EXPECT_LE(e, 1.0 + 1e-4) << "roughness " << r << " view " << theta;
       EXPECT_GT(e, r <= 0.1 ? 0.97 : 0.75) << "roughness " << r << " view " << theta;
     }
@@ -529,9 +537,9 @@ TEST(LightFalloff, DistanceAttenuationWindow) {
     // The window itself (attenuation x the clamped d^2): 1 at the light, ~1 close to it.
     EXPECT_EQ(sd::lightDistanceAttenuation(0.0, range) * GLOAM_MIN_DISTANCE2, 1.0);
     const double dSmall = range * 1e-3;
-    EXPECT_NEAR(sd::lightDistanceAttenuation(dSmall * dSmall, range) *
-                    std::max(dSmall * dSmall, 1e-4),
-                1.0, 1e-11);
+    EXPECT_NEAR(
+        sd::lightDistanceAttenuation(dSmall * dSmall, range) * std::max(dSmall * dSmall, 1e-4), 1.0,
+        1e-11);
     // Exactly 0 at and beyond the range.
     for (double k : {1.0, 1.0 + 1e-12, 2.0, 1e3}) {
       EXPECT_EQ(sd::lightDistanceAttenuation(range * range * k, range), 0.0) << range;
@@ -568,8 +576,8 @@ TEST(LightFalloff, DistanceAttenuationWindow) {
 }
 
 TEST(LightFalloff, SpotCone) {
-  for (auto [innerDeg, outerDeg] : {std::pair{0.0, 30.0}, {20.0, 30.0}, {44.0, 45.0},
-                                    {80.0, 90.0}, {29.9, 30.0}}) {
+  for (auto [innerDeg, outerDeg] :
+       {std::pair{0.0, 30.0}, {20.0, 30.0}, {44.0, 45.0}, {80.0, 90.0}, {29.9, 30.0}}) {
     gloam::Light light;
     light.type = gloam::LightType::Spot;
     light.innerConeAngle = float(innerDeg * kDeg);
@@ -617,8 +625,8 @@ TEST(LightFalloff, SpotCone) {
       const float a = gloam::shared::lightSpotAttenuation(float(c), L.spot.x, L.spot.y);
       ASSERT_TRUE(std::isfinite(a) && a >= 0.0f && a <= 1.0f) << c;
     }
-    EXPECT_EQ(gloam::shared::lightSpotAttenuation(1.0f, L.spot.x, L.spot.y), outer > 0 ? 1.0f
-                                                                                         : 0.0f);
+    EXPECT_EQ(gloam::shared::lightSpotAttenuation(1.0f, L.spot.x, L.spot.y),
+              outer > 0 ? 1.0f : 0.0f);
   }
 }
 
@@ -637,8 +645,8 @@ TEST(LightFalloff, RangeFromIntensity) {
   EXPECT_TRUE(std::isfinite(huge * huge));
   // Such a light still shades finitely at distance 1 with its derived range.
   Shading sh{dvec3(0), dvec3(0, 0, 1), dvec3(0, 0, 1), dvec3(1), 0.0, 1.0};
-  EXPECT_TRUE(finiteNonNegative(lightF(rawLight(0, dvec3(0, 0, 1), dvec3(0, 0, -1), 1e30, huge),
-                                       sh)));
+  EXPECT_TRUE(
+      finiteNonNegative(lightF(rawLight(0, dvec3(0, 0, 1), dvec3(0, 0, -1), 1e30, huge), sh)));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -683,20 +691,19 @@ TEST(PackLights, SpotBoundingSphereContainsTheLitRegion) {
   Rng rng(4242);
   for (double outerDeg : {0.5, 5.0, 30.0, 44.0, 45.0, 46.0, 60.0, 89.0, 90.0}) {
     const double outer = double(float(outerDeg * kDeg));
-    const dvec3 apex = f2d(d2f(dvec3(rng.uniform(-50, 50), rng.uniform(-50, 50),
-                                      rng.uniform(-50, 50))));
+    const dvec3 apex =
+        f2d(d2f(dvec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50))));
     const dvec3 axis = f2d(d2f(rng.unit()));
     const double range = float(rng.uniform(0.5, 50.0));
-    const glm::vec4 s = gloam::spotBoundingSphere(d2f(apex), d2f(axis), float(range),
-                                                  float(outer));
+    const glm::vec4 s = gloam::spotBoundingSphere(d2f(apex), d2f(axis), float(range), float(outer));
     const dvec3 c = f2d(vec3(s));
     // Float rounding of the centre and radius, relative to the coordinates involved.
     const double slack = 1e-6 * (glm::length(apex) + range);
     // A bound no looser than the cone's bounding sphere (apex, range).
     EXPECT_LE(s.w, range * (1.0 + 1e-6)) << outerDeg;
     // An orthonormal frame around the axis.
-    const dvec3 t0 = glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? dvec3(1, 0, 0)
-                                                                           : dvec3(0, 1, 0)));
+    const dvec3 t0 =
+        glm::normalize(glm::cross(axis, std::abs(axis.x) < 0.9 ? dvec3(1, 0, 0) : dvec3(0, 1, 0)));
     const dvec3 t1 = glm::cross(axis, t0);
     auto point = [&](double r, double cosA, double phi) {
       const double sinA = std::sqrt(std::max(0.0, 1.0 - cosA * cosA));
@@ -733,8 +740,7 @@ TEST(PackLights, TooManyLightsThrows) {
     gloam::packLights(lights, 0.01f);
     FAIL() << "expected gloam::Error";
   } catch (const gloam::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(std::to_string(gloam::kMaxLights + 1)),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(std::to_string(gloam::kMaxLights + 1)), std::string::npos)
         << e.what();
   }
   lights.pop_back();  // exactly the limit is fine
@@ -792,25 +798,27 @@ TEST(LightingReference, WorldPositionProjectsBackToItsPixel) {
     for (uint32_t x : {0u, 7u, 959u, 960u, 1919u})
       for (double t : {0.1, 1.0, 6.0, 500.0}) {
         const dvec3 p = gloam::reference::worldPosition(cam, w, h, x, y, t);
-        auto pixelError = [&](const glm::dmat4& vp) {
+        auto pixelError = [&](const glm::dmat4& vp, double depthTol) {
           const glm::dvec4 clip = vp * glm::dvec4(p, 1.0);
           // clip.w is the view distance: the depth AOV value we started from.
-          EXPECT_NEAR(clip.w, t, 1e-6 * t);
+          EXPECT_NEAR(clip.w, t, depthTol) << "pixel " << x << "," << y;
           const double px = (clip.x / clip.w + 1.0) * 0.5 * w;
           const double py = (clip.y / clip.w + 1.0) * 0.5 * h;
           return std::max(std::abs(px - (x + 0.5)), std::abs(py - (y + 0.5)));
         };
-        const double ef = pixelError(vpFloat), ed = pixelError(vpDouble);
-        const double tolFloat =
-            1e-4 + 4.0 * FLT_EPSILON * glm::length(dvec3(eye)) / t * pxPerRadian;
+        const double ulpEye = 4.0 * FLT_EPSILON * glm::length(dvec3(eye));
+        const double ef = pixelError(vpFloat, ulpEye + 1e-6 * t);
+        const double ed = pixelError(vpDouble, 1e-12 * t);
+        const double tolFloat = 1e-4 + ulpEye / t * pxPerRadian;
         EXPECT_LE(ef, tolFloat) << "pixel " << x << "," << y << " t " << t;
         EXPECT_LE(ed, 1e-6) << "pixel " << x << "," << y << " t " << t;
         worstFloat = std::max(worstFloat, ef);
         worstDouble = std::max(worstDouble, ed);
       }
-  std::printf("worldPosition round trip at 1920x1080: %.3g px (float matrices), %.3g px "
-              "(double)\n",
-              worstFloat, worstDouble);
+  std::printf(
+      "worldPosition round trip at 1920x1080: %.3g px (float matrices), %.3g px "
+      "(double)\n",
+      worstFloat, worstDouble);
 }
 
 namespace {
@@ -819,9 +827,9 @@ gloam::PackedLights randomLights(Rng& rng, int points, int spots, int directiona
   std::vector<gloam::Light> in;
   for (int i = 0; i < points + spots + directionals; ++i) {
     gloam::Light l;
-    l.type = i < points            ? gloam::LightType::Point
+    l.type = i < points           ? gloam::LightType::Point
              : i < points + spots ? gloam::LightType::Spot
-                                   : gloam::LightType::Directional;
+                                  : gloam::LightType::Directional;
     l.position = d2f(dvec3(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-10, 10)));
     l.direction = d2f(rng.unit());
     l.color = d2f(dvec3(rng.uniform(0.1, 1), rng.uniform(0.1, 1), rng.uniform(0.1, 1)));
@@ -913,9 +921,8 @@ TEST(LightingReference, ShadeSumsEmissiveAmbientAndLights) {
       culled.lights.push_back(lights.lights[k]);
     lit += culled.localCount() > 0;
     EXPECT_EQ(gloam::reference::shade(culled, amb, s, cam, 0.7), full);
-    dvec3 parts = s.emissive + gloam::shared_d::ambientEvaluate(s.normal, s.baseColor,
-                                                                s.metallic, amb.sky, amb.ground,
-                                                                0.7);
+    dvec3 parts = s.emissive + gloam::shared_d::ambientEvaluate(s.normal, s.baseColor, s.metallic,
+                                                                amb.sky, amb.ground, 0.7);
     for (const auto& L : lights.lights)
       parts += lightD(L, Shading{s.position, s.normal, glm::normalize(cam - s.position),
                                  s.baseColor, s.metallic, s.roughness});

@@ -16,8 +16,8 @@ glm::dvec3 viewRay(const Camera& cam, uint32_t width, uint32_t height, double px
   return {ndcX * aspect * tanHalf, -ndcY * tanHalf, -1.0};
 }
 
-glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x,
-                         uint32_t y, double viewDepth) {
+glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x, uint32_t y,
+                         double viewDepth) {
   const glm::dvec3 view = viewRay(cam, width, height, x + 0.5, y + 0.5) * viewDepth;
   return glm::dvec3(glm::dmat4(cam.world) * glm::dvec4(view, 1.0));
 }
@@ -30,7 +30,7 @@ bool lightReaches(const shared::GpuLight& l, glm::dvec3 p) {
   const double range = l.positionRange.w;
   // The same strict test as lightEvaluate: range 0 reaches nothing.
   if (!(d2 < range * range)) return false;
-  if (type < 0.5) return true;  // point
+  if (type < 0.5) return true;   // point
   if (!(d2 > 0.0)) return true;  // at the apex: a normal along -direction is inside the cone
   const glm::dvec3 lv = toLight / std::sqrt(d2);
   const double cd = glm::dot(glm::dvec3(glm::vec3(l.directionType)), -lv);
@@ -51,11 +51,11 @@ glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surfa
                                                         ambient.sky, ambient.ground, ao);
   for (const shared::GpuLight& l : lights.lights) {
     // The packed (float) light parameters are the input both precisions share.
-    c += shared_d::lightEvaluate(
-        s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
-        glm::dvec3(glm::vec3(l.positionRange)), glm::dvec3(glm::vec3(l.directionType)),
-        l.directionType.w, glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w,
-        l.spot.x, l.spot.y);
+    c += shared_d::lightEvaluate(s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
+                                 glm::dvec3(glm::vec3(l.positionRange)),
+                                 glm::dvec3(glm::vec3(l.directionType)), l.directionType.w,
+                                 glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w,
+                                 l.spot.x, l.spot.y);
   }
   return c;
 }

@@ -21,8 +21,8 @@ glm::dvec3 viewRay(const Camera& cam, uint32_t width, uint32_t height, double px
 
 // World position of pixel (x, y)'s centre at linear view depth `viewDepth` (the depth AOV:
 // t = -z_view, not the Euclidean distance to the camera).
-glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x,
-                         uint32_t y, double viewDepth);
+glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x, uint32_t y,
+                         double viewDepth);
 
 // True when `l` gives non-zero radiance at `p` for some normal (the set a light-culling pass
 // must never miss): directional lights always; point lights strictly inside their range;

@@ -5,6 +5,7 @@
 // point lights for tiled culling. Deterministic for given DemoOptions.
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -279,9 +280,16 @@ void buildLights(Scene& s, const DemoOptions& options) {
   sun.type = LightType::Directional;
   sun.direction = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
   sun.color = {1.0f, 0.95f, 0.85f};
-  sun.intensity = 3.0f;
+  sun.intensity = 1.5f;
   s.lights.push_back(sun);
 
+  // The courtyard's total light stays about the same for any light count: with N lights
+  // each one's range shrinks as sqrt(64 / N) (so the light-tile overlap per light falls
+  // like a real scene's many small lights) and its intensity as 64 / N. At the default 64
+  // lights: 2-8 cd, 4-8 m.
+  const float n = float(std::max(options.lights, 1u));
+  const float rangeScale = std::clamp(std::sqrt(64.0f / n), 0.08f, 1.5f);
+  const float intensityScale = rangeScale * rangeScale;
   Pcg32 rng(options.seed);
   for (uint32_t i = 0; i < options.lights; ++i) {
     Light l;
@@ -294,8 +302,8 @@ void buildLights(Scene& s, const DemoOptions& options) {
     const float hue = rng.uniform(0.0f, 1.0f);
     const float saturation = rng.uniform(0.7f, 1.0f);
     l.color = hsvToRgb(hue, saturation, 1.0f);
-    l.intensity = rng.uniform(5.0f, 20.0f);
-    l.range = rng.uniform(4.0f, 8.0f);
+    l.intensity = rng.uniform(2.0f, 8.0f) * intensityScale;
+    l.range = rng.uniform(4.0f, 8.0f) * rangeScale;
     s.lights.push_back(l);
   }
 }

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Re-renders the golden EXRs of tests/golden/ with the release build. Look at the PNGs it
+# writes next to them (out/goldens/) before committing a changed golden.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export LP_NUM_THREADS="${LP_NUM_THREADS:-2}"
+cmake --preset release >/dev/null
+cmake --build --preset release
+mkdir -p out/goldens
+./build/release/samples/gloam/gloam render --width 320 --height 180 --lights 64 --aov all \
+  --out tests/golden/courtyard_320x180.exr --png out/goldens/courtyard_320x180.png
+echo "updated tests/golden/courtyard_320x180.exr"

@@ -38,7 +38,8 @@ add_library(gloam STATIC
   src/scene/gpu_scene.cpp
   src/io/exr.cpp
   src/io/png.cpp
-  src/io/frame.cpp)
+  src/io/frame.cpp
+  src/reference/lighting_reference.cpp)
 add_library(Gloam::gloam ALIAS gloam)
 target_include_directories(gloam
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

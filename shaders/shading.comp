@@ -6,6 +6,7 @@
 #extension GL_EXT_samplerless_texture_functions : require
 #include "lib/lighting.glsl"
 #include "shared/depth.h"
+#include "shared/color.h"
 #include "shared/octahedral.h"
 
 layout(constant_id = 0) const uint kTileSize = 16;
@@ -35,7 +36,7 @@ void main() {
     imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
     return;
   }
-  vec3 baseColor = texelFetch(gbuffer0, p, 0).rgb;
+  vec3 baseColor = srgbDecode(texelFetch(gbuffer0, p, 0).rgb);
   vec3 n = octDecode(texelFetch(gbuffer1, p, 0).rg);
   vec2 rm = texelFetch(gbuffer2, p, 0).rg;
   float ao = texelFetch(aoImage, min(p, textureSize(aoImage, 0) - 1), 0).r;

@@ -20,7 +20,8 @@ add_executable(gloam_unit_tests
   unit/readback_test.cpp
   unit/scene_test.cpp
   unit/layout_test.cpp
-  unit/exr_test.cpp)
+  unit/exr_test.cpp
+  unit/brdf_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_unit_tests PRIVATE
@@ -35,7 +36,8 @@ add_executable(gloam_gpu_tests
   gpu/gbuffer_test.cpp
   gpu/render_test.cpp
   gpu/pyramid_test.cpp
-  gpu/lighting_test.cpp)
+  gpu/lighting_test.cpp
+  gpu/culling_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)

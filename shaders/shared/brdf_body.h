@@ -15,10 +15,15 @@
 // A light on the surface (distance 0) would give 1/d^2 = inf; 1 cm is the closest we shade.
 #define GLOAM_MIN_DISTANCE2 real(1e-4)
 
-// GGX / Trowbridge-Reitz normal distribution, alpha = roughness^2.
-GLOAM_FN real brdfDistributionGgx(real NoH, real alpha) {
+// GGX / Trowbridge-Reitz normal distribution, alpha = roughness^2. The denominator
+// NoH^2 (a2 - 1) + 1 is evaluated as |n x h|^2 + NoH^2 a2 (equal for unit vectors): near
+// the peak, 1 - NoH^2 cancels to float noise (~1e-7) that swamps a2 (8e-7 at the minimum
+// roughness), while the cross product keeps full relative precision (as in Filament).
+// NoH <= 0 (h behind the surface, a back-facing view) keeps the plain form's d = 1.
+GLOAM_FN real brdfDistributionGgx(real3 n, real3 h, real NoH, real alpha) {
   real a2 = alpha * alpha;
-  real d = NoH * NoH * (a2 - real(1.0)) + real(1.0);
+  real3 nxh = cross(n, h);
+  real d = NoH > real(0.0) ? dot(nxh, nxh) + NoH * NoH * a2 : real(1.0);
   return a2 / (GLOAM_PI * d * d);
 }
 
@@ -54,7 +59,8 @@ GLOAM_FN real3 brdfEvaluate(real3 n, real3 v, real3 l, real3 baseColor, real met
   real alpha = r * r;
   real3 f0 = mix(real3(real(0.04)), baseColor, metallic);
   real3 F = brdfFresnelSchlick(VoH, f0);
-  real3 specular = F * (brdfDistributionGgx(NoH, alpha) * brdfVisibilitySmith(NoV, NoL, alpha));
+  real D = brdfDistributionGgx(n, h, NoH, alpha);
+  real3 specular = F * (D * brdfVisibilitySmith(NoV, NoL, alpha));
   real3 diffuse = (real3(real(1.0)) - F) * (real(1.0) - metallic) * baseColor / GLOAM_PI;
   return (diffuse + specular) * NoL;
 }
@@ -83,7 +89,7 @@ GLOAM_FN real lightSpotAttenuation(real cosAngle, real spotScale, real spotOffse
 GLOAM_FN real lightRangeFromIntensity(real3 colorIntensity, real threshold) {
   real peak = max(max(colorIntensity.x, colorIntensity.y), colorIntensity.z);
   if (!(peak > real(0.0))) return real(0.0);
-  return sqrt(peak / threshold);
+  return sqrt(peak) / sqrt(threshold);  // not sqrt(peak / threshold): that overflows first
 }
 
 // One punctual light's outgoing radiance towards v at surface point p (light types and

@@ -74,7 +74,7 @@ TEST_F(GpuTest, GBufferOfAKnownQuadMatchesAnalyticValues) {
   EXPECT_NEAR(normal->at(cx, cy, 0), 0.0f, 1e-4f);
   EXPECT_NEAR(normal->at(cx, cy, 1), 0.0f, 1e-4f);
   EXPECT_NEAR(normal->at(cx, cy, 2), 1.0f, 1e-6f);
-  // RGBA8_SRGB: half an sRGB code value of quantization, expressed in linear units.
+  // sRGB-encoded 8-bit: half a code value of quantization, expressed in linear units.
   const float c[3] = {0.8f, 0.4f, 0.2f};
   for (int i = 0; i < 3; ++i) {
     float enc = readback::linearToSrgb(c[i]);

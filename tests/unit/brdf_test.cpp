@@ -441,7 +441,7 @@ dvec3 viewAt(double thetaDeg) {
 
 TEST(BrdfEnergy, NdfIsNormalized) {
   // ∫ D(h) (n·h) dω_h = 1 over the hemisphere: the NDF's normalization, and a check that
-  // the θ = (π/2) u² midpoint spacing albedo() relies on resolves even the narrowest lobe.
+  // the u² polar spacing albedo() relies on resolves even the narrowest lobe.
   for (double r : {0.03, 0.1, 0.5, 1.0}) {
     const double alpha = r * r;
     const int nu = 1500;
@@ -450,8 +450,10 @@ TEST(BrdfEnergy, NdfIsNormalized) {
       const double u = (i + 0.5) / nu;
       const double theta = 0.5 * kPi * u * u;
       const double dTheta = kPi * u / nu;
-      sum += gloam::shared_d::brdfDistributionGgx(std::cos(theta), alpha) * std::cos(theta) *
-             std::sin(theta) * dTheta * 2.0 * kPi;
+      sum +=
+          gloam::shared_d::brdfDistributionGgx(
+              dvec3(0, 0, 1), dvec3(std::sin(theta), 0, std::cos(theta)), std::cos(theta), alpha) *
+          std::cos(theta) * std::sin(theta) * dTheta * 2.0 * kPi;
     }
     EXPECT_NEAR(sum, 1.0, 1e-4) << "roughness " << r;
   }

@@ -86,8 +86,8 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
 void checkLightingSettings(const Settings& s) {
   if (s.tileSize != 8 && s.tileSize != 16 && s.tileSize != 32)
     throw Error("tile size " + std::to_string(s.tileSize) + " is not supported (8, 16 or 32)");
-  if (s.tileCapacity < 1 || s.tileCapacity > 4096)
-    throw Error("tile capacity " + std::to_string(s.tileCapacity) + " is out of range (1..4096)");
+  if (s.tileCapacity < 1 || s.tileCapacity > 65536)
+    throw Error("tile capacity " + std::to_string(s.tileCapacity) + " is out of range (1..65536)");
   if (!(s.exposure > 0.0f) || !(s.exposure < 1e30f))
     throw Error("exposure must be a positive finite number");
   if (!(s.lightCutoff > 0.0f) || !(s.lightCutoff < 1e30f))
@@ -117,7 +117,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     // G-buffer: rasterize opaque and masked surfaces once; lighting reads it.
     plan.passes.push_back(PassId::GBuffer);
     plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
-    plan.images.push_back({ImageId::GBuffer0, VK_FORMAT_R8G8B8A8_SRGB, w, h, 4});
+    plan.images.push_back({ImageId::GBuffer0, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
     plan.images.push_back({ImageId::GBuffer1, VK_FORMAT_R16G16_SNORM, w, h, 4});
     plan.images.push_back({ImageId::GBuffer2, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
     plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});

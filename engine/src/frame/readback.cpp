@@ -5,19 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shared/color.h"
 #include "shared/depth.h"
 #include "shared/octahedral.h"
 
 namespace gloam::readback {
 
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
-float linearToSrgb(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
+float srgbToLinear(float c) { return shared::srgbDecode1(c); }
+float linearToSrgb(float c) { return shared::srgbEncode1(c); }
 
 namespace {
 ImageData make(const char* layer, uint32_t w, uint32_t h, std::vector<std::string> ch,

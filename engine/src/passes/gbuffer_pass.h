@@ -22,7 +22,8 @@ struct GBufferPass {
   };
 
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-  static constexpr VkFormat kGBuffer0Format = VK_FORMAT_R8G8B8A8_SRGB;
+  // UNORM holding sRGB-encoded values, coded in the shaders (shared/color.h).
+  static constexpr VkFormat kGBuffer0Format = VK_FORMAT_R8G8B8A8_UNORM;
   static constexpr VkFormat kGBuffer1Format = VK_FORMAT_R16G16_SNORM;
   static constexpr VkFormat kGBuffer2Format = VK_FORMAT_R8G8B8A8_UNORM;
 

@@ -3,8 +3,15 @@
 // light (O(N L R)), with the same BRDF and ambient as ShadingPass, straight into HDR.
 #extension GL_GOOGLE_include_directive : require
 #include "lib/lighting.glsl"
+#include "shared/color.h"
+#include "shared/octahedral.h"
 
 layout(constant_id = 0) const bool kAlphaMask = false;
+// Round material inputs exactly as the G-buffer stores them (8-bit sRGB base colour, 8-bit
+// roughness and metallic, 16-bit octahedral normal), so the forward/deferred/tiled
+// comparison measures lighting alone. A few ALU ops per fragment; the cost comparison is
+// unaffected. Off, forward shades unquantized values.
+layout(constant_id = 1) const bool kMatchGBuffer = true;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 layout(set = 0, binding = 1, std430) readonly buffer Materials { GpuMaterial materials[]; };
@@ -28,6 +35,12 @@ void main() {
   vec3 baseColor = clamp(base.rgb, 0.0, 1.0);
   float metallic = clamp(m.metallic, 0.0, 1.0);
   float roughness = clamp(m.roughness, 0.0, 1.0);
+  if (kMatchGBuffer) {
+    baseColor = srgbDecode(round(srgbEncode(baseColor) * 255.0) / 255.0);
+    metallic = round(metallic * 255.0) / 255.0;
+    roughness = round(roughness * 255.0) / 255.0;
+    n = octDecode(round(clamp(octEncode(n), -1.0, 1.0) * 32767.0) / 32767.0);
+  }
   vec3 v = normalize(camera.position.xyz - inWorld);
   vec3 color = m.emissive.rgb;
   color += ambientEvaluate(n, baseColor, metallic, camera.ambientSky.rgb,

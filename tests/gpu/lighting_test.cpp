@@ -77,10 +77,12 @@ TEST_F(GpuTest, ForwardDeferredAndTiledRenderTheSameImage) {
   // visits: culling drops only lights that contribute exactly 0, so the images agree to
   // fp16 rounding of the summation order.
   EXPECT_LT(tilVsDef, 1e-4);
-  // Forward shades unquantized material values; the G-buffer rounds base colour to 8-bit
-  // sRGB, roughness and metallic to 8 bits and normals to 16-bit octahedral (docs/gbuffer.md).
-  EXPECT_LT(defVsFwd, 6e-3);
-  EXPECT_LT(tilVsFwd, 6e-3);
+  // Forward rounds its material inputs as the G-buffer stores them (forward.frag,
+  // kMatchGBuffer), so what remains is float arithmetic order, interpolated versus
+  // reconstructed positions, and fp16 storage: the bound is fp16's half-ulp (4.9e-4).
+  // Measured on lavapipe: 4.5e-5.
+  EXPECT_LT(defVsFwd, 4.9e-4);
+  EXPECT_LT(tilVsFwd, 4.9e-4);
 }
 
 TEST_F(GpuTest, LightingExtremesStayFinite) {

@@ -335,6 +335,7 @@ struct Renderer::Impl {
     // shading cost follows lights per tile instead of lights in the scene.
     const LightCullingPass::Settings cull{settings.tileSize, settings.tileCapacity};
     if (plan.has(PassId::LightCulling)) {
+      vk::PassScope scope(device, cmd, &timestamps, "light_culling");
       image(ImageId::PyramidClosest).use(barriers, vk::Use::SampledCompute);
       image(ImageId::PyramidFarthest).use(barriers, vk::Use::SampledCompute);
       // The previous frame's read-back of the lists must finish before they are reset.
@@ -348,10 +349,17 @@ struct Renderer::Impl {
                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
       barriers.flush(cmd);
-      vk::PassScope scope(device, cmd, &timestamps, "light_culling");
       culling.record(cmd, {cameraBuffer.handle(), lightsBuffer.handle(),
                            image(ImageId::PyramidClosest), image(ImageId::PyramidFarthest)},
                      w, h, packed.directionalCount, uint32_t(packed.lights.size()), cull);
+      // The reset and both barriers are inside the timed scope: on lavapipe, timing only the
+      // dispatch reported ~0.05 ms while the frame gained ~20 ms between the depth pyramid
+      // and culling at 4096 lights; with the scope around the whole pass the time lands here.
+      barriers.addBuffer(tilesBuffer.handle(), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+      barriers.flush(cmd);
     }
 
     // Shading: every pixel loops over its tile's lights (or every light, untiled).
@@ -359,11 +367,6 @@ struct Renderer::Impl {
       for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2})
         image(id).use(barriers, vk::Use::SampledCompute);
       hdr.use(barriers, vk::Use::StorageReadWriteCompute);
-      if (plan.tiledShading)
-        barriers.addBuffer(tilesBuffer.handle(), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "shading");
       shading.record(cmd, w, h, packed.directionalCount, uint32_t(packed.lights.size()),

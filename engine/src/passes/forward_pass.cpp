@@ -21,7 +21,7 @@ ForwardPass ForwardPass::create(vk::Device& device, const SceneFeatures& feature
   pass.opaque = vk::Program(device, desc);
   if (features.maskDraws > 0) {
     desc.name = "forward.mask";
-    desc.fragmentSpec = {{0, 1}};
+    desc.fragmentSpec = {{0, 1}, {1, 1}};
     pass.mask = vk::Program(device, desc);
   }
   return pass;

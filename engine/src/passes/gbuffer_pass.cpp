@@ -20,7 +20,7 @@ GBufferPass GBufferPass::create(vk::Device& device, const SceneFeatures& feature
   pass.opaque = vk::Program(device, desc);
   if (features.maskDraws > 0) {
     desc.name = "gbuffer.mask";
-    desc.fragmentSpec = {{0, 1}};
+    desc.fragmentSpec = {{0, 1}, {1, 1}};
     pass.mask = vk::Program(device, desc);
   }
   return pass;

@@ -22,7 +22,7 @@ vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragm
       {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)}};
   desc.colorFormats = std::move(colorFormats);
   desc.depthFormat = VK_FORMAT_D32_SFLOAT;
-  desc.fragmentSpec = {{0, 0}};
+  desc.fragmentSpec = {{0, 0}, {1, 1}};
   return desc;
 }
 

@@ -9,6 +9,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
+    ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
+    ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 add_library(gloam STATIC
@@ -27,6 +29,7 @@ add_library(gloam STATIC
   src/passes/light_culling_pass.cpp
   src/passes/shading_pass.cpp
   src/passes/tonemap_pass.cpp
+  src/passes/ssao_pass.cpp
   src/frame/frame_plan.cpp
   src/frame/lights.cpp
   src/frame/readback.cpp
@@ -38,8 +41,7 @@ add_library(gloam STATIC
   src/scene/gpu_scene.cpp
   src/io/exr.cpp
   src/io/png.cpp
-  src/io/frame.cpp
-  src/reference/lighting_reference.cpp)
+  src/io/frame.cpp)
 add_library(Gloam::gloam ALIAS gloam)
 target_include_directories(gloam
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -49,3 +51,14 @@ target_link_libraries(gloam
   PUBLIC Vulkan::Vulkan glm::glm
   PRIVATE gloam_shaders OpenEXR::OpenEXR PNG::PNG Threads::Threads
           $<BUILD_INTERFACE:gloam_warnings>)
+
+# CPU references (tests, bench, `gloam reference`): double-precision lighting and Embree
+# ray-traced AO. Kept out of libgloam so a host application does not link Embree.
+find_package(embree 3 REQUIRED)
+add_library(gloam_reference STATIC
+  src/reference/lighting_reference.cpp
+  src/reference/ao_reference.cpp
+  src/reference/ao_metrics.cpp)
+target_include_directories(gloam_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(gloam_reference PUBLIC gloam PRIVATE embree gloam_warnings)

@@ -21,12 +21,14 @@ add_executable(gloam_unit_tests
   unit/scene_test.cpp
   unit/layout_test.cpp
   unit/exr_test.cpp
-  unit/brdf_test.cpp)
+  unit/brdf_test.cpp
+  unit/ao_reference_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)
+target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
+                      gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
   ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}" DISCOVERY_TIMEOUT 60)
 
@@ -37,10 +39,12 @@ add_executable(gloam_gpu_tests
   gpu/render_test.cpp
   gpu/pyramid_test.cpp
   gpu/lighting_test.cpp
-  gpu/culling_test.cpp)
+  gpu/culling_test.cpp
+  gpu/ssao_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_shaders GTest::gtest_main gloam_warnings)
+target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
+                      gloam_warnings)
 gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
@@ -56,7 +60,7 @@ gloam_cli_fail(width_zero "width and height must be at least 1" render;--width;0
 gloam_cli_fail(absurd_size "exceeds the maximum 16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
-gloam_cli_fail(unimplemented_aov "AOV 'ao' cannot be produced" render;--aov;ao;${small})
+gloam_cli_fail(unimplemented_aov "AOV 'reflection' cannot be produced" render;--aov;reflection;${small})
 gloam_cli_fail(unwritable_out "/nonexistent-dir/x.exr" render;--out;/nonexistent-dir/x.exr)
 gloam_cli_fail(unwritable_png "/etc/passwd/x.png" render;--png;/etc/passwd/x.png)
 gloam_cli_fail(unknown_demo "unknown demo scene 'nowhere'" render;--demo;nowhere;${small})

@@ -1,4 +1,6 @@
-add_executable(gloam_cli main.cpp common.cpp)
+add_executable(gloam_cli main.cpp common.cpp options.cpp bench.cpp)
 set_target_properties(gloam_cli PROPERTIES OUTPUT_NAME gloam)
-target_link_libraries(gloam_cli PRIVATE gloam CLI11::CLI11 gloam_warnings)
+target_include_directories(gloam_cli PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
+                           ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(gloam_cli PRIVATE gloam gloam_reference CLI11::CLI11 gloam_warnings)
 install(TARGETS gloam_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -100,6 +100,15 @@ GLOAM_STRUCT(GpuTonemapPush) {
 };
 GLOAM_ASSERT_SIZE(GpuTonemapPush, 32)
 
+// SsaoPass and SsaoBlurPass (push constants). Knobs that change the loop structure (rays,
+// steps, noise, range check) are specialization constants instead.
+GLOAM_STRUCT(GpuSsaoPush) {
+  vec4 params;   // x radius (world units), y range threshold (world units), z bias, w unused
+  uvec4 extent;  // xy image size
+};
+GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
+#define GLOAM_SSAO_NOISE_SIZE 4
+
 // Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
 #define GLOAM_TILE_HEADER_UINTS 4
 #define GLOAM_CULL_GROUP 64

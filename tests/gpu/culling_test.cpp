@@ -158,7 +158,9 @@ TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
     }
     s.roughness = f.find(Aov::Roughness)->at(x, y, 0);
     s.metallic = f.find(Aov::Metallic)->at(x, y, 0);
-    const glm::dvec3 ref = reference::shade(packed, ambient, s, glm::dvec3(cam.position()));
+    // The AO input is the frame's own (blurred) SSAO: the reference checks the lighting.
+    const double ao = f.find(Aov::Ao)->at(x, y, 0);
+    const glm::dvec3 ref = reference::shade(packed, ambient, s, glm::dvec3(cam.position()), ao);
     for (int c = 0; c < 3; ++c) {
       const double gpu = f.beauty.at(x, y, c);
       const double err = std::abs(gpu - ref[c]) / (std::abs(ref[c]) + 1e-3);

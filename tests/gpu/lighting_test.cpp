@@ -17,6 +17,7 @@ Frame renderMode(const std::shared_ptr<Context>& ctx, const Scene& s, const Came
   st.height = h;
   st.mode = mode;
   st.aovs = aovs;
+  st.ssao.enabled = false;  // forward has no SSAO: compare the lighting alone
   return Renderer(ctx, st).render(s, c);
 }
 

@@ -47,10 +47,11 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
                           n->pixels[i * 3 + 2] * n->pixels[i * 3 + 2]);
     ASSERT_NEAR(len, 1.0f, 1e-3f);
   }
-  ASSERT_EQ(f.stats.plannedPasses.size(), 5u);
+  ASSERT_EQ(f.stats.plannedPasses.size(), 7u);
   EXPECT_EQ(f.stats.plannedPasses[0], "gbuffer");
   EXPECT_EQ(f.stats.plannedPasses[2], "light_culling");
-  ASSERT_EQ(f.stats.passes.size(), 5u);
+  EXPECT_EQ(f.stats.plannedPasses[3], "ssao");
+  ASSERT_EQ(f.stats.passes.size(), 7u);
   EXPECT_GT(f.stats.passes[0].ms, 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 2u);  // the translucent panes, reported

@@ -31,13 +31,50 @@ std::vector<PassId> passesOf(LightingMode mode, uint32_t lights = 4) {
 TEST(FramePlan, PassOrderPerMode) {
   using P = PassId;
   EXPECT_EQ(passesOf(LightingMode::Tiled),
-            (std::vector<P>{P::GBuffer, P::DepthPyramid, P::LightCulling, P::Shading, P::Tonemap}));
+            (std::vector<P>{P::GBuffer, P::DepthPyramid, P::LightCulling, P::Ssao, P::SsaoBlur,
+                            P::Shading, P::Tonemap}));
   EXPECT_EQ(passesOf(LightingMode::Deferred),
-            (std::vector<P>{P::GBuffer, P::Shading, P::Tonemap}));
+            (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::Tonemap}));
   EXPECT_EQ(passesOf(LightingMode::Forward), (std::vector<P>{P::Forward, P::Tonemap}));
   // No point or spot light: nothing to cull, so no pyramid and no tile lists.
   EXPECT_EQ(passesOf(LightingMode::Tiled, 0),
-            (std::vector<P>{P::GBuffer, P::Shading, P::Tonemap}));
+            (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::Tonemap}));
+}
+
+TEST(FramePlan, SsaoImagesOnlyWhenSsaoRuns) {
+  Settings s;
+  s.width = 64;
+  s.height = 32;
+  FramePlan on = planFrame(opaqueOnly(), s);
+  ASSERT_NE(on.image(ImageId::AoRaw), nullptr);
+  ASSERT_NE(on.image(ImageId::Ao), nullptr);
+  EXPECT_EQ(on.image(ImageId::AoRaw)->format, VK_FORMAT_R16_SFLOAT);
+  applyPreset(s, Preset::Reference);  // no blur: no blurred image, no blur pass
+  FramePlan raw = planFrame(opaqueOnly(), s);
+  EXPECT_TRUE(raw.has(PassId::Ssao));
+  EXPECT_FALSE(raw.has(PassId::SsaoBlur));
+  EXPECT_EQ(raw.image(ImageId::Ao), nullptr);
+  s.ssao.enabled = false;
+  FramePlan off = planFrame(opaqueOnly(), s);
+  EXPECT_FALSE(off.has(PassId::Ssao));
+  EXPECT_EQ(off.image(ImageId::AoRaw), nullptr);
+  EXPECT_EQ(on.imageBytes() - off.imageBytes(), 2u * 2 * 64 * 32);
+  s.aovs = AovSet::of({Aov::Ao});
+  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);  // SSAO is off: no AO to read back
+}
+
+TEST(FramePlan, PresetsSetTheSsaoKnobs) {
+  Settings s;
+  applyPreset(s, Preset::Fast);
+  EXPECT_EQ(s.ssao.rays * s.ssao.steps, 4u);
+  applyPreset(s, Preset::Quality);
+  EXPECT_GT(s.ssao.rays, 4u);
+  applyPreset(s, Preset::Reference);
+  EXPECT_FALSE(s.ssao.noise);
+  EXPECT_FALSE(s.ssao.blur);
+  EXPECT_EQ(s.preset, Preset::Reference);
+  s.ssao.rays = 0;
+  EXPECT_THROW(validate(s), Error);
 }
 
 TEST(FramePlan, GBufferIsSixteenBytesPerPixelWithDepth) {
@@ -129,21 +166,22 @@ TEST(FramePlan, BlendDrawsAreReportedNotDroppedSilently) {
 
 TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {
   Settings s;
-  s.aovs = AovSet::of({Aov::Beauty, Aov::Ao});
+  s.aovs = AovSet::of({Aov::Beauty, Aov::Reflection});
   try {
     planFrame(opaqueOnly(), s);
     FAIL() << "expected gloam::Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'ao'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'reflection'"), std::string::npos) << e.what();
   }
   s.aovs = AovSet::all();
   FramePlan p = planFrame(opaqueOnly(), s);
   EXPECT_TRUE(p.aovs.has(Aov::Albedo));
   EXPECT_TRUE(p.aovs.has(Aov::Lights));
   EXPECT_TRUE(p.aovs.has(Aov::Emissive));
-  EXPECT_FALSE(p.aovs.has(Aov::Ao));
+  EXPECT_TRUE(p.aovs.has(Aov::Ao));
+  EXPECT_TRUE(p.aovs.has(Aov::AoRaw));
   EXPECT_FALSE(p.aovs.has(Aov::Reflection));
-  EXPECT_TRUE(hasNote(p, "AOV 'ao' omitted"));
+  EXPECT_TRUE(hasNote(p, "AOV 'reflection' omitted"));
   s.mode = LightingMode::Deferred;
   s.aovs = AovSet::of({Aov::Lights});
   EXPECT_THROW(planFrame(opaqueOnly(), s), Error);

@@ -13,7 +13,16 @@ namespace gloam {
 
 // The passes a frame may record, in pipeline order (DESIGN.md §1). Only passes that
 // exist in this version are listed; the plan never names a pass that cannot run.
-enum class PassId { GBuffer, Forward, DepthPyramid, LightCulling, Shading, Tonemap };
+enum class PassId {
+  GBuffer,
+  Forward,
+  DepthPyramid,
+  LightCulling,
+  Ssao,
+  SsaoBlur,
+  Shading,
+  Tonemap
+};
 std::string_view toString(PassId pass);  // the bench JSON key
 
 // The images a frame may need.
@@ -25,6 +34,8 @@ enum class ImageId {
   Hdr,
   PyramidClosest,
   PyramidFarthest,
+  AoRaw,
+  Ao,
   Ldr,
   Count
 };

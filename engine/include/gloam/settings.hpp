@@ -52,6 +52,20 @@ inline constexpr uint32_t kMaxImageDimension = 16384;  // lavapipe's maxImageDim
 
 inline constexpr uint64_t kMaxStorageBufferBytes = 128ull << 20;  // lavapipe's limit
 
+// Screen-space ambient occlusion (docs/ssao.md). rays/steps/noise/blur come from the preset
+// (applyPreset); radius and range are in world units.
+struct SsaoSettings {
+  bool enabled = true;
+  uint32_t rays = 4;         // 1..64 directions per pixel
+  uint32_t steps = 3;        // 1..32 marching steps per direction
+  bool noise = true;         // rotate directions per pixel with the 4x4 noise tile
+  bool blur = true;          // bilateral 4x4 blur (off: the final AO is the raw AO)
+  bool rangeCheck = true;    // test-only switch: occluders far in front are ignored
+  float radius = 0.5f;       // world units
+  float range = 0.5f;        // world units: nearer occluders than this in front are ignored
+  float bias = 0.02f;        // x radius: depth tolerance against self-occlusion
+};
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -72,7 +86,11 @@ struct Settings {
   float exposure = 1.0f;  // linear multiplier before the tonemap curve
   // Read back every tile's light list into Frame::tiles (tests, debugging).
   bool readTileLists = false;
+  SsaoSettings ssao;
 };
+
+// Sets the preset's knobs (SSAO rays, steps, noise, blur) and Settings::preset.
+void applyPreset(Settings& settings, Preset preset);
 
 // Throws gloam::Error naming the bad value (zero or absurd size, ...).
 void validate(const Settings& settings, uint32_t maxDimension = kMaxImageDimension);

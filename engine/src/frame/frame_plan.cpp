@@ -16,6 +16,8 @@ std::string_view toString(PassId p) {
     case PassId::Forward: return "forward";
     case PassId::DepthPyramid: return "depth_pyramid";
     case PassId::LightCulling: return "light_culling";
+    case PassId::Ssao: return "ssao";
+    case PassId::SsaoBlur: return "ssao_blur";
     case PassId::Shading: return "shading";
     case PassId::Tonemap: return "tonemap";
   }
@@ -31,6 +33,8 @@ std::string_view toString(ImageId i) {
     case ImageId::Hdr: return "hdr";
     case ImageId::PyramidClosest: return "pyramid_closest";
     case ImageId::PyramidFarthest: return "pyramid_farthest";
+    case ImageId::AoRaw: return "ao_raw";
+    case ImageId::Ao: return "ao";
     case ImageId::Ldr: return "ldr";
     case ImageId::Count: break;
   }
@@ -72,7 +76,9 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
   switch (a) {
     case Aov::Beauty: return {};
     case Aov::Ao:
-    case Aov::AoRaw: return "SsaoPass is not implemented yet";
+    case Aov::AoRaw:
+      if (!p.has(PassId::Ssao)) return gbuffer ? "SSAO is off" : "the forward mode has no SSAO";
+      return {};
     case Aov::Reflection: return "ReflectionPass is not implemented yet";
     case Aov::Lights:
       if (mode != LightingMode::Tiled) return "only the tiled mode culls lights per tile";
@@ -153,6 +159,21 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.notes.push_back("deferred: every pixel evaluates all " + std::to_string(f.lights) +
                            " lights");
     }
+    // SSAO: ambient visibility from depth + normals, multiplied into the ambient term.
+    if (s.ssao.enabled && s.ssao.radius > 0.0f) {
+      plan.passes.push_back(PassId::Ssao);
+      plan.images.push_back({ImageId::AoRaw, VK_FORMAT_R16_SFLOAT, w, h, 2});
+      if (s.ssao.blur) {
+        plan.passes.push_back(PassId::SsaoBlur);
+        plan.images.push_back({ImageId::Ao, VK_FORMAT_R16_SFLOAT, w, h, 2});
+      }
+      plan.notes.push_back("ssao: " + std::to_string(s.ssao.rays) + " rays x " +
+                           std::to_string(s.ssao.steps) + " steps, radius " +
+                           std::to_string(s.ssao.radius) + (s.ssao.noise ? ", 4x4 noise" : "") +
+                           (s.ssao.blur ? ", bilateral blur" : ", no blur"));
+    } else {
+      plan.notes.push_back("SSAO off: the AO input is 1");
+    }
     plan.passes.push_back(PassId::Shading);
   }
   plan.passes.push_back(PassId::Tonemap);
@@ -162,7 +183,6 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     plan.notes.push_back("no MASK materials: alpha-mask variant not built");
   else
     plan.notes.push_back(std::to_string(f.maskDraws) + " MASK draws: alpha-mask variant built");
-  plan.notes.push_back("AO input is 1: SsaoPass is not implemented yet");
   if (f.blendDraws > 0) {
     plan.skippedDraws = f.blendDraws;
     plan.notes.push_back(std::to_string(f.blendDraws) +

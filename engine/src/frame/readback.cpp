@@ -82,6 +82,14 @@ ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::
   return d;
 }
 
+ImageData scalar16f(const void* pixels, uint32_t w, uint32_t h, const std::string& layer) {
+  ImageData d = make("", w, h, {"Y"});
+  d.layer = layer;
+  const uint16_t* p = static_cast<const uint16_t*>(pixels);
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = glm::unpackHalf1x16(p[i]);
+  return d;
+}
+
 ImageData tileLights(const TileLists& t, uint32_t w, uint32_t h) {
   ImageData d = make("lights", w, h, {"Y"});
   if (t.counts.empty() || t.tileSize == 0) return d;  // nothing culled: no lights listed

@@ -15,6 +15,7 @@
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
 #include "passes/shading_pass.h"
+#include "passes/ssao_pass.h"
 #include "passes/tonemap_pass.h"
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
@@ -35,7 +36,11 @@ VkImageUsageFlags usageFor(ImageId id) {
       return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
     case ImageId::PyramidClosest:
     case ImageId::PyramidFarthest: return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
-    case ImageId::Ldr: return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    case ImageId::Ldr:
+    case ImageId::AoRaw:
+    case ImageId::Ao:
+      return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+             VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     default: return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
   }
 }
@@ -59,7 +64,8 @@ struct Renderer::Impl {
   FramePlan plan;
 
   std::array<vk::Image, size_t(ImageId::Count)> images;
-  vk::Image aoWhite;  // the AO input until SsaoPass exists: 1x1, value 1
+  vk::Image aoWhite;  // the AO input when SSAO is off: 1x1, value 1
+  vk::Image ssaoNoise;  // the 4x4 noise tile, uploaded once when SSAO first runs
   std::unique_ptr<GpuScene> scene;
   vk::Buffer cameraBuffer;
   vk::Buffer lightsBuffer;
@@ -77,6 +83,9 @@ struct Renderer::Impl {
     uint32_t tileSize = 16;
     bool tiled = false;
     LightingMode mode = LightingMode::Tiled;
+    bool ssao = false;
+    uint32_t ssaoRays = 0, ssaoSteps = 0;
+    bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -87,6 +96,7 @@ struct Renderer::Impl {
   LightCullingPass culling;
   ShadingPass shading;
   TonemapPass tonemap;
+  SsaoPass ssao;
   VkDescriptorSet gbufferSet = VK_NULL_HANDLE;
   VkDescriptorSet forwardSet = VK_NULL_HANDLE;
 
@@ -117,9 +127,42 @@ struct Renderer::Impl {
 
   vk::Image& image(ImageId id) { return images[size_t(id)]; }
 
+  void uploadNoise() {
+    const std::array<uint8_t, 64> tile = SsaoPass::noiseTile();
+    ssaoNoise = vk::Image(device, {"ssao.noise_tile", VK_FORMAT_R8G8B8A8_UNORM,
+                                   GLOAM_SSAO_NOISE_SIZE, GLOAM_SSAO_NOISE_SIZE, 1,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+    vk::Buffer staging(device, "ssao.noise_tile.staging", tile.size(),
+                       VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+    std::memcpy(staging.mapped(), tile.data(), tile.size());
+    device.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          vk::BarrierBatch b;
+          ssaoNoise.use(b, vk::Use::TransferDst);
+          b.flush(cmd);
+          VkBufferImageCopy region{};
+          region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          region.imageExtent = {GLOAM_SSAO_NOISE_SIZE, GLOAM_SSAO_NOISE_SIZE, 1};
+          vkCmdCopyBufferToImage(cmd, staging.handle(), ssaoNoise.handle(),
+                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+          ssaoNoise.use(b, vk::Use::SampledCompute);
+          b.flush(cmd);
+        },
+        "upload ssao noise tile");
+  }
+
+  // The AO the shading pass multiplies into ambient: blurred, raw, or 1.
+  vk::Image& aoInput() {
+    if (plan.has(PassId::SsaoBlur)) return image(ImageId::Ao);
+    if (plan.has(PassId::Ssao)) return image(ImageId::AoRaw);
+    return aoWhite;
+  }
+
   void buildPipelines(const SceneFeatures& features) {
+    const SsaoSettings& a = settings.ssao;
     PipelineKey key{features.maskDraws > 0, settings.hdr32, settings.tileSize, plan.tiledShading,
-                    settings.mode};
+                    settings.mode, plan.has(PassId::Ssao), a.rays, a.steps, a.noise,
+                    plan.has(PassId::SsaoBlur), a.rangeCheck};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -139,6 +182,12 @@ struct Renderer::Impl {
     if (plan.has(PassId::DepthPyramid)) pyramid = DepthPyramidPass::create(device);
     if (plan.has(PassId::LightCulling))
       culling = LightCullingPass::create(device, settings.tileSize, pool);
+    if (plan.has(PassId::Ssao)) {
+      SsaoSettings a2 = a;
+      a2.blur = plan.has(PassId::SsaoBlur);
+      ssao = SsaoPass::create(device, a2, pool);
+      if (!ssaoNoise) uploadNoise();
+    }
     tonemap = TonemapPass::create(device, pool);
     pipelineKey = key;
   }
@@ -215,7 +264,7 @@ struct Renderer::Impl {
       shading.bind(device,
                    {cameraBuffer.handle(), lightsBuffer.handle(), tiles, image(ImageId::Depth),
                     image(ImageId::GBuffer0), image(ImageId::GBuffer1), image(ImageId::GBuffer2),
-                    aoWhite},
+                    aoInput()},
                    {image(ImageId::Hdr)});
     }
     if (plan.has(PassId::Forward)) {
@@ -233,6 +282,12 @@ struct Renderer::Impl {
                    {cameraBuffer.handle(), lightsBuffer.handle(), image(ImageId::PyramidClosest),
                     image(ImageId::PyramidFarthest)},
                    {tilesBuffer.handle()});
+    if (plan.has(PassId::Ssao)) {
+      vk::Image& aoRaw = image(ImageId::AoRaw);
+      ssao.bind(device, {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1),
+                         ssaoNoise},
+                {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
+    }
     tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
   }
 
@@ -362,8 +417,29 @@ struct Renderer::Impl {
       barriers.flush(cmd);
     }
 
+    // SSAO: how much ambient light reaches each pixel, from the depth buffer alone.
+    if (plan.has(PassId::Ssao)) {
+      image(ImageId::Depth).use(barriers, vk::Use::SampledCompute);
+      image(ImageId::GBuffer1).use(barriers, vk::Use::SampledCompute);
+      image(ImageId::AoRaw).use(barriers, vk::Use::Undefined);
+      image(ImageId::AoRaw).use(barriers, vk::Use::StorageWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "ssao");
+      ssao.recordAo(cmd, w, h, settings.ssao);
+    }
+    // Blur: average the 16 direction sets of the noise tile without crossing silhouettes.
+    if (plan.has(PassId::SsaoBlur)) {
+      image(ImageId::AoRaw).use(barriers, vk::Use::SampledCompute);
+      image(ImageId::Ao).use(barriers, vk::Use::Undefined);
+      image(ImageId::Ao).use(barriers, vk::Use::StorageWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "ssao_blur");
+      ssao.recordBlur(cmd, w, h, settings.ssao);
+    }
+
     // Shading: every pixel loops over its tile's lights (or every light, untiled).
     if (plan.has(PassId::Shading)) {
+      if (&aoInput() != &aoWhite) aoInput().use(barriers, vk::Use::SampledCompute);
       for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2})
         image(id).use(barriers, vk::Use::SampledCompute);
       hdr.use(barriers, vk::Use::StorageReadWriteCompute);
@@ -449,6 +525,12 @@ struct Renderer::Impl {
       f.aovs[Aov::Emissive] =
           readback::hdr(mapped(emissiveOffset), is32, w, h, "emissive", {"R", "G", "B"});
     if (plan.aovs.has(Aov::Lights)) f.aovs[Aov::Lights] = readback::tileLights(f.tiles, w, h);
+    if (plan.aovs.has(Aov::AoRaw))
+      f.aovs[Aov::AoRaw] = readback::scalar16f(slotData(ImageId::AoRaw), w, h, "ao_raw");
+    if (plan.aovs.has(Aov::Ao)) {
+      const ImageId src = plan.has(PassId::SsaoBlur) ? ImageId::Ao : ImageId::AoRaw;
+      f.aovs[Aov::Ao] = readback::scalar16f(slotData(src), w, h, "ao");
+    }
     return f;
   }
 
@@ -489,7 +571,8 @@ Renderer::Renderer(std::shared_ptr<Context> context, const Settings& settings)
     : impl_(std::make_unique<Impl>(std::move(context), settings)) {}
 
 Renderer::~Renderer() {
-  if (impl_) vkDeviceWaitIdle(impl_->device.handle());
+  // A destructor cannot report failure; the resources are released all the same.
+  if (impl_) (void)vkDeviceWaitIdle(impl_->device.handle());
 }
 
 void Renderer::setSettings(const Settings& settings) {

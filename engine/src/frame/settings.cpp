@@ -80,6 +80,19 @@ AovSet parseAovList(std::string_view list) {
   return set;
 }
 
+void applyPreset(Settings& s, Preset p) {
+  s.preset = p;
+  SsaoSettings& a = s.ssao;
+  // Measured trade-offs in docs/ssao.md. `reference` is the best screen space can do: many
+  // rays and steps, the same directions at every pixel, no blur.
+  switch (p) {
+    case Preset::Fast: a.rays = 2, a.steps = 2, a.noise = true, a.blur = true; break;
+    case Preset::Balanced: a.rays = 4, a.steps = 3, a.noise = true, a.blur = true; break;
+    case Preset::Quality: a.rays = 8, a.steps = 3, a.noise = true, a.blur = true; break;
+    case Preset::Reference: a.rays = 64, a.steps = 16, a.noise = false, a.blur = false; break;
+  }
+}
+
 void validate(const Settings& s, uint32_t maxDimension) {
   if (s.width == 0 || s.height == 0)
     throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
@@ -87,6 +100,13 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (s.width > maxDimension || s.height > maxDimension)
     throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                 " exceeds the maximum " + std::to_string(maxDimension) + " per side");
+  const SsaoSettings& a = s.ssao;
+  if (a.rays < 1 || a.rays > 64 || a.steps < 1 || a.steps > 32)
+    throw Error("SSAO rays must be 1..64 and steps 1..32 (got " + std::to_string(a.rays) + " x " +
+                std::to_string(a.steps) + ")");
+  if (!(a.radius >= 0.0f && a.radius < 1e30f) || !(a.range >= 0.0f && a.range < 1e30f) ||
+      !(a.bias >= 0.0f && a.bias < 1.0f))
+    throw Error("SSAO radius and range must be finite and >= 0, bias in [0, 1)");
 }
 
 }  // namespace gloam

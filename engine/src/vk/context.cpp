@@ -28,18 +28,22 @@ std::string lower(std::string s) {
 
 bool hasLayer(const char* name) {
   uint32_t count = 0;
-  vkEnumerateInstanceLayerProperties(&count, nullptr);
+  vk::check(vkEnumerateInstanceLayerProperties(&count, nullptr),
+            "vkEnumerateInstanceLayerProperties");
   std::vector<VkLayerProperties> layers(count);
-  vkEnumerateInstanceLayerProperties(&count, layers.data());
+  vk::check(vkEnumerateInstanceLayerProperties(&count, layers.data()),
+            "vkEnumerateInstanceLayerProperties");
   return std::any_of(layers.begin(), layers.end(),
                      [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
 }
 
 bool hasInstanceExtension(const char* name, const char* layer = nullptr) {
   uint32_t count = 0;
-  vkEnumerateInstanceExtensionProperties(layer, &count, nullptr);
+  vk::check(vkEnumerateInstanceExtensionProperties(layer, &count, nullptr),
+            "vkEnumerateInstanceExtensionProperties", layer ? layer : "");
   std::vector<VkExtensionProperties> exts(count);
-  vkEnumerateInstanceExtensionProperties(layer, &count, exts.data());
+  vk::check(vkEnumerateInstanceExtensionProperties(layer, &count, exts.data()),
+            "vkEnumerateInstanceExtensionProperties", layer ? layer : "");
   return std::any_of(exts.begin(), exts.end(), [&](const VkExtensionProperties& e) {
     return std::strcmp(e.extensionName, name) == 0;
   });
@@ -129,9 +133,10 @@ std::shared_ptr<Context> Context::createHeadless(const ContextOptions& optionsIn
   } guard{instance};
 
   uint32_t count = 0;
-  vkEnumeratePhysicalDevices(instance, &count, nullptr);
+  vk::check(vkEnumeratePhysicalDevices(instance, &count, nullptr), "vkEnumeratePhysicalDevices");
   std::vector<VkPhysicalDevice> devices(count);
-  vkEnumeratePhysicalDevices(instance, &count, devices.data());
+  vk::check(vkEnumeratePhysicalDevices(instance, &count, devices.data()),
+            "vkEnumeratePhysicalDevices");
   if (devices.empty())
     throw Error("no Vulkan device found (for CPU rendering install mesa-vulkan-drivers)");
 

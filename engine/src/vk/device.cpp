@@ -94,7 +94,8 @@ void Device::createMessenger(const ContextOptions&) {
 }
 
 Device::~Device() {
-  if (device_) vkDeviceWaitIdle(device_);
+  // A destructor cannot report failure; a lost device is torn down all the same.
+  if (device_) (void)vkDeviceWaitIdle(device_);
   if (fence_) vkDestroyFence(device_, fence_, nullptr);
   if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
   allocator_.reset();

@@ -1,0 +1,87 @@
+#include "options.h"
+
+#include <cstdio>
+
+#include "json.h"
+
+namespace gloam::cli {
+
+Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
+                      const LightingArgs& l) {
+  Settings s;
+  s.width = w;
+  s.height = h;
+  auto p = parsePreset(preset);
+  if (!p) throw Error("unknown preset '" + preset + "' (known: fast, balanced, quality, reference)");
+  applyPreset(s, *p);
+  s.hdr32 = hdr32;
+  s.ssao.enabled = !l.noSsao;
+  if (l.aoRadius >= 0.0f) s.ssao.radius = s.ssao.range = l.aoRadius;
+  s.tileSize = l.tileSize;
+  s.tileCapacity = l.tileCapacity;
+  s.exposure = l.exposure;
+  validate(s);
+  return s;
+}
+
+LightingMode parseMode(const std::string& name) {
+  auto m = parseLightingMode(name);
+  if (!m) throw Error("unknown mode '" + name + "' (known: forward, deferred, tiled)");
+  return *m;
+}
+
+void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
+  cmd->add_option("--tile-size", l.tileSize, "light culling tile size: 8, 16 or 32");
+  cmd->add_option("--tile-capacity", l.tileCapacity, "lights per tile list (overflow is counted)");
+  cmd->add_option("--exposure", l.exposure, "linear exposure before the tonemap curve");
+  cmd->add_flag("--no-ssao", l.noSsao, "switch SSAO off (the AO input is 1)");
+  cmd->add_option("--ao-radius", l.aoRadius, "SSAO radius and range check in world units");
+}
+
+// Overflowing tile lists drop lights: never silently.
+void reportOverflow(const Frame& f) {
+  if (f.tiles.overflowTiles == 0) return;
+  std::fprintf(stderr,
+               "gloam: warning: %u tiles overflowed their %u-light lists (%u light-tile pairs "
+               "dropped, up to %u lights wanted); raise --tile-capacity\n",
+               f.tiles.overflowTiles, f.tiles.capacity, f.tiles.droppedPairs, f.tiles.maxWanted);
+}
+
+void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
+  cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard)");
+  cmd->add_option("--scene", a.scene, "glTF 2.0 file (not implemented yet)");
+  if (lights) cmd->add_option("--lights", a.lights, "coloured point lights in the demo scene");
+  cmd->add_option("--camera", a.camera, "scene camera index");
+}
+
+std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {
+  JsonWriter j;
+  j.beginObject();
+  j.value("device", ctx.deviceName()).value("driver", ctx.driverInfo());
+  j.value("width", s.width).value("height", s.height);
+  j.value("preset", toString(s.preset)).value("mode", toString(s.mode));
+  j.beginArray("passes_planned");
+  for (const std::string& p : f.stats.plannedPasses) j.value("", p);
+  j.endArray();
+  j.beginObject("passes");
+  for (const PassTiming& t : f.stats.passes) j.beginObject(t.name).value("ms", t.ms).endObject();
+  j.endObject();
+  j.value("frame_ms", f.stats.frameMs);
+  j.value("bytes_allocated", f.stats.bytesAllocated);
+  j.value("scene_bytes", f.stats.sceneBytes);
+  j.value("triangles", f.stats.triangles);
+  j.value("draws_skipped", f.stats.drawsSkipped);
+  j.beginObject("counters");
+  for (const auto& [name, v] : f.stats.counters) j.value(name, v);
+  j.endObject();
+  j.beginArray("aovs");
+  for (const auto& [aov, img] : f.aovs) j.value("", toString(aov));
+  j.endArray();
+  j.beginArray("notes");
+  for (const std::string& n : f.stats.notes) j.value("", n);
+  j.endArray();
+  j.endObject();
+  return j.str();
+}
+
+}  // namespace gloam::cli

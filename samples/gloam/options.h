@@ -1,0 +1,27 @@
+#pragma once
+// Options shared by the gloam subcommands.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "common.h"
+
+namespace gloam::cli {
+
+struct LightingArgs {
+  uint32_t tileSize = 16;
+  uint32_t tileCapacity = 256;
+  float exposure = 1.0f;
+  bool noSsao = false;
+  float aoRadius = -1.0f;  // < 0: the default
+};
+
+Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
+                      const LightingArgs& l);
+LightingMode parseMode(const std::string& name);
+void addLightingOptions(CLI::App* cmd, LightingArgs& l);
+void reportOverflow(const Frame& f);
+void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights);
+std::string statsJson(const Context& ctx, const Settings& s, const Frame& f);
+
+}  // namespace gloam::cli

@@ -1,0 +1,94 @@
+#version 460
+// SsaoPass: ambient occlusion from the depth buffer. Per pixel, kRays cosine-distributed
+// directions in the hemisphere around the G-buffer normal, each marched in kSteps steps out
+// to `radius` (world units) from a per-pixel start offset. A ray is occluded when a step
+// lands behind the depth buffer's surface and that surface point rises above P's tangent
+// plane (so a plane never occludes itself, however steep its depth gradient). The 4x4 noise tile rotates the direction set and
+// shifts the start offset per pixel, so 16 neighbouring pixels sample 16 different sets
+// (SsaoBlurPass then averages them). Range check: a surface much nearer the camera than the
+// pixel (more than `range` world units) is not an occluder, so a floating foreground object
+// does not darken the background. Border check: a ray that leaves the screen is ignored
+// (counted as open), so AO fades out at the edges instead of darkening them.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+#include "shared/depth.h"
+#include "shared/gpu_types.h"
+#include "shared/octahedral.h"
+
+layout(constant_id = 0) const uint kRays = 4;
+layout(constant_id = 1) const uint kSteps = 3;
+layout(constant_id = 2) const bool kNoise = true;
+layout(constant_id = 3) const bool kRangeCheck = true;
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(set = 0, binding = 1) uniform texture2D depthImage;
+layout(set = 0, binding = 2) uniform texture2D gbuffer1;
+layout(set = 0, binding = 3) uniform texture2D noiseTile;
+layout(set = 0, binding = 4, r16f) uniform writeonly image2D aoRaw;
+layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };
+
+const float kGoldenAngle = 2.39996323;
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+  float d = texelFetch(depthImage, p, 0).r;
+  if (!(d > 0.0) || !(pc.params.x > 0.0)) {
+    imageStore(aoRaw, p, vec4(1.0));  // sky, or a zero radius: nothing occludes
+    return;
+  }
+  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
+  vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+  vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
+  vec3 P = w.xyz / w.w;
+  vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  float tPixel = linearizeReversedZ(d, zNear, zFar);
+
+  // Orthonormal basis around N (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+  float sgn = N.z >= 0.0 ? 1.0 : -1.0;
+  float a = -1.0 / (sgn + N.z);
+  float b = N.x * N.y * a;
+  vec3 T = vec3(1.0 + sgn * N.x * N.x * a, sgn * b, -sgn * N.x);
+  vec3 B = vec3(b, sgn + N.y * N.y * a, -N.y);
+
+  vec2 noise = kNoise ? texelFetch(noiseTile, p & (GLOAM_SSAO_NOISE_SIZE - 1), 0).rg
+                      : vec2(0.0, 0.5);
+  float rotation = noise.x * 6.28318531;
+  float radius = pc.params.x, range = pc.params.y;
+  // Height above the tangent plane below which a surface is P's own (float noise, normal
+  // quantization): a fraction of the radius plus a relative term for depth precision.
+  float bias = pc.params.z * radius + 1e-4 * tPixel;
+  uint occluded = 0u;
+  for (uint k = 0u; k < kRays; ++k) {
+    // Cosine-weighted: a uniform disc point lifted onto the hemisphere (Malley's method).
+    float u = (float(k) + 0.5) / float(kRays);
+    float phi = float(k) * kGoldenAngle + rotation;
+    float r = sqrt(u);
+    vec3 dir = T * (r * cos(phi)) + B * (r * sin(phi)) + N * sqrt(max(1.0 - u, 0.0));
+    for (uint s = 0u; s < kSteps; ++s) {
+      float dist = radius * (float(s) + noise.y) / float(kSteps);
+      vec4 clip = camera.viewProj * vec4(P + dir * dist, 1.0);
+      if (!(clip.w > zNear)) break;  // behind the camera: off screen
+      vec2 q = clip.xy / clip.w;
+      if (any(greaterThan(abs(q), vec2(1.0)))) break;  // border check: ignore the ray
+      ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(pc.extent.xy)), ivec2(pc.extent.xy) - 1);
+      float ds = texelFetch(depthImage, pix, 0).r;
+      if (!(ds > 0.0)) continue;  // sky at that pixel: open
+      float tScene = linearizeReversedZ(ds, zNear, zFar);
+      float tSample = clip.w;  // view distance of the sample (clip.w = -z_view)
+      // The surface seen at that pixel, rebuilt at the pixel's centre.
+      vec2 qc = (vec2(pix) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+      vec4 ws = camera.invViewProj * vec4(qc, ds, 1.0);
+      float height = dot(ws.xyz / ws.w - P, N);
+      if (tScene < tSample && height > bias) {
+        // Range check: an occluder far in front of the pixel is another object.
+        if (kRangeCheck && tPixel - tScene > range) continue;
+        occluded += 1u;
+        break;
+      }
+    }
+  }
+  float ao = 1.0 - float(occluded) / float(kRays);
+  imageStore(aoRaw, p, vec4(ao));
+}

@@ -1,13 +1,17 @@
 #version 460
 // SsaoBlurPass: a bilateral box over exactly one 4x4 noise period (offsets -2..+1), so the
 // 16 direction sets average out, weighted by depth and normal similarity so AO does not
-// bleed across silhouettes or between surfaces.
+// bleed across silhouettes or between surfaces. Each 8x8 workgroup first decodes the
+// 11x11 texels its taps touch (depth, normal, raw AO) into shared memory once, instead of
+// 16 times per pixel: decoding dominated the blur's cost.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
 
+// Normal weights cost a decode per texel; the fast preset blurs on depth alone.
+layout(constant_id = 0) const bool kNormalWeights = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 layout(set = 0, binding = 1) uniform texture2D depthImage;
@@ -16,37 +20,56 @@ layout(set = 0, binding = 3) uniform texture2D aoRaw;
 layout(set = 0, binding = 4, r16f) uniform writeonly image2D aoOut;
 layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };
 
+const int kApron = 11;  // 8 + 3: taps reach 2 texels left/up and 1 right/down
+shared float sDepth[kApron * kApron];  // linear depth, 0 for sky
+shared vec3 sNormal[kApron * kApron];
+shared float sAo[kApron * kApron];
+
 void main() {
+  ivec2 origin = ivec2(gl_WorkGroupID.xy) * 8 - 2;
+  ivec2 hi = ivec2(pc.extent.xy) - 1;
+  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
+  for (uint i = gl_LocalInvocationIndex; i < uint(kApron * kApron); i += 64u) {
+    ivec2 q = clamp(origin + ivec2(int(i) % kApron, int(i) / kApron), ivec2(0), hi);
+    float d = texelFetch(depthImage, q, 0).r;
+    bool covered = d > 0.0;  // false for sky and NaN
+    sDepth[i] = covered ? linearizeReversedZ(d, zNear, zFar) : 0.0;
+    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, q, 0).rg) : vec3(0.0);
+    float ao = texelFetch(aoRaw, q, 0).r;
+    sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
+  }
+  barrier();
+
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
-  float d = texelFetch(depthImage, p, 0).r;
-  if (!(d > 0.0)) {
+  ivec2 local = ivec2(gl_LocalInvocationID.xy) + 2;
+  int c = local.y * kApron + local.x;
+  float tc = sDepth[c];
+  if (!(tc > 0.0)) {
     imageStore(aoOut, p, vec4(1.0));
     return;
   }
-  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
-  float tc = linearizeReversedZ(d, zNear, zFar);
-  vec3 nc = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  vec3 nc = sNormal[c];
   float sum = 0.0, weight = 0.0;
-  ivec2 hi = ivec2(pc.extent.xy) - 1;
   for (int dy = -2; dy <= 1; ++dy) {
     for (int dx = -2; dx <= 1; ++dx) {
-      ivec2 q = clamp(p + ivec2(dx, dy), ivec2(0), hi);
-      float dq = texelFetch(depthImage, q, 0).r;
-      if (!(dq > 0.0)) continue;
-      float tq = linearizeReversedZ(dq, zNear, zFar);
-      vec3 nq = octDecode(texelFetch(gbuffer1, q, 0).rg);
+      int i = (local.y + dy) * kApron + local.x + dx;
+      float tq = sDepth[i];
+      float ao = sAo[i];
+      if (!(tq > 0.0) || ao < 0.0) continue;
       // Depth: linear falloff to 0 at a 5 % relative depth difference. Normal: cos^8.
       float wd = max(1.0 - abs(tq - tc) / (0.05 * tc), 0.0);
-      float c = max(dot(nq, nc), 0.0);
-      float c2 = c * c, c4 = c2 * c2;
-      float wq = wd * c4 * c4;
-      float ao = texelFetch(aoRaw, q, 0).r;
-      if (isnan(ao)) continue;  // keep a bad texel local
+      float wq = wd;
+      if (kNormalWeights) {
+        float cs = max(dot(sNormal[i], nc), 0.0);
+        float c2 = cs * cs, c4 = c2 * c2;
+        wq *= c4 * c4;
+      }
       sum += ao * wq;
       weight += wq;
     }
   }
-  float ao = weight > 0.0 ? sum / weight : texelFetch(aoRaw, p, 0).r;
-  imageStore(aoOut, p, vec4(clamp(ao, 0.0, 1.0)));
+  float own = sAo[c];
+  float result = weight > 0.0 ? sum / weight : (own >= 0.0 ? own : 1.0);
+  imageStore(aoOut, p, vec4(clamp(result, 0.0, 1.0)));
 }

@@ -60,6 +60,7 @@ struct SsaoSettings {
   uint32_t steps = 3;        // 1..32 marching steps per direction
   bool noise = true;         // rotate directions per pixel with the 4x4 noise tile
   bool blur = true;          // bilateral 4x4 blur (off: the final AO is the raw AO)
+  bool blurNormals = true;   // the blur also weighs normal similarity (not just depth)
   bool rangeCheck = true;    // test-only switch: occluders far in front are ignored
   float radius = 0.5f;       // world units
   float range = 0.5f;        // world units: nearer occluders than this in front are ignored

@@ -85,7 +85,7 @@ struct Renderer::Impl {
     LightingMode mode = LightingMode::Tiled;
     bool ssao = false;
     uint32_t ssaoRays = 0, ssaoSteps = 0;
-    bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false;
+    bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false, ssaoBlurNormals = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -162,7 +162,7 @@ struct Renderer::Impl {
     const SsaoSettings& a = settings.ssao;
     PipelineKey key{features.maskDraws > 0, settings.hdr32, settings.tileSize, plan.tiledShading,
                     settings.mode, plan.has(PassId::Ssao), a.rays, a.steps, a.noise,
-                    plan.has(PassId::SsaoBlur), a.rangeCheck};
+                    plan.has(PassId::SsaoBlur), a.rangeCheck, a.blurNormals};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);

@@ -86,10 +86,10 @@ void applyPreset(Settings& s, Preset p) {
   // Measured trade-offs in docs/ssao.md. `reference` is the best screen space can do: many
   // rays and steps, the same directions at every pixel, no blur.
   switch (p) {
-    case Preset::Fast: a.rays = 2, a.steps = 2, a.noise = true, a.blur = true; break;
-    case Preset::Balanced: a.rays = 4, a.steps = 3, a.noise = true, a.blur = true; break;
-    case Preset::Quality: a.rays = 8, a.steps = 3, a.noise = true, a.blur = true; break;
-    case Preset::Reference: a.rays = 64, a.steps = 16, a.noise = false, a.blur = false; break;
+    case Preset::Fast: a.rays = 2, a.steps = 2, a.noise = a.blur = true, a.blurNormals = false; break;
+    case Preset::Balanced: a.rays = 4, a.steps = 3, a.noise = a.blur = a.blurNormals = true; break;
+    case Preset::Quality: a.rays = 8, a.steps = 3, a.noise = a.blur = a.blurNormals = true; break;
+    case Preset::Reference: a.rays = 64, a.steps = 16, a.noise = a.blur = false; break;
   }
 }
 

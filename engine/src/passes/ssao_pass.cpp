@@ -40,7 +40,7 @@ SsaoPass SsaoPass::create(vk::Device& device, const SsaoSettings& s, vk::Descrip
   if (s.blur) {
     desc.name = "ssao_blur";
     desc.shader = spv::ssao_blur_comp;
-    desc.spec = {};
+    desc.spec = {{0, s.blurNormals ? 1u : 0u}};
     pass.blur = vk::Program(device, desc);
     pass.blurSet = pool.allocate(pass.blur.setLayout(0), "ssao_blur.set");
   }

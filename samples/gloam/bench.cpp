@@ -51,7 +51,8 @@ int runBench(const BenchArgs& a) {
   std::vector<Preset> presets;
   for (const std::string& p : a.presets.empty() ? std::vector<std::string>{a.preset} : a.presets) {
     auto parsed = parsePreset(p);
-    if (!parsed) throw Error("unknown preset '" + p + "' (known: fast, balanced, quality, reference)");
+    if (!parsed)
+      throw Error("unknown preset '" + p + "' (known: fast, balanced, quality, reference)");
     presets.push_back(*parsed);
   }
   std::vector<LightingMode> modes;
@@ -85,92 +86,93 @@ int runBench(const BenchArgs& a) {
       unlit.lights.clear();
       depthFrame = Renderer(ctx, ds).render(unlit, camera);
       if (base.ssao.enabled && base.mode != LightingMode::Forward)
-        aoReference = reference::AoReference(scene).aoImage(
-            camera, *depthFrame.find(Aov::Depth), *depthFrame.find(Aov::Normal),
-            base.ssao.radius, a.referenceRays);
+        aoReference = reference::AoReference(scene).aoImage(camera, *depthFrame.find(Aov::Depth),
+                                                            *depthFrame.find(Aov::Normal),
+                                                            base.ssao.radius, a.referenceRays);
     }
     for (Preset preset : presets)
-    for (LightingMode mode : modes) {
-      Settings settings = base;
-      applyPreset(settings, preset);
-      settings.mode = mode;
-      const bool aoError = a.reference && !aoReference.pixels.empty() &&
-                           mode != LightingMode::Forward && settings.ssao.enabled;
-      if (aoError) settings.aovs = AovSet::of({Aov::Ao});
-      Renderer renderer(ctx, settings);
-      renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
-      std::vector<double> frameMs;
-      std::map<std::string, std::vector<double>> passMs;
-      Frame last;
-      for (uint32_t r = 0; r < a.repeats; ++r) {
-        last = renderer.render(scene, camera);
-        frameMs.push_back(last.stats.frameMs);
-        for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
-      }
-      reportOverflow(last);
-      Summary fsum = summarize(frameMs);
-      j.beginObject();
-      j.value("scene", scene.name).value("width", a.width).value("height", a.height);
-      j.value("mode", toString(mode)).value("preset", toString(settings.preset));
-      j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
-                                                  std::to_string(settings.ssao.steps)
-                                            : std::string("off"));
-      j.value("lights", lights).value("repeats", a.repeats);
-      j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
-      j.value("max", fsum.max).endObject();
-      j.beginObject("passes");
-      std::string table;
-      for (const PassTiming& t : last.stats.passes) {
-        Summary ps = summarize(passMs[t.name]);
-        j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
-        j.value("max_ms", ps.max).endObject();
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
-        table += buf;
-      }
-      j.endObject();
-      j.beginObject("counters");
-      j.value("bytes_allocated", last.stats.bytesAllocated);
-      j.value("scene_bytes", last.stats.sceneBytes);
-      j.value("triangles", last.stats.triangles);
-      for (const char* key : {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
-        auto it = last.stats.counters.find(key);
-        j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
-      }
-      j.endObject();
-      if (a.reference) {
-        const double rmse = mode == LightingMode::Forward
-                                ? 0.0
-                                : relativeRmse(last.beauty, forwardFrame.beauty,
-                                               *depthFrame.find(Aov::Depth));
-        j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
-        table += buf;
-        if (aoError) {
-          const reference::AoError e =
-              reference::aoError(*last.find(Aov::Ao), aoReference, *depthFrame.find(Aov::Depth));
-          j.value("ao_mae", e.mae).value("ao_rmse", e.rmse);
-          j.value("ao_mae_halo", e.haloMae).value("ao_mae_border", e.borderMae);
-          std::snprintf(buf, sizeof buf, "  ao_mae %.4f ao_rmse %.4f halo %.4f border %.4f",
-                        e.mae, e.rmse, e.haloMae, e.borderMae);
+      for (LightingMode mode : modes) {
+        Settings settings = base;
+        applyPreset(settings, preset);
+        settings.mode = mode;
+        const bool aoError = a.reference && !aoReference.pixels.empty() &&
+                             mode != LightingMode::Forward && settings.ssao.enabled;
+        if (aoError) settings.aovs = AovSet::of({Aov::Ao});
+        Renderer renderer(ctx, settings);
+        renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
+        std::vector<double> frameMs;
+        std::map<std::string, std::vector<double>> passMs;
+        Frame last;
+        for (uint32_t r = 0; r < a.repeats; ++r) {
+          last = renderer.render(scene, camera);
+          frameMs.push_back(last.stats.frameMs);
+          for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
+        }
+        reportOverflow(last);
+        Summary fsum = summarize(frameMs);
+        j.beginObject();
+        j.value("scene", scene.name).value("width", a.width).value("height", a.height);
+        j.value("mode", toString(mode)).value("preset", toString(settings.preset));
+        j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
+                                                    std::to_string(settings.ssao.steps)
+                                              : std::string("off"));
+        j.value("lights", lights).value("repeats", a.repeats);
+        j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
+        j.value("max", fsum.max).endObject();
+        j.beginObject("passes");
+        std::string table;
+        for (const PassTiming& t : last.stats.passes) {
+          Summary ps = summarize(passMs[t.name]);
+          j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
+          j.value("max_ms", ps.max).endObject();
+          char buf[96];
+          std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
           table += buf;
         }
         j.endObject();
+        j.beginObject("counters");
+        j.value("bytes_allocated", last.stats.bytesAllocated);
+        j.value("scene_bytes", last.stats.sceneBytes);
+        j.value("triangles", last.stats.triangles);
+        for (const char* key : {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
+          auto it = last.stats.counters.find(key);
+          j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
+        }
+        j.endObject();
+        if (a.reference) {
+          const double rmse =
+              mode == LightingMode::Forward
+                  ? 0.0
+                  : relativeRmse(last.beauty, forwardFrame.beauty, *depthFrame.find(Aov::Depth));
+          j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
+          table += buf;
+          if (aoError) {
+            const reference::AoError e =
+                reference::aoError(*last.find(Aov::Ao), aoReference, *depthFrame.find(Aov::Depth));
+            j.value("ao_mae", e.mae).value("ao_rmse", e.rmse);
+            j.value("ao_mae_halo", e.haloMae).value("ao_mae_border", e.borderMae);
+            std::snprintf(buf, sizeof buf, "  ao_mae %.4f ao_rmse %.4f halo %.4f border %.4f",
+                          e.mae, e.rmse, e.haloMae, e.borderMae);
+            table += buf;
+          }
+          j.endObject();
+        }
+        j.endObject();
+        std::printf("%-10s %-9s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
+                    std::string(toString(preset)).c_str(), std::string(toString(mode)).c_str(),
+                    lights, fsum.median, table.c_str());
+        std::fflush(stdout);
       }
-      j.endObject();
-      std::printf("%-10s %-9s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
-                  std::string(toString(preset)).c_str(), std::string(toString(mode)).c_str(),
-                  lights, fsum.median, table.c_str());
-      std::fflush(stdout);
-    }
   }
   j.endArray();
   j.endObject();
   if (!a.json.empty()) writeText(a.json, j.str());
-  std::printf("(%ux%u, GPU ms from timestamps, medians of %u repeats after one warm-up frame; "
-              "%s)\n",
-              a.width, a.height, a.repeats, ctx->deviceName().c_str());
+  std::printf(
+      "(%ux%u, GPU ms from timestamps, medians of %u repeats after one warm-up frame; "
+      "%s)\n",
+      a.width, a.height, a.repeats, ctx->deviceName().c_str());
   return validationExitCode(*ctx);
 }
 

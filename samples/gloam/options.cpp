@@ -12,7 +12,8 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.width = w;
   s.height = h;
   auto p = parsePreset(preset);
-  if (!p) throw Error("unknown preset '" + preset + "' (known: fast, balanced, quality, reference)");
+  if (!p)
+    throw Error("unknown preset '" + preset + "' (known: fast, balanced, quality, reference)");
   applyPreset(s, *p);
   s.hdr32 = hdr32;
   s.ssao.enabled = !l.noSsao;

@@ -2,8 +2,8 @@
 // with Context::borrow, renders one frame of the demo scene, and checks the result.
 // Gloam must not destroy the borrowed handles: this program destroys them itself at the end
 // (with validation on, a double destroy would be reported).
-#include <gloam/gloam.hpp>
 #include <vulkan/vulkan.h>
+#include <gloam/gloam.hpp>
 
 #include <cmath>
 #include <cstdio>

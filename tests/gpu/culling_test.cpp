@@ -105,11 +105,12 @@ CullResult checkCulling(const std::shared_ptr<Context>& ctx, uint32_t lightCount
     for (uint32_t i = 0; i < t.counts[tile]; ++i)
       r.falsePositives += !reachedPerTile[tile].count(t.indices[tile * t.capacity + i]);
   }
-  std::printf("culling %6u lights %ux%u tile %2u: %zu reaching light-pixel pairs, %zu false "
-              "negatives, %zu of %zu listed light-tile pairs reach no pixel (%.1f%% false "
-              "positives)\n",
-              lightCount, w, h, tileSize, r.reachingPairs, r.falseNegatives, r.falsePositives,
-              r.listed, r.listed ? 100.0 * double(r.falsePositives) / double(r.listed) : 0.0);
+  std::printf(
+      "culling %6u lights %ux%u tile %2u: %zu reaching light-pixel pairs, %zu false "
+      "negatives, %zu of %zu listed light-tile pairs reach no pixel (%.1f%% false "
+      "positives)\n",
+      lightCount, w, h, tileSize, r.reachingPairs, r.falseNegatives, r.falsePositives, r.listed,
+      r.listed ? 100.0 * double(r.falsePositives) / double(r.listed) : 0.0);
   return r;
 }
 
@@ -125,7 +126,8 @@ TEST_F(GpuTest, CullingHasNoFalseNegatives) {
   // capacity and the brute force cheap.
   CullResult big = checkCulling(ctx, 65536, 64, 36, 0.02f, 0.2f, 8, 16384);
   EXPECT_EQ(big.falseNegatives, 0u);
-  for (uint32_t tile : {8u, 32u}) EXPECT_EQ(checkCulling(ctx, 256, 96, 54, 0.2f, 6.0f, tile).falseNegatives, 0u);
+  for (uint32_t tile : {8u, 32u})
+    EXPECT_EQ(checkCulling(ctx, 256, 96, 54, 0.2f, 6.0f, tile).falseNegatives, 0u);
 }
 
 TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
@@ -172,6 +174,8 @@ TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
     ++checked;
   }
   EXPECT_EQ(checked, 400);
-  std::printf("tiled shading vs double-precision reference: %d pixels, worst relative error "
-              "%.3g\n", checked, worst);
+  std::printf(
+      "tiled shading vs double-precision reference: %d pixels, worst relative error "
+      "%.3g\n",
+      checked, worst);
 }

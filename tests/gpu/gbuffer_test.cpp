@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "frame/readback.h"
-#include "shared/brdf.h"
 #include "gpu_fixture.h"
+#include "shared/brdf.h"
 
 using namespace gloam;
 using gloam::test::GpuTest;
@@ -133,7 +133,7 @@ TEST_F(GpuTest, ImageIsUprightAndTiltedDepthIsLinear) {
   int checked = 0;
   for (uint32_t y = kH / 2 + 2; y < kH; y += 3) {
     const double ndcY = (y + 0.5) / kH * 2.0 - 1.0;  // image y down = view y negative
-    const double slope = ndcY / f0;                   // -y_view / t along the ray
+    const double slope = ndcY / f0;                  // -y_view / t along the ray
     const double t = 1.0 / slope;
     if (t > 40.0) continue;
     EXPECT_NEAR(d->at(kW / 2, y, 0), t, t * 2e-4) << "row " << y;
@@ -213,16 +213,16 @@ TEST_F(GpuTest, ShadedQuadMatchesTheSharedBrdf) {
                     float(-((cy + 0.5) / kH * 2 - 1) / f0 * 5.0), -5.0f);
   const glm::vec3 v = glm::normalize(-p);
   glm::vec3 expected = glm::vec3(2.0f, 0.0f, 0.5f);  // emissive
-  expected += shared::ambientEvaluate(n, base, metal->at(cx, cy, 0),
-                                      glm::vec3(st.ambientSky[0], st.ambientSky[1], st.ambientSky[2]),
-                                      glm::vec3(st.ambientGround[0], st.ambientGround[1],
-                                                st.ambientGround[2]),
-                                      1.0f);
-  expected += shared::lightEvaluate(p, n, v, base, metal->at(cx, cy, 0), rough->at(cx, cy, 0),
-                                    glm::vec3(0), sun.direction, 2.0f,
-                                    sun.color * sun.intensity, 0.0f, 0.0f, 0.0f);
+  expected += shared::ambientEvaluate(
+      n, base, metal->at(cx, cy, 0),
+      glm::vec3(st.ambientSky[0], st.ambientSky[1], st.ambientSky[2]),
+      glm::vec3(st.ambientGround[0], st.ambientGround[1], st.ambientGround[2]), 1.0f);
+  expected +=
+      shared::lightEvaluate(p, n, v, base, metal->at(cx, cy, 0), rough->at(cx, cy, 0), glm::vec3(0),
+                            sun.direction, 2.0f, sun.color * sun.intensity, 0.0f, 0.0f, 0.0f);
   for (int c = 0; c < 3; ++c)
-    EXPECT_NEAR(f.beauty.at(cx, cy, c), expected[c], expected[c] * 2e-3f + 1e-4f) << "channel " << c;
+    EXPECT_NEAR(f.beauty.at(cx, cy, c), expected[c], expected[c] * 2e-3f + 1e-4f)
+        << "channel " << c;
   // Sky pixels get the ambient's sky colour, nothing else.
   EXPECT_NEAR(f.beauty.at(0, 0, 2), st.ambientSky[2], 1e-3f);
   // The display image is the ACES-fitted, sRGB-encoded beauty.

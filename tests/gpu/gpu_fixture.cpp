@@ -19,9 +19,13 @@ void GpuTest::SetUpTestSuite() {
   ctx = Context::createHeadless(o);
 }
 
-void GpuTest::TearDownTestSuite() { ctx.reset(); }
+void GpuTest::TearDownTestSuite() {
+  ctx.reset();
+}
 
-void GpuTest::SetUp() { messagesBefore_ = ctx->validationMessageCount(); }
+void GpuTest::SetUp() {
+  messagesBefore_ = ctx->validationMessageCount();
+}
 
 void GpuTest::TearDown() {
   const uint32_t n = ctx->validationMessageCount() - messagesBefore_;

@@ -44,7 +44,8 @@ size_t nonFinite(const ImageData& img) {
 
 void expectAllFinite(const Frame& f, const std::string& what) {
   EXPECT_EQ(nonFinite(f.beauty), 0u) << what << ": beauty";
-  for (const auto& [aov, img] : f.aovs) EXPECT_EQ(nonFinite(img), 0u) << what << ": " << toString(aov);
+  for (const auto& [aov, img] : f.aovs)
+    EXPECT_EQ(nonFinite(img), 0u) << what << ": " << toString(aov);
   for (float v : f.beauty.pixels) {
     ASSERT_GE(v, 0.0f) << what;
     ASSERT_LE(v, 65504.0f) << what;  // fp16 max: nothing overflows to Inf
@@ -65,15 +66,18 @@ TEST_F(GpuTest, ForwardDeferredAndTiledRenderTheSameImage) {
   Scene scene = Scene::demo("courtyard", o);
   const Camera cam = scene.cameras.at(0);
   Frame fwd = renderMode(ctx, scene, cam, LightingMode::Forward, 160, 90);
-  Frame def = renderMode(ctx, scene, cam, LightingMode::Deferred, 160, 90, AovSet::of({Aov::Depth}));
+  Frame def =
+      renderMode(ctx, scene, cam, LightingMode::Deferred, 160, 90, AovSet::of({Aov::Depth}));
   Frame til = renderMode(ctx, scene, cam, LightingMode::Tiled, 160, 90);
   ASSERT_EQ(til.tiles.overflowTiles, 0u);
   const ImageData& depth = *def.find(Aov::Depth);
   const double defVsFwd = relativeRmse(def.beauty, fwd.beauty, depth);
   const double tilVsFwd = relativeRmse(til.beauty, fwd.beauty, depth);
   const double tilVsDef = relativeRmse(til.beauty, def.beauty, depth);
-  std::printf("relative RMSE: deferred vs forward %.3g, tiled vs forward %.3g, tiled vs "
-              "deferred %.3g\n", defVsFwd, tilVsFwd, tilVsDef);
+  std::printf(
+      "relative RMSE: deferred vs forward %.3g, tiled vs forward %.3g, tiled vs "
+      "deferred %.3g\n",
+      defVsFwd, tilVsFwd, tilVsDef);
   // Tiled and deferred read the same G-buffer and differ only in which lights a pixel
   // visits: culling drops only lights that contribute exactly 0, so the images agree to
   // fp16 rounding of the summation order.

@@ -57,12 +57,13 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
                                     VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
   const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
   const uint32_t ph = std::bit_ceil(DepthPyramidPass::levelSize(h, 0));
-  const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
-                                  VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const VkImageUsageFlags usage =
+      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   vk::Image closest(device, {"test.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
-  vk::Image farthest(device, {"test.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
-  vk::Buffer upload(device, "test.depth_upload", depth.size() * 4,
-                    VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  vk::Image farthest(device,
+                     {"test.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
+  vk::Buffer upload(device, "test.depth_upload", depth.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    true);
   std::memcpy(upload.mapped(), depth.data(), depth.size() * 4);
   size_t readBytes = 0;
   std::vector<size_t> offsets;
@@ -70,8 +71,8 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
     offsets.push_back(readBytes);
     readBytes += size_t(lw) * lh * 4 * 2;
   }
-  vk::Buffer readback(device, "test.pyramid_readback", readBytes,
-                      VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  vk::Buffer readback(device, "test.pyramid_readback", readBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      true);
 
   DepthPyramidPass pass = DepthPyramidPass::create(device);
   pass.bindImages(device, {depthImage}, {closest, farthest});
@@ -101,9 +102,8 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
           vkCmdCopyImageToBuffer(cmd, farthest.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                  readback.handle(), 1, &r);
         }
-        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                    VK_ACCESS_2_HOST_READ_BIT);
+        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
         b.flush(cmd);
       },
       "pyramid test");
@@ -122,8 +122,8 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
 }  // namespace
 
 TEST_F(GpuTest, DepthPyramidMatchesCpuReductionAtOddAndTinySizes) {
-  for (auto [w, h] : {std::pair{1u, 1u}, {2u, 2u}, {7u, 5u}, {17u, 9u}, {320u, 180u},
-                      {1921u, 1079u}})
+  for (auto [w, h] :
+       {std::pair{1u, 1u}, {2u, 2u}, {7u, 5u}, {17u, 9u}, {320u, 180u}, {1921u, 1079u}})
     checkSize(ctx->device(), w, h);
 }
 

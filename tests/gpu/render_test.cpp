@@ -26,8 +26,8 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
   Renderer r(ctx, st);
   Frame f = r.render(scene, scene.cameras.at(0));
   expectFinite(f.beauty, "beauty");
-  for (Aov a : {Aov::Albedo, Aov::Normal, Aov::Depth, Aov::Roughness, Aov::Metallic,
-                Aov::Emissive}) {
+  for (Aov a :
+       {Aov::Albedo, Aov::Normal, Aov::Depth, Aov::Roughness, Aov::Metallic, Aov::Emissive}) {
     const ImageData* img = f.find(a);
     ASSERT_NE(img, nullptr) << toString(a);
     expectFinite(*img, std::string(toString(a)));

@@ -101,9 +101,8 @@ std::vector<float> runSsao(vk::Device& device, const std::vector<float>& depth) 
         r.bufferOffset = n * 2;
         vkCmdCopyImageToBuffer(cmd, ao.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                readback.handle(), 1, &r);
-        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                    VK_ACCESS_2_HOST_READ_BIT);
+        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
         b.flush(cmd);
       },
       "ssao nan test");
@@ -128,8 +127,8 @@ TEST_F(GpuTest, NanDepthTexelStaysLocalThroughSsaoAndBlur) {
   const size_t n = size_t(kW) * kH;
   size_t changedFar = 0;
   for (size_t i = 0; i < 2 * n; ++i) {
-    ASSERT_TRUE(std::isfinite(dirty[i])) << "NaN escaped at " << (i % n) << " (image " << i / n
-                                         << ")";
+    ASSERT_TRUE(std::isfinite(dirty[i]))
+        << "NaN escaped at " << (i % n) << " (image " << i / n << ")";
     const int x = int(i % n % kW), y = int(i % n / kW);
     const bool far = std::abs(x - int(nx)) > 12 || std::abs(y - int(ny)) > 12;
     if (far && dirty[i] != clean[i]) ++changedFar;

@@ -125,8 +125,10 @@ TEST_F(GpuTest, SsaoCornerIsDarkerAtTheCreaseAndNearTheRayTracedReference) {
       ++count;
     }
   err /= double(count);
-  std::printf("corner: AO near crease %.3f (ray-traced %.3f), far %.3f; quality MAE vs "
-              "ray-traced %.4f\n", nearCrease, refNear, farFromIt, err);
+  std::printf(
+      "corner: AO near crease %.3f (ray-traced %.3f), far %.3f; quality MAE vs "
+      "ray-traced %.4f\n",
+      nearCrease, refNear, farFromIt, err);
   EXPECT_LT(err, 0.05);
 }
 

@@ -78,7 +78,8 @@ double documentedMaxErrorDeg() {
 
 TEST(Octahedral, RoundTripWithoutQuantizationIsExact) {
   double worst = 0.0;
-  for (glm::vec3 d : testDirections()) worst = std::max(worst, angleDeg(d, octDecode(octEncode(d))));
+  for (glm::vec3 d : testDirections())
+    worst = std::max(worst, angleDeg(d, octDecode(octEncode(d))));
   EXPECT_LT(worst, 1e-4) << "float round trip error " << worst << " deg";
 }
 

@@ -49,7 +49,8 @@ TEST(DemoScene, LightCountAndSeedAreHonoured) {
   o.seed = 2;
   Scene t = Scene::demo("courtyard", o);
   bool differs = false;
-  for (size_t i = 0; i < s.lights.size(); ++i) differs |= s.lights[i].position != t.lights[i].position;
+  for (size_t i = 0; i < s.lights.size(); ++i)
+    differs |= s.lights[i].position != t.lights[i].position;
   EXPECT_TRUE(differs);
   o.lights = 0;
   EXPECT_NO_THROW(Scene::demo("courtyard", o));

@@ -38,8 +38,8 @@ struct Stats {
   uint64_t bytesAllocated = 0;             // device memory held for this frame's images
   uint64_t sceneBytes = 0;                 // device memory held for the scene
   uint64_t triangles = 0;
-  uint32_t drawsSkipped = 0;               // draws no planned pass can render yet
-  std::vector<std::string> notes;          // human-readable planning decisions
+  uint32_t drawsSkipped = 0;       // draws no planned pass can render yet
+  std::vector<std::string> notes;  // human-readable planning decisions
   std::map<std::string, double> counters;
 };
 
@@ -48,21 +48,22 @@ struct TileLists {
   uint32_t tileSize = 0;
   uint32_t tilesX = 0, tilesY = 0;
   uint32_t capacity = 0;
-  std::vector<uint32_t> counts;   // lights listed per tile (<= capacity)
-  std::vector<uint32_t> indices;  // tilesX*tilesY*capacity light indices, if Settings::readTileLists
-  uint32_t overflowTiles = 0;     // tiles that wanted more than capacity lights
-  uint32_t droppedPairs = 0;      // light-tile pairs that did not fit
-  uint32_t maxWanted = 0;         // the most lights any tile wanted
+  std::vector<uint32_t> counts;  // lights listed per tile (<= capacity)
+  std::vector<uint32_t>
+      indices;                 // tilesX*tilesY*capacity light indices, if Settings::readTileLists
+  uint32_t overflowTiles = 0;  // tiles that wanted more than capacity lights
+  uint32_t droppedPairs = 0;   // light-tile pairs that did not fit
+  uint32_t maxWanted = 0;      // the most lights any tile wanted
   uint32_t directionalLights = 0;  // lit every pixel, not in the lists
 };
 
 struct Frame {
   uint32_t width = 0;
   uint32_t height = 0;
-  ImageData beauty;                // linear HDR RGBA
-  std::map<Aov, ImageData> aovs;   // the AOVs requested in Settings::aovs
-  std::vector<uint8_t> ldrRgba8;   // tonemapped sRGB beauty, for PNG / display
-  TileLists tiles;                 // empty unless the frame ran LightCullingPass
+  ImageData beauty;               // linear HDR RGBA
+  std::map<Aov, ImageData> aovs;  // the AOVs requested in Settings::aovs
+  std::vector<uint8_t> ldrRgba8;  // tonemapped sRGB beauty, for PNG / display
+  TileLists tiles;                // empty unless the frame ran LightCullingPass
   Stats stats;
 
   const ImageData* find(Aov aov) const;

@@ -54,8 +54,8 @@ struct ImagePlan {
 struct FramePlan {
   std::vector<PassId> passes;
   std::vector<ImagePlan> images;
-  bool tiledShading = false;    // ShadingPass reads tile lists (else loops over all lights)
-  uint64_t tileBufferBytes = 0;  // per-tile light lists; 0 when culling is not planned
+  bool tiledShading = false;       // ShadingPass reads tile lists (else loops over all lights)
+  uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
   AovSet aovs;                     // what will be read back
   uint32_t skippedDraws = 0;       // draws no planned pass renders (reported, never silent)
   std::vector<std::string> notes;  // why a pass is in or out

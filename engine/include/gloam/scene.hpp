@@ -36,6 +36,14 @@ struct Material {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   int32_t baseColorTexture = -1;  // index into Scene::textures, -1: none
+  // The other glTF texture slots, also indices into Scene::textures (-1: none). All are
+  // sampled with TEXCOORD_0. Base colour and emissive textures are sRGB, the rest linear.
+  int32_t metallicRoughnessTexture = -1;  // glTF packing: roughness in G, metallic in B
+  int32_t normalTexture = -1;             // tangent space, +Y towards decreasing V
+  float normalScale = 1.0f;               // scales the sampled normal's X and Y
+  int32_t occlusionTexture = -1;          // occlusion in R
+  float occlusionStrength = 1.0f;         // lerp(1, occlusion, strength)
+  int32_t emissiveTexture = -1;           // multiplies emissiveFactor * emissiveStrength
 };
 
 // 8-bit RGBA texture, row-major, top row first.
@@ -70,8 +78,8 @@ struct Camera {
   float zNear = 0.05f;
   float zFar = 0.0f;
 
-  static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0},
-                       float yfov = 0.8f, float zNear = 0.05f, float zFar = 0.0f);
+  static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0}, float yfov = 0.8f,
+                       float zNear = 0.05f, float zFar = 0.0f);
   glm::vec3 position() const { return glm::vec3(world[3]); }
   glm::mat4 view() const;
   // Vulkan clip space (y down), reversed-Z depth in [0, 1].
@@ -116,6 +124,11 @@ class Scene {
   // Built-in procedural scenes, deterministic for given options. Known: "courtyard".
   static Scene demo(std::string_view name, const DemoOptions& options = {});
   static std::vector<std::string> demoNames();
+  // Loads a glTF 2.0 file (.gltf with external or embedded buffers and images, or .glb),
+  // flattening its default scene into draws, lights and cameras. Throws gloam::Error naming
+  // the file and the bad element; what was loaded but simplified or skipped is described in
+  // `warnings`.
+  static Scene loadGltf(const std::string& path);
 
   std::string name;
   std::vector<Mesh> meshes;
@@ -124,6 +137,8 @@ class Scene {
   std::vector<Draw> draws;
   std::vector<Light> lights;
   std::vector<Camera> cameras;
+  // Load-time notes that are not errors: skipped primitives or cameras, ignored extensions.
+  std::vector<std::string> warnings;
 
   // Identifies this scene's geometry for the renderer's upload cache; fresh per Scene
   // object. Call touchGeometry() after editing meshes, materials, textures or draws.

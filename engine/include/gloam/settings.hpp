@@ -56,15 +56,15 @@ inline constexpr uint64_t kMaxStorageBufferBytes = 128ull << 20;  // lavapipe's 
 // (applyPreset); radius and range are in world units.
 struct SsaoSettings {
   bool enabled = true;
-  uint32_t rays = 4;         // 1..64 directions per pixel
-  uint32_t steps = 3;        // 1..32 marching steps per direction
-  bool noise = true;         // rotate directions per pixel with the 4x4 noise tile
-  bool blur = true;          // bilateral 4x4 blur (off: the final AO is the raw AO)
-  bool blurNormals = true;   // the blur also weighs normal similarity (not just depth)
-  bool rangeCheck = true;    // test-only switch: occluders far in front are ignored
-  float radius = 0.5f;       // world units
-  float range = 0.5f;        // world units: nearer occluders than this in front are ignored
-  float bias = 0.02f;        // x radius: depth tolerance against self-occlusion
+  uint32_t rays = 4;        // 1..64 directions per pixel
+  uint32_t steps = 3;       // 1..32 marching steps per direction
+  bool noise = true;        // rotate directions per pixel with the 4x4 noise tile
+  bool blur = true;         // bilateral 4x4 blur (off: the final AO is the raw AO)
+  bool blurNormals = true;  // the blur also weighs normal similarity (not just depth)
+  bool rangeCheck = true;   // test-only switch: occluders far in front are ignored
+  float radius = 0.5f;      // world units
+  float range = 0.5f;       // world units: nearer occluders than this in front are ignored
+  float bias = 0.02f;       // x radius: depth tolerance against self-occlusion
 };
 
 struct Settings {

@@ -12,31 +12,50 @@ namespace gloam {
 
 std::string_view toString(PassId p) {
   switch (p) {
-    case PassId::GBuffer: return "gbuffer";
-    case PassId::Forward: return "forward";
-    case PassId::DepthPyramid: return "depth_pyramid";
-    case PassId::LightCulling: return "light_culling";
-    case PassId::Ssao: return "ssao";
-    case PassId::SsaoBlur: return "ssao_blur";
-    case PassId::Shading: return "shading";
-    case PassId::Tonemap: return "tonemap";
+    case PassId::GBuffer:
+      return "gbuffer";
+    case PassId::Forward:
+      return "forward";
+    case PassId::DepthPyramid:
+      return "depth_pyramid";
+    case PassId::LightCulling:
+      return "light_culling";
+    case PassId::Ssao:
+      return "ssao";
+    case PassId::SsaoBlur:
+      return "ssao_blur";
+    case PassId::Shading:
+      return "shading";
+    case PassId::Tonemap:
+      return "tonemap";
   }
   return "?";
 }
 
 std::string_view toString(ImageId i) {
   switch (i) {
-    case ImageId::Depth: return "depth";
-    case ImageId::GBuffer0: return "gbuffer0";
-    case ImageId::GBuffer1: return "gbuffer1";
-    case ImageId::GBuffer2: return "gbuffer2";
-    case ImageId::Hdr: return "hdr";
-    case ImageId::PyramidClosest: return "pyramid_closest";
-    case ImageId::PyramidFarthest: return "pyramid_farthest";
-    case ImageId::AoRaw: return "ao_raw";
-    case ImageId::Ao: return "ao";
-    case ImageId::Ldr: return "ldr";
-    case ImageId::Count: break;
+    case ImageId::Depth:
+      return "depth";
+    case ImageId::GBuffer0:
+      return "gbuffer0";
+    case ImageId::GBuffer1:
+      return "gbuffer1";
+    case ImageId::GBuffer2:
+      return "gbuffer2";
+    case ImageId::Hdr:
+      return "hdr";
+    case ImageId::PyramidClosest:
+      return "pyramid_closest";
+    case ImageId::PyramidFarthest:
+      return "pyramid_farthest";
+    case ImageId::AoRaw:
+      return "ao_raw";
+    case ImageId::Ao:
+      return "ao";
+    case ImageId::Ldr:
+      return "ldr";
+    case ImageId::Count:
+      break;
   }
   return "?";
 }
@@ -74,12 +93,14 @@ namespace {
 std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
   const bool gbuffer = p.has(PassId::GBuffer);
   switch (a) {
-    case Aov::Beauty: return {};
+    case Aov::Beauty:
+      return {};
     case Aov::Ao:
     case Aov::AoRaw:
       if (!p.has(PassId::Ssao)) return gbuffer ? "SSAO is off" : "the forward mode has no SSAO";
       return {};
-    case Aov::Reflection: return "ReflectionPass is not implemented yet";
+    case Aov::Reflection:
+      return "ReflectionPass is not implemented yet";
     case Aov::Lights:
       if (mode != LightingMode::Tiled) return "only the tiled mode culls lights per tile";
       return {};
@@ -130,9 +151,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
     if (cull) {
       // Culling needs the pyramid only down to one texel per tile (no reflections yet).
-      const uint32_t levels =
-          std::min(DepthPyramidPass::fullChainLevels(w, h),
-                   LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
+      const uint32_t levels = std::min(DepthPyramidPass::fullChainLevels(w, h),
+                                       LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
       // Vulkan mips halve with floor, the pyramid with ceil (to stay exact for odd sizes):
       // a power-of-two base keeps every Vulkan mip at least as large as the pyramid needs.
       const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
@@ -142,8 +162,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.images.push_back({ImageId::PyramidFarthest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes =
-          LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
+      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
       if (plan.tileBufferBytes > kMaxStorageBufferBytes)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +

@@ -30,8 +30,8 @@ PackedLights packLights(const std::vector<Light>& lights, float cutoff) {
   auto pack = [&](const Light& l) {
     shared::GpuLight g{};
     const glm::vec3 ci = l.color * l.intensity;
-    glm::vec3 dir = glm::length(l.direction) > 0.0f ? glm::normalize(l.direction)
-                                                    : glm::vec3(0, 0, -1);
+    glm::vec3 dir =
+        glm::length(l.direction) > 0.0f ? glm::normalize(l.direction) : glm::vec3(0, 0, -1);
     g.colorIntensity = glm::vec4(ci, 0.0f);
     if (l.type == LightType::Directional) {
       g.directionType = glm::vec4(dir, float(GLOAM_LIGHT_DIRECTIONAL));

@@ -11,8 +11,12 @@
 
 namespace gloam::readback {
 
-float srgbToLinear(float c) { return shared::srgbDecode1(c); }
-float linearToSrgb(float c) { return shared::srgbEncode1(c); }
+float srgbToLinear(float c) {
+  return shared::srgbDecode1(c);
+}
+float linearToSrgb(float c) {
+  return shared::srgbEncode1(c);
+}
 
 namespace {
 ImageData make(const char* layer, uint32_t w, uint32_t h, std::vector<std::string> ch,

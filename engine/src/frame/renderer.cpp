@@ -20,8 +20,8 @@
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
-#include "vk/device.h"
 #include "vk/check.h"
+#include "vk/device.h"
 #include "vk/timestamps.h"
 
 namespace gloam {
@@ -31,17 +31,20 @@ namespace {
 VkImageUsageFlags usageFor(ImageId id) {
   const VkImageUsageFlags readable = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   switch (id) {
-    case ImageId::Depth: return readable | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    case ImageId::Depth:
+      return readable | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
     case ImageId::Hdr:
       return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
     case ImageId::PyramidClosest:
-    case ImageId::PyramidFarthest: return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+    case ImageId::PyramidFarthest:
+      return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
     case ImageId::Ldr:
     case ImageId::AoRaw:
     case ImageId::Ao:
       return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    default: return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    default:
+      return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
   }
 }
 
@@ -51,9 +54,13 @@ struct ReadbackSlot {
   VkDeviceSize offset;
 };
 
-VkDeviceSize align256(VkDeviceSize v) { return (v + 255) / 256 * 256; }
+VkDeviceSize align256(VkDeviceSize v) {
+  return (v + 255) / 256 * 256;
+}
 
-glm::vec3 vec3Of(const float (&v)[3]) { return {v[0], v[1], v[2]}; }
+glm::vec3 vec3Of(const float (&v)[3]) {
+  return {v[0], v[1], v[2]};
+}
 
 }  // namespace
 
@@ -64,7 +71,7 @@ struct Renderer::Impl {
   FramePlan plan;
 
   std::array<vk::Image, size_t(ImageId::Count)> images;
-  vk::Image aoWhite;  // the AO input when SSAO is off: 1x1, value 1
+  vk::Image aoWhite;    // the AO input when SSAO is off: 1x1, value 1
   vk::Image ssaoNoise;  // the 4x4 noise tile, uploaded once when SSAO first runs
   std::unique_ptr<GpuScene> scene;
   vk::Buffer cameraBuffer;
@@ -117,8 +124,8 @@ struct Renderer::Impl {
           b.flush(cmd);
           VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
           VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-          vkCmdClearColorImage(cmd, aoWhite.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &one,
-                               1, &range);
+          vkCmdClearColorImage(cmd, aoWhite.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &one, 1,
+                               &range);
           aoWhite.use(b, vk::Use::SampledCompute);
           b.flush(cmd);
         },
@@ -160,9 +167,18 @@ struct Renderer::Impl {
 
   void buildPipelines(const SceneFeatures& features) {
     const SsaoSettings& a = settings.ssao;
-    PipelineKey key{features.maskDraws > 0, settings.hdr32, settings.tileSize, plan.tiledShading,
-                    settings.mode, plan.has(PassId::Ssao), a.rays, a.steps, a.noise,
-                    plan.has(PassId::SsaoBlur), a.rangeCheck, a.blurNormals};
+    PipelineKey key{features.maskDraws > 0,
+                    settings.hdr32,
+                    settings.tileSize,
+                    plan.tiledShading,
+                    settings.mode,
+                    plan.has(PassId::Ssao),
+                    a.rays,
+                    a.steps,
+                    a.noise,
+                    plan.has(PassId::SsaoBlur),
+                    a.rangeCheck,
+                    a.blurNormals};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -172,8 +188,8 @@ struct Renderer::Impl {
     if (plan.has(PassId::GBuffer)) {
       gbuffer = GBufferPass::create(device, features, hdrFormat);
       gbufferSet = pool.allocate(gbuffer.opaque.setLayout(0), "gbuffer.frame.set");
-      shading = ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32,
-                                    pool);
+      shading =
+          ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32, pool);
     }
     if (plan.has(PassId::Forward)) {
       forward = ForwardPass::create(device, features, hdrFormat);
@@ -206,11 +222,11 @@ struct Renderer::Impl {
       if (!plan.image(ImageId(i)) && images[i]) images[i] = vk::Image();
     if (plan.tileBufferBytes > 0) {
       if (!tilesBuffer || tilesBuffer.size() != plan.tileBufferBytes)
-        tilesBuffer = vk::Buffer(device, "frame.tile_lists", plan.tileBufferBytes,
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT |
-                                     VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                 false);
+        tilesBuffer =
+            vk::Buffer(device, "frame.tile_lists", plan.tileBufferBytes,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                           VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                       false);
     } else {
       tilesBuffer = vk::Buffer();
     }
@@ -230,8 +246,8 @@ struct Renderer::Impl {
     tilesReadBytes = 0;
     if (plan.tileBufferBytes > 0) {
       const uint32_t tiles = tileCountX() * tileCountY();
-      tilesReadBytes = settings.readTileLists ? plan.tileBufferBytes
-                                              : 4ull * (GLOAM_TILE_HEADER_UINTS + tiles);
+      tilesReadBytes =
+          settings.readTileLists ? plan.tileBufferBytes : 4ull * (GLOAM_TILE_HEADER_UINTS + tiles);
       offset += align256(tilesReadBytes);
     }
     if (!readbackBuffer || readbackBuffer.size() < offset || readbackBuffer.size() > 2 * offset)
@@ -239,15 +255,19 @@ struct Renderer::Impl {
           vk::Buffer(device, "frame.readback", offset, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
   }
 
-  uint32_t tileCountX() const { return (settings.width + settings.tileSize - 1) / settings.tileSize; }
-  uint32_t tileCountY() const { return (settings.height + settings.tileSize - 1) / settings.tileSize; }
+  uint32_t tileCountX() const {
+    return (settings.width + settings.tileSize - 1) / settings.tileSize;
+  }
+  uint32_t tileCountY() const {
+    return (settings.height + settings.tileSize - 1) / settings.tileSize;
+  }
 
   void uploadLights(const Scene& sc) {
     packed = packLights(sc.lights, settings.lightCutoff);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
     if (!lightsBuffer || lightsBuffer.size() < bytes)
-      lightsBuffer = vk::Buffer(device, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                true);
+      lightsBuffer =
+          vk::Buffer(device, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     if (!packed.lights.empty())
       std::memcpy(lightsBuffer.mapped(), packed.lights.data(),
                   packed.lights.size() * sizeof(shared::GpuLight));
@@ -261,11 +281,11 @@ struct Renderer::Impl {
           .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, scene->materials.handle())
           .commit(device.handle());
       VkBuffer tiles = tilesBuffer ? tilesBuffer.handle() : lightsBuffer.handle();
-      shading.bind(device,
-                   {cameraBuffer.handle(), lightsBuffer.handle(), tiles, image(ImageId::Depth),
-                    image(ImageId::GBuffer0), image(ImageId::GBuffer1), image(ImageId::GBuffer2),
-                    aoInput()},
-                   {image(ImageId::Hdr)});
+      shading.bind(
+          device,
+          {cameraBuffer.handle(), lightsBuffer.handle(), tiles, image(ImageId::Depth),
+           image(ImageId::GBuffer0), image(ImageId::GBuffer1), image(ImageId::GBuffer2), aoInput()},
+          {image(ImageId::Hdr)});
     }
     if (plan.has(PassId::Forward)) {
       vk::DescriptorWriter(forwardSet)
@@ -284,8 +304,8 @@ struct Renderer::Impl {
                    {tilesBuffer.handle()});
     if (plan.has(PassId::Ssao)) {
       vk::Image& aoRaw = image(ImageId::AoRaw);
-      ssao.bind(device, {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1),
-                         ssaoNoise},
+      ssao.bind(device,
+                {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1), ssaoNoise},
                 {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
     }
     tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
@@ -320,8 +340,8 @@ struct Renderer::Impl {
     c.position = glm::vec4(camera.position(), 1.0f);
     glm::vec2 ab = shared::reversedZTerms(camera.zNear, camera.zFar);
     c.depthParams = glm::vec4(camera.zNear, camera.zFar, ab.x, ab.y);
-    c.viewport = glm::vec4(settings.width, settings.height, 1.0f / settings.width,
-                           1.0f / settings.height);
+    c.viewport =
+        glm::vec4(settings.width, settings.height, 1.0f / settings.width, 1.0f / settings.height);
     c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
     c.ambientGround = glm::vec4(vec3Of(settings.ambientGround), 0.0f);
     c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
@@ -400,12 +420,14 @@ struct Renderer::Impl {
                          VK_ACCESS_2_TRANSFER_WRITE_BIT);
       barriers.flush(cmd);
       vkCmdFillBuffer(cmd, tilesBuffer.handle(), 0, 4 * GLOAM_TILE_HEADER_UINTS, 0);
-      barriers.addBuffer(tilesBuffer.handle(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-                         VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+      barriers.addBuffer(
+          tilesBuffer.handle(), VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
       barriers.flush(cmd);
-      culling.record(cmd, {cameraBuffer.handle(), lightsBuffer.handle(),
-                           image(ImageId::PyramidClosest), image(ImageId::PyramidFarthest)},
+      culling.record(cmd,
+                     {cameraBuffer.handle(), lightsBuffer.handle(), image(ImageId::PyramidClosest),
+                      image(ImageId::PyramidFarthest)},
                      w, h, packed.directionalCount, uint32_t(packed.lights.size()), cull);
       // The reset and both barriers are inside the timed scope: on lavapipe, timing only the
       // dispatch reported ~0.05 ms while the frame gained ~20 ms between the depth pyramid
@@ -497,7 +519,8 @@ struct Renderer::Impl {
     const size_t tiles = size_t(t.tilesX) * t.tilesY;
     const uint32_t* counts = words + GLOAM_TILE_HEADER_UINTS;
     t.counts.assign(counts, counts + tiles);
-    if (settings.readTileLists) t.indices.assign(counts + tiles, counts + tiles + tiles * t.capacity);
+    if (settings.readTileLists)
+      t.indices.assign(counts + tiles, counts + tiles + tiles * t.capacity);
   }
 
   Frame decode(const Camera& camera) {
@@ -580,8 +603,12 @@ void Renderer::setSettings(const Settings& settings) {
   impl_->settings = settings;
 }
 
-const Settings& Renderer::settings() const { return impl_->settings; }
-const FramePlan& Renderer::plan() const { return impl_->plan; }
+const Settings& Renderer::settings() const {
+  return impl_->settings;
+}
+const FramePlan& Renderer::plan() const {
+  return impl_->plan;
+}
 
 Frame Renderer::render(const Scene& scene, const Camera& camera) {
   Impl& r = *impl_;

@@ -9,26 +9,32 @@ namespace gloam {
 
 namespace {
 constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
-    "beauty",     "albedo", "normal", "depth",  "roughness", "metallic",
-    "ao",         "ao_raw", "reflection", "lights", "emissive"};
+    "beauty", "albedo", "normal",     "depth",  "roughness", "metallic",
+    "ao",     "ao_raw", "reflection", "lights", "emissive"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
 }  // namespace
 
-std::string_view toString(Aov aov) { return kAovNames.at(size_t(aov)); }
+std::string_view toString(Aov aov) {
+  return kAovNames.at(size_t(aov));
+}
 std::optional<Aov> parseAov(std::string_view name) {
   for (size_t i = 0; i < kAovNames.size(); ++i)
     if (kAovNames[i] == name) return Aov(i);
   return std::nullopt;
 }
-std::string_view toString(Preset p) { return kPresetNames.at(size_t(p)); }
+std::string_view toString(Preset p) {
+  return kPresetNames.at(size_t(p));
+}
 std::optional<Preset> parsePreset(std::string_view name) {
   for (size_t i = 0; i < kPresetNames.size(); ++i)
     if (kPresetNames[i] == name) return Preset(i);
   return std::nullopt;
 }
-std::string_view toString(LightingMode m) { return kModeNames.at(size_t(m)); }
+std::string_view toString(LightingMode m) {
+  return kModeNames.at(size_t(m));
+}
 std::optional<LightingMode> parseLightingMode(std::string_view name) {
   for (size_t i = 0; i < kModeNames.size(); ++i)
     if (kModeNames[i] == name) return LightingMode(i);
@@ -60,9 +66,8 @@ AovSet parseAovList(std::string_view list) {
   size_t start = 0;
   while (start <= list.size()) {
     size_t comma = list.find(',', start);
-    std::string_view item = list.substr(start, comma == std::string_view::npos
-                                                   ? std::string_view::npos
-                                                   : comma - start);
+    std::string_view item = list.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     if (item == "all") {
       set.bits |= AovSet::all().bits;
     } else if (!item.empty()) {
@@ -86,10 +91,18 @@ void applyPreset(Settings& s, Preset p) {
   // Measured trade-offs in docs/ssao.md. `reference` is the best screen space can do: many
   // rays and steps, the same directions at every pixel, no blur.
   switch (p) {
-    case Preset::Fast: a.rays = 2, a.steps = 2, a.noise = a.blur = true, a.blurNormals = false; break;
-    case Preset::Balanced: a.rays = 4, a.steps = 3, a.noise = a.blur = a.blurNormals = true; break;
-    case Preset::Quality: a.rays = 8, a.steps = 3, a.noise = a.blur = a.blurNormals = true; break;
-    case Preset::Reference: a.rays = 64, a.steps = 16, a.noise = a.blur = false; break;
+    case Preset::Fast:
+      a.rays = 2, a.steps = 2, a.noise = a.blur = true, a.blurNormals = false;
+      break;
+    case Preset::Balanced:
+      a.rays = 4, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
+      break;
+    case Preset::Quality:
+      a.rays = 8, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
+      break;
+    case Preset::Reference:
+      a.rays = 64, a.steps = 16, a.noise = a.blur = false;
+      break;
   }
 }
 

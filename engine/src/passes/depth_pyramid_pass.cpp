@@ -37,8 +37,8 @@ void DepthPyramidPass::bindImages(vk::Device& device, const Inputs& in, const Ou
   pool = vk::DescriptorPool(device, "depth_pyramid.pool", levels);
   sets.clear();
   for (uint32_t l = 0; l < levels; ++l) {
-    VkDescriptorSet set = pool.allocate(program.setLayout(0),
-                                        "depth_pyramid.set.mip" + std::to_string(l));
+    VkDescriptorSet set =
+        pool.allocate(program.setLayout(0), "depth_pyramid.set.mip" + std::to_string(l));
     const bool fromDepth = l == 0;
     const VkImageLayout srcLayout =
         fromDepth ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_GENERAL;
@@ -47,8 +47,7 @@ void DepthPyramidPass::bindImages(vk::Device& device, const Inputs& in, const Ou
                fromDepth ? in.depth.view() : out.closest.view(), srcLayout)
         .image(1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
                fromDepth ? in.depth.view() : out.farthest.view(), srcLayout)
-        .image(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.closest.mipView(l),
-               VK_IMAGE_LAYOUT_GENERAL)
+        .image(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.closest.mipView(l), VK_IMAGE_LAYOUT_GENERAL)
         .image(3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.farthest.mipView(l),
                VK_IMAGE_LAYOUT_GENERAL)
         .commit(device.handle());

@@ -34,8 +34,7 @@ struct GBufferPass {
   // Reversed-Z depth attachment, cleared to 0 (the far plane).
   static VkRenderingAttachmentInfo depthAttachment(const vk::Image& depth);
 
-  void record(vk::Device& device, VkCommandBuffer cmd, const Inputs& in,
-              const Outputs& out) const;
+  void record(vk::Device& device, VkCommandBuffer cmd, const Inputs& in, const Outputs& out) const;
 
   vk::Program opaque;
   vk::Program mask;

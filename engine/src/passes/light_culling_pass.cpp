@@ -14,8 +14,8 @@ uint32_t LightCullingPass::pyramidLevelFor(uint32_t tileSize) {
 }
 
 uint64_t LightCullingPass::tileBufferBytes(uint32_t w, uint32_t h, const Settings& s) {
-  const uint64_t tiles = uint64_t((w + s.tileSize - 1) / s.tileSize) *
-                         ((h + s.tileSize - 1) / s.tileSize);
+  const uint64_t tiles =
+      uint64_t((w + s.tileSize - 1) / s.tileSize) * ((h + s.tileSize - 1) / s.tileSize);
   return 4ull * (GLOAM_TILE_HEADER_UINTS + tiles + tiles * s.capacity);
 }
 

@@ -9,13 +9,11 @@ namespace gloam {
 // A pipeline description for scene geometry with shaders/gbuffer.vert; set 1 is the
 // material's base colour texture.
 vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragment,
-                                        vk::SetLayout frameSet,
-                                        std::vector<VkFormat> colorFormats);
+                                        vk::SetLayout frameSet, std::vector<VkFormat> colorFormats);
 
 // Draws every opaque and masked draw (blended draws belong to the translucent pass), binding
 // `mask` for masked materials; a variant that was not built skips its draws.
 void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
-               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t width,
-               uint32_t height);
+               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t width, uint32_t height);
 
 }  // namespace gloam

@@ -46,8 +46,7 @@ void ShadingPass::bind(vk::Device& device, const Inputs& in, const Outputs& out)
 }
 
 void ShadingPass::record(VkCommandBuffer cmd, uint32_t width, uint32_t height,
-                         uint32_t directionalCount, uint32_t lightCount,
-                         uint32_t capacity) const {
+                         uint32_t directionalCount, uint32_t lightCount, uint32_t capacity) const {
   shared::GpuShadingPush push{};
   push.extent = glm::uvec4(width, height, (width + tileSize - 1) / tileSize,
                            (height + tileSize - 1) / tileSize);

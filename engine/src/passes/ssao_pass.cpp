@@ -75,8 +75,7 @@ shared::GpuSsaoPush push(uint32_t w, uint32_t h, const SsaoSettings& s) {
 }
 }  // namespace
 
-void SsaoPass::recordAo(VkCommandBuffer cmd, uint32_t w, uint32_t h,
-                        const SsaoSettings& s) const {
+void SsaoPass::recordAo(VkCommandBuffer cmd, uint32_t w, uint32_t h, const SsaoSettings& s) const {
   shared::GpuSsaoPush p = push(w, h, s);
   ao.bind(cmd);
   ao.bindSet(cmd, 0, aoSet);

@@ -18,7 +18,8 @@ AoError aoError(const ImageData& ao, const ImageData& ref, const ImageData& dept
         const int nx = x + dx, ny = y + dy;
         if (nx < 0 || ny < 0 || nx >= int(w) || ny >= int(h)) continue;
         const float n = d(nx, ny);
-        if ((c > 0) != (n > 0) || std::abs(n - c) > 0.1f * std::max(c, n)) edge[size_t(y) * w + x] = 1;
+        if ((c > 0) != (n > 0) || std::abs(n - c) > 0.1f * std::max(c, n))
+          edge[size_t(y) * w + x] = 1;
       }
     }
   for (int y = 0; y < int(h); ++y)

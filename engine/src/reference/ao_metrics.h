@@ -5,7 +5,7 @@
 namespace gloam::reference {
 
 struct AoError {
-  double mae = 0.0;        // over pixels covered by geometry (sky excluded)
+  double mae = 0.0;  // over pixels covered by geometry (sky excluded)
   double rmse = 0.0;
   double haloMae = 0.0;    // pixels within 2 px of a depth discontinuity
   double borderMae = 0.0;  // pixels within 5 % of the image size from an edge

@@ -65,9 +65,9 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->vertices = vk::uploadBuffer(device, scene.name + ".vertices", vertices.data(),
                                   vertices.size() * sizeof(shared::GpuVertex),
                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  gs->indices = vk::uploadBuffer(device, scene.name + ".indices", indices.data(),
-                                 indices.size() * sizeof(uint32_t),
-                                 VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  gs->indices =
+      vk::uploadBuffer(device, scene.name + ".indices", indices.data(),
+                       indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
 
   std::vector<shared::GpuMaterial> materials;
   for (const Material& m : scene.materials) {

@@ -33,8 +33,9 @@ bool hasLayer(const char* name) {
   std::vector<VkLayerProperties> layers(count);
   vk::check(vkEnumerateInstanceLayerProperties(&count, layers.data()),
             "vkEnumerateInstanceLayerProperties");
-  return std::any_of(layers.begin(), layers.end(),
-                     [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+  return std::any_of(layers.begin(), layers.end(), [&](const VkLayerProperties& l) {
+    return std::strcmp(l.layerName, name) == 0;
+  });
 }
 
 bool hasInstanceExtension(const char* name, const char* layer = nullptr) {
@@ -51,11 +52,16 @@ bool hasInstanceExtension(const char* name, const char* layer = nullptr) {
 
 int typeRank(VkPhysicalDeviceType t) {
   switch (t) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -71,8 +77,8 @@ void requireFeatures(VkPhysicalDevice pd, const std::string& deviceName) {
   if (!f13.synchronization2) missing += " synchronization2";
   if (!f13.maintenance4) missing += " maintenance4";
   if (!missing.empty())
-    throw Error("Vulkan device '" + deviceName + "' lacks required Vulkan 1.3 feature(s):" +
-                missing);
+    throw Error("Vulkan device '" + deviceName +
+                "' lacks required Vulkan 1.3 feature(s):" + missing);
 }
 
 }  // namespace
@@ -95,13 +101,14 @@ std::shared_ptr<Context> Context::createHeadless(const ContextOptions& optionsIn
                   " is not installed (Debian: apt-get install vulkan-validationlayers)");
     layers.push_back(kLayer);
   }
-  const bool debugUtils = hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME) ||
-                          (options.validation &&
-                           hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME, kLayer));
+  const bool debugUtils =
+      hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME) ||
+      (options.validation && hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME, kLayer));
   if (debugUtils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   if (options.validation && !debugUtils)
-    throw Error("validation requested but VK_EXT_debug_utils is unavailable, so its messages "
-                "could not be received");
+    throw Error(
+        "validation requested but VK_EXT_debug_utils is unavailable, so its messages "
+        "could not be received");
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "gloam";
@@ -207,8 +214,7 @@ std::shared_ptr<Context> Context::createHeadless(const ContextOptions& optionsIn
   guard.i = VK_NULL_HANDLE;  // vk::Device owns it from here
   try {
     ctx->device_ = std::make_unique<vk::Device>(instance, chosen, device, queue, family,
-                                                vk::Device::Owned{true, true}, debugUtils,
-                                                options);
+                                                vk::Device::Owned{true, true}, debugUtils, options);
   } catch (...) {
     vkDestroyDevice(device, nullptr);
     vkDestroyInstance(instance, nullptr);
@@ -225,25 +231,35 @@ std::shared_ptr<Context> Context::borrow(const BorrowedDevice& host, const Conte
   VkPhysicalDeviceProperties p;
   vkGetPhysicalDeviceProperties(host.physicalDevice, &p);
   if (p.apiVersion < VK_API_VERSION_1_3)
-    throw Error(std::string("Context::borrow: device '") + p.deviceName +
-                "' is not Vulkan 1.3");
+    throw Error(std::string("Context::borrow: device '") + p.deviceName + "' is not Vulkan 1.3");
   requireFeatures(host.physicalDevice, p.deviceName);
   std::shared_ptr<Context> ctx(new Context());
-  ctx->device_ = std::make_unique<vk::Device>(host.instance, host.physicalDevice, host.device,
-                                              host.queue, host.queueFamilyIndex,
-                                              vk::Device::Owned{false, false},
-                                              host.debugUtilsEnabled, opts);
+  ctx->device_ = std::make_unique<vk::Device>(
+      host.instance, host.physicalDevice, host.device, host.queue, host.queueFamilyIndex,
+      vk::Device::Owned{false, false}, host.debugUtilsEnabled, opts);
   return ctx;
 }
 
-const std::string& Context::deviceName() const { return device_->name(); }
-const std::string& Context::driverInfo() const { return device_->driverInfo(); }
-bool Context::validationEnabled() const { return device_->validation(); }
-bool Context::ownsDevice() const { return device_->ownsDevice(); }
-uint32_t Context::validationMessageCount() const { return device_->messageCount(); }
+const std::string& Context::deviceName() const {
+  return device_->name();
+}
+const std::string& Context::driverInfo() const {
+  return device_->driverInfo();
+}
+bool Context::validationEnabled() const {
+  return device_->validation();
+}
+bool Context::ownsDevice() const {
+  return device_->ownsDevice();
+}
+uint32_t Context::validationMessageCount() const {
+  return device_->messageCount();
+}
 std::vector<ValidationMessage> Context::validationMessages() const {
   return device_->messages();
 }
-vk::Device& Context::device() { return *device_; }
+vk::Device& Context::device() {
+  return *device_;
+}
 
 }  // namespace gloam

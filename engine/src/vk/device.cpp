@@ -6,12 +6,14 @@
 namespace gloam::vk {
 
 namespace {
-VKAPI_ATTR VkBool32 VKAPI_CALL messengerCallback(
-    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
-    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+VKAPI_ATTR VkBool32 VKAPI_CALL messengerCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                 VkDebugUtilsMessageTypeFlagsEXT,
+                                                 const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                 void* user) {
   ValidationMessage m;
-  m.severity = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? MessageSeverity::Error
-                                                                         : MessageSeverity::Warning;
+  m.severity = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT)
+                   ? MessageSeverity::Error
+                   : MessageSeverity::Warning;
   m.vuid = data->pMessageIdName ? data->pMessageIdName : "";
   m.text = data->pMessage ? data->pMessage : "";
   static_cast<Device*>(user)->report(m);
@@ -70,8 +72,8 @@ Device::Device(VkInstance instance, VkPhysicalDevice physical, VkDevice device, 
 
   allocator_ = std::make_unique<Allocator>(device_, physical_);
   VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT |
-                   VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+  poolInfo.flags =
+      VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   poolInfo.queueFamilyIndex = queueFamily_;
   check(vkCreateCommandPool(device_, &poolInfo, nullptr, &pool_), "vkCreateCommandPool",
         "gloam.commands");
@@ -124,8 +126,7 @@ void Device::endLabel(VkCommandBuffer cmd) const {
   if (endLabel_) endLabel_(cmd);
 }
 
-void Device::submitAndWait(const std::function<void(VkCommandBuffer)>& fn,
-                           const std::string& n) {
+void Device::submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& n) {
   VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   alloc.commandPool = pool_;
   alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;

@@ -8,7 +8,9 @@
 namespace gloam::vk {
 
 namespace {
-VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
+VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) {
+  return (v + a - 1) / a * a;
+}
 }  // namespace
 
 Allocator::Allocator(VkDevice device, VkPhysicalDevice physicalDevice) : device_(device) {

@@ -84,8 +84,7 @@ Program::Program(Device& device, const ComputeProgramDesc& desc)
     info.stage.pName = "main";
     info.stage.pSpecializationInfo = spec.get();
     info.layout = layout_;
-    check(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr,
-                                   &pipeline_),
+    check(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateComputePipelines", desc.name);
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
@@ -100,8 +99,7 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
   try {
     createLayouts(desc.sets, desc.pushBytes, desc.pushStages);
     ModuleGuard vs{device.handle(), createShaderModule(device, desc.vertex, desc.name + ".vert")};
-    ModuleGuard fs{device.handle(),
-                   createShaderModule(device, desc.fragment, desc.name + ".frag")};
+    ModuleGuard fs{device.handle(), createShaderModule(device, desc.fragment, desc.name + ".frag")};
     SpecData spec(desc.fragmentSpec);
     VkPipelineShaderStageCreateInfo stages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
@@ -140,7 +138,8 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
     ds.depthCompareOp = desc.depthCompare;
     std::vector<VkPipelineColorBlendAttachmentState> blends(desc.colorFormats.size());
     for (auto& b : blends) b.colorWriteMask = 0xF;
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineColorBlendStateCreateInfo cb{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = uint32_t(blends.size());
     cb.pAttachments = blends.data();
     VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
@@ -166,8 +165,7 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
     info.pColorBlendState = &cb;
     info.pDynamicState = &dy;
     info.layout = layout_;
-    check(vkCreateGraphicsPipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr,
-                                    &pipeline_),
+    check(vkCreateGraphicsPipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateGraphicsPipelines", desc.name);
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
@@ -177,7 +175,9 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
   }
 }
 
-Program::~Program() { destroy(); }
+Program::~Program() {
+  destroy();
+}
 
 Program& Program::operator=(Program&& o) noexcept {
   if (this != &o) {
@@ -251,22 +251,20 @@ VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, const std
   info.descriptorSetCount = 1;
   info.pSetLayouts = &layout;
   VkDescriptorSet set = VK_NULL_HANDLE;
-  check(vkAllocateDescriptorSets(device_->handle(), &info, &set), "vkAllocateDescriptorSets",
-        name);
+  check(vkAllocateDescriptorSets(device_->handle(), &info, &set), "vkAllocateDescriptorSets", name);
   device_->name(set, VK_OBJECT_TYPE_DESCRIPTOR_SET, name);
   return set;
 }
 
-DescriptorWriter& DescriptorWriter::image(uint32_t binding, VkDescriptorType type,
-                                          VkImageView view, VkImageLayout layout,
-                                          VkSampler sampler) {
+DescriptorWriter& DescriptorWriter::image(uint32_t binding, VkDescriptorType type, VkImageView view,
+                                          VkImageLayout layout, VkSampler sampler) {
   images_.push_back({sampler, view, layout});
   pending_.push_back({binding, type, true, images_.size() - 1});
   return *this;
 }
 
-DescriptorWriter& DescriptorWriter::buffer(uint32_t binding, VkDescriptorType type,
-                                           VkBuffer buffer, VkDeviceSize range) {
+DescriptorWriter& DescriptorWriter::buffer(uint32_t binding, VkDescriptorType type, VkBuffer buffer,
+                                           VkDeviceSize range) {
   buffers_.push_back({buffer, 0, range});
   pending_.push_back({binding, type, false, buffers_.size() - 1});
   return *this;

@@ -16,8 +16,10 @@ bool isDepthFormat(VkFormat f) {
 
 uint32_t formatBytes(VkFormat f) {
   switch (f) {
-    case VK_FORMAT_R8_UNORM: return 1;
-    case VK_FORMAT_R16_SFLOAT: return 2;
+    case VK_FORMAT_R8_UNORM:
+      return 1;
+    case VK_FORMAT_R16_SFLOAT:
+      return 2;
     case VK_FORMAT_R8G8B8A8_UNORM:
     case VK_FORMAT_R8G8B8A8_SRGB:
     case VK_FORMAT_R16G16_SNORM:
@@ -26,11 +28,15 @@ uint32_t formatBytes(VkFormat f) {
     case VK_FORMAT_R32_UINT:
     case VK_FORMAT_D32_SFLOAT:
     case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
-    case VK_FORMAT_A2B10G10R10_UNORM_PACK32: return 4;
+    case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+      return 4;
     case VK_FORMAT_R16G16B16A16_SFLOAT:
-    case VK_FORMAT_R32G32_SFLOAT: return 8;
-    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
-    default: throw Error("formatBytes: unhandled VkFormat " + std::to_string(int(f)));
+    case VK_FORMAT_R32G32_SFLOAT:
+      return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+      return 16;
+    default:
+      throw Error("formatBytes: unhandled VkFormat " + std::to_string(int(f)));
   }
 }
 
@@ -86,7 +92,9 @@ Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(de
   }
 }
 
-Image::~Image() { destroy(); }
+Image::~Image() {
+  destroy();
+}
 
 Image& Image::operator=(Image&& o) noexcept {
   if (this != &o) {
@@ -124,8 +132,8 @@ void Image::use(BarrierBatch& batch, Use next) {
   if (auto m = transition(sync_, next)) batch.add(image_, aspect(), *m);
 }
 
-Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size,
-               VkBufferUsageFlags usage, bool hostVisible)
+Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
+               bool hostVisible)
     : device_(&device), size_(size) {
   if (size == 0) throw Error("buffer '" + name + "': zero size");
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -137,9 +145,9 @@ Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size,
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device.handle(), buffer_, &req);
   try {
-    VkMemoryPropertyFlags props = hostVisible ? (VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                                 VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
-                                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+    VkMemoryPropertyFlags props =
+        hostVisible ? (VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
+                    : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
     alloc_ = device.allocator().allocate(req, props, name);
     check(vkBindBufferMemory(device.handle(), buffer_, alloc_.memory, alloc_.offset),
           "vkBindBufferMemory", name);
@@ -149,7 +157,9 @@ Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size,
   }
 }
 
-Buffer::~Buffer() { destroy(); }
+Buffer::~Buffer() {
+  destroy();
+}
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
   if (this != &o) {

@@ -56,19 +56,32 @@ UseInfo useInfo(Use use) {
 
 std::string_view toString(Use use) {
   switch (use) {
-    case Use::Undefined: return "Undefined";
-    case Use::TransferSrc: return "TransferSrc";
-    case Use::TransferDst: return "TransferDst";
-    case Use::ColorAttachment: return "ColorAttachment";
-    case Use::DepthAttachment: return "DepthAttachment";
-    case Use::DepthTestReadOnly: return "DepthTestReadOnly";
-    case Use::SampledCompute: return "SampledCompute";
-    case Use::SampledFragment: return "SampledFragment";
-    case Use::StorageReadCompute: return "StorageReadCompute";
-    case Use::StorageWriteCompute: return "StorageWriteCompute";
-    case Use::StorageReadWriteCompute: return "StorageReadWriteCompute";
-    case Use::SampledStorageCompute: return "SampledStorageCompute";
-    case Use::Count: break;
+    case Use::Undefined:
+      return "Undefined";
+    case Use::TransferSrc:
+      return "TransferSrc";
+    case Use::TransferDst:
+      return "TransferDst";
+    case Use::ColorAttachment:
+      return "ColorAttachment";
+    case Use::DepthAttachment:
+      return "DepthAttachment";
+    case Use::DepthTestReadOnly:
+      return "DepthTestReadOnly";
+    case Use::SampledCompute:
+      return "SampledCompute";
+    case Use::SampledFragment:
+      return "SampledFragment";
+    case Use::StorageReadCompute:
+      return "StorageReadCompute";
+    case Use::StorageWriteCompute:
+      return "StorageWriteCompute";
+    case Use::StorageReadWriteCompute:
+      return "StorageReadWriteCompute";
+    case Use::SampledStorageCompute:
+      return "SampledStorageCompute";
+    case Use::Count:
+      break;
   }
   return "?";
 }
@@ -94,10 +107,10 @@ std::optional<ImageBarrierMasks> transition(ImageSyncState& s, Use next) {
     s.layout = u.layout;
     if (u.writes) {
       s.writeStages = u.stage;
-      s.writeAccess = u.access & (VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
-                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      s.writeAccess =
+          u.access &
+          (VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
       s.readStages = 0;
       s.visibleAccess = 0;
       s.visibleStages = 0;
@@ -115,8 +128,8 @@ std::optional<ImageBarrierMasks> transition(ImageSyncState& s, Use next) {
   }
   // Read after write (or after other reads) in the same layout.
   s.readStages |= u.stage;
-  const bool visible = (s.visibleAccess & u.access) == u.access &&
-                       (s.visibleStages & u.stage) == u.stage;
+  const bool visible =
+      (s.visibleAccess & u.access) == u.access && (s.visibleStages & u.stage) == u.stage;
   if (s.writeStages == 0 || visible) return std::nullopt;
   ImageBarrierMasks m{};
   m.srcStage = s.writeStages;

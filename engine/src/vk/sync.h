@@ -10,7 +10,7 @@ namespace gloam::vk {
 // How a pass uses an image. Passes name their uses; this table turns them into
 // synchronization2 stage/access/layout, so no pass writes barrier masks by hand.
 enum class Use {
-  Undefined,          // contents may be discarded
+  Undefined,  // contents may be discarded
   TransferSrc,
   TransferDst,
   ColorAttachment,    // raster write (blending reads too)

@@ -27,7 +27,8 @@ void Timestamps::reset(VkCommandBuffer cmd) {
 
 uint32_t Timestamps::begin(VkCommandBuffer cmd, const std::string& pass) {
   if (!pool_) return 0;
-  if (names_.size() >= max_) throw Error("Timestamps: more than " + std::to_string(max_) + " passes");
+  if (names_.size() >= max_)
+    throw Error("Timestamps: more than " + std::to_string(max_) + " passes");
   uint32_t i = uint32_t(names_.size());
   names_.push_back(pass);
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, 2 * i);

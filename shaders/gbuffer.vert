@@ -13,6 +13,7 @@ layout(location = 2) in vec4 inTangent;
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) out vec2 outUv;
 layout(location = 2) out vec3 outWorld;  // read by the forward pass only
+layout(location = 3) out vec4 outTangent;  // world-space tangent, w = handedness
 
 void main() {
   vec4 world = draw.model * vec4(inPositionU.xyz, 1.0);
@@ -21,5 +22,6 @@ void main() {
   outNormal = normalMatrix * inNormalV.xyz;
   outUv = vec2(inPositionU.w, inNormalV.w);
   outWorld = world.xyz;
+  outTangent = vec4(mat3(draw.model) * inTangent.xyz, inTangent.w);
   gl_Position = camera.viewProj * world;
 }

@@ -36,10 +36,12 @@ void main() {
     imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
     return;
   }
-  vec3 baseColor = srgbDecode(texelFetch(gbuffer0, p, 0).rgb);
+  vec4 gb0 = texelFetch(gbuffer0, p, 0);
+  vec3 baseColor = srgbDecode(gb0.rgb);
   vec3 n = octDecode(texelFetch(gbuffer1, p, 0).rg);
   vec2 rm = texelFetch(gbuffer2, p, 0).rg;
-  float ao = texelFetch(aoImage, min(p, textureSize(aoImage, 0) - 1), 0).r;
+  // Ambient occlusion: SSAO (or 1) times the material's own occlusion texture.
+  float ao = texelFetch(aoImage, min(p, textureSize(aoImage, 0) - 1), 0).r * gb0.a;
   // World position from depth: the pixel centre through the inverse view-projection.
   vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);

@@ -41,11 +41,16 @@ GLOAM_STRUCT(GpuMaterial) {
   float roughness;
   float alphaCutoff;
   uint alphaMode;
-  uint flags;           // bit 0: has base colour texture
+  uint flags;              // GLOAM_MATERIAL_*_TEXTURE bits: which texture slots are used
+  float normalScale;       // glTF normalTexture.scale
+  float occlusionStrength; // glTF occlusionTexture.strength
   uint pad0;
-  uint pad1;
-  uint pad2;
 };
+#define GLOAM_MATERIAL_BASE_COLOR_TEXTURE 1u
+#define GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE 2u
+#define GLOAM_MATERIAL_NORMAL_TEXTURE 4u
+#define GLOAM_MATERIAL_OCCLUSION_TEXTURE 8u
+#define GLOAM_MATERIAL_EMISSIVE_TEXTURE 16u
 GLOAM_ASSERT_SIZE(GpuMaterial, 64)
 
 // Per-draw push constants for the G-buffer pass: 128 bytes, lavapipe's limit.

@@ -103,7 +103,7 @@ TEST(Barriers, ReadWriteThenTransferWaitsForBothAndChangesLayout) {
   ASSERT_TRUE(b);
   EXPECT_EQ(b->oldLayout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   EXPECT_EQ(b->newLayout, VK_IMAGE_LAYOUT_GENERAL);
-  EXPECT_TRUE(b->srcStage & VK_PIPELINE_STAGE_2_COPY_BIT);
+  EXPECT_TRUE(b->srcStage & VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT);
 }
 
 TEST(Barriers, DiscardForgetsContentsButNotPendingWork) {

@@ -12,8 +12,11 @@ vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragm
   desc.name = name;
   desc.vertex = spv::gbuffer_vert;
   desc.fragment = fragment;
-  desc.sets = {std::move(frameSet),
-               {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}}};
+  vk::SetLayout materialSet;  // the five glTF texture slots (shaders/lib/material.glsl)
+  for (uint32_t b = 0; b < 5; ++b)
+    materialSet.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                           VK_SHADER_STAGE_FRAGMENT_BIT});
+  desc.sets = {std::move(frameSet), std::move(materialSet)};
   desc.pushBytes = sizeof(shared::GpuDrawPush);
   desc.vertexLayout.bindings = {{0, sizeof(shared::GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   desc.vertexLayout.attributes = {

@@ -1,6 +1,7 @@
 #include "scene/gpu_scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 #include "gloam/error.hpp"
@@ -12,31 +13,92 @@ namespace gloam {
 
 namespace {
 
+uint32_t mipCount(uint32_t w, uint32_t h) {
+  uint32_t levels = 1;
+  while ((std::max(w, h) >> levels) > 0) ++levels;
+  return levels;
+}
+
+VkImageMemoryBarrier2 mipBarrier(VkImage image, uint32_t mip, VkImageLayout from,
+                                 VkImageLayout to, VkPipelineStageFlags2 srcStage,
+                                 VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                                 VkAccessFlags2 dstAccess) {
+  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  b.srcStageMask = srcStage;
+  b.srcAccessMask = srcAccess;
+  b.dstStageMask = dstStage;
+  b.dstAccessMask = dstAccess;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, mip, 1, 0, 1};
+  return b;
+}
+
+void barrier(VkCommandBuffer cmd, const VkImageMemoryBarrier2& b) {
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.imageMemoryBarrierCount = 1;
+  dep.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+// Uploads mip 0 and builds the rest of the chain on the GPU with linear blits, each mip
+// from the one above (per-mip barriers: the Use table tracks whole images).
 vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string& name) {
   vk::ImageDesc desc;
   desc.name = name;
   desc.format = t.srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
   desc.width = t.width;
   desc.height = t.height;
-  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  desc.mipLevels = mipCount(t.width, t.height);
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+               VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   vk::Image image(device, desc);
   vk::Buffer staging(device, name + ".staging", t.rgba.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                      true);
   std::memcpy(staging.mapped(), t.rgba.data(), t.rgba.size());
+  const VkPipelineStageFlags2 xfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
   device.submitAndWait(
       [&](VkCommandBuffer cmd) {
         vk::BarrierBatch batch;
-        image.use(batch, vk::Use::TransferDst);
+        image.use(batch, vk::Use::TransferDst);  // every mip: UNDEFINED -> TRANSFER_DST
         batch.flush(cmd);
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {t.width, t.height, 1};
         vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(),
                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        image.use(batch, vk::Use::SampledFragment);
-        batch.flush(cmd);
+        int32_t w = int32_t(t.width), h = int32_t(t.height);
+        for (uint32_t m = 1; m < desc.mipLevels; ++m) {
+          barrier(cmd, mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, xfer,
+                                  VK_ACCESS_2_TRANSFER_WRITE_BIT, xfer,
+                                  VK_ACCESS_2_TRANSFER_READ_BIT));
+          const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
+          VkImageBlit blit{};
+          blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m - 1, 0, 1};
+          blit.srcOffsets[1] = {w, h, 1};
+          blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, 1};
+          blit.dstOffsets[1] = {nw, nh, 1};
+          vkCmdBlitImage(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.handle(),
+                         VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+          barrier(cmd, mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
+                                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+          w = nw;
+          h = nh;
+        }
+        barrier(cmd, mipBarrier(image.handle(), desc.mipLevels - 1,
+                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
+                                VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
       },
       "upload " + name);
+  image.assume(vk::Use::SampledFragment);
   return image;
 }
 
@@ -80,7 +142,13 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     g.alphaMode = m.alphaMode == AlphaMode::Opaque ? GLOAM_ALPHA_OPAQUE
                   : m.alphaMode == AlphaMode::Mask ? GLOAM_ALPHA_MASK
                                                    : GLOAM_ALPHA_BLEND;
-    g.flags = m.baseColorTexture >= 0 ? 1u : 0u;
+    g.flags = (m.baseColorTexture >= 0 ? GLOAM_MATERIAL_BASE_COLOR_TEXTURE : 0u) |
+              (m.metallicRoughnessTexture >= 0 ? GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE : 0u) |
+              (m.normalTexture >= 0 ? GLOAM_MATERIAL_NORMAL_TEXTURE : 0u) |
+              (m.occlusionTexture >= 0 ? GLOAM_MATERIAL_OCCLUSION_TEXTURE : 0u) |
+              (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
+    g.normalScale = m.normalScale;
+    g.occlusionStrength = m.occlusionStrength;
     materials.push_back(g);
   }
   if (materials.empty()) materials.push_back(shared::GpuMaterial{});
@@ -88,13 +156,19 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                                    materials.size() * sizeof(shared::GpuMaterial),
                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 
-  // Only textures some material uses are uploaded.
+  // Only textures some material uses are uploaded (with their mip chains).
   std::vector<int32_t> textureSlot(scene.textures.size(), -1);
-  Texture white{"white", 1, 1, true, {255, 255, 255, 255}};
+  const Texture white{"white", 1, 1, false, {255, 255, 255, 255}};
+  const Texture flatNormal{"flat_normal", 1, 1, false, {128, 128, 255, 255}};
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
+  gs->textures.push_back(uploadTexture(device, flatNormal, scene.name + ".texture.flat_normal"));
+  auto slots = [](const Material& m) {
+    return std::array<int32_t, 5>{m.baseColorTexture, m.metallicRoughnessTexture,
+                                  m.normalTexture, m.occlusionTexture, m.emissiveTexture};
+  };
   for (const Material& m : scene.materials) {
-    int32_t t = m.baseColorTexture;
-    if (t >= 0 && textureSlot[size_t(t)] < 0) {
+    for (int32_t t : slots(m)) {
+      if (t < 0 || textureSlot[size_t(t)] >= 0) continue;
       textureSlot[size_t(t)] = int32_t(gs->textures.size());
       const Texture& tex = scene.textures[size_t(t)];
       gs->textures.push_back(uploadTexture(device, tex, scene.name + ".texture." + tex.name));
@@ -110,11 +184,14 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
             "material sampler");
   device.name(gs->sampler, VK_OBJECT_TYPE_SAMPLER, scene.name + ".sampler");
 
-  VkDescriptorSetLayoutBinding b{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                                 VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  // Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
+  std::array<VkDescriptorSetLayoutBinding, 5> bindings{};
+  for (uint32_t b = 0; b < bindings.size(); ++b)
+    bindings[b] = {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+                   nullptr};
   VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  li.bindingCount = 1;
-  li.pBindings = &b;
+  li.bindingCount = uint32_t(bindings.size());
+  li.pBindings = bindings.data();
   vk::check(vkCreateDescriptorSetLayout(device.handle(), &li, nullptr, &gs->materialSetLayout),
             "vkCreateDescriptorSetLayout", "material set");
   device.name(gs->materialSetLayout, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT,
@@ -122,14 +199,20 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   const uint32_t setCount = uint32_t(std::max<size_t>(scene.materials.size(), 1));
   gs->pool = vk::DescriptorPool(device, scene.name + ".material.pool", setCount);
   for (uint32_t i = 0; i < setCount; ++i) {
-    int32_t t = i < scene.materials.size() ? scene.materials[i].baseColorTexture : -1;
-    const vk::Image& img = gs->textures[t >= 0 ? size_t(textureSlot[size_t(t)]) : 0];
-    std::string n = i < scene.materials.size() ? scene.materials[i].name : "default";
-    VkDescriptorSet set = gs->pool.allocate(gs->materialSetLayout, scene.name + ".material." + n);
-    vk::DescriptorWriter(set)
-        .image(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, img.view(),
-               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, gs->sampler)
-        .commit(device.handle());
+    const Material m = i < scene.materials.size() ? scene.materials[i] : Material{};
+    VkDescriptorSet set =
+        gs->pool.allocate(gs->materialSetLayout, scene.name + ".material." + m.name);
+    vk::DescriptorWriter writer(set);
+    const std::array<int32_t, 5> used = slots(m);
+    for (uint32_t b = 0; b < used.size(); ++b) {
+      // Unused slots hold white (or a flat normal): the shader skips them by flag anyway.
+      const size_t fallback = b == 2 ? 1 : 0;
+      const int32_t t = used[b];
+      const vk::Image& img = gs->textures[t >= 0 ? size_t(textureSlot[size_t(t)]) : fallback];
+      writer.image(b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, img.view(),
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, gs->sampler);
+    }
+    writer.commit(device.handle());
     gs->materialSets.push_back(set);
   }
 

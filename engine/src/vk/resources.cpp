@@ -128,6 +128,16 @@ VkImageAspectFlags Image::aspect() const {
   return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
+void Image::assume(Use u) {
+  const UseInfo info = useInfo(u);
+  sync_ = ImageSyncState{};
+  sync_.layout = info.layout;
+  sync_.writeStages = info.stage;
+  sync_.readStages = info.stage;
+  sync_.visibleAccess = info.access;
+  sync_.visibleStages = info.stage;
+}
+
 void Image::use(BarrierBatch& batch, Use next) {
   if (auto m = transition(sync_, next)) batch.add(image_, aspect(), *m);
 }

@@ -41,6 +41,9 @@ class Image {
 
   // Adds the barrier needed before `next` (if any) to `batch` and records the use.
   void use(BarrierBatch& batch, Use next);
+  // Records that barriers written by hand (a per-mip blit chain) left the whole image in
+  // `use`, so the next use() starts from there.
+  void assume(Use use);
   const ImageSyncState& syncState() const { return sync_; }
 
  private:

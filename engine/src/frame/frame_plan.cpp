@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <string>
 
 #include "gloam/error.hpp"
@@ -186,9 +187,11 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
         plan.passes.push_back(PassId::SsaoBlur);
         plan.images.push_back({ImageId::Ao, VK_FORMAT_R16_SFLOAT, w, h, 2});
       }
+      char radius[32];
+      std::snprintf(radius, sizeof radius, "%g", double(s.ssao.radius));
       plan.notes.push_back("ssao: " + std::to_string(s.ssao.rays) + " rays x " +
-                           std::to_string(s.ssao.steps) + " steps, radius " +
-                           std::to_string(s.ssao.radius) + (s.ssao.noise ? ", 4x4 noise" : "") +
+                           std::to_string(s.ssao.steps) + " steps, radius " + radius +
+                           (s.ssao.noise ? ", 4x4 noise" : "") +
                            (s.ssao.blur ? ", bilateral blur" : ", no blur"));
     } else {
       plan.notes.push_back("SSAO off: the AO input is 1");

@@ -11,6 +11,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
+    ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 add_library(gloam STATIC
@@ -30,6 +31,7 @@ add_library(gloam STATIC
   src/passes/shading_pass.cpp
   src/passes/tonemap_pass.cpp
   src/passes/ssao_pass.cpp
+  src/passes/translucent_pass.cpp
   src/frame/frame_plan.cpp
   src/frame/lights.cpp
   src/frame/readback.cpp

@@ -41,7 +41,8 @@ add_executable(gloam_gpu_tests
   gpu/lighting_test.cpp
   gpu/culling_test.cpp
   gpu/ssao_test.cpp
-  gpu/ssao_nan_test.cpp)
+  gpu/ssao_nan_test.cpp
+  gpu/translucent_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main

@@ -58,9 +58,9 @@ GLOAM_STRUCT(GpuDrawPush) {
   mat4 model;
   vec4 normalMatrix[3];  // rows of the inverse-transpose of model's upper 3x3
   uint materialIndex;
+  uint lightListOffset;  // TranslucentPass: first index of this draw's lights in its list
+  uint lightCount;       // TranslucentPass: how many (the restricted light set)
   uint pad0;
-  uint pad1;
-  uint pad2;
 };
 GLOAM_ASSERT_SIZE(GpuDrawPush, 128)
 

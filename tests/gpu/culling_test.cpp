@@ -132,6 +132,11 @@ TEST_F(GpuTest, CullingHasNoFalseNegatives) {
 
 TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
   Scene scene = Scene::demo("courtyard");
+  // Opaque surfaces only: translucent panes are blended over the shaded result.
+  std::erase_if(scene.draws, [&](const Draw& d) {
+    return scene.materials[d.material].alphaMode == AlphaMode::Blend;
+  });
+  scene.touchGeometry();
   const Camera cam = scene.cameras.at(0);
   const uint32_t w = 160, h = 90;
   Settings st;

@@ -154,14 +154,23 @@ TEST(FramePlan, AccuracySettingUsesRgba32fHdr) {
   EXPECT_EQ(p.image(ImageId::Hdr)->bytesPerPixel, 16u);
 }
 
-TEST(FramePlan, BlendDrawsAreReportedNotDroppedSilently) {
+TEST(FramePlan, TranslucentPassOnlyForBlendMaterials) {
   SceneFeatures f = opaqueOnly();
-  f.blendDraws = 2;
   f.maskDraws = 1;
+  EXPECT_FALSE(planFrame(f, Settings{}).has(PassId::Translucent));
+  f.blendDraws = 2;
   FramePlan p = planFrame(f, Settings{});
-  EXPECT_EQ(p.skippedDraws, 2u);
-  EXPECT_TRUE(hasNote(p, "2 BLEND draws not rendered"));
+  ASSERT_TRUE(p.has(PassId::Translucent));
+  EXPECT_EQ(p.passes[p.passes.size() - 2], PassId::Translucent);  // after shading, before tonemap
+  EXPECT_EQ(p.skippedDraws, 0u);
+  EXPECT_TRUE(hasNote(p, "2 BLEND draws: translucent pass, at most 8 lights"));
   EXPECT_TRUE(hasNote(p, "alpha-mask variant built"));
+  Settings forward;
+  forward.mode = LightingMode::Forward;
+  EXPECT_TRUE(planFrame(f, forward).has(PassId::Translucent));
+  Settings tooMany;
+  tooMany.translucentLights = 5000;
+  EXPECT_THROW(planFrame(f, tooMany), Error);
 }
 
 TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {

@@ -21,6 +21,7 @@ enum class PassId {
   Ssao,
   SsaoBlur,
   Shading,
+  Translucent,
   Tonemap
 };
 std::string_view toString(PassId pass);  // the bench JSON key

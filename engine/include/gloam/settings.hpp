@@ -88,6 +88,9 @@ struct Settings {
   // Read back every tile's light list into Frame::tiles (tests, debugging).
   bool readTileLists = false;
   SsaoSettings ssao;
+  // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
+  // contribute most to its bounds) plus ambient. 0: ambient only.
+  uint32_t translucentLights = 8;
 };
 
 // Sets the preset's knobs (SSAO rays, steps, noise, blur) and Settings::preset.

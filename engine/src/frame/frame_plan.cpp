@@ -27,6 +27,8 @@ std::string_view toString(PassId p) {
       return "ssao_blur";
     case PassId::Shading:
       return "shading";
+    case PassId::Translucent:
+      return "translucent";
     case PassId::Tonemap:
       return "tonemap";
   }
@@ -118,6 +120,9 @@ void checkLightingSettings(const Settings& s) {
     throw Error("tile capacity " + std::to_string(s.tileCapacity) + " is out of range (1..65536)");
   if (!(s.exposure > 0.0f) || !(s.exposure < 1e30f))
     throw Error("exposure must be a positive finite number");
+  if (s.translucentLights > 1024)
+    throw Error("translucent light count " + std::to_string(s.translucentLights) +
+                " is out of range (0..1024)");
   if (!(s.lightCutoff > 0.0f) || !(s.lightCutoff < 1e30f))
     throw Error("light cutoff must be a positive finite number");
 }
@@ -198,6 +203,12 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     }
     plan.passes.push_back(PassId::Shading);
   }
+  // Translucency: blended surfaces over the lit opaque image (no BLEND material: no pass).
+  if (f.blendDraws > 0) {
+    plan.passes.push_back(PassId::Translucent);
+    plan.notes.push_back(std::to_string(f.blendDraws) + " BLEND draws: translucent pass, at most " +
+                         std::to_string(s.translucentLights) + " lights each");
+  }
   plan.passes.push_back(PassId::Tonemap);
   plan.images.push_back({ImageId::Ldr, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
 
@@ -205,11 +216,6 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     plan.notes.push_back("no MASK materials: alpha-mask variant not built");
   else
     plan.notes.push_back(std::to_string(f.maskDraws) + " MASK draws: alpha-mask variant built");
-  if (f.blendDraws > 0) {
-    plan.skippedDraws = f.blendDraws;
-    plan.notes.push_back(std::to_string(f.blendDraws) +
-                         " BLEND draws not rendered: TranslucentPass is not implemented yet");
-  }
 
   // AOVs: an explicit request for one no pass produces is an error, never a black layer.
   const bool allAvailable = (s.aovs.bits & AovSet::kAllAvailable) != 0;

@@ -17,6 +17,7 @@
 #include "passes/shading_pass.h"
 #include "passes/ssao_pass.h"
 #include "passes/tonemap_pass.h"
+#include "passes/translucent_pass.h"
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
@@ -93,6 +94,7 @@ struct Renderer::Impl {
     bool ssao = false;
     uint32_t ssaoRays = 0, ssaoSteps = 0;
     bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false, ssaoBlurNormals = false;
+    bool translucent = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -104,6 +106,10 @@ struct Renderer::Impl {
   ShadingPass shading;
   TonemapPass tonemap;
   SsaoPass ssao;
+  TranslucentPass translucent;
+  VkDescriptorSet translucentSet = VK_NULL_HANDLE;
+  vk::Buffer drawLightsBuffer;
+  std::vector<TranslucentPass::DrawOrder> translucentOrder;
   VkDescriptorSet gbufferSet = VK_NULL_HANDLE;
   VkDescriptorSet forwardSet = VK_NULL_HANDLE;
 
@@ -178,7 +184,7 @@ struct Renderer::Impl {
                     a.noise,
                     plan.has(PassId::SsaoBlur),
                     a.rangeCheck,
-                    a.blurNormals};
+                    a.blurNormals, plan.has(PassId::Translucent)};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -203,6 +209,10 @@ struct Renderer::Impl {
       a2.blur = plan.has(PassId::SsaoBlur);
       ssao = SsaoPass::create(device, a2, pool);
       if (!ssaoNoise) uploadNoise();
+    }
+    if (plan.has(PassId::Translucent)) {
+      translucent = TranslucentPass::create(device, hdrFormat);
+      translucentSet = pool.allocate(translucent.program.setLayout(0), "translucent.frame.set");
     }
     tonemap = TonemapPass::create(device, pool);
     pipelineKey = key;
@@ -273,6 +283,20 @@ struct Renderer::Impl {
                   packed.lights.size() * sizeof(shared::GpuLight));
   }
 
+  // The translucent draws' order and light lists, from this frame's camera and lights.
+  void planTranslucency(const Camera& camera) {
+    translucentOrder.clear();
+    if (!plan.has(PassId::Translucent)) return;
+    std::vector<uint32_t> list;
+    translucentOrder = TranslucentPass::order(*scene, packed, camera.position(),
+                                              settings.translucentLights, list);
+    const size_t bytes = std::max<size_t>(1, list.size()) * sizeof(uint32_t);
+    if (!drawLightsBuffer || drawLightsBuffer.size() < bytes)
+      drawLightsBuffer = vk::Buffer(device, "translucent.draw_lights", bytes,
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    if (!list.empty()) std::memcpy(drawLightsBuffer.mapped(), list.data(), list.size() * 4);
+  }
+
   // Descriptor sets point at this frame's images and buffers (cheap; the GPU is idle).
   void bindDescriptors() {
     if (plan.has(PassId::GBuffer)) {
@@ -308,6 +332,13 @@ struct Renderer::Impl {
                 {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1), ssaoNoise},
                 {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
     }
+    if (plan.has(PassId::Translucent))
+      vk::DescriptorWriter(translucentSet)
+          .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
+          .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, scene->materials.handle())
+          .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, lightsBuffer.handle())
+          .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, drawLightsBuffer.handle())
+          .commit(device.handle());
     tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
   }
 
@@ -327,6 +358,7 @@ struct Renderer::Impl {
     buildPipelines(features);
     allocateImages();
     allocateReadback();
+    planTranslucency(camera);
     bindDescriptors();
   }
 
@@ -471,6 +503,16 @@ struct Renderer::Impl {
                      settings.tileCapacity);
     }
 
+    // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the
+    // lit opaque image, depth-tested against it.
+    if (plan.has(PassId::Translucent)) {
+      depth.use(barriers, vk::Use::DepthTestReadOnly);
+      hdr.use(barriers, vk::Use::ColorAttachment);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "translucent");
+      translucent.record(cmd, {*scene, translucentSet}, {depth, hdr}, translucentOrder);
+    }
+
     // Tonemap: the display image (PNG); the EXR keeps linear HDR.
     {
       hdr.use(barriers, vk::Use::SampledCompute);
@@ -562,6 +604,7 @@ struct Renderer::Impl {
     st.passes = timestamps.read(&st.frameMs);
     for (PassId p : plan.passes) st.plannedPasses.emplace_back(toString(p));
     for (const vk::Image& img : images) st.bytesAllocated += img.bytes();
+    st.bytesAllocated += drawLightsBuffer.bytes();
     st.bytesAllocated += tilesBuffer.bytes() + lightsBuffer.bytes() + readbackBuffer.bytes() +
                          cameraBuffer.bytes() + aoWhite.bytes();
     st.sceneBytes = scene->bytes();

@@ -29,6 +29,16 @@ vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragm
   return desc;
 }
 
+shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
+  shared::GpuDrawPush push{};
+  push.model = d.model;
+  const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(d.model)));
+  // Rows of the normal matrix (the shader transposes them back).
+  for (int r = 0; r < 3; ++r) push.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
+  push.materialIndex = d.material;
+  return push;
+}
+
 void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
                const vk::Program& mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
   VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
@@ -55,12 +65,7 @@ void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& op
     }
     program->bindSet(cmd, 1, scene.materialSets[d.material]);
     vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-    shared::GpuDrawPush push{};
-    push.model = d.model;
-    glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(d.model)));
-    // Rows of the normal matrix (the shader transposes them back).
-    for (int r = 0; r < 3; ++r) push.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
-    push.materialIndex = d.material;
+    const shared::GpuDrawPush push = drawPush(d);
     program->push(cmd, &push, sizeof(push));
     vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
   }

@@ -2,6 +2,7 @@
 // What the raster passes over scene geometry (GBufferPass, ForwardPass) share: the vertex
 // layout, the per-material set, and the draw loop with its opaque/mask variants.
 #include "scene/gpu_scene.h"
+#include "shared/gpu_types.h"
 #include "vk/program.h"
 
 namespace gloam {
@@ -10,6 +11,9 @@ namespace gloam {
 // material's base colour texture.
 vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragment,
                                         vk::SetLayout frameSet, std::vector<VkFormat> colorFormats);
+
+// The per-draw push constants: model and normal matrix, material.
+shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
 
 // Draws every opaque and masked draw (blended draws belong to the translucent pass), binding
 // `mask` for masked materials; a variant that was not built skips its draws.

@@ -19,10 +19,9 @@ uint32_t mipCount(uint32_t w, uint32_t h) {
   return levels;
 }
 
-VkImageMemoryBarrier2 mipBarrier(VkImage image, uint32_t mip, VkImageLayout from,
-                                 VkImageLayout to, VkPipelineStageFlags2 srcStage,
-                                 VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
-                                 VkAccessFlags2 dstAccess) {
+VkImageMemoryBarrier2 mipBarrier(VkImage image, uint32_t mip, VkImageLayout from, VkImageLayout to,
+                                 VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                                 VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
   VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
   b.srcStageMask = srcStage;
   b.srcAccessMask = srcAccess;
@@ -71,10 +70,10 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
         int32_t w = int32_t(t.width), h = int32_t(t.height);
         for (uint32_t m = 1; m < desc.mipLevels; ++m) {
-          barrier(cmd, mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, xfer,
-                                  VK_ACCESS_2_TRANSFER_WRITE_BIT, xfer,
-                                  VK_ACCESS_2_TRANSFER_READ_BIT));
+          barrier(cmd,
+                  mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, xfer,
+                             VK_ACCESS_2_TRANSFER_WRITE_BIT, xfer, VK_ACCESS_2_TRANSFER_READ_BIT));
           const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
           VkImageBlit blit{};
           blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m - 1, 0, 1};
@@ -84,18 +83,17 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
           vkCmdBlitImage(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.handle(),
                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
           barrier(cmd, mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
-                                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer, VK_ACCESS_2_NONE,
+                                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
           w = nw;
           h = nh;
         }
-        barrier(cmd, mipBarrier(image.handle(), desc.mipLevels - 1,
-                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
-                                VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+        barrier(cmd,
+                mipBarrier(image.handle(), desc.mipLevels - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
+                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
       },
       "upload " + name);
   image.assume(vk::Use::SampledFragment);
@@ -163,8 +161,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
   gs->textures.push_back(uploadTexture(device, flatNormal, scene.name + ".texture.flat_normal"));
   auto slots = [](const Material& m) {
-    return std::array<int32_t, 5>{m.baseColorTexture, m.metallicRoughnessTexture,
-                                  m.normalTexture, m.occlusionTexture, m.emissiveTexture};
+    return std::array<int32_t, 5>{m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture,
+                                  m.occlusionTexture, m.emissiveTexture};
   };
   for (const Material& m : scene.materials) {
     for (int32_t t : slots(m)) {
@@ -227,6 +225,11 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     r.model = d.transform;
     r.alphaMode = mat.alphaMode;
     r.doubleSided = mat.doubleSided;
+    Bounds b;
+    for (const Vertex& v : mesh.vertices)
+      b.extend(glm::vec3(d.transform * glm::vec4(v.position, 1)));
+    r.boundsMin = b.min;
+    r.boundsMax = b.max;
     gs->draws.push_back(r);
     gs->triangles += r.indexCount / 3;
   }

@@ -137,7 +137,15 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
     ds.depthWriteEnable = desc.depthWrite;
     ds.depthCompareOp = desc.depthCompare;
     std::vector<VkPipelineColorBlendAttachmentState> blends(desc.colorFormats.size());
-    for (auto& b : blends) b.colorWriteMask = 0xF;
+    for (auto& b : blends) {
+      b.colorWriteMask = 0xF;
+      if (desc.premultipliedBlend) {
+        b.blendEnable = VK_TRUE;
+        b.srcColorBlendFactor = b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        b.dstColorBlendFactor = b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+      }
+    }
     VkPipelineColorBlendStateCreateInfo cb{
         VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = uint32_t(blends.size());

@@ -49,6 +49,8 @@ struct GraphicsProgramDesc {
   VkFormat depthFormat = VK_FORMAT_UNDEFINED;
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER;  // reversed-Z
   bool depthWrite = true;
+  // Premultiplied-alpha blending on every colour attachment: dst = src + (1 - src.a) dst.
+  bool premultipliedBlend = false;
   // Cull mode and front face are dynamic state, so one pipeline serves single- and
   // double-sided materials.
 };

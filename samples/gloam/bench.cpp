@@ -45,6 +45,37 @@ double relativeRmse(const ImageData& img, const ImageData& fwd, const ImageData&
 
 }  // namespace
 
+// The restricted light set's error (DESIGN.md: translucent surfaces get at most K lights):
+// relative RMSE of the frame against the same frame with every light on every translucent
+// draw, over the pixels translucent surfaces cover (where the frame differs from one
+// without them). Returns -1 when the scene has no translucent draw.
+double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
+                       const Camera& camera, const Settings& settings, const Frame& frame) {
+  if (scene.features().blendDraws == 0) return -1.0;
+  Settings all = settings;
+  all.translucentLights = 1024;
+  all.aovs = AovSet::of({});
+  const Frame full = Renderer(ctx, all).render(scene, camera);
+  Scene opaque = scene;
+  std::erase_if(opaque.draws, [&](const Draw& d) {
+    return scene.materials[d.material].alphaMode == AlphaMode::Blend;
+  });
+  opaque.touchGeometry();
+  const Frame bare = Renderer(ctx, all).render(opaque, camera);
+  double err = 0, ref = 0;
+  for (size_t i = 0; i < full.beauty.pixels.size() / 4; ++i) {
+    bool covered = false;
+    for (size_t c = 0; c < 3; ++c) covered |= full.beauty.pixels[i * 4 + c] != bare.beauty.pixels[i * 4 + c];
+    if (!covered) continue;
+    for (size_t c = 0; c < 3; ++c) {
+      const double d = double(frame.beauty.pixels[i * 4 + c]) - full.beauty.pixels[i * 4 + c];
+      err += d * d;
+      ref += double(full.beauty.pixels[i * 4 + c]) * full.beauty.pixels[i * 4 + c];
+    }
+  }
+  return ref > 0 ? std::sqrt(err / ref) : 0.0;
+}
+
 int runBench(const BenchArgs& a) {
   Settings base = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   if (a.repeats == 0) throw Error("--repeats must be at least 1");
@@ -148,6 +179,12 @@ int runBench(const BenchArgs& a) {
           char buf[160];
           std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
           table += buf;
+          const double translucent = translucentRmse(ctx, scene, camera, settings, last);
+          if (translucent >= 0.0) {
+            j.value("translucent_rmse_vs_all_lights", translucent);
+            std::snprintf(buf, sizeof buf, "  translucent_rmse_vs_all_lights %.2e", translucent);
+            table += buf;
+          }
           if (aoError) {
             const reference::AoError e =
                 reference::aoError(*last.find(Aov::Ao), aoReference, *depthFrame.find(Aov::Depth));

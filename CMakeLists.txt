@@ -20,6 +20,7 @@ find_package(glm REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 add_library(gloam_warnings INTERFACE)
 target_compile_options(gloam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -41,6 +41,8 @@ add_library(gloam STATIC
   src/scene/mesh_builders.cpp
   src/scene/demo_courtyard.cpp
   src/scene/gpu_scene.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/gltf_geometry.cpp
   src/io/exr.cpp
   src/io/png.cpp
   src/io/frame.cpp)
@@ -51,7 +53,7 @@ target_include_directories(gloam
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE gloam_shaders OpenEXR::OpenEXR PNG::PNG Threads::Threads
+  PRIVATE gloam_shaders OpenEXR::OpenEXR PNG::PNG Threads::Threads TinyGLTF::TinyGLTF
           $<BUILD_INTERFACE:gloam_warnings>)
 
 # CPU references (tests, bench, `gloam reference`): double-precision lighting and Embree

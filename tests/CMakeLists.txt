@@ -22,15 +22,17 @@ add_executable(gloam_unit_tests
   unit/layout_test.cpp
   unit/exr_test.cpp
   unit/brdf_test.cpp
-  unit/ao_reference_test.cpp)
+  unit/ao_reference_test.cpp
+  unit/gltf_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
-                      gloam_warnings)
+                      TinyGLTF::TinyGLTF gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
-  ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}" DISCOVERY_TIMEOUT 60)
+  ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR};GLOAM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
+  DISCOVERY_TIMEOUT 60)
 
 add_executable(gloam_gpu_tests
   gpu/gpu_fixture.cpp

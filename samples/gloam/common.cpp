@@ -26,9 +26,23 @@ int validationExitCode(const Context& ctx) {
 }
 
 Scene loadScene(const SceneArgs& args) {
-  if (!args.scene.empty())
-    throw Error("--scene '" + args.scene +
-                "': glTF loading is not implemented yet (use --demo courtyard)");
+  if (!args.scene.empty()) {
+    Scene scene = Scene::loadGltf(args.scene);
+    for (const std::string& w : scene.warnings)
+      std::fprintf(stderr, "gloam: warning: %s\n", w.c_str());
+    if (scene.lights.empty()) {
+      // Most sample models ship without lights; a viewer's default key light keeps them
+      // visible (said on stderr, never silent).
+      Light key;
+      key.type = LightType::Directional;
+      key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
+      key.intensity = 3.0f;
+      scene.lights.push_back(key);
+      std::fprintf(stderr, "gloam: note: '%s' has no lights; added a directional key light\n",
+                   args.scene.c_str());
+    }
+    return scene;
+  }
   DemoOptions o;
   o.lights = args.lights;
   return Scene::demo(args.demo, o);

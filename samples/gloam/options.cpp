@@ -50,7 +50,7 @@ void reportOverflow(const Frame& f) {
 
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
   cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard)");
-  cmd->add_option("--scene", a.scene, "glTF 2.0 file (not implemented yet)");
+  cmd->add_option("--scene", a.scene, "glTF 2.0 file (.gltf or .glb)");
   if (lights) cmd->add_option("--lights", a.lights, "coloured point lights in the demo scene");
   cmd->add_option("--camera", a.camera, "scene camera index");
 }

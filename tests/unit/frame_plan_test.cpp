@@ -12,6 +12,7 @@ SceneFeatures opaqueOnly(uint32_t lights = 4) {
   SceneFeatures f;
   f.opaqueDraws = 10;
   f.lights = lights;
+  f.localLights = lights;
   return f;
 }
 bool hasNote(const FramePlan& p, const std::string& needle) {

@@ -109,6 +109,7 @@ struct SceneFeatures {
   uint32_t maskDraws = 0;
   uint32_t blendDraws = 0;
   uint32_t lights = 0;
+  uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t texturedMaterials = 0;
   float minRoughness = 1.0f;  // over drawn opaque/mask materials
   bool emissive = false;

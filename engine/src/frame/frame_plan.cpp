@@ -137,7 +137,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
   const VkFormat hdrFormat =
       s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
   const uint32_t hdrBytes = s.hdr32 ? 16u : 8u;
-  const uint32_t localLights = f.lights;  // an upper bound: directional lights are not culled
+  const uint32_t localLights = f.localLights;  // directional lights are never culled
 
   if (s.mode == LightingMode::Forward) {
     // The conventional baseline: geometry shaded once per fragment with every light.

@@ -65,6 +65,8 @@ void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& op
     }
     program->bindSet(cmd, 1, scene.materialSets[d.material]);
     vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
+    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     const shared::GpuDrawPush push = drawPush(d);
     program->push(cmd, &push, sizeof(push));
     vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);

@@ -110,6 +110,8 @@ void TranslucentPass::record(VkCommandBuffer cmd, const Inputs& in, const Output
     const GpuScene::DrawRange& d = in.scene.draws[o.draw];
     program.bindSet(cmd, 1, in.scene.materialSets[d.material]);
     vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
+    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     shared::GpuDrawPush push = drawPush(d);
     push.lightListOffset = o.lightOffset;
     push.lightCount = o.lightCount;

@@ -10,9 +10,28 @@
 #include <string>
 #include <vector>
 
+#include "gloam/error.hpp"
 #include "scene/gltf_internal.h"
 
 namespace gloam::gltf {
+
+void Context::fail(const std::string& message) const {
+  throw Error("file '" + file + "': " + message);
+}
+
+void Context::warn(const std::string& message) const {
+  if (warnings) warnings->push_back(message);
+}
+
+void Context::warnOnce(const std::string& key, const std::string& message) {
+  if (noted.insert(key).second) warn(message);
+}
+
+std::string label(const char* kind, size_t index, const std::string& name) {
+  std::string s = std::string(kind) + " " + std::to_string(index);
+  if (!name.empty()) s += " '" + name + "'";
+  return s;
+}
 
 namespace {
 
@@ -148,12 +167,12 @@ const unsigned char* viewRange(const Context& ctx, const tinygltf::Model& model,
   const tinygltf::BufferView& view = model.bufferViews[static_cast<size_t>(viewIndex)];
   const std::string viewName = "buffer view " + to_string(viewIndex);
   if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= model.buffers.size()) {
-    ctx.fail(viewName + ": buffer " + to_string(view.buffer) + " out of range (file has " +
-             to_string(model.buffers.size()) + " buffers)");
+    ctx.fail(who + ": " + viewName + ": buffer " + to_string(view.buffer) +
+             " out of range (file has " + to_string(model.buffers.size()) + " buffers)");
   }
   const uint64_t bufferSize = model.buffers[static_cast<size_t>(view.buffer)].data.size();
   if (view.byteOffset > bufferSize || view.byteLength > bufferSize - view.byteOffset) {
-    ctx.fail(viewName + ": range [" + to_string(view.byteOffset) + ", " +
+    ctx.fail(who + ": " + viewName + " range [" + to_string(view.byteOffset) + ", " +
              to_string(uint64_t{view.byteOffset} + view.byteLength) + ") exceeds buffer " +
              to_string(view.buffer) + " (" + to_string(bufferSize) + " bytes)");
   }
@@ -166,8 +185,9 @@ const unsigned char* viewRange(const Context& ctx, const tinygltf::Model& model,
   const bool fits = count >= 1 && offset <= length && count - 1 <= length / stride &&
                     offset + (count - 1) * stride + elementSize <= length;
   if (!fits) {
-    const uint64_t end = count - 1 <= length / stride ? offset + (count - 1) * stride + elementSize
-                                                      : std::numeric_limits<uint64_t>::max();
+    const bool small = offset <= length && count - 1 <= length / stride;
+    const uint64_t end =
+        small ? offset + (count - 1) * stride + elementSize : std::numeric_limits<uint64_t>::max();
     ctx.fail(who + ": range [" + to_string(offset) + ", " + to_string(end) + ") exceeds " +
              viewName + " (" + to_string(length) + " bytes)");
   }

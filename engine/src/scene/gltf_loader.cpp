@@ -34,24 +34,6 @@ namespace gloam {
 
 namespace gltf {
 
-void Context::fail(const std::string& message) const {
-  throw Error("file '" + file + "': " + message);
-}
-
-void Context::warn(const std::string& message) const {
-  if (warnings) warnings->push_back(message);
-}
-
-void Context::warnOnce(const std::string& key, const std::string& message) {
-  if (noted.insert(key).second) warn(message);
-}
-
-std::string label(const char* kind, size_t index, const std::string& name) {
-  std::string s = std::string(kind) + " " + std::to_string(index);
-  if (!name.empty()) s += " '" + name + "'";
-  return s;
-}
-
 bool toRgba8(const std::vector<unsigned char>& pixels, int width, int height, int channels,
              int bits, std::vector<uint8_t>& rgba, std::string& why) {
   if (width < 1 || height < 1 || channels < 1 || channels > 4 || (bits != 8 && bits != 16)) {

@@ -225,6 +225,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     r.model = d.transform;
     r.alphaMode = mat.alphaMode;
     r.doubleSided = mat.doubleSided;
+    r.mirrored = glm::determinant(glm::mat3(d.transform)) < 0.0f;
     Bounds b;
     for (const Vertex& v : mesh.vertices)
       b.extend(glm::vec3(d.transform * glm::vec4(v.position, 1)));

@@ -18,6 +18,7 @@ struct GpuScene {
     glm::mat4 model{1.0f};
     AlphaMode alphaMode = AlphaMode::Opaque;
     bool doubleSided = false;
+    bool mirrored = false;  // negative-determinant transform: the winding flips
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f};  // world space (translucent sorting, lights)
   };
 

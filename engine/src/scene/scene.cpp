@@ -128,6 +128,7 @@ SceneFeatures Scene::features() const {
     if (m.alphaMode != AlphaMode::Blend) f.minRoughness = std::min(f.minRoughness, m.roughness);
   }
   f.lights = static_cast<uint32_t>(lights.size());
+  for (const Light& l : lights) f.localLights += l.type != LightType::Directional;
   for (size_t i = 0; i < materials.size(); ++i) {
     if (!used[i]) continue;
     const Material& m = materials[i];
@@ -166,9 +167,14 @@ void Scene::validate() const {
   for (size_t i = 0; i < materials.size(); ++i) {
     const Material& m = materials[i];
     const std::string at = label("material", i, m.name);
-    if (m.baseColorTexture < -1 || m.baseColorTexture >= static_cast<int64_t>(textures.size())) {
-      fail(at + ": baseColorTexture " + std::to_string(m.baseColorTexture) +
-           " out of range (scene has " + std::to_string(textures.size()) + " textures)");
+    const std::pair<const char*, int32_t> slots[] = {
+        {"baseColorTexture", m.baseColorTexture}, {"metallicRoughnessTexture", m.metallicRoughnessTexture},
+        {"normalTexture", m.normalTexture},       {"occlusionTexture", m.occlusionTexture},
+        {"emissiveTexture", m.emissiveTexture}};
+    for (const auto& [slot, t] : slots) {
+      if (t < -1 || t >= static_cast<int64_t>(textures.size()))
+        fail(at + ": " + slot + " " + std::to_string(t) + " out of range (scene has " +
+             std::to_string(textures.size()) + " textures)");
     }
     if (!finite(m.baseColorFactor) || !finite(m.metallic) || !finite(m.roughness) ||
         !finite(m.emissiveFactor) || !finite(m.emissiveStrength) || !finite(m.alphaCutoff)) {

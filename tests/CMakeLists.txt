@@ -44,9 +44,11 @@ add_executable(gloam_gpu_tests
   gpu/culling_test.cpp
   gpu/ssao_test.cpp
   gpu/ssao_nan_test.cpp
-  gpu/translucent_test.cpp)
+  gpu/translucent_test.cpp
+  gpu/shared_scenes_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
+target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       gloam_warnings)
 gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
@@ -107,6 +109,35 @@ if(GLOAM_IDIFF)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare.cmake)
   set_tests_properties(golden.courtyard_320x180 PROPERTIES LABELS golden
     ENVIRONMENT "${GLOAM_GPU_ENV}" FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
+  # Shared glTF scenes (CC0 / CC-BY 4.0, tests/golden/README.md), 160x90, default camera.
+  set(GLOAM_SHARED_GLTF ${PROJECT_SOURCE_DIR}/../shared/assets/gltf)
+  foreach(model MetalRoughSpheresNoTextures AlphaBlendModeTest NormalTangentTest OrientationTest
+                TextureCoordinateTest)
+    add_test(NAME golden.${model}
+      COMMAND ${CMAKE_COMMAND} -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
+              -DNAME=${model} -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/golden
+              -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/golden/${model}_160x90.exr
+              -DSCENE=${GLOAM_SHARED_GLTF}/${model}/glTF/${model}.gltf
+              "-DARGS=--width;160;--height;90;--aov;all"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare.cmake)
+    set_tests_properties(golden.${model} PROPERTIES LABELS golden ENVIRONMENT "${GLOAM_GPU_ENV}"
+      FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endforeach()
 else()
   message(WARNING "idiff not found (Debian: openimageio-tools): golden tests are not built")
+endif()
+
+# The glTF loader under libFuzzer (clang; a short fixed run: crashes, sanitizer findings and
+# leaks fail it). Seeds: tests/fuzz/seeds plus .glb files made from ../shared at test time.
+find_program(GLOAM_CLANGXX NAMES clang++-14 clang++)
+if(GLOAM_CLANGXX)
+  add_test(NAME fuzz.gltf_loader
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+            -DWORK_DIR=${CMAKE_BINARY_DIR}/fuzz -DGENERATOR=${CMAKE_GENERATOR}
+            -DCLANG=${GLOAM_CLANGXX} -DRUNS=20000
+            -DSHARED_GLTF=${PROJECT_SOURCE_DIR}/../shared/assets/gltf
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz.gltf_loader PROPERTIES LABELS fuzz TIMEOUT 900)
+else()
+  message(WARNING "clang++ not found (Debian: clang-14 libclang-rt-14-dev): no fuzz test")
 endif()

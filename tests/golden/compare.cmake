@@ -7,6 +7,14 @@
 # Regenerate goldens with scripts/update-goldens.sh after a deliberate change, and look at
 # them before committing.
 file(MAKE_DIRECTORY ${OUT_DIR})
+# Shared scenes live outside the repository (../shared): skip cleanly without them.
+if(DEFINED SCENE AND NOT EXISTS "${SCENE}")
+  message(STATUS "SKIPPED: shared scene ${SCENE} is absent")
+  return()
+endif()
+if(DEFINED SCENE)
+  list(APPEND ARGS --scene ${SCENE})
+endif()
 set(out ${OUT_DIR}/${NAME}.exr)
 execute_process(COMMAND ${GLOAM} render ${ARGS} --out ${out} --png ${OUT_DIR}/${NAME}.png
                 RESULT_VARIABLE rc)

@@ -1,0 +1,19 @@
+# ctest: build the fuzz target with clang, make the seed corpus, run a fixed number of
+# iterations. Any crash, sanitizer report or leak makes libFuzzer exit non-zero.
+set(build ${WORK_DIR}/build)
+set(corpus ${WORK_DIR}/corpus)
+file(REMOVE_RECURSE ${corpus})
+file(MAKE_DIRECTORY ${corpus})
+macro(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}")
+  endif()
+endmacro()
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${build} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CLANG}
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo)
+run(${CMAKE_COMMAND} --build ${build})
+file(GLOB seeds ${SOURCE_DIR}/seeds/*)
+file(COPY ${seeds} DESTINATION ${corpus})
+run(${build}/make_seeds ${SHARED_GLTF} ${corpus})
+run(${build}/gltf_fuzz -runs=${RUNS} -max_len=65536 -timeout=20 -rss_limit_mb=2048 ${corpus})

@@ -1,0 +1,56 @@
+// Every glTF scene in ../shared/assets/gltf renders at a small size with zero validation
+// messages and no Inf/NaN in any output. Skips cleanly when ../shared is absent.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "gpu_fixture.h"
+
+using namespace gloam;
+using gloam::test::GpuTest;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path sharedDir() {
+  const char* env = std::getenv("GLOAM_SHARED_DIR");
+  return env && *env ? fs::path(env) : fs::path(GLOAM_SOURCE_DIR) / ".." / "shared";
+}
+}  // namespace
+
+TEST_F(GpuTest, EverySharedSceneRendersCleanly) {
+  const fs::path root = sharedDir() / "assets" / "gltf";
+  if (!fs::is_directory(root)) GTEST_SKIP() << "no shared scenes at " << root;
+  size_t rendered = 0;
+  for (const auto& model : fs::directory_iterator(root)) {
+    const fs::path dir = model.path() / "glTF";
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& file : fs::directory_iterator(dir)) {
+      if (file.path().extension() != ".gltf") continue;
+      SCOPED_TRACE(file.path().string());
+      Scene scene = Scene::loadGltf(file.path().string());
+      if (scene.lights.empty()) {
+        Light key;
+        key.type = LightType::Directional;
+        key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
+        key.intensity = 3.0f;
+        scene.lights.push_back(key);
+      }
+      Settings st;
+      st.width = 96;
+      st.height = 54;
+      st.aovs = AovSet::all();
+      const Camera cam = scene.cameras.empty() ? scene.defaultCamera() : scene.cameras[0];
+      Frame f = Renderer(ctx, st).render(scene, cam);
+      size_t bad = 0;
+      for (float v : f.beauty.pixels) bad += !std::isfinite(v);
+      for (const auto& [aov, img] : f.aovs)
+        for (float v : img.pixels) bad += !std::isfinite(v);
+      EXPECT_EQ(bad, 0u);
+      size_t drawn = 0;
+      for (float d : f.find(Aov::Depth)->pixels) drawn += d > 0.0f;
+      EXPECT_GT(drawn, 50u) << "the default camera must see the model";
+      ++rendered;
+    }
+  }
+  EXPECT_GE(rendered, 10u);
+}

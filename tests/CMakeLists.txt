@@ -112,7 +112,7 @@ if(GLOAM_IDIFF)
   # Shared glTF scenes (CC0 / CC-BY 4.0, tests/golden/README.md), 160x90, default camera.
   set(GLOAM_SHARED_GLTF ${PROJECT_SOURCE_DIR}/../shared/assets/gltf)
   foreach(model MetalRoughSpheresNoTextures AlphaBlendModeTest NormalTangentTest OrientationTest
-                TextureCoordinateTest)
+                TextureCoordinateTest WaterBottle)
     add_test(NAME golden.${model}
       COMMAND ${CMAKE_COMMAND} -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
               -DNAME=${model} -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/golden

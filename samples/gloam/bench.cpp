@@ -96,10 +96,14 @@ int runBench(const BenchArgs& a) {
   j.beginArray("runs");
   std::printf("%-10s %-9s %-8s %6s %10s  %s\n", "scene", "preset", "mode", "lights", "frame_ms",
               "passes (median GPU ms)");
-  for (uint32_t lights : a.lights) {
+  // --lights sizes the demo scene; a glTF file brings its own lights (one pass).
+  const std::vector<uint32_t> lightCounts =
+      a.scene.scene.empty() ? a.lights : std::vector<uint32_t>{0};
+  for (uint32_t requested : lightCounts) {
     SceneArgs sa = a.scene;
-    sa.lights = lights;
+    sa.lights = requested;
     Scene scene = loadScene(sa);
+    const uint32_t lights = uint32_t(scene.lights.size());
     Camera camera = pickCamera(scene, sa.camera);
     // The reference for rgb_rmse_vs_forward: one forward frame, masked by opaque depth.
     // The AO reference: Embree rays from the G-buffer's surfaces, same radius.

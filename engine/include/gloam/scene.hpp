@@ -47,12 +47,20 @@ struct Material {
 };
 
 // 8-bit RGBA texture, row-major, top row first.
+enum class TextureWrap { Repeat, ClampToEdge, MirroredRepeat };
+
 struct Texture {
   std::string name;
   uint32_t width = 0;
   uint32_t height = 0;
   bool srgb = true;
   std::vector<uint8_t> rgba;
+  // Sampling (a glTF sampler): wrap per axis, nearest or linear filtering. Mip levels are
+  // always generated and blended linearly.
+  TextureWrap wrapU = TextureWrap::Repeat;
+  TextureWrap wrapV = TextureWrap::Repeat;
+  bool magNearest = false;
+  bool minNearest = false;
 };
 
 enum class LightType { Point, Spot, Directional };

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <tuple>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -261,7 +262,7 @@ class Loader {
       ctx_.fail(textureName + " (" + use + "): image " + to_string(t.source) +
                 " out of range (file has " + to_string(model_.images.size()) + " images)");
     }
-    const auto key = std::make_pair(t.source, srgb);
+    const auto key = std::make_tuple(t.source, srgb, t.sampler);
     if (const auto it = textures_.find(key); it != textures_.end()) return it->second;
 
     const tinygltf::Image& image = model_.images[size_t(t.source)];
@@ -288,6 +289,23 @@ class Loader {
     }
     out.width = uint32_t(image.width);
     out.height = uint32_t(image.height);
+    if (t.sampler >= 0) {
+      if (static_cast<size_t>(t.sampler) >= model_.samplers.size())
+        ctx_.fail(textureName + " (" + use + "): sampler " + to_string(t.sampler) +
+                  " out of range (file has " + to_string(model_.samplers.size()) + " samplers)");
+      const tinygltf::Sampler& smp = model_.samplers[size_t(t.sampler)];
+      // GL enums as glTF spells them: 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT, 9728
+      // NEAREST, 9984/9986 NEAREST_MIPMAP_*; anything else is the default (repeat, linear).
+      const auto wrap = [](int w) {
+        return w == 33071 ? TextureWrap::ClampToEdge
+               : w == 33648 ? TextureWrap::MirroredRepeat
+                            : TextureWrap::Repeat;
+      };
+      out.wrapU = wrap(smp.wrapS);
+      out.wrapV = wrap(smp.wrapT);
+      out.magNearest = smp.magFilter == 9728;
+      out.minNearest = smp.minFilter == 9728 || smp.minFilter == 9984 || smp.minFilter == 9986;
+    }
     scene_.textures.push_back(std::move(out));
     const int32_t created = int32_t(scene_.textures.size() - 1);
     textures_.emplace(key, created);
@@ -534,7 +552,7 @@ class Loader {
   const tinygltf::Model& model_;
   const std::string& tinyWarnings_;
   Scene& scene_;
-  std::map<std::pair<int, bool>, int32_t> textures_;
+  std::map<std::tuple<int, bool, int>, int32_t> textures_;
   std::vector<size_t> firstPrimitive_;  // per glTF mesh, its first entry in builtMesh_
   std::vector<int64_t> builtMesh_;      // per (mesh, primitive): Scene::meshes index
   std::vector<int> parent_;

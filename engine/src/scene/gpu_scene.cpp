@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
+#include <tuple>
 #include <cstring>
 
 #include "gloam/error.hpp"
@@ -156,6 +158,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
 
   // Only textures some material uses are uploaded (with their mip chains).
   std::vector<int32_t> textureSlot(scene.textures.size(), -1);
+  std::vector<const Texture*> uploadedTextures;
   const Texture white{"white", 1, 1, false, {255, 255, 255, 255}};
   const Texture flatNormal{"flat_normal", 1, 1, false, {128, 128, 255, 255}};
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
@@ -170,17 +173,40 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       textureSlot[size_t(t)] = int32_t(gs->textures.size());
       const Texture& tex = scene.textures[size_t(t)];
       gs->textures.push_back(uploadTexture(device, tex, scene.name + ".texture." + tex.name));
+      uploadedTextures.push_back(&tex);
     }
   }
 
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-  si.maxLod = VK_LOD_CLAMP_NONE;
-  vk::check(vkCreateSampler(device.handle(), &si, nullptr, &gs->sampler), "vkCreateSampler",
-            "material sampler");
-  device.name(gs->sampler, VK_OBJECT_TYPE_SAMPLER, scene.name + ".sampler");
+  // Samplers: one per distinct glTF sampler state in use.
+  std::map<std::tuple<TextureWrap, TextureWrap, bool, bool>, uint32_t> samplerIndex;
+  auto samplerFor = [&](const Texture& t) -> uint32_t {
+    const auto key = std::make_tuple(t.wrapU, t.wrapV, t.magNearest, t.minNearest);
+    if (auto it = samplerIndex.find(key); it != samplerIndex.end()) return it->second;
+    const auto mode = [](TextureWrap w) {
+      return w == TextureWrap::ClampToEdge      ? VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE
+             : w == TextureWrap::MirroredRepeat ? VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT
+                                                : VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    };
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.magFilter = t.magNearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    si.minFilter = t.minNearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    si.addressModeU = mode(t.wrapU);
+    si.addressModeV = mode(t.wrapV);
+    si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    si.maxLod = VK_LOD_CLAMP_NONE;
+    VkSampler sampler = VK_NULL_HANDLE;
+    vk::check(vkCreateSampler(device.handle(), &si, nullptr, &sampler), "vkCreateSampler",
+              "material sampler");
+    const uint32_t i = uint32_t(gs->samplers.size());
+    device.name(sampler, VK_OBJECT_TYPE_SAMPLER, scene.name + ".sampler" + std::to_string(i));
+    gs->samplers.push_back(sampler);
+    samplerIndex.emplace(key, i);
+    return i;
+  };
+  gs->textureSampler.push_back(samplerFor(white));
+  gs->textureSampler.push_back(samplerFor(flatNormal));
+  for (const Texture* t : uploadedTextures) gs->textureSampler.push_back(samplerFor(*t));
 
   // Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
   std::array<VkDescriptorSetLayoutBinding, 5> bindings{};
@@ -206,9 +232,10 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       // Unused slots hold white (or a flat normal): the shader skips them by flag anyway.
       const size_t fallback = b == 2 ? 1 : 0;
       const int32_t t = used[b];
-      const vk::Image& img = gs->textures[t >= 0 ? size_t(textureSlot[size_t(t)]) : fallback];
-      writer.image(b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, img.view(),
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, gs->sampler);
+      const size_t slot = t >= 0 ? size_t(textureSlot[size_t(t)]) : fallback;
+      writer.image(b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, gs->textures[slot].view(),
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                   gs->samplers[gs->textureSampler[slot]]);
     }
     writer.commit(device.handle());
     gs->materialSets.push_back(set);
@@ -242,7 +269,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
 
 GpuScene::~GpuScene() {
   if (!device_) return;
-  if (sampler) vkDestroySampler(device_->handle(), sampler, nullptr);
+  for (VkSampler sampler : samplers) vkDestroySampler(device_->handle(), sampler, nullptr);
   if (materialSetLayout)
     vkDestroyDescriptorSetLayout(device_->handle(), materialSetLayout, nullptr);
 }

@@ -27,7 +27,8 @@ struct GpuScene {
   vk::Buffer indices;
   vk::Buffer materials;
   std::vector<vk::Image> textures;  // index 0: 1x1 white, then the scene's textures
-  VkSampler sampler = VK_NULL_HANDLE;
+  std::vector<VkSampler> samplers;  // one per distinct (wrap, filter) the textures use
+  std::vector<uint32_t> textureSampler;  // per uploaded texture: index into samplers
   VkDescriptorSetLayout materialSetLayout = VK_NULL_HANDLE;  // set 1 of raster passes
   vk::DescriptorPool pool;
   std::vector<VkDescriptorSet> materialSets;  // one per material: its base colour texture

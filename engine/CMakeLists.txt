@@ -12,6 +12,9 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
+    ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
+    ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
+    ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 add_library(gloam STATIC
@@ -32,6 +35,7 @@ add_library(gloam STATIC
   src/passes/tonemap_pass.cpp
   src/passes/ssao_pass.cpp
   src/passes/translucent_pass.cpp
+  src/passes/ssr_pass.cpp
   src/frame/frame_plan.cpp
   src/frame/lights.cpp
   src/frame/readback.cpp
@@ -62,6 +66,7 @@ find_package(embree 3 REQUIRED)
 add_library(gloam_reference STATIC
   src/reference/lighting_reference.cpp
   src/reference/ao_reference.cpp
+  src/reference/reflection_reference.cpp
   src/reference/ao_metrics.cpp)
 target_include_directories(gloam_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/shaders)

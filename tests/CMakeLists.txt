@@ -23,6 +23,7 @@ add_executable(gloam_unit_tests
   unit/exr_test.cpp
   unit/brdf_test.cpp
   unit/ao_reference_test.cpp
+  unit/reflection_reference_test.cpp
   unit/gltf_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
@@ -66,7 +67,8 @@ gloam_cli_fail(width_zero "width and height must be at least 1" render;--width;0
 gloam_cli_fail(absurd_size "exceeds the maximum 16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
-gloam_cli_fail(unimplemented_aov "AOV 'reflection' cannot be produced" render;--aov;reflection;${small})
+gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
+               render;--mode;forward;--aov;reflection;${small})
 gloam_cli_fail(unwritable_out "/nonexistent-dir/x.exr" render;--out;/nonexistent-dir/x.exr)
 gloam_cli_fail(unwritable_png "/etc/passwd/x.png" render;--png;/etc/passwd/x.png)
 gloam_cli_fail(unknown_demo "unknown demo scene 'nowhere'" render;--demo;nowhere;${small})

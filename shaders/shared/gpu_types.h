@@ -114,6 +114,13 @@ GLOAM_STRUCT(GpuSsaoPush) {
 GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
 #define GLOAM_SSAO_NOISE_SIZE 4
 
+// ReflectionPass and CompositePass (push constants).
+GLOAM_STRUCT(GpuSsrPush) {
+  vec4 params;   // x max ray length (world), y thickness (world), z roughness cutoff, w unused
+  uvec4 extent;  // xy image size, z pyramid mips, w unused
+};
+GLOAM_ASSERT_SIZE(GpuSsrPush, 32)
+
 // Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
 #define GLOAM_TILE_HEADER_UINTS 4
 #define GLOAM_CULL_GROUP 64

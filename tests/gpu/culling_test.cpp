@@ -144,6 +144,7 @@ TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
   st.height = h;
   st.aovs = AovSet::all();
   st.hdr32 = true;  // compare the lighting maths, not fp16 storage
+  st.ssr.enabled = false;  // reflections are added after shading
   Frame f = Renderer(ctx, st).render(scene, cam);
   const PackedLights packed = packLights(scene.lights, st.lightCutoff);
   reference::Ambient ambient{{st.ambientSky[0], st.ambientSky[1], st.ambientSky[2]},

@@ -17,7 +17,8 @@ Frame renderMode(const std::shared_ptr<Context>& ctx, const Scene& s, const Came
   st.height = h;
   st.mode = mode;
   st.aovs = aovs;
-  st.ssao.enabled = false;  // forward has no SSAO: compare the lighting alone
+  st.ssao.enabled = false;  // forward has no SSAO or SSR: compare the lighting alone
+  st.ssr.enabled = false;
   return Renderer(ctx, st).render(s, c);
 }
 

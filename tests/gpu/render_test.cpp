@@ -47,12 +47,13 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
                           n->pixels[i * 3 + 2] * n->pixels[i * 3 + 2]);
     ASSERT_NEAR(len, 1.0f, 1e-3f);
   }
-  ASSERT_EQ(f.stats.plannedPasses.size(), 8u);
+  ASSERT_EQ(f.stats.plannedPasses.size(), 10u);
   EXPECT_EQ(f.stats.plannedPasses[0], "gbuffer");
   EXPECT_EQ(f.stats.plannedPasses[2], "light_culling");
   EXPECT_EQ(f.stats.plannedPasses[3], "ssao");
-  ASSERT_EQ(f.stats.passes.size(), 8u);
-  EXPECT_EQ(f.stats.plannedPasses[6], "translucent");
+  ASSERT_EQ(f.stats.passes.size(), 10u);
+  EXPECT_EQ(f.stats.plannedPasses[6], "reflections");
+  EXPECT_EQ(f.stats.plannedPasses[8], "translucent");
   EXPECT_GT(f.stats.passes[0].ms, 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 0u);  // the translucent panes are drawn

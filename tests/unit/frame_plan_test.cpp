@@ -211,3 +211,29 @@ TEST(FramePlan, InvalidSizesThrow) {
   s.height = 2;
   EXPECT_NO_THROW(planFrame(opaqueOnly(), s));
 }
+
+TEST(FramePlan, ReflectionsOnlyForSmoothSurfacesAndWithTheFullPyramid) {
+  Settings s;
+  s.width = 1921;
+  s.height = 1079;
+  SceneFeatures rough = opaqueOnly(0);
+  rough.minRoughness = 0.8f;
+  FramePlan none = planFrame(rough, s);
+  EXPECT_FALSE(none.has(PassId::Reflections));
+  EXPECT_EQ(none.image(ImageId::Reflection), nullptr);
+  EXPECT_EQ(none.image(ImageId::PyramidClosest), nullptr);  // no culling, no SSR: no pyramid
+  SceneFeatures smooth = rough;
+  smooth.minRoughness = 0.1f;
+  FramePlan p = planFrame(smooth, s);
+  ASSERT_TRUE(p.has(PassId::Reflections));
+  ASSERT_TRUE(p.has(PassId::Composite));
+  ASSERT_TRUE(p.has(PassId::DepthPyramid));
+  EXPECT_FALSE(p.has(PassId::LightCulling));  // no local lights
+  EXPECT_EQ(p.image(ImageId::PyramidClosest)->mipLevels, 11u);  // 961x540 .. 1x1
+  EXPECT_EQ(p.image(ImageId::Reflection)->format, VK_FORMAT_R16G16B16A16_SFLOAT);
+  s.ssr.enabled = false;
+  EXPECT_FALSE(planFrame(smooth, s).has(PassId::Reflections));
+  s.ssr.enabled = true;
+  s.mode = LightingMode::Forward;
+  EXPECT_FALSE(planFrame(smooth, s).has(PassId::Reflections));
+}

@@ -21,6 +21,8 @@ enum class PassId {
   Ssao,
   SsaoBlur,
   Shading,
+  Reflections,
+  Composite,
   Translucent,
   Tonemap
 };
@@ -37,6 +39,7 @@ enum class ImageId {
   PyramidFarthest,
   AoRaw,
   Ao,
+  Reflection,
   Ldr,
   Count
 };

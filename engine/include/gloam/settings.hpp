@@ -67,6 +67,18 @@ struct SsaoSettings {
   float bias = 0.02f;       // x radius: depth tolerance against self-occlusion
 };
 
+// Screen-space reflections (docs/ssr.md). Mode, iterations and steps come from the preset.
+struct SsrSettings {
+  bool enabled = true;
+  bool hiz = true;               // Hi-Z traversal; false: the linear-march baseline
+  uint32_t maxIterations = 64;   // Hi-Z iteration cap per ray
+  uint32_t steps = 32;           // linear march: steps per ray (256: at most 1 px each)
+  uint32_t recover = 0;          // occluders a ray may pass before it gives up
+  float maxDistance = 8.0f;      // world units
+  float thickness = 0.15f;       // world units: how far behind a surface still counts as a hit
+  float roughnessCutoff = 0.5f;  // rougher surfaces get no reflection
+};
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -88,6 +100,7 @@ struct Settings {
   // Read back every tile's light list into Frame::tiles (tests, debugging).
   bool readTileLists = false;
   SsaoSettings ssao;
+  SsrSettings ssr;
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;

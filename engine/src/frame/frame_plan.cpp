@@ -27,6 +27,10 @@ std::string_view toString(PassId p) {
       return "ssao_blur";
     case PassId::Shading:
       return "shading";
+    case PassId::Reflections:
+      return "reflections";
+    case PassId::Composite:
+      return "composite";
     case PassId::Translucent:
       return "translucent";
     case PassId::Tonemap:
@@ -55,6 +59,8 @@ std::string_view toString(ImageId i) {
       return "ao_raw";
     case ImageId::Ao:
       return "ao";
+    case ImageId::Reflection:
+      return "reflection";
     case ImageId::Ldr:
       return "ldr";
     case ImageId::Count:
@@ -103,7 +109,10 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
       if (!p.has(PassId::Ssao)) return gbuffer ? "SSAO is off" : "the forward mode has no SSAO";
       return {};
     case Aov::Reflection:
-      return "ReflectionPass is not implemented yet";
+      if (!p.has(PassId::Reflections))
+        return gbuffer ? "no reflection pass (SSR off, or no surface below the roughness cutoff)"
+                       : "the forward mode has no SSR";
+      return {};
     case Aov::Lights:
       if (mode != LightingMode::Tiled) return "only the tiled mode culls lights per tile";
       return {};
@@ -155,10 +164,12 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     plan.images.push_back({ImageId::GBuffer2, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
     plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
     const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
-    if (cull) {
-      // Culling needs the pyramid only down to one texel per tile (no reflections yet).
-      const uint32_t levels = std::min(DepthPyramidPass::fullChainLevels(w, h),
-                                       LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
+    // Reflections march the pyramid's full chain; culling reads only one texel per tile.
+    const bool ssr = s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff;
+    if (cull || ssr) {
+      const uint32_t full = DepthPyramidPass::fullChainLevels(w, h);
+      const uint32_t levels =
+          ssr ? full : std::min(full, LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
       // Vulkan mips halve with floor, the pyramid with ceil (to stay exact for odd sizes):
       // a power-of-two base keeps every Vulkan mip at least as large as the pyramid needs.
       const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
@@ -166,9 +177,14 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.passes.push_back(PassId::DepthPyramid);
       plan.images.push_back({ImageId::PyramidClosest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
       plan.images.push_back({ImageId::PyramidFarthest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
+      plan.notes.push_back("depth pyramid: " + std::to_string(levels) + " mips" +
+                           (ssr ? " (full chain for reflections)" : " (culling only)"));
+    }
+    if (cull) {
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
+      plan.tileBufferBytes =
+          LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
       if (plan.tileBufferBytes > kMaxStorageBufferBytes)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
@@ -176,10 +192,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
                     std::to_string(plan.tileBufferBytes >> 20) +
                     " MiB, over the 128 MiB storage-buffer limit: use larger tiles or a "
                     "smaller capacity");
-      plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles, pyramid " +
-                           std::to_string(levels) + " mips (culling only)");
+      plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles");
     } else if (s.mode == LightingMode::Tiled) {
-      plan.notes.push_back("no point or spot lights: no pyramid, no culling");
+      plan.notes.push_back("no point or spot lights: no culling");
     } else {
       plan.notes.push_back("deferred: every pixel evaluates all " + std::to_string(f.lights) +
                            " lights");
@@ -202,6 +217,18 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.notes.push_back("SSAO off: the AO input is 1");
     }
     plan.passes.push_back(PassId::Shading);
+    // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.
+    if (s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff) {
+      plan.passes.push_back(PassId::Reflections);
+      plan.passes.push_back(PassId::Composite);
+      plan.images.push_back({ImageId::Reflection, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
+      plan.notes.push_back(std::string("ssr: ") +
+                           (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) +
+                                            " iterations"
+                                      : "linear, " + std::to_string(s.ssr.steps) + " steps"));
+    } else if (s.ssr.enabled) {
+      plan.notes.push_back("no surface below the reflection roughness cutoff: no SSR");
+    }
   }
   // Translucency: blended surfaces over the lit opaque image (no BLEND material: no pass).
   if (f.blendDraws > 0) {

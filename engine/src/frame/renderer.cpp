@@ -16,6 +16,7 @@
 #include "passes/light_culling_pass.h"
 #include "passes/shading_pass.h"
 #include "passes/ssao_pass.h"
+#include "passes/ssr_pass.h"
 #include "passes/tonemap_pass.h"
 #include "passes/translucent_pass.h"
 #include "scene/gpu_scene.h"
@@ -42,6 +43,7 @@ VkImageUsageFlags usageFor(ImageId id) {
     case ImageId::Ldr:
     case ImageId::AoRaw:
     case ImageId::Ao:
+    case ImageId::Reflection:
       return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     default:
@@ -95,6 +97,8 @@ struct Renderer::Impl {
     uint32_t ssaoRays = 0, ssaoSteps = 0;
     bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false, ssaoBlurNormals = false;
     bool translucent = false;
+    bool ssr = false, ssrHiz = false;
+    uint32_t ssrIterations = 0, ssrSteps = 0, ssrRecover = 0;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -107,6 +111,7 @@ struct Renderer::Impl {
   TonemapPass tonemap;
   SsaoPass ssao;
   TranslucentPass translucent;
+  SsrPass ssr;
   VkDescriptorSet translucentSet = VK_NULL_HANDLE;
   vk::Buffer drawLightsBuffer;
   std::vector<TranslucentPass::DrawOrder> translucentOrder;
@@ -184,7 +189,7 @@ struct Renderer::Impl {
                     a.noise,
                     plan.has(PassId::SsaoBlur),
                     a.rangeCheck,
-                    a.blurNormals, plan.has(PassId::Translucent)};
+                    a.blurNormals, plan.has(PassId::Translucent), plan.has(PassId::Reflections), settings.ssr.hiz, settings.ssr.maxIterations, settings.ssr.steps, settings.ssr.recover};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -208,6 +213,10 @@ struct Renderer::Impl {
       SsaoSettings a2 = a;
       a2.blur = plan.has(PassId::SsaoBlur);
       ssao = SsaoPass::create(device, a2, pool);
+      if (!ssaoNoise) uploadNoise();
+    }
+    if (plan.has(PassId::Reflections)) {
+      ssr = SsrPass::create(device, settings.ssr, settings.hdr32, pool);
       if (!ssaoNoise) uploadNoise();
     }
     if (plan.has(PassId::Translucent)) {
@@ -332,6 +341,12 @@ struct Renderer::Impl {
                 {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1), ssaoNoise},
                 {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
     }
+    if (plan.has(PassId::Reflections))
+      ssr.bind(device,
+               {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer0),
+                image(ImageId::GBuffer1), image(ImageId::GBuffer2), image(ImageId::PyramidClosest),
+                ssaoNoise},
+               {image(ImageId::Reflection), image(ImageId::Hdr)});
     if (plan.has(PassId::Translucent))
       vk::DescriptorWriter(translucentSet)
           .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
@@ -503,6 +518,26 @@ struct Renderer::Impl {
                      settings.tileCapacity);
     }
 
+    // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces.
+    if (plan.has(PassId::Reflections)) {
+      for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2,
+                         ImageId::PyramidClosest, ImageId::Hdr})
+        image(id).use(barriers, vk::Use::SampledCompute);
+      image(ImageId::Reflection).use(barriers, vk::Use::Undefined);
+      image(ImageId::Reflection).use(barriers, vk::Use::StorageWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "reflections");
+      ssr.recordTrace(cmd, w, h, plan.image(ImageId::PyramidClosest)->mipLevels, settings.ssr);
+    }
+    // Composite: add the reflections, weighted by Fresnel, to the lit image.
+    if (plan.has(PassId::Composite)) {
+      image(ImageId::Reflection).use(barriers, vk::Use::SampledCompute);
+      hdr.use(barriers, vk::Use::StorageReadWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "composite");
+      ssr.recordComposite(cmd, w, h, settings.ssr);
+    }
+
     // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the
     // lit opaque image, depth-tested against it.
     if (plan.has(PassId::Translucent)) {
@@ -590,6 +625,9 @@ struct Renderer::Impl {
       f.aovs[Aov::Emissive] =
           readback::hdr(mapped(emissiveOffset), is32, w, h, "emissive", {"R", "G", "B"});
     if (plan.aovs.has(Aov::Lights)) f.aovs[Aov::Lights] = readback::tileLights(f.tiles, w, h);
+    if (plan.aovs.has(Aov::Reflection))
+      f.aovs[Aov::Reflection] = readback::hdr(slotData(ImageId::Reflection), false, w, h,
+                                              "reflection", {"R", "G", "B", "A"});
     if (plan.aovs.has(Aov::AoRaw))
       f.aovs[Aov::AoRaw] = readback::scalar16f(slotData(ImageId::AoRaw), w, h, "ao_raw");
     if (plan.aovs.has(Aov::Ao)) {

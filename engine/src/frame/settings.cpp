@@ -104,6 +104,24 @@ void applyPreset(Settings& s, Preset p) {
       a.rays = 64, a.steps = 16, a.noise = a.blur = false;
       break;
   }
+  // SSR: the preset sets the Hi-Z iteration cap and the linear march's step count; the
+  // mode (Hi-Z or linear) is a separate choice. `reference` with the linear march takes
+  // 256 steps of at most one pixel: the accuracy baseline.
+  SsrSettings& r = s.ssr;
+  switch (p) {
+    case Preset::Fast:
+      r.maxIterations = 32, r.steps = 16;
+      break;
+    case Preset::Balanced:
+      r.maxIterations = 64, r.steps = 32;
+      break;
+    case Preset::Quality:
+      r.maxIterations = 128, r.steps = 64;
+      break;
+    case Preset::Reference:
+      r.maxIterations = 256, r.steps = 256;
+      break;
+  }
 }
 
 void validate(const Settings& s, uint32_t maxDimension) {
@@ -113,6 +131,14 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (s.width > maxDimension || s.height > maxDimension)
     throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                 " exceeds the maximum " + std::to_string(maxDimension) + " per side");
+  const SsrSettings& r = s.ssr;
+  if (r.maxIterations < 1 || r.maxIterations > 4096 || r.steps < 1 || r.steps > 4096 ||
+      r.recover > 64)
+    throw Error("SSR iterations and steps must be 1..4096 and recovery 0..64");
+  if (!(r.maxDistance > 0.0f && r.maxDistance < 1e30f) || !(r.thickness > 0.0f && r.thickness < 1e30f) ||
+      !(r.roughnessCutoff >= 0.0f && r.roughnessCutoff <= 1.0f))
+    throw Error("SSR max distance and thickness must be positive and finite, the roughness "
+                "cutoff in [0, 1]");
   const SsaoSettings& a = s.ssao;
   if (a.rays < 1 || a.rays > 64 || a.steps < 1 || a.steps > 32)
     throw Error("SSAO rays must be 1..64 and steps 1..32 (got " + std::to_string(a.rays) + " x " +

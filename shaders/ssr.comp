@@ -1,0 +1,173 @@
+#version 460
+// ReflectionPass: screen-space reflections of the lit HDR image.
+//
+// For a pixel with roughness below the cutoff: the view ray is reflected about the
+// G-buffer normal (jittered for rough surfaces by the 4x4 noise tile: R' = normalize(R +
+// roughness^2 x a tangent-plane offset of length <= 1)), clipped to the near plane and
+// projected. Along the projected segment both screen position and reversed-Z depth are
+// affine, so the ray is a line in (x, y, d).
+//
+// kHiZ: the traversal steps through the closest-depth pyramid (level 0 = the depth buffer,
+// level k = pyramid mip k-1, 2^k px cells): if the segment of the ray inside the current
+// cell stays in front of the cell's closest surface, the cell is empty: skip to its exit and
+// ascend a level; otherwise descend; at level 0 the pixel is tested. Otherwise (the linear
+// baseline) the ray advances kSteps equal steps. Both share the hit logic:
+//   - a sample whose surface is behind the ray within `thickness` (world) and faces the ray
+//     is a hit candidate; the candidate with the smallest depth error is kept;
+//   - a surface more than `thickness` in front of the ray is an occluder: the ray stops,
+//     unless kRecover > 0 occluders may be passed;
+//   - iterations are capped (kMaxIterations), and the ray stops at the screen edge.
+// The weight fades with the depth error, near the screen border, for nearly back-facing
+// hits, with roughness, and with ray length. Output: reflected colour + weight.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+#include "shared/depth.h"
+#include "shared/gpu_types.h"
+#include "shared/octahedral.h"
+
+layout(constant_id = 0) const bool kHiZ = true;
+layout(constant_id = 1) const uint kMaxIterations = 64;
+layout(constant_id = 2) const uint kSteps = 32;
+layout(constant_id = 3) const uint kRecover = 0;
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(set = 0, binding = 1) uniform texture2D depthImage;
+layout(set = 0, binding = 2) uniform texture2D gbuffer1;
+layout(set = 0, binding = 3) uniform texture2D gbuffer2;
+layout(set = 0, binding = 4) uniform texture2D hdr;
+layout(set = 0, binding = 5) uniform texture2D pyramidClosest;
+layout(set = 0, binding = 6) uniform texture2D noiseTile;
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D reflection;
+layout(push_constant, std430) uniform Push { GpuSsrPush pc; };
+
+vec3 worldAt(vec2 pix, float d) {
+  vec2 ndc = pix * camera.viewport.zw * 2.0 - 1.0;
+  vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
+  return w.xyz / w.w;
+}
+
+// Closest depth of the level-`level` cell containing pixel p (level 0: the depth buffer).
+float closestAt(ivec2 p, int level) {
+  if (level == 0) return texelFetch(depthImage, p, 0).r;
+  return texelFetch(pyramidClosest, p >> level, level - 1).r;
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = ivec2(pc.extent.xy);
+  if (any(greaterThanEqual(p, size))) return;
+  imageStore(reflection, p, vec4(0.0));
+  float d = texelFetch(depthImage, p, 0).r;
+  vec2 rm = texelFetch(gbuffer2, p, 0).rg;
+  float roughness = rm.x;
+  if (!(d > 0.0) || roughness >= pc.params.z) return;
+
+  vec3 P = worldAt(vec2(p) + 0.5, d);
+  vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  vec3 V = normalize(P - camera.position.xyz);
+  vec3 R = reflect(V, N);
+  if (roughness > 0.0) {
+    vec2 noise = texelFetch(noiseTile, p & 3, 0).rg * 2.0 - 1.0;
+    vec3 T = normalize(abs(N.y) < 0.99 ? cross(N, vec3(0, 1, 0)) : cross(N, vec3(1, 0, 0)));
+    vec3 B = cross(N, T);
+    R = normalize(R + roughness * roughness * (T * noise.x + B * noise.y));
+  }
+  if (dot(R, N) <= 0.0) return;
+
+  // End point, clipped in front of the near plane (rays towards the camera).
+  float len = pc.params.x;
+  vec4 c0 = camera.viewProj * vec4(P, 1.0);
+  vec4 c1 = camera.viewProj * vec4(P + R * len, 1.0);
+  float zNear = camera.depthParams.x;
+  if (c1.w < zNear) {
+    float f = (c0.w - zNear) / max(c0.w - c1.w, 1e-12);
+    len *= clamp(f, 0.0, 1.0) * 0.999;
+    c1 = camera.viewProj * vec4(P + R * len, 1.0);
+  }
+  vec2 s0 = (c0.xy / c0.w * 0.5 + 0.5) * vec2(size);
+  vec2 s1 = (c1.xy / c1.w * 0.5 + 0.5) * vec2(size);
+  float d0 = c0.z / c0.w, d1 = c1.z / c1.w;
+  vec2 delta = s1 - s0;
+  float L = length(delta);
+  if (!(L > 0.5)) return;  // the ray stays within the pixel (straight at the camera)
+  vec2 dir = delta / L;
+  float dd = (d1 - d0) / L;  // reversed-Z depth per pixel of travel
+
+  float zFar = camera.depthParams.y;
+  float thickness = pc.params.y;
+  float t = 1.0;  // start one pixel away: the pixel itself is the reflector
+  int level = 0;
+  int maxLevel = int(pc.extent.z);
+  uint occluders = 0u;
+  float bestError = 1e30;
+  vec2 bestPix = vec2(-1.0);
+  uint iterations = 0u;
+  float stepLinear = L / float(kSteps);
+  for (; iterations < kMaxIterations && t < L; ++iterations) {
+    vec2 q = s0 + dir * t;
+    if (any(lessThan(q, vec2(0.0))) || any(greaterThanEqual(q, vec2(size)))) break;
+    ivec2 qi = ivec2(q);
+    float tNext;
+    if (kHiZ) {
+      // Distance along the ray to the exit of the current level-`level` cell.
+      float cell = float(1 << level);
+      vec2 lo = floor(q / cell) * cell, hi = lo + cell;
+      vec2 exitT = mix((lo - q) / min(dir, vec2(-1e-12)), (hi - q) / max(dir, vec2(1e-12)),
+                       greaterThanEqual(dir, vec2(0.0)));
+      tNext = t + max(min(exitT.x, exitT.y), 1e-3) + 1e-3;
+      float closest = closestAt(qi, level);
+      float dRayFar = min(d0 + dd * t, d0 + dd * min(tNext, L));  // farther end (reversed-Z)
+      if (dRayFar > closest) {  // the segment stays in front of everything in the cell
+        t = tNext;
+        level = min(level + 1, maxLevel);
+        continue;
+      }
+      if (level > 0) {  // a surface may be crossed here: look closer without moving
+        --level;
+        continue;
+      }
+    } else {
+      // Equal steps; the 256-step reference never skips a pixel.
+      tNext = t + (kSteps >= 256u ? min(stepLinear, 1.0) : max(stepLinear, 1.0));
+    }
+    // Level 0 (or a linear step): test the surface at this pixel.
+    float ds = texelFetch(depthImage, qi, 0).r;
+    float dRay = d0 + dd * t;
+    if (ds > 0.0) {
+      float tSurface = linearizeReversedZ(ds, zNear, zFar);
+      float tRay = linearizeReversedZ(max(dRay, 1e-30), zNear, zFar);
+      float behind = tRay - tSurface;  // > 0: the ray is behind the surface
+      if (behind > 0.0) {
+        if (behind <= thickness) {
+          vec3 nh = octDecode(texelFetch(gbuffer1, qi, 0).rg);
+          if (dot(nh, R) < 0.0 && behind < bestError) {  // faces the ray
+            bestError = behind;
+            bestPix = q;
+          }
+          if (bestError < 0.25 * thickness) break;  // good enough: stop searching
+        } else if (bestPix.x < 0.0) {
+          // An occluder far in front of the ray hides whatever is behind it.
+          if (++occluders > kRecover) break;
+        }
+      }
+    }
+    t = tNext;
+    if (kHiZ) level = min(level + 1, maxLevel);
+  }
+  if (bestPix.x < 0.0) return;
+
+  ivec2 hit = ivec2(bestPix);
+  vec3 color = texelFetch(hdr, hit, 0).rgb;
+  vec3 nh = octDecode(texelFetch(gbuffer1, hit, 0).rg);
+  vec2 uv = bestPix / vec2(size);
+  vec2 border = min(uv, 1.0 - uv);
+  float wBorder = smoothstep(0.0, 0.08, min(border.x, border.y));
+  float wError = 1.0 - clamp(bestError / thickness, 0.0, 1.0);
+  float wFacing = smoothstep(0.0, 0.25, -dot(nh, R));
+  float wRough = 1.0 - clamp(roughness / pc.params.z, 0.0, 1.0);
+  float wLength = 1.0 - smoothstep(0.7, 1.0, t / L);
+  float weight = wBorder * wError * wFacing * wRough * wLength;
+  if (any(isnan(color)) || isnan(weight)) return;
+  imageStore(reflection, p, vec4(clamp(color, vec3(0.0), vec3(GLOAM_HDR_MAX)), weight));
+}

@@ -29,6 +29,8 @@ layout(constant_id = 0) const bool kHiZ = true;
 layout(constant_id = 1) const uint kMaxIterations = 64;
 layout(constant_id = 2) const uint kSteps = 32;
 layout(constant_id = 3) const uint kRecover = 0;
+// Tests and the bench read where each ray hit and how many iterations it took.
+layout(constant_id = 4) const bool kWriteHits = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -39,6 +41,7 @@ layout(set = 0, binding = 4) uniform texture2D hdr;
 layout(set = 0, binding = 5) uniform texture2D pyramidClosest;
 layout(set = 0, binding = 6) uniform texture2D noiseTile;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D reflection;
+layout(set = 0, binding = 8, rgba32f) uniform writeonly image2D hits;  // x, y, iterations
 layout(push_constant, std430) uniform Push { GpuSsrPush pc; };
 
 vec3 worldAt(vec2 pix, float d) {
@@ -58,6 +61,7 @@ void main() {
   ivec2 size = ivec2(pc.extent.xy);
   if (any(greaterThanEqual(p, size))) return;
   imageStore(reflection, p, vec4(0.0));
+  if (kWriteHits) imageStore(hits, p, vec4(-1.0, -1.0, 0.0, 0.0));
   float d = texelFetch(depthImage, p, 0).r;
   vec2 rm = texelFetch(gbuffer2, p, 0).rg;
   float roughness = rm.x;
@@ -155,6 +159,7 @@ void main() {
     t = tNext;
     if (kHiZ) level = min(level + 1, maxLevel);
   }
+  if (kWriteHits) imageStore(hits, p, vec4(bestPix, float(iterations), 0.0));
   if (bestPix.x < 0.0) return;
 
   ivec2 hit = ivec2(bestPix);

@@ -46,7 +46,8 @@ add_executable(gloam_gpu_tests
   gpu/ssao_test.cpp
   gpu/ssao_nan_test.cpp
   gpu/translucent_test.cpp
-  gpu/shared_scenes_test.cpp)
+  gpu/shared_scenes_test.cpp
+  gpu/ssr_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

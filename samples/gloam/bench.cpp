@@ -9,6 +9,8 @@
 #include "json.h"
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
+#include "reference/reflection_reference.h"
+#include "frame/lights.h"
 
 namespace gloam::cli {
 
@@ -76,6 +78,48 @@ double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
   return ref > 0 ? std::sqrt(err / ref) : 0.0;
 }
 
+// SSR against the ray-traced mirror hits (DESIGN.md §3): recall over reference hits that are
+// visible on screen, precision over SSR's hits (a hit is true when it lands within 2 px of
+// the reference's), colour RMSE where both hit (relative), and iterations per ray.
+constexpr float kMirrorRoughness = 0.1f;
+struct SsrError {
+  double recall = 0, precision = 0, colorRmse = 0, meanIterations = 0;
+};
+SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
+                  const ImageData& roughness) {
+  SsrError e;
+  size_t visible = 0, found = 0, hits = 0, rays = 0;
+  double err = 0, norm = 0, iterations = 0;
+  const ImageData& h = f.reflectionHits;
+  const ImageData* refl = f.find(Aov::Reflection);
+  for (size_t i = 0; i < ref.cls.size(); ++i) {
+    if (ref.cls[i] == reference::ReflectionClass::NotReflective) continue;
+    // Rougher pixels jitter their ray (by roughness^2) away from the reference's mirror
+    // ray; hit positions are compared only where the two coincide.
+    if (roughness.pixels[i] > kMirrorRoughness) continue;
+    ++rays;
+    iterations += h.pixels[i * 3 + 2];
+    const glm::vec2 hit(h.pixels[i * 3], h.pixels[i * 3 + 1]);
+    const bool isVisible = ref.cls[i] == reference::ReflectionClass::VisibleHit;
+    const bool ssrHit = hit.x >= 0.0f;
+    const bool ok = isVisible && ssrHit && glm::length(hit - ref.hitPixel[i]) <= 2.0f;
+    visible += isVisible;
+    hits += ssrHit;
+    found += ok;
+    if (ok && refl)
+      for (size_t c = 0; c < 3; ++c) {
+        const double d = double(refl->pixels[i * 4 + c]) - ref.color.pixels[i * 3 + c];
+        err += d * d;
+        norm += double(ref.color.pixels[i * 3 + c]) * ref.color.pixels[i * 3 + c];
+      }
+  }
+  e.recall = visible ? double(found) / double(visible) : 1.0;
+  e.precision = hits ? double(found) / double(hits) : 1.0;
+  e.colorRmse = norm > 0 ? std::sqrt(err / norm) : 0.0;
+  e.meanIterations = rays ? iterations / double(rays) : 0.0;
+  return e;
+}
+
 int runBench(const BenchArgs& a) {
   Settings base = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   if (a.repeats == 0) throw Error("--repeats must be at least 1");
@@ -85,6 +129,11 @@ int runBench(const BenchArgs& a) {
     if (!parsed)
       throw Error("unknown preset '" + p + "' (known: fast, balanced, quality, reference)");
     presets.push_back(*parsed);
+  }
+  std::vector<bool> ssrModes;  // true: Hi-Z
+  for (const std::string& m : a.ssr.empty() ? std::vector<std::string>{"hiz"} : a.ssr) {
+    if (m != "hiz" && m != "linear") throw Error("unknown --ssr mode '" + m + "' (hiz, linear)");
+    ssrModes.push_back(m == "hiz");
   }
   std::vector<LightingMode> modes;
   for (const std::string& m : a.modes) modes.push_back(parseMode(m));
@@ -116,7 +165,8 @@ int runBench(const BenchArgs& a) {
       Settings ds = base;
       ds.mode = LightingMode::Deferred;
       ds.ssao.enabled = false;
-      ds.aovs = AovSet::of({Aov::Depth, Aov::Normal});
+      ds.ssr.enabled = false;
+      ds.aovs = AovSet::of({Aov::Depth, Aov::Normal, Aov::Roughness});
       Scene unlit = scene;  // depth and normals do not depend on the lights
       unlit.lights.clear();
       depthFrame = Renderer(ctx, ds).render(unlit, camera);
@@ -125,14 +175,27 @@ int runBench(const BenchArgs& a) {
                                                             *depthFrame.find(Aov::Normal),
                                                             base.ssao.radius, a.referenceRays);
     }
+    reference::ReflectionReference reflectionRef;
+    if (a.reference && base.ssr.enabled)
+      reflectionRef = reference::ReflectionTracer(scene).trace(
+          camera, *depthFrame.find(Aov::Depth), *depthFrame.find(Aov::Normal),
+          *depthFrame.find(Aov::Roughness), base.ssr.roughnessCutoff,
+          packLights(scene.lights, base.lightCutoff), {});
+    for (bool hiz : ssrModes)
     for (Preset preset : presets)
       for (LightingMode mode : modes) {
         Settings settings = base;
         applyPreset(settings, preset);
         settings.mode = mode;
+        settings.ssr.hiz = hiz;
+        const bool ssrMeasured = a.reference && !reflectionRef.cls.empty() &&
+                                 mode != LightingMode::Forward && settings.ssr.enabled;
+        settings.ssr.readHits = ssrMeasured;
         const bool aoError = a.reference && !aoReference.pixels.empty() &&
                              mode != LightingMode::Forward && settings.ssao.enabled;
-        if (aoError) settings.aovs = AovSet::of({Aov::Ao});
+        if (aoError) settings.aovs.add(Aov::Ao);
+        if (ssrMeasured) settings.aovs.add(Aov::Reflection);
+        settings.aovs.bits |= AovSet::kAllAvailable;  // SSR may not be planned: no error
         Renderer renderer(ctx, settings);
         renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
         std::vector<double> frameMs;
@@ -148,6 +211,7 @@ int runBench(const BenchArgs& a) {
         j.beginObject();
         j.value("scene", scene.name).value("width", a.width).value("height", a.height);
         j.value("mode", toString(mode)).value("preset", toString(settings.preset));
+        j.value("ssr_mode", hiz ? "hiz" : "linear");
         j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
                                                     std::to_string(settings.ssao.steps)
                                               : std::string("off"));
@@ -155,7 +219,7 @@ int runBench(const BenchArgs& a) {
         j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
         j.value("max", fsum.max).endObject();
         j.beginObject("passes");
-        std::string table;
+        std::string table = ssrModes.size() > 1 ? std::string(hiz ? "[hiz] " : "[linear] ") : "";
         for (const PassTiming& t : last.stats.passes) {
           Summary ps = summarize(passMs[t.name]);
           j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
@@ -183,6 +247,15 @@ int runBench(const BenchArgs& a) {
           char buf[160];
           std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
           table += buf;
+          if (ssrMeasured && !last.reflectionHits.pixels.empty()) {
+            const SsrError e = ssrError(last, reflectionRef, *depthFrame.find(Aov::Roughness));
+            j.value("ssr_recall", e.recall).value("ssr_precision", e.precision);
+            j.value("ssr_color_rmse", e.colorRmse).value("ssr_mean_iterations", e.meanIterations);
+            std::snprintf(buf, sizeof buf,
+                          "  ssr_recall %.3f ssr_precision %.3f ssr_color_rmse %.3f iterations %.1f",
+                          e.recall, e.precision, e.colorRmse, e.meanIterations);
+            table += buf;
+          }
           const double translucent = translucentRmse(ctx, scene, camera, settings, last);
           if (translucent >= 0.0) {
             j.value("translucent_rmse_vs_all_lights", translucent);

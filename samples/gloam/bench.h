@@ -12,6 +12,7 @@ struct BenchArgs {
   uint32_t width = 1280, height = 720;
   std::string preset = "balanced";
   std::vector<std::string> presets;  // empty: just `preset`
+  std::vector<std::string> ssr;      // "hiz", "linear"; empty: the default (hiz)
   uint32_t referenceRays = 256;
   std::vector<std::string> modes{"tiled"};
   std::vector<uint32_t> lights{64};

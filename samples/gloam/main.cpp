@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   bc->add_option("--presets", bench.presets, "presets, e.g. fast,balanced,quality,reference")
       ->delimiter(',');
+  bc->add_option("--ssr", bench.ssr, "reflection modes: hiz, linear")->delimiter(',');
   bc->add_flag("--reference", bench.reference,
                "add each run's errors: rgb_rmse_vs_forward, and ao_mae/ao_rmse (with halo and "
                "border bands) against ray-traced AO");

@@ -64,6 +64,9 @@ struct Frame {
   std::map<Aov, ImageData> aovs;  // the AOVs requested in Settings::aovs
   std::vector<uint8_t> ldrRgba8;  // tonemapped sRGB beauty, for PNG / display
   TileLists tiles;                // empty unless the frame ran LightCullingPass
+  // With SsrSettings::readHits: per pixel the hit (x, y in pixels, -1 for none) and the
+  // iterations the ray took, channels "X","Y","N".
+  ImageData reflectionHits;
   Stats stats;
 
   const ImageData* find(Aov aov) const;

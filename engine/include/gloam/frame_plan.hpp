@@ -40,6 +40,7 @@ enum class ImageId {
   AoRaw,
   Ao,
   Reflection,
+  ReflectionHits,
   Ldr,
   Count
 };

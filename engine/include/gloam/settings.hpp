@@ -77,6 +77,7 @@ struct SsrSettings {
   float maxDistance = 8.0f;      // world units
   float thickness = 0.15f;       // world units: how far behind a surface still counts as a hit
   float roughnessCutoff = 0.5f;  // rougher surfaces get no reflection
+  bool readHits = false;         // read back each ray's hit pixel and iterations (bench, tests)
 };
 
 struct Settings {

@@ -61,6 +61,8 @@ std::string_view toString(ImageId i) {
       return "ao";
     case ImageId::Reflection:
       return "reflection";
+    case ImageId::ReflectionHits:
+      return "reflection_hits";
     case ImageId::Ldr:
       return "ldr";
     case ImageId::Count:
@@ -222,6 +224,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.passes.push_back(PassId::Reflections);
       plan.passes.push_back(PassId::Composite);
       plan.images.push_back({ImageId::Reflection, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
+      if (s.ssr.readHits)
+        plan.images.push_back({ImageId::ReflectionHits, VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 16});
       plan.notes.push_back(std::string("ssr: ") +
                            (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) +
                                             " iterations"

@@ -44,6 +44,7 @@ VkImageUsageFlags usageFor(ImageId id) {
     case ImageId::AoRaw:
     case ImageId::Ao:
     case ImageId::Reflection:
+    case ImageId::ReflectionHits:
       return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     default:
@@ -76,6 +77,7 @@ struct Renderer::Impl {
   std::array<vk::Image, size_t(ImageId::Count)> images;
   vk::Image aoWhite;    // the AO input when SSAO is off: 1x1, value 1
   vk::Image ssaoNoise;  // the 4x4 noise tile, uploaded once when SSAO first runs
+  vk::Image ssrDummyHits;  // bound when the reflection hits are not read back
   std::unique_ptr<GpuScene> scene;
   vk::Buffer cameraBuffer;
   vk::Buffer lightsBuffer;
@@ -99,6 +101,7 @@ struct Renderer::Impl {
     bool translucent = false;
     bool ssr = false, ssrHiz = false;
     uint32_t ssrIterations = 0, ssrSteps = 0, ssrRecover = 0;
+    bool ssrReadHits = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -189,7 +192,7 @@ struct Renderer::Impl {
                     a.noise,
                     plan.has(PassId::SsaoBlur),
                     a.rangeCheck,
-                    a.blurNormals, plan.has(PassId::Translucent), plan.has(PassId::Reflections), settings.ssr.hiz, settings.ssr.maxIterations, settings.ssr.steps, settings.ssr.recover};
+                    a.blurNormals, plan.has(PassId::Translucent), plan.has(PassId::Reflections), settings.ssr.hiz, settings.ssr.maxIterations, settings.ssr.steps, settings.ssr.recover, settings.ssr.readHits};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -216,7 +219,12 @@ struct Renderer::Impl {
       if (!ssaoNoise) uploadNoise();
     }
     if (plan.has(PassId::Reflections)) {
-      ssr = SsrPass::create(device, settings.ssr, settings.hdr32, pool);
+      SsrSettings r = settings.ssr;
+      r.readHits = plan.image(ImageId::ReflectionHits) != nullptr;
+      ssr = SsrPass::create(device, r, settings.hdr32, pool);
+      if (!ssrDummyHits)
+        ssrDummyHits = vk::Image(device, {"ssr.unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1,
+                                          1, VK_IMAGE_USAGE_STORAGE_BIT});
       if (!ssaoNoise) uploadNoise();
     }
     if (plan.has(PassId::Translucent)) {
@@ -346,7 +354,9 @@ struct Renderer::Impl {
                {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer0),
                 image(ImageId::GBuffer1), image(ImageId::GBuffer2), image(ImageId::PyramidClosest),
                 ssaoNoise},
-               {image(ImageId::Reflection), image(ImageId::Hdr)});
+               {image(ImageId::Reflection), image(ImageId::Hdr),
+                plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits)
+                                                    : ssrDummyHits});
     if (plan.has(PassId::Translucent))
       vk::DescriptorWriter(translucentSet)
           .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
@@ -525,6 +535,10 @@ struct Renderer::Impl {
         image(id).use(barriers, vk::Use::SampledCompute);
       image(ImageId::Reflection).use(barriers, vk::Use::Undefined);
       image(ImageId::Reflection).use(barriers, vk::Use::StorageWriteCompute);
+      vk::Image& hitsImage =
+          plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits) : ssrDummyHits;
+      hitsImage.use(barriers, vk::Use::Undefined);
+      hitsImage.use(barriers, vk::Use::StorageWriteCompute);
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "reflections");
       ssr.recordTrace(cmd, w, h, plan.image(ImageId::PyramidClosest)->mipLevels, settings.ssr);
@@ -625,6 +639,9 @@ struct Renderer::Impl {
       f.aovs[Aov::Emissive] =
           readback::hdr(mapped(emissiveOffset), is32, w, h, "emissive", {"R", "G", "B"});
     if (plan.aovs.has(Aov::Lights)) f.aovs[Aov::Lights] = readback::tileLights(f.tiles, w, h);
+    if (plan.image(ImageId::ReflectionHits))
+      f.reflectionHits = readback::hdr(slotData(ImageId::ReflectionHits), true, w, h,
+                                       "reflection_hits", {"X", "Y", "N"});
     if (plan.aovs.has(Aov::Reflection))
       f.aovs[Aov::Reflection] = readback::hdr(slotData(ImageId::Reflection), false, w, h,
                                               "reflection", {"R", "G", "B", "A"});

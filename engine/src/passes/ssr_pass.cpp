@@ -20,12 +20,14 @@ SsrPass SsrPass::create(vk::Device& device, const SsrSettings& s, bool hdr32,
                 {4, img, cs},
                 {5, img, cs},
                 {6, img, cs},
-                {7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}}};
+                {7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
+                {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}}};
   desc.pushBytes = sizeof(shared::GpuSsrPush);
   desc.spec = {{0, s.hiz ? 1u : 0u},
                {1, s.hiz ? s.maxIterations : s.steps},
                {2, s.steps},
-               {3, s.recover}};
+               {3, s.recover},
+               {4, s.readHits ? 1u : 0u}};
   SsrPass pass;
   pass.trace = vk::Program(device, desc);
   pass.traceSet = pool.allocate(pass.trace.setLayout(0), "ssr.set");
@@ -56,6 +58,7 @@ void SsrPass::bind(vk::Device& device, const Inputs& in, const Outputs& out) {
       .image(5, img, in.pyramidClosest.view(), ro)
       .image(6, img, in.noise.view(), ro)
       .image(7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.reflection.view(), VK_IMAGE_LAYOUT_GENERAL)
+      .image(8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.hits.view(), VK_IMAGE_LAYOUT_GENERAL)
       .commit(device.handle());
   vk::DescriptorWriter(compositeSet)
       .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, in.camera)

@@ -22,6 +22,8 @@ struct SsrPass {
   struct Outputs {
     vk::Image& reflection;  // RGBA16F: colour, weight
     vk::Image& hdr;         // read by the march, then composited into
+    vk::Image& hits;        // RGBA32F hit pixel + iterations (SsrSettings::readHits), or any
+                            // RGBA32F image when not written
   };
 
   static SsrPass create(vk::Device& device, const SsrSettings& s, bool hdr32,

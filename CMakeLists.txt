@@ -32,6 +32,7 @@ add_subdirectory(engine)
 if(GLOAM_BUILD_SAMPLES)
   find_package(CLI11 REQUIRED)
   add_subdirectory(samples/gloam)
+  add_subdirectory(samples/embed)
 endif()
 
 if(GLOAM_BUILD_TESTS)

@@ -144,3 +144,15 @@ if(GLOAM_CLANGXX)
 else()
   message(WARNING "clang++ not found (Debian: clang-14 libclang-rt-14-dev): no fuzz test")
 endif()
+
+# samples/embed: a host application records Gloam's frame into its own command buffer and
+# adds a 16x16 badge. Its PNG must match `gloam render` of the same camera everywhere but
+# the badge (0.44 % of the pixels; idiff -failpercent 0.5 at 1/255), with validation on.
+if(GLOAM_IDIFF)
+  add_test(NAME embed.matches_render
+    COMMAND ${CMAKE_COMMAND} -DEMBED=$<TARGET_FILE:gloam_embed> -DGLOAM=$<TARGET_FILE:gloam_cli>
+            -DIDIFF=${GLOAM_IDIFF} -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/embed
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/compare_embed.cmake)
+  set_tests_properties(embed.matches_render PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
+    FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
+endif()

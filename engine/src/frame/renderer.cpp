@@ -415,7 +415,7 @@ struct Renderer::Impl {
   }
 
   // The frame, in pipeline order. Only the passes in the plan are recorded.
-  void recordFrame(VkCommandBuffer cmd) {
+  void recordFrame(VkCommandBuffer cmd, bool readback = true) {
     vk::BarrierBatch barriers;
     timestamps.reset(cmd);
     const uint32_t w = settings.width, h = settings.height;
@@ -450,7 +450,7 @@ struct Renderer::Impl {
     }
 
     // Emissive AOV: the HDR target holds only emissive until shading adds light to it.
-    if (plan.aovs.has(Aov::Emissive)) {
+    if (readback && plan.aovs.has(Aov::Emissive)) {
       hdr.use(barriers, vk::Use::TransferSrc);
       barriers.flush(cmd);
       copyToReadback(cmd, hdr, emissiveOffset);
@@ -572,6 +572,7 @@ struct Renderer::Impl {
       tonemap.record(cmd, w, h, settings.exposure);
     }
 
+    if (!readback) return;
     // Read back every planned image for the CPU (AOVs, beauty, tests) and the tile counts.
     for (const ReadbackSlot& slot : slots) image(slot.image).use(barriers, vk::Use::TransferSrc);
     barriers.flush(cmd);
@@ -708,12 +709,63 @@ const FramePlan& Renderer::plan() const {
   return impl_->plan;
 }
 
-Frame Renderer::render(const Scene& scene, const Camera& camera) {
-  Impl& r = *impl_;
+namespace {
+void checkCamera(const Camera& camera) {
   if (!(camera.zNear > 0.0f) || !(camera.yfov > 0.0f && camera.yfov < 3.14159f))
     throw Error("camera '" + camera.name + "': zNear must be > 0 and yfov in (0, pi)");
   if (camera.zFar > 0.0f && camera.zFar <= camera.zNear)
     throw Error("camera '" + camera.name + "': zFar must exceed zNear (or be 0 for infinite)");
+}
+}  // namespace
+
+void Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& camera,
+                      const HostTarget& target) {
+  Impl& r = *impl_;
+  checkCamera(camera);
+  if (!target.image || target.width == 0 || target.height == 0)
+    throw Error("Renderer::record: the host target needs an image and a size");
+  const bool sameSize = target.width == r.settings.width && target.height == r.settings.height;
+  const bool rgba8 = target.format == VK_FORMAT_R8G8B8A8_UNORM ||
+                     target.format == VK_FORMAT_R8G8B8A8_SRGB;
+  if (!sameSize && target.format != VK_FORMAT_R8G8B8A8_UNORM &&
+      target.format != VK_FORMAT_B8G8R8A8_UNORM)
+    throw Error("Renderer::record: a host target of another size must be a UNORM format "
+                "(the frame is blitted; an _SRGB target would be encoded twice)");
+  r.prepare(scene, camera);
+  r.recordFrame(cmd, false);
+  vk::Image& ldr = r.image(ImageId::Ldr);
+  vk::BarrierBatch batch;
+  ldr.use(batch, vk::Use::TransferSrc);
+  vk::ImageBarrierMasks in{target.stageBefore, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                           target.accessBefore, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                           target.layoutBefore, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+  batch.add(target.image, VK_IMAGE_ASPECT_COLOR_BIT, in);
+  batch.flush(cmd);
+  if (sameSize && rgba8) {
+    // Same bytes either way: the tonemap already wrote sRGB-encoded values.
+    VkImageCopy copy{};
+    copy.srcSubresource = copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.extent = {target.width, target.height, 1};
+    vkCmdCopyImage(cmd, ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+  } else {
+    VkImageBlit blit{};
+    blit.srcSubresource = blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    blit.srcOffsets[1] = {int32_t(ldr.width()), int32_t(ldr.height()), 1};
+    blit.dstOffsets[1] = {int32_t(target.width), int32_t(target.height), 1};
+    vkCmdBlitImage(cmd, ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+  }
+  vk::ImageBarrierMasks out{VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, target.stageAfter,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT, target.accessAfter,
+                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, target.layoutAfter};
+  batch.add(target.image, VK_IMAGE_ASPECT_COLOR_BIT, out);
+  batch.flush(cmd);
+}
+
+Frame Renderer::render(const Scene& scene, const Camera& camera) {
+  Impl& r = *impl_;
+  checkCamera(camera);
   r.prepare(scene, camera);
   r.device.submitAndWait([&](VkCommandBuffer cmd) { r.recordFrame(cmd); }, "frame");
   Frame f = r.decode(camera);

@@ -1,0 +1,211 @@
+// embed: a host application that owns its Vulkan instance, device, queue and a target
+// image, lends them to Gloam, records Gloam's frame into its own command buffer, adds a pass
+// of its own (a small checker badge copied into the corner: a text-free overlay), submits,
+// reads the image back and writes a PNG.
+//
+// Ownership: everything created here is destroyed here. Context::borrow() never destroys the
+// borrowed handles; the Renderer and Context must be destroyed before the device.
+// Image layouts: the target starts UNDEFINED; Renderer::record() leaves it in the layout we
+// ask for (TRANSFER_DST, since our own pass copies into it next), with a barrier that waits
+// for Gloam's write before our copy stage runs.
+#include <gloam/gloam.hpp>
+#include <vulkan/vulkan.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#define CHECK(call)                                                       \
+  do {                                                                    \
+    if ((call) != VK_SUCCESS) {                                           \
+      std::fprintf(stderr, "embed: %s failed at line %d\n", #call, __LINE__); \
+      std::exit(1);                                                       \
+    }                                                                     \
+  } while (0)
+
+static uint32_t memoryType(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags want) {
+  VkPhysicalDeviceMemoryProperties props;
+  vkGetPhysicalDeviceMemoryProperties(pd, &props);
+  for (uint32_t i = 0; i < props.memoryTypeCount; ++i)
+    if ((bits & (1u << i)) && (props.memoryTypes[i].propertyFlags & want) == want) return i;
+  std::fprintf(stderr, "embed: no memory type\n");
+  std::exit(1);
+}
+
+int main(int argc, char** argv) {
+  const char* out = argc > 1 ? argv[1] : "embed.png";
+  const uint32_t W = 320, H = 180;
+  const bool validation = std::getenv("GLOAM_VALIDATION") != nullptr;
+
+  // 1. The host's own Vulkan 1.3 instance and device, with the features Gloam needs.
+  const char* layer = "VK_LAYER_KHRONOS_validation";
+  const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_3;
+  VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ici.pApplicationInfo = &app;
+  ici.enabledLayerCount = validation ? 1 : 0;
+  ici.ppEnabledLayerNames = &layer;
+  ici.enabledExtensionCount = 1;
+  ici.ppEnabledExtensionNames = &ext;
+  VkInstance instance;
+  CHECK(vkCreateInstance(&ici, nullptr, &instance));
+  uint32_t n = 1;
+  VkPhysicalDevice pd;
+  if (vkEnumeratePhysicalDevices(instance, &n, &pd) < 0 || n == 0) return 1;
+  uint32_t family = 0;  // lavapipe and most GPUs: family 0 does graphics + compute
+  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  f13.dynamicRendering = f13.synchronization2 = f13.maintenance4 = VK_TRUE;
+  float prio = 1.0f;
+  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  qci.queueFamilyIndex = family;
+  qci.queueCount = 1;
+  qci.pQueuePriorities = &prio;
+  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  dci.pNext = &f13;
+  dci.queueCreateInfoCount = 1;
+  dci.pQueueCreateInfos = &qci;
+  VkDevice device;
+  CHECK(vkCreateDevice(pd, &dci, nullptr, &device));
+  VkQueue queue;
+  vkGetDeviceQueue(device, family, 0, &queue);
+
+  // 2. The host's target image and a host-visible buffer to read it back (and hold the badge).
+  VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ii.imageType = VK_IMAGE_TYPE_2D;
+  ii.format = VK_FORMAT_R8G8B8A8_UNORM;
+  ii.extent = {W, H, 1};
+  ii.mipLevels = ii.arrayLayers = 1;
+  ii.samples = VK_SAMPLE_COUNT_1_BIT;
+  ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  VkImage target;
+  CHECK(vkCreateImage(device, &ii, nullptr, &target));
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(device, target, &req);
+  VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  mai.allocationSize = req.size;
+  mai.memoryTypeIndex = memoryType(pd, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  VkDeviceMemory targetMemory;
+  CHECK(vkAllocateMemory(device, &mai, nullptr, &targetMemory));
+  CHECK(vkBindImageMemory(device, target, targetMemory, 0));
+  const VkDeviceSize badgeOffset = VkDeviceSize(W) * H * 4, badge = 16;
+  VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bi.size = badgeOffset + badge * badge * 4;
+  bi.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+  VkBuffer host;
+  CHECK(vkCreateBuffer(device, &bi, nullptr, &host));
+  vkGetBufferMemoryRequirements(device, host, &req);
+  mai.allocationSize = req.size;
+  mai.memoryTypeIndex = memoryType(pd, req.memoryTypeBits,
+                                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                       VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  VkDeviceMemory hostMemory;
+  CHECK(vkAllocateMemory(device, &mai, nullptr, &hostMemory));
+  CHECK(vkBindBufferMemory(device, host, hostMemory, 0));
+  uint8_t* mapped = nullptr;
+  CHECK(vkMapMemory(device, hostMemory, 0, VK_WHOLE_SIZE, 0, reinterpret_cast<void**>(&mapped)));
+  for (uint32_t y = 0; y < badge; ++y)  // the overlay: a black-and-yellow checker badge
+    for (uint32_t x = 0; x < badge; ++x) {
+      uint8_t* px = mapped + badgeOffset + (y * badge + x) * 4;
+      const bool on = ((x / 4) + (y / 4)) % 2 == 0;
+      px[0] = on ? 255 : 0, px[1] = on ? 220 : 0, px[2] = 0, px[3] = 255;
+    }
+
+  VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pci.queueFamilyIndex = family;
+  VkCommandPool pool;
+  CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
+  VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  cai.commandPool = pool;
+  cai.commandBufferCount = 1;
+  VkCommandBuffer cmd;
+  CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
+
+  int rc = 0;
+  {
+    // 3. Lend the device to Gloam and record its frame into our command buffer.
+    auto ctx = gloam::Context::borrow({instance, pd, device, queue, family, true});
+    gloam::Scene scene = gloam::Scene::demo("courtyard");
+    gloam::Settings settings;
+    settings.width = W;
+    settings.height = H;
+    gloam::Renderer renderer(ctx, settings);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    CHECK(vkBeginCommandBuffer(cmd, &begin));
+    gloam::HostTarget t;
+    t.image = target;
+    t.format = ii.format;
+    t.width = W;
+    t.height = H;
+    t.layoutBefore = VK_IMAGE_LAYOUT_UNDEFINED;
+    t.stageBefore = VK_PIPELINE_STAGE_2_NONE;
+    t.accessBefore = VK_ACCESS_2_NONE;
+    t.layoutAfter = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;  // our copy comes next
+    t.stageAfter = VK_PIPELINE_STAGE_2_COPY_BIT;
+    t.accessAfter = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    renderer.record(cmd, scene, scene.cameras.at(0), t);
+
+    // 4. Our own pass: the badge into the top-left corner, then the whole image read back.
+    VkBufferImageCopy region{};
+    region.bufferOffset = badgeOffset;
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageOffset = {8, 8, 0};
+    region.imageExtent = {uint32_t(badge), uint32_t(badge), 1};
+    vkCmdCopyBufferToImage(cmd, host, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    VkImageMemoryBarrier2 toSrc{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    toSrc.srcStageMask = toSrc.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    toSrc.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    toSrc.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+    toSrc.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    toSrc.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    toSrc.srcQueueFamilyIndex = toSrc.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    toSrc.image = target;
+    toSrc.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &toSrc;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    VkBufferImageCopy all{};
+    all.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    all.imageExtent = {W, H, 1};
+    vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, host, 1, &all);
+    VkBufferMemoryBarrier2 toHost{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    toHost.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    toHost.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    toHost.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    toHost.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    toHost.srcQueueFamilyIndex = toHost.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    toHost.buffer = host;
+    toHost.size = VK_WHOLE_SIZE;
+    VkDependencyInfo dep2{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep2.bufferMemoryBarrierCount = 1;
+    dep2.pBufferMemoryBarriers = &toHost;
+    vkCmdPipelineBarrier2(cmd, &dep2);
+    CHECK(vkEndCommandBuffer(cmd));
+
+    // 5. Submit and wait: the host owns the queue and the synchronisation.
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    CHECK(vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE));
+    CHECK(vkQueueWaitIdle(queue));
+    std::vector<uint8_t> pixels(mapped, mapped + badgeOffset);
+    gloam::writePng(out, W, H, pixels);
+    std::printf("embed: wrote %s (%ux%u) on %s\n", out, W, H, ctx->deviceName().c_str());
+    if (ctx->validationMessageCount() > 0) {
+      std::fprintf(stderr, "embed: %u validation message(s)\n", ctx->validationMessageCount());
+      rc = 3;
+    }
+  }  // Gloam's renderer and context go first; the handles are still ours.
+
+  vkDestroyCommandPool(device, pool, nullptr);
+  vkUnmapMemory(device, hostMemory);
+  vkDestroyBuffer(device, host, nullptr);
+  vkFreeMemory(device, hostMemory, nullptr);
+  vkDestroyImage(device, target, nullptr);
+  vkFreeMemory(device, targetMemory, nullptr);
+  vkDestroyDevice(device, nullptr);
+  vkDestroyInstance(instance, nullptr);
+  return rc;
+}

@@ -65,6 +65,7 @@ target_link_libraries(gloam
 find_package(embree 3 REQUIRED)
 add_library(gloam_reference STATIC
   src/reference/lighting_reference.cpp
+  src/reference/embree_scene.cpp
   src/reference/ao_reference.cpp
   src/reference/reflection_reference.cpp
   src/reference/ao_metrics.cpp)

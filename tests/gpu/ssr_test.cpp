@@ -172,3 +172,31 @@ TEST_F(GpuTest, HiZAndLinearAgreeOnTheMirrorFloor) {
   EXPECT_GE(double(agree) / double(both), 0.95);
   EXPECT_GE(double(both) / double(either), 0.9);
 }
+
+TEST_F(GpuTest, SsrReportsNoHitWhereTheTrueHitIsHidden) {
+  // A horizontal slab above a mirror floor, seen from above: floor rays hit its underside,
+  // which the screen never shows (the reference classes those hits hidden). SSR must not
+  // report a hit there. (Disabling the shader's back-face test alone does not make this
+  // fail: the depth test already rejects these rays. A case that isolates the facing rule
+  // is still to be written.)
+  Scene s = mirrorFloorAndBox();
+  s.meshes.resize(1);
+  s.draws.resize(1);
+  addQuad(s, {-1.0f, 1.0f, 1.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -2.0f}, 1);  // faces +Y
+  const Camera c = Camera::lookAt({0.0f, 3.0f, 3.2f}, {0.0f, 0.0f, 0.0f});
+  Frame f = renderSsr(ctx, s, c, true, Preset::Quality);
+  Settings st;
+  const reference::ReflectionReference ref = reference::ReflectionTracer(s).trace(
+      c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+      st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+  size_t hidden = 0, falseHits = 0;
+  for (size_t i = 0; i < ref.cls.size(); ++i) {
+    if (ref.cls[i] != reference::ReflectionClass::HiddenHit) continue;
+    ++hidden;
+    falseHits += f.reflectionHits.pixels[i * 3] >= 0.0f;
+  }
+  std::printf("slab underside: %zu hidden reference hits, %zu reported by SSR\n", hidden,
+              falseHits);
+  ASSERT_GT(hidden, 50u);
+  EXPECT_LE(double(falseHits), 0.02 * double(hidden));
+}

@@ -162,6 +162,6 @@ if(GLOAM_IDIFF)
     COMMAND ${CMAKE_COMMAND} -DEMBED=$<TARGET_FILE:gloam_embed> -DGLOAM=$<TARGET_FILE:gloam_cli>
             -DIDIFF=${GLOAM_IDIFF} -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/embed
             -P ${CMAKE_CURRENT_SOURCE_DIR}/embed/compare_embed.cmake)
-  set_tests_properties(embed.matches_render PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
+  set_tests_properties(embed.matches_render PROPERTIES LABELS embed ENVIRONMENT "${GLOAM_GPU_ENV}"
     FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
 endif()

@@ -65,6 +65,14 @@ target_link_libraries(gloam_extremes_tests PRIVATE gloam GTest::gtest_main gloam
 gtest_discover_tests(gloam_extremes_tests PROPERTIES LABELS extremes ENVIRONMENT "${GLOAM_GPU_ENV}"
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
+# A 2,000-frame soak (own label: too long to repeat under the sanitizers).
+add_executable(gloam_soak_tests gpu/soak_test.cpp gpu/gpu_fixture.cpp)
+target_include_directories(gloam_soak_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
+                           ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
+target_link_libraries(gloam_soak_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+gtest_discover_tests(gloam_soak_tests PROPERTIES LABELS soak ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+
 # CLI on bad input: a message naming the problem, exit != 0, no crash, no validation message.
 function(gloam_cli_fail name expect)
   add_test(NAME cli.${name}

@@ -8,20 +8,20 @@
 // Image layouts: the target starts UNDEFINED; Renderer::record() leaves it in the layout we
 // ask for (TRANSFER_DST, since our own pass copies into it next), with a barrier that waits
 // for Gloam's write before our copy stage runs.
-#include <gloam/gloam.hpp>
 #include <vulkan/vulkan.h>
+#include <gloam/gloam.hpp>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
 
-#define CHECK(call)                                                       \
-  do {                                                                    \
-    if ((call) != VK_SUCCESS) {                                           \
+#define CHECK(call)                                                           \
+  do {                                                                        \
+    if ((call) != VK_SUCCESS) {                                               \
       std::fprintf(stderr, "embed: %s failed at line %d\n", #call, __LINE__); \
-      std::exit(1);                                                       \
-    }                                                                     \
+      std::exit(1);                                                           \
+    }                                                                         \
   } while (0)
 
 static uint32_t memoryType(VkPhysicalDevice pd, uint32_t bits, VkMemoryPropertyFlags want) {
@@ -97,9 +97,9 @@ int main(int argc, char** argv) {
   CHECK(vkCreateBuffer(device, &bi, nullptr, &host));
   vkGetBufferMemoryRequirements(device, host, &req);
   mai.allocationSize = req.size;
-  mai.memoryTypeIndex = memoryType(pd, req.memoryTypeBits,
-                                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                       VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  mai.memoryTypeIndex =
+      memoryType(pd, req.memoryTypeBits,
+                 VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   VkDeviceMemory hostMemory;
   CHECK(vkAllocateMemory(device, &mai, nullptr, &hostMemory));
   CHECK(vkBindBufferMemory(device, host, hostMemory, 0));

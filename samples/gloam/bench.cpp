@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <map>
 
+#include "frame/lights.h"
 #include "json.h"
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
 #include "reference/reflection_reference.h"
-#include "frame/lights.h"
 
 namespace gloam::cli {
 
@@ -67,7 +67,8 @@ double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
   double err = 0, ref = 0;
   for (size_t i = 0; i < full.beauty.pixels.size() / 4; ++i) {
     bool covered = false;
-    for (size_t c = 0; c < 3; ++c) covered |= full.beauty.pixels[i * 4 + c] != bare.beauty.pixels[i * 4 + c];
+    for (size_t c = 0; c < 3; ++c)
+      covered |= full.beauty.pixels[i * 4 + c] != bare.beauty.pixels[i * 4 + c];
     if (!covered) continue;
     for (size_t c = 0; c < 3; ++c) {
       const double d = double(frame.beauty.pixels[i * 4 + c]) - full.beauty.pixels[i * 4 + c];
@@ -182,103 +183,105 @@ int runBench(const BenchArgs& a) {
           *depthFrame.find(Aov::Roughness), base.ssr.roughnessCutoff,
           packLights(scene.lights, base.lightCutoff), {});
     for (bool hiz : ssrModes)
-    for (Preset preset : presets)
-      for (LightingMode mode : modes) {
-        Settings settings = base;
-        applyPreset(settings, preset);
-        settings.mode = mode;
-        settings.ssr.hiz = hiz;
-        const bool ssrMeasured = a.reference && !reflectionRef.cls.empty() &&
-                                 mode != LightingMode::Forward && settings.ssr.enabled;
-        settings.ssr.readHits = ssrMeasured;
-        const bool aoError = a.reference && !aoReference.pixels.empty() &&
-                             mode != LightingMode::Forward && settings.ssao.enabled;
-        if (aoError) settings.aovs.add(Aov::Ao);
-        if (ssrMeasured) settings.aovs.add(Aov::Reflection);
-        settings.aovs.bits |= AovSet::kAllAvailable;  // SSR may not be planned: no error
-        Renderer renderer(ctx, settings);
-        renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
-        std::vector<double> frameMs;
-        std::map<std::string, std::vector<double>> passMs;
-        Frame last;
-        for (uint32_t r = 0; r < a.repeats; ++r) {
-          last = renderer.render(scene, camera);
-          frameMs.push_back(last.stats.frameMs);
-          for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
-        }
-        reportOverflow(last);
-        Summary fsum = summarize(frameMs);
-        j.beginObject();
-        j.value("scene", scene.name).value("width", a.width).value("height", a.height);
-        j.value("mode", toString(mode)).value("preset", toString(settings.preset));
-        j.value("ssr_mode", hiz ? "hiz" : "linear");
-        j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
-                                                    std::to_string(settings.ssao.steps)
-                                              : std::string("off"));
-        j.value("lights", lights).value("repeats", a.repeats);
-        j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
-        j.value("max", fsum.max).endObject();
-        j.beginObject("passes");
-        std::string table = ssrModes.size() > 1 ? std::string(hiz ? "[hiz] " : "[linear] ") : "";
-        for (const PassTiming& t : last.stats.passes) {
-          Summary ps = summarize(passMs[t.name]);
-          j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
-          j.value("max_ms", ps.max).endObject();
-          char buf[96];
-          std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
-          table += buf;
-        }
-        j.endObject();
-        j.beginObject("counters");
-        j.value("bytes_allocated", last.stats.bytesAllocated);
-        j.value("scene_bytes", last.stats.sceneBytes);
-        j.value("triangles", last.stats.triangles);
-        for (const char* key : {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
-          auto it = last.stats.counters.find(key);
-          j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
-        }
-        j.endObject();
-        if (a.reference) {
-          const double rmse =
-              mode == LightingMode::Forward
-                  ? 0.0
-                  : relativeRmse(last.beauty, forwardFrame.beauty, *depthFrame.find(Aov::Depth));
-          j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
-          char buf[160];
-          std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
-          table += buf;
-          if (ssrMeasured && !last.reflectionHits.pixels.empty()) {
-            const SsrError e = ssrError(last, reflectionRef, *depthFrame.find(Aov::Roughness));
-            j.value("ssr_recall", e.recall).value("ssr_precision", e.precision);
-            j.value("ssr_color_rmse", e.colorRmse).value("ssr_mean_iterations", e.meanIterations);
-            std::snprintf(buf, sizeof buf,
-                          "  ssr_recall %.3f ssr_precision %.3f ssr_color_rmse %.3f iterations %.1f",
-                          e.recall, e.precision, e.colorRmse, e.meanIterations);
-            table += buf;
+      for (Preset preset : presets)
+        for (LightingMode mode : modes) {
+          Settings settings = base;
+          applyPreset(settings, preset);
+          settings.mode = mode;
+          settings.ssr.hiz = hiz;
+          const bool ssrMeasured = a.reference && !reflectionRef.cls.empty() &&
+                                   mode != LightingMode::Forward && settings.ssr.enabled;
+          settings.ssr.readHits = ssrMeasured;
+          const bool aoError = a.reference && !aoReference.pixels.empty() &&
+                               mode != LightingMode::Forward && settings.ssao.enabled;
+          if (aoError) settings.aovs.add(Aov::Ao);
+          if (ssrMeasured) settings.aovs.add(Aov::Reflection);
+          settings.aovs.bits |= AovSet::kAllAvailable;  // SSR may not be planned: no error
+          Renderer renderer(ctx, settings);
+          renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
+          std::vector<double> frameMs;
+          std::map<std::string, std::vector<double>> passMs;
+          Frame last;
+          for (uint32_t r = 0; r < a.repeats; ++r) {
+            last = renderer.render(scene, camera);
+            frameMs.push_back(last.stats.frameMs);
+            for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
           }
-          const double translucent = translucentRmse(ctx, scene, camera, settings, last);
-          if (translucent >= 0.0) {
-            j.value("translucent_rmse_vs_all_lights", translucent);
-            std::snprintf(buf, sizeof buf, "  translucent_rmse_vs_all_lights %.2e", translucent);
-            table += buf;
-          }
-          if (aoError) {
-            const reference::AoError e =
-                reference::aoError(*last.find(Aov::Ao), aoReference, *depthFrame.find(Aov::Depth));
-            j.value("ao_mae", e.mae).value("ao_rmse", e.rmse);
-            j.value("ao_mae_halo", e.haloMae).value("ao_mae_border", e.borderMae);
-            std::snprintf(buf, sizeof buf, "  ao_mae %.4f ao_rmse %.4f halo %.4f border %.4f",
-                          e.mae, e.rmse, e.haloMae, e.borderMae);
+          reportOverflow(last);
+          Summary fsum = summarize(frameMs);
+          j.beginObject();
+          j.value("scene", scene.name).value("width", a.width).value("height", a.height);
+          j.value("mode", toString(mode)).value("preset", toString(settings.preset));
+          j.value("ssr_mode", hiz ? "hiz" : "linear");
+          j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
+                                                      std::to_string(settings.ssao.steps)
+                                                : std::string("off"));
+          j.value("lights", lights).value("repeats", a.repeats);
+          j.beginObject("frame_ms").value("median", fsum.median).value("min", fsum.min);
+          j.value("max", fsum.max).endObject();
+          j.beginObject("passes");
+          std::string table = ssrModes.size() > 1 ? std::string(hiz ? "[hiz] " : "[linear] ") : "";
+          for (const PassTiming& t : last.stats.passes) {
+            Summary ps = summarize(passMs[t.name]);
+            j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
+            j.value("max_ms", ps.max).endObject();
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
             table += buf;
           }
           j.endObject();
+          j.beginObject("counters");
+          j.value("bytes_allocated", last.stats.bytesAllocated);
+          j.value("scene_bytes", last.stats.sceneBytes);
+          j.value("triangles", last.stats.triangles);
+          for (const char* key :
+               {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
+            auto it = last.stats.counters.find(key);
+            j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
+          }
+          j.endObject();
+          if (a.reference) {
+            const double rmse =
+                mode == LightingMode::Forward
+                    ? 0.0
+                    : relativeRmse(last.beauty, forwardFrame.beauty, *depthFrame.find(Aov::Depth));
+            j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
+            table += buf;
+            if (ssrMeasured && !last.reflectionHits.pixels.empty()) {
+              const SsrError e = ssrError(last, reflectionRef, *depthFrame.find(Aov::Roughness));
+              j.value("ssr_recall", e.recall).value("ssr_precision", e.precision);
+              j.value("ssr_color_rmse", e.colorRmse).value("ssr_mean_iterations", e.meanIterations);
+              std::snprintf(
+                  buf, sizeof buf,
+                  "  ssr_recall %.3f ssr_precision %.3f ssr_color_rmse %.3f iterations %.1f",
+                  e.recall, e.precision, e.colorRmse, e.meanIterations);
+              table += buf;
+            }
+            const double translucent = translucentRmse(ctx, scene, camera, settings, last);
+            if (translucent >= 0.0) {
+              j.value("translucent_rmse_vs_all_lights", translucent);
+              std::snprintf(buf, sizeof buf, "  translucent_rmse_vs_all_lights %.2e", translucent);
+              table += buf;
+            }
+            if (aoError) {
+              const reference::AoError e = reference::aoError(*last.find(Aov::Ao), aoReference,
+                                                              *depthFrame.find(Aov::Depth));
+              j.value("ao_mae", e.mae).value("ao_rmse", e.rmse);
+              j.value("ao_mae_halo", e.haloMae).value("ao_mae_border", e.borderMae);
+              std::snprintf(buf, sizeof buf, "  ao_mae %.4f ao_rmse %.4f halo %.4f border %.4f",
+                            e.mae, e.rmse, e.haloMae, e.borderMae);
+              table += buf;
+            }
+            j.endObject();
+          }
+          j.endObject();
+          std::printf("%-10s %-9s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
+                      std::string(toString(preset)).c_str(), std::string(toString(mode)).c_str(),
+                      lights, fsum.median, table.c_str());
+          std::fflush(stdout);
         }
-        j.endObject();
-        std::printf("%-10s %-9s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
-                    std::string(toString(preset)).c_str(), std::string(toString(mode)).c_str(),
-                    lights, fsum.median, table.c_str());
-        std::fflush(stdout);
-      }
   }
   j.endArray();
   j.endObject();

@@ -30,7 +30,9 @@ Frame render(const std::shared_ptr<Context>& ctx, const Scene& s, const Camera& 
   return Renderer(ctx, st).render(s, c);
 }
 
-Scene courtyard(uint32_t lights) { return Scene::demo("courtyard", DemoOptions{lights, 1}); }
+Scene courtyard(uint32_t lights) {
+  return Scene::demo("courtyard", DemoOptions{lights, 1});
+}
 
 }  // namespace
 

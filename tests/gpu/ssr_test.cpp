@@ -98,9 +98,9 @@ TEST_F(GpuTest, SsrFindsTheMirroredBoxWhereTheReferenceSeesIt) {
   const reference::ReflectionTracer tracer(s);
   for (bool hiz : {true, false}) {
     Frame f = renderSsr(ctx, s, c, hiz, hiz ? Preset::Balanced : Preset::Reference);
-    const reference::ReflectionReference ref = tracer.trace(
-        c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
-        st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+    const reference::ReflectionReference ref =
+        tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
     const Score sc = score(f, ref);
     std::printf("mirror floor, %s: %zu visible reference hits, recall %.3f, precision %.3f\n",
                 hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.recall(),
@@ -187,8 +187,8 @@ TEST_F(GpuTest, SsrReportsNoHitWhereTheTrueHitIsHidden) {
   Frame f = renderSsr(ctx, s, c, true, Preset::Quality);
   Settings st;
   const reference::ReflectionReference ref = reference::ReflectionTracer(s).trace(
-      c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
-      st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+      c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness), st.ssr.roughnessCutoff,
+      packLights(s.lights, st.lightCutoff), {});
   size_t hidden = 0, falseHits = 0;
   for (size_t i = 0; i < ref.cls.size(); ++i) {
     if (ref.cls[i] != reference::ReflectionClass::HiddenHit) continue;

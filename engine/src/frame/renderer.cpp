@@ -75,8 +75,8 @@ struct Renderer::Impl {
   FramePlan plan;
 
   std::array<vk::Image, size_t(ImageId::Count)> images;
-  vk::Image aoWhite;    // the AO input when SSAO is off: 1x1, value 1
-  vk::Image ssaoNoise;  // the 4x4 noise tile, uploaded once when SSAO first runs
+  vk::Image aoWhite;       // the AO input when SSAO is off: 1x1, value 1
+  vk::Image ssaoNoise;     // the 4x4 noise tile, uploaded once when SSAO first runs
   vk::Image ssrDummyHits;  // bound when the reflection hits are not read back
   std::unique_ptr<GpuScene> scene;
   vk::Buffer cameraBuffer;
@@ -192,7 +192,14 @@ struct Renderer::Impl {
                     a.noise,
                     plan.has(PassId::SsaoBlur),
                     a.rangeCheck,
-                    a.blurNormals, plan.has(PassId::Translucent), plan.has(PassId::Reflections), settings.ssr.hiz, settings.ssr.maxIterations, settings.ssr.steps, settings.ssr.recover, settings.ssr.readHits};
+                    a.blurNormals,
+                    plan.has(PassId::Translucent),
+                    plan.has(PassId::Reflections),
+                    settings.ssr.hiz,
+                    settings.ssr.maxIterations,
+                    settings.ssr.steps,
+                    settings.ssr.recover,
+                    settings.ssr.readHits};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -223,8 +230,8 @@ struct Renderer::Impl {
       r.readHits = plan.image(ImageId::ReflectionHits) != nullptr;
       ssr = SsrPass::create(device, r, settings.hdr32, pool);
       if (!ssrDummyHits)
-        ssrDummyHits = vk::Image(device, {"ssr.unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1,
-                                          1, VK_IMAGE_USAGE_STORAGE_BIT});
+        ssrDummyHits = vk::Image(device, {"ssr.unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1, 1,
+                                          VK_IMAGE_USAGE_STORAGE_BIT});
       if (!ssaoNoise) uploadNoise();
     }
     if (plan.has(PassId::Translucent)) {
@@ -305,8 +312,8 @@ struct Renderer::Impl {
     translucentOrder.clear();
     if (!plan.has(PassId::Translucent)) return;
     std::vector<uint32_t> list;
-    translucentOrder = TranslucentPass::order(*scene, packed, camera.position(),
-                                              settings.translucentLights, list);
+    translucentOrder =
+        TranslucentPass::order(*scene, packed, camera.position(), settings.translucentLights, list);
     const size_t bytes = std::max<size_t>(1, list.size()) * sizeof(uint32_t);
     if (!drawLightsBuffer || drawLightsBuffer.size() < bytes)
       drawLightsBuffer = vk::Buffer(device, "translucent.draw_lights", bytes,
@@ -350,13 +357,13 @@ struct Renderer::Impl {
                 {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
     }
     if (plan.has(PassId::Reflections))
-      ssr.bind(device,
-               {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer0),
-                image(ImageId::GBuffer1), image(ImageId::GBuffer2), image(ImageId::PyramidClosest),
-                ssaoNoise},
-               {image(ImageId::Reflection), image(ImageId::Hdr),
-                plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits)
-                                                    : ssrDummyHits});
+      ssr.bind(
+          device,
+          {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer0),
+           image(ImageId::GBuffer1), image(ImageId::GBuffer2), image(ImageId::PyramidClosest),
+           ssaoNoise},
+          {image(ImageId::Reflection), image(ImageId::Hdr),
+           plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits) : ssrDummyHits});
     if (plan.has(PassId::Translucent))
       vk::DescriptorWriter(translucentSet)
           .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cameraBuffer.handle())
@@ -725,18 +732,19 @@ void Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& cam
   if (!target.image || target.width == 0 || target.height == 0)
     throw Error("Renderer::record: the host target needs an image and a size");
   const bool sameSize = target.width == r.settings.width && target.height == r.settings.height;
-  const bool rgba8 = target.format == VK_FORMAT_R8G8B8A8_UNORM ||
-                     target.format == VK_FORMAT_R8G8B8A8_SRGB;
+  const bool rgba8 =
+      target.format == VK_FORMAT_R8G8B8A8_UNORM || target.format == VK_FORMAT_R8G8B8A8_SRGB;
   if (!sameSize && target.format != VK_FORMAT_R8G8B8A8_UNORM &&
       target.format != VK_FORMAT_B8G8R8A8_UNORM)
-    throw Error("Renderer::record: a host target of another size must be a UNORM format "
-                "(the frame is blitted; an _SRGB target would be encoded twice)");
+    throw Error(
+        "Renderer::record: a host target of another size must be a UNORM format "
+        "(the frame is blitted; an _SRGB target would be encoded twice)");
   r.prepare(scene, camera);
   r.recordFrame(cmd, false);
   vk::Image& ldr = r.image(ImageId::Ldr);
   vk::BarrierBatch batch;
   ldr.use(batch, vk::Use::TransferSrc);
-  vk::ImageBarrierMasks in{target.stageBefore, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+  vk::ImageBarrierMasks in{target.stageBefore,  VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
                            target.accessBefore, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                            target.layoutBefore, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
   batch.add(target.image, VK_IMAGE_ASPECT_COLOR_BIT, in);
@@ -757,7 +765,7 @@ void Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& cam
                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
   }
   vk::ImageBarrierMasks out{VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, target.stageAfter,
-                            VK_ACCESS_2_TRANSFER_WRITE_BIT, target.accessAfter,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT,       target.accessAfter,
                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, target.layoutAfter};
   batch.add(target.image, VK_IMAGE_ASPECT_COLOR_BIT, out);
   batch.flush(cmd);

@@ -1,6 +1,7 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -56,6 +57,12 @@ class Device {
   // Validation messages (warnings and errors) seen since creation.
   void report(const ValidationMessage& message);
   uint32_t messageCount() const;
+
+  // Live Vulkan objects made through the RAII layer (images, views, buffers, pipelines and
+  // their layouts, descriptor pools, samplers, query pools): a leak check for long runs.
+  void objectCreated(int64_t n = 1) { liveObjects_ += n; }
+  void objectDestroyed(int64_t n = 1) { liveObjects_ -= n; }
+  int64_t liveObjects() const { return liveObjects_; }
   std::vector<ValidationMessage> messages() const;
 
  private:
@@ -81,6 +88,7 @@ class Device {
   PFN_vkDestroyDebugUtilsMessengerEXT destroyMessenger_ = nullptr;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
 
+  std::atomic<int64_t> liveObjects_{0};
   mutable std::mutex messagesMutex_;
   std::vector<ValidationMessage> messages_;
   std::function<void(const ValidationMessage&)> onMessage_;

@@ -58,6 +58,7 @@ void Program::createLayouts(const std::vector<SetLayout>& sets, uint32_t pushByt
           "vkCreateDescriptorSetLayout", name_);
     device_->name(l, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, name_ + ".set" + std::to_string(s));
     setLayouts_.push_back(l);
+    device_->objectCreated();
   }
   VkPushConstantRange range{pushStages, 0, pushBytes};
   VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -67,6 +68,7 @@ void Program::createLayouts(const std::vector<SetLayout>& sets, uint32_t pushByt
   info.pPushConstantRanges = &range;
   check(vkCreatePipelineLayout(device_->handle(), &info, nullptr, &layout_),
         "vkCreatePipelineLayout", name_);
+  device_->objectCreated();
   device_->name(layout_, VK_OBJECT_TYPE_PIPELINE_LAYOUT, name_ + ".layout");
   pushStages_ = pushStages;
 }
@@ -86,6 +88,7 @@ Program::Program(Device& device, const ComputeProgramDesc& desc)
     info.layout = layout_;
     check(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateComputePipelines", desc.name);
+    device.objectCreated();
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
   } catch (...) {
@@ -175,6 +178,7 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
     info.layout = layout_;
     check(vkCreateGraphicsPipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
           "vkCreateGraphicsPipelines", desc.name);
+    device.objectCreated();
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
   } catch (...) {
@@ -205,9 +209,16 @@ Program& Program::operator=(Program&& o) noexcept {
 void Program::destroy() {
   if (!device_) return;
   VkDevice d = device_->handle();
-  if (pipeline_) vkDestroyPipeline(d, pipeline_, nullptr);
-  if (layout_) vkDestroyPipelineLayout(d, layout_, nullptr);
+  if (pipeline_) {
+    vkDestroyPipeline(d, pipeline_, nullptr);
+    device_->objectDestroyed();
+  }
+  if (layout_) {
+    vkDestroyPipelineLayout(d, layout_, nullptr);
+    device_->objectDestroyed();
+  }
   for (VkDescriptorSetLayout l : setLayouts_) vkDestroyDescriptorSetLayout(d, l, nullptr);
+  device_->objectDestroyed(int64_t(setLayouts_.size()));
   setLayouts_.clear();
   pipeline_ = VK_NULL_HANDLE;
   layout_ = VK_NULL_HANDLE;
@@ -237,16 +248,23 @@ DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t
   info.pPoolSizes = sizes;
   check(vkCreateDescriptorPool(device.handle(), &info, nullptr, &pool_), "vkCreateDescriptorPool",
         name);
+  device.objectCreated();
   device.name(pool_, VK_OBJECT_TYPE_DESCRIPTOR_POOL, name);
 }
 
 DescriptorPool::~DescriptorPool() {
-  if (device_ && pool_) vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+  if (device_ && pool_) {
+    vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+    device_->objectDestroyed();
+  }
 }
 
 DescriptorPool& DescriptorPool::operator=(DescriptorPool&& o) noexcept {
   if (this != &o) {
-    if (device_ && pool_) vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+    if (device_ && pool_) {
+      vkDestroyDescriptorPool(device_->handle(), pool_, nullptr);
+      device_->objectDestroyed();
+    }
     device_ = std::exchange(o.device_, nullptr);
     pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
   }

@@ -61,6 +61,7 @@ Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(de
   info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   VkDevice d = device.handle();
   check(vkCreateImage(d, &info, nullptr, &image_), "vkCreateImage", desc.name);
+  device.objectCreated();
   device.name(image_, VK_OBJECT_TYPE_IMAGE, desc.name);
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(d, image_, &req);
@@ -74,12 +75,14 @@ Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(de
     vi.format = desc.format;
     vi.subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1};
     check(vkCreateImageView(d, &vi, nullptr, &view_), "vkCreateImageView", desc.name);
+    device.objectCreated();
     device.name(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
     if (desc.mipLevels > 1) {
       for (uint32_t m = 0; m < desc.mipLevels; ++m) {
         vi.subresourceRange = {aspect(), m, 1, 0, 1};
         VkImageView v = VK_NULL_HANDLE;
         check(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView", desc.name);
+        device.objectCreated();
         mipViews_.push_back(v);
         device.name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".mip" + std::to_string(m));
       }
@@ -114,10 +117,19 @@ Image& Image::operator=(Image&& o) noexcept {
 void Image::destroy() {
   if (!device_) return;
   for (VkImageView v : mipViews_)
-    if (v != view_) vkDestroyImageView(device_->handle(), v, nullptr);
+    if (v != view_) {
+      vkDestroyImageView(device_->handle(), v, nullptr);
+      device_->objectDestroyed();
+    }
   mipViews_.clear();
-  if (view_) vkDestroyImageView(device_->handle(), view_, nullptr);
-  if (image_) vkDestroyImage(device_->handle(), image_, nullptr);
+  if (view_) {
+    vkDestroyImageView(device_->handle(), view_, nullptr);
+    device_->objectDestroyed();
+  }
+  if (image_) {
+    vkDestroyImage(device_->handle(), image_, nullptr);
+    device_->objectDestroyed();
+  }
   device_->allocator().free(alloc_);
   view_ = VK_NULL_HANDLE;
   image_ = VK_NULL_HANDLE;
@@ -151,6 +163,7 @@ Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBuf
   info.usage = usage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   check(vkCreateBuffer(device.handle(), &info, nullptr, &buffer_), "vkCreateBuffer", name);
+  device.objectCreated();
   device.name(buffer_, VK_OBJECT_TYPE_BUFFER, name);
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device.handle(), buffer_, &req);
@@ -184,7 +197,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 void Buffer::destroy() {
   if (!device_) return;
-  if (buffer_) vkDestroyBuffer(device_->handle(), buffer_, nullptr);
+  if (buffer_) {
+    vkDestroyBuffer(device_->handle(), buffer_, nullptr);
+    device_->objectDestroyed();
+  }
   device_->allocator().free(alloc_);
   buffer_ = VK_NULL_HANDLE;
   device_ = nullptr;

@@ -148,7 +148,7 @@ else()
 endif()
 
 # The glTF loader under libFuzzer (clang; a short fixed run: crashes, sanitizer findings and
-# leaks fail it). Seeds: tests/fuzz/seeds plus .glb files made from ../shared at test time.
+# leaks fail it). Seeds: two small files and .glb files made from ../shared, at test time.
 find_program(GLOAM_CLANGXX NAMES clang++-14 clang++)
 if(GLOAM_CLANGXX)
   add_test(NAME fuzz.gltf_loader

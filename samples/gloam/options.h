@@ -13,6 +13,7 @@ struct LightingArgs {
   uint32_t tileCapacity = 256;
   float exposure = 1.0f;
   bool noSsao = false;
+  bool noSsr = false;
   float aoRadius = -1.0f;  // < 0: the default
 };
 

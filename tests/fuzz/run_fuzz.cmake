@@ -1,5 +1,5 @@
 # ctest: build the fuzz target with clang, make the seed corpus, run a fixed number of
-# iterations. Any crash, sanitizer report or leak makes libFuzzer exit non-zero.
+# iterations (seeds: make_seeds writes them). Any crash, sanitizer report or leak makes libFuzzer exit non-zero.
 set(build ${WORK_DIR}/build)
 set(corpus ${WORK_DIR}/corpus)
 file(REMOVE_RECURSE ${corpus})
@@ -13,7 +13,5 @@ endmacro()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${build} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CLANG}
     -DCMAKE_BUILD_TYPE=RelWithDebInfo)
 run(${CMAKE_COMMAND} --build ${build})
-file(GLOB seeds ${SOURCE_DIR}/seeds/*)
-file(COPY ${seeds} DESTINATION ${corpus})
 run(${build}/make_seeds ${SHARED_GLTF} ${corpus})
 run(${build}/gltf_fuzz -runs=${RUNS} -max_len=65536 -timeout=20 -rss_limit_mb=2048 ${corpus})

@@ -39,6 +39,16 @@ std::string outputPath(const std::string& file) {
   return (p / file).string();
 }
 
+void addQuad(Scene& s, glm::vec3 o, glm::vec3 u, glm::vec3 v, uint32_t material) {
+  Mesh m;
+  m.name = "quad" + std::to_string(s.meshes.size());
+  const glm::vec3 n = glm::normalize(glm::cross(u, v));
+  m.vertices = {{o, n, {0, 0}}, {o + u, n, {1, 0}}, {o + u + v, n, {1, 1}}, {o + v, n, {0, 1}}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  s.meshes.push_back(m);
+  s.draws.push_back({uint32_t(s.meshes.size() - 1), material, glm::mat4(1.0f)});
+}
+
 Scene quadScene(float x0, float x1, float y0, float y1, float z, const Material& m) {
   Scene s;
   s.name = "quad";

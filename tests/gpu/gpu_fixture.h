@@ -23,6 +23,10 @@ class GpuTest : public ::testing::Test {
 // Where tests write EXR/PNG outputs (GLOAM_TEST_OUTPUT_DIR, kept by CI).
 std::string outputPath(const std::string& file);
 
+// Appends a quad o, o+u, o+u+v, o+v (counter-clockwise seen from u x v) as its own mesh and
+// draw with `material`.
+void addQuad(Scene& s, glm::vec3 o, glm::vec3 u, glm::vec3 v, uint32_t material);
+
 // A scene of one axis-aligned quad in the plane z = zPlane facing +Z, spanning
 // [x0,x1]x[y0,y1], with one material.
 Scene quadScene(float x0, float x1, float y0, float y1, float zPlane, const Material& m);

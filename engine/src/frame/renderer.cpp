@@ -374,7 +374,9 @@ struct Renderer::Impl {
     tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
   }
 
-  void prepare(const Scene& sc, const Camera& camera) {
+  // `readback`: render() reads the frame back; record() does not, so it allocates no
+  // read-back buffer.
+  void prepare(const Scene& sc, const Camera& camera, bool readback = true) {
     validate(settings, device.properties().limits.maxImageDimension2D);
     const SceneFeatures features = sc.features();
     plan = planFrame(features, settings);
@@ -389,7 +391,7 @@ struct Renderer::Impl {
     updateCamera(camera);
     buildPipelines(features);
     allocateImages();
-    allocateReadback();
+    if (readback) allocateReadback();
     planTranslucency(camera);
     bindDescriptors();
   }
@@ -739,7 +741,7 @@ void Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& cam
     throw Error(
         "Renderer::record: a host target of another size must be a UNORM format "
         "(the frame is blitted; an _SRGB target would be encoded twice)");
-  r.prepare(scene, camera);
+  r.prepare(scene, camera, false);
   r.recordFrame(cmd, false);
   vk::Image& ldr = r.image(ImageId::Ldr);
   vk::BarrierBatch batch;

@@ -60,12 +60,12 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = ivec2(pc.extent.xy);
   if (any(greaterThanEqual(p, size))) return;
-  imageStore(reflection, p, vec4(0.0));
-  if (kWriteHits) imageStore(hits, p, vec4(-1.0, -1.0, 0.0, 0.0));
+  // The outputs are cleared before the dispatch (reflection 0, hits -1): only pixels that
+  // trace a ray write them.
+  float roughness = texelFetch(gbuffer2, p, 0).r;
+  if (roughness >= pc.params.z) return;
   float d = texelFetch(depthImage, p, 0).r;
-  vec2 rm = texelFetch(gbuffer2, p, 0).rg;
-  float roughness = rm.x;
-  if (!(d > 0.0) || roughness >= pc.params.z) return;
+  if (!(d > 0.0)) return;
 
   vec3 P = worldAt(vec2(p) + 0.5, d);
   vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
@@ -108,20 +108,26 @@ void main() {
   vec2 bestPix = vec2(-1.0);
   uint iterations = 0u;
   float stepLinear = L / float(kSteps);
-  for (; iterations < kMaxIterations && t < L; ++iterations) {
+  // Per-ray constants of the cell-exit computation: the side of a cell the ray leaves
+  // through (0 or 1 per axis) and 1 / direction (huge where the ray is parallel to an axis).
+  vec2 exitSide = step(vec2(0.0), dir);
+  vec2 invDir = 1.0 / mix(min(dir, vec2(-1e-12)), max(dir, vec2(1e-12)), exitSide);
+  // The traversal ends at the ray's end or where it leaves the screen, whichever is first.
+  vec2 tEdge = ((vec2(size) - 1e-3) * exitSide - s0) * invDir;
+  float tEnd = min(L, min(tEdge.x, tEdge.y));
+  for (; iterations < kMaxIterations && t < tEnd; ++iterations) {
     vec2 q = s0 + dir * t;
-    if (any(lessThan(q, vec2(0.0))) || any(greaterThanEqual(q, vec2(size)))) break;
-    ivec2 qi = ivec2(q);
+    ivec2 qi = clamp(ivec2(q), ivec2(0), size - 1);
     float tNext;
+    float ds;  // the depth buffer at qi, once the traversal is at level 0
     if (kHiZ) {
       // Distance along the ray to the exit of the current level-`level` cell.
       float cell = float(1 << level);
-      vec2 lo = floor(q / cell) * cell, hi = lo + cell;
-      vec2 exitT = mix((lo - q) / min(dir, vec2(-1e-12)), (hi - q) / max(dir, vec2(1e-12)),
-                       greaterThanEqual(dir, vec2(0.0)));
+      vec2 exitT = ((floor(q / cell) + exitSide) * cell - q) * invDir;
       tNext = t + max(min(exitT.x, exitT.y), 1e-3) + 1e-3;
       float closest = closestAt(qi, level);
-      float dRayFar = min(d0 + dd * t, d0 + dd * min(tNext, L));  // farther end (reversed-Z)
+      // The farther end of the segment in the cell (reversed-Z: the smaller depth).
+      float dRayFar = d0 + dd * (dd < 0.0 ? min(tNext, L) : t);
       if (dRayFar > closest) {  // the segment stays in front of everything in the cell
         t = tNext;
         level = min(level + 1, maxLevel);
@@ -131,14 +137,16 @@ void main() {
         --level;
         continue;
       }
+      ds = closest;  // level 0: the cell is the pixel
     } else {
       // Equal steps; the 256-step reference never skips a pixel.
       tNext = t + (kSteps >= 256u ? min(stepLinear, 1.0) : max(stepLinear, 1.0));
+      ds = texelFetch(depthImage, qi, 0).r;
     }
-    // Level 0 (or a linear step): test the surface at this pixel.
-    float ds = texelFetch(depthImage, qi, 0).r;
+    // Level 0 (or a linear step): test the surface at this pixel. In reversed-Z the ray is
+    // behind the surface exactly when its depth is smaller; only then linearize.
     float dRay = d0 + dd * t;
-    if (ds > 0.0) {
+    if (ds > 0.0 && dRay < ds) {
       float tSurface = linearizeReversedZ(ds, zNear, zFar);
       float tRay = linearizeReversedZ(max(dRay, 1e-30), zNear, zFar);
       float behind = tRay - tSurface;  // > 0: the ray is behind the surface

@@ -40,11 +40,13 @@ VkImageUsageFlags usageFor(ImageId id) {
     case ImageId::PyramidClosest:
     case ImageId::PyramidFarthest:
       return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+    case ImageId::Reflection:
+    case ImageId::ReflectionHits:  // cleared before the trace, which writes only reflectors
+      return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+             VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     case ImageId::Ldr:
     case ImageId::AoRaw:
     case ImageId::Ao:
-    case ImageId::Reflection:
-    case ImageId::ReflectionHits:
       return VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     default:
@@ -542,14 +544,34 @@ struct Renderer::Impl {
       for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2,
                          ImageId::PyramidClosest, ImageId::Hdr})
         image(id).use(barriers, vk::Use::SampledCompute);
-      image(ImageId::Reflection).use(barriers, vk::Use::Undefined);
-      image(ImageId::Reflection).use(barriers, vk::Use::StorageWriteCompute);
-      vk::Image& hitsImage =
-          plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits) : ssrDummyHits;
-      hitsImage.use(barriers, vk::Use::Undefined);
-      hitsImage.use(barriers, vk::Use::StorageWriteCompute);
+      // Most pixels reflect nothing: clearing the outputs (a fill) is cheaper than a store
+      // from every invocation, so the trace writes only pixels below the roughness cutoff.
+      vk::Image& reflection = image(ImageId::Reflection);
+      vk::Image* hitsImage =
+          plan.image(ImageId::ReflectionHits) ? &image(ImageId::ReflectionHits) : nullptr;
+      reflection.use(barriers, vk::Use::Undefined);
+      reflection.use(barriers, vk::Use::TransferDst);
+      if (hitsImage) {
+        hitsImage->use(barriers, vk::Use::Undefined);
+        hitsImage->use(barriers, vk::Use::TransferDst);
+      }
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "reflections");
+      const VkImageSubresourceRange color{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      const VkClearColorValue none{{0.0f, 0.0f, 0.0f, 0.0f}};
+      vkCmdClearColorImage(cmd, reflection.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none,
+                           1, &color);
+      reflection.use(barriers, vk::Use::StorageWriteCompute);
+      if (hitsImage) {
+        const VkClearColorValue noHit{{-1.0f, -1.0f, 0.0f, 0.0f}};
+        vkCmdClearColorImage(cmd, hitsImage->handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             &noHit, 1, &color);
+        hitsImage->use(barriers, vk::Use::StorageWriteCompute);
+      } else {
+        ssrDummyHits.use(barriers, vk::Use::Undefined);
+        ssrDummyHits.use(barriers, vk::Use::StorageWriteCompute);
+      }
+      barriers.flush(cmd);
       ssr.recordTrace(cmd, w, h, plan.image(ImageId::PyramidClosest)->mipLevels, settings.ssr);
     }
     // Composite: add the reflections, weighted by Fresnel, to the lit image.

@@ -15,7 +15,8 @@
 //   - a sample whose surface is behind the ray within `thickness` (world) and faces the ray
 //     is a hit candidate; the candidate with the smallest depth error is kept;
 //   - a surface more than `thickness` in front of the ray is an occluder: the ray stops,
-//     unless kRecover > 0 occluders may be passed;
+//     unless kRecover > 0 occluders may be passed (consecutive occluded samples are one
+//     occluder);
 //   - iterations are capped (kMaxIterations), and the ray stops at the screen edge.
 // The weight fades with the depth error, near the screen border, for nearly back-facing
 // hits, with roughness, and with ray length. Output: reflected colour + weight.
@@ -104,6 +105,7 @@ void main() {
   int level = 0;
   int maxLevel = int(pc.extent.z);
   uint occluders = 0u;
+  bool inOccluder = false;  // the previous sample was behind an occluder
   float bestError = 1e30;
   vec2 bestPix = vec2(-1.0);
   uint iterations = 0u;
@@ -131,6 +133,7 @@ void main() {
       if (dRayFar > closest) {  // the segment stays in front of everything in the cell
         t = tNext;
         level = min(level + 1, maxLevel);
+        inOccluder = false;
         continue;
       }
       if (level > 0) {  // a surface may be crossed here: look closer without moving
@@ -146,6 +149,7 @@ void main() {
     // Level 0 (or a linear step): test the surface at this pixel. In reversed-Z the ray is
     // behind the surface exactly when its depth is smaller; only then linearize.
     float dRay = d0 + dd * t;
+    bool occluded = false;
     if (ds > 0.0 && dRay < ds) {
       float tSurface = linearizeReversedZ(ds, zNear, zFar);
       float tRay = linearizeReversedZ(max(dRay, 1e-30), zNear, zFar);
@@ -158,13 +162,18 @@ void main() {
             bestPix = q;
           }
           if (bestError < 0.25 * thickness) break;  // good enough: stop searching
-        } else if (bestPix.x < 0.0) {
-          // An occluder far in front of the ray hides whatever is behind it.
-          if (++occluders > kRecover) break;
+        } else {
+          // An occluder far in front of the ray hides whatever is behind it. Recovery counts
+          // occluders, not samples: a run of occluded samples is one occluder.
+          occluded = true;
+          if (bestPix.x < 0.0 && !inOccluder && ++occluders > kRecover) break;
         }
       }
     }
-    t = tNext;
+    inOccluder = occluded;
+    // The last sample before the ray leaves the screen lies at the edge itself: a ray that
+    // crosses a surface in its last pixel (rays along the last row or column) is not lost.
+    t = (tNext >= tEnd && t < tEnd - 0.01) ? tEnd - 0.005 : tNext;
     if (kHiZ) level = min(level + 1, maxLevel);
   }
   if (kWriteHits) imageStore(hits, p, vec4(bestPix, float(iterations), 0.0));
@@ -181,6 +190,6 @@ void main() {
   float wRough = 1.0 - clamp(roughness / pc.params.z, 0.0, 1.0);
   float wLength = 1.0 - smoothstep(0.7, 1.0, t / L);
   float weight = wBorder * wError * wFacing * wRough * wLength;
-  if (any(isnan(color)) || isnan(weight)) return;
+  if (any(isnan(color)) || !(weight > 0.0)) return;  // faded out: leave the cleared 0
   imageStore(reflection, p, vec4(clamp(color, vec3(0.0), vec3(GLOAM_HDR_MAX)), weight));
 }

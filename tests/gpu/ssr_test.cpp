@@ -3,6 +3,7 @@
 // and where it is not SSR must not invent one. Plus the extremes: grazing and straight-down
 // views, the iteration cap, border fades, and Hi-Z against the linear march.
 #include <cmath>
+#include <functional>
 
 #include "frame/lights.h"
 #include "gpu_fixture.h"
@@ -46,12 +47,14 @@ Scene mirrorFloorAndBox() {
 }
 
 Frame renderSsr(const std::shared_ptr<Context>& ctx, const Scene& s, const Camera& c, bool hiz,
-                Preset preset = Preset::Balanced, uint32_t w = kW, uint32_t h = kH) {
+                Preset preset = Preset::Balanced, uint32_t w = kW, uint32_t h = kH,
+                const std::function<void(SsrSettings&)>& tweak = {}) {
   Settings st;
   st.width = w;
   st.height = h;
   applyPreset(st, preset);
   st.ssr.hiz = hiz;
+  if (tweak) tweak(st.ssr);
   st.ssr.readHits = true;
   st.ssao.enabled = false;
   st.aovs = AovSet::all();
@@ -167,9 +170,8 @@ TEST_F(GpuTest, HiZAndLinearAgreeOnTheMirrorFloor) {
 TEST_F(GpuTest, SsrReportsNoHitWhereTheTrueHitIsHidden) {
   // A horizontal slab above a mirror floor, seen from above: floor rays hit its underside,
   // which the screen never shows (the reference classes those hits hidden). SSR must not
-  // report a hit there. (Disabling the shader's back-face test alone does not make this
-  // fail: the depth test already rejects these rays. A case that isolates the facing rule
-  // is still to be written.)
+  // report a hit there. (Here the occluder rule rejects most of these rays before the
+  // facing rule is reached: SsrRejectsBackFacesWithoutTheOccluderRule isolates the latter.)
   Scene s = mirrorFloorAndBox();
   s.meshes.resize(1);
   s.draws.resize(1);
@@ -190,4 +192,174 @@ TEST_F(GpuTest, SsrReportsNoHitWhereTheTrueHitIsHidden) {
               falseHits);
   ASSERT_GT(hidden, 50u);
   EXPECT_LE(double(falseHits), 0.02 * double(hidden));
+}
+
+// The facing rule on its own: with a thickness larger than the scene, no sample is ever an
+// occluder, so the only thing between a floor ray and the slab's underside (a back face: its
+// normal, +Y, points along the upward ray) is the rule that a hit must face the ray (most of
+// the 52 hidden-hit rays leave towards the camera and never reach the slab on screen).
+// Fails when the shader's `dot(nh, R) < 0` test is removed (checked by hand: 4 of the 52
+// are then reported, against a tolerance of 1).
+TEST_F(GpuTest, SsrRejectsBackFacesWithoutTheOccluderRule) {
+  Scene s = mirrorFloorAndBox();
+  s.meshes.resize(1);
+  s.draws.resize(1);
+  addQuad(s, {-1.0f, 1.0f, 1.0f}, {2.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -2.0f}, 1);  // faces +Y
+  const Camera c = Camera::lookAt({0.0f, 3.0f, 3.2f}, {0.0f, 0.0f, 0.0f});
+  const auto thick = [](SsrSettings& r) { r.thickness = 100.0f; };
+  Frame f = renderSsr(ctx, s, c, true, Preset::Quality, kW, kH, thick);
+  Frame lin = renderSsr(ctx, s, c, false, Preset::Reference, kW, kH, thick);
+  Settings st;
+  const reference::ReflectionReference ref = reference::ReflectionTracer(s).trace(
+      c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness), st.ssr.roughnessCutoff,
+      packLights(s.lights, st.lightCutoff), {});
+  size_t hidden = 0, hizHits = 0, linHits = 0;
+  for (size_t i = 0; i < ref.cls.size(); ++i) {
+    if (ref.cls[i] != reference::ReflectionClass::HiddenHit) continue;
+    ++hidden;
+    hizHits += f.reflectionHits.pixels[i * 3] >= 0.0f;
+    linHits += lin.reflectionHits.pixels[i * 3] >= 0.0f;
+  }
+  std::printf("slab underside, thickness 100: %zu hidden reference hits, reported by hi-z %zu, "
+              "by linear %zu\n",
+              hidden, hizHits, linHits);
+  ASSERT_GT(hidden, 50u);
+  EXPECT_LE(double(hizHits), 0.02 * double(hidden));
+  EXPECT_LE(double(linHits), 0.02 * double(hidden));
+}
+
+// A thin bar between the camera and the box, in front of the rays that the mirror floor
+// sends to the box: on screen those rays pass behind the bar, far more than `thickness`
+// behind it, so the bar is an occluder and the ray stops (the true hit on the box is missed).
+// With recovery (one occluder passed) the ray goes on and finds the box. Scored against the
+// Embree reference on the rays whose true hit is a visible point of the box and whose screen
+// path crosses the bar (found from the albedo AOV: the bar is green).
+TEST_F(GpuTest, SsrStopsAtAThinOccluderAndRecoveryPassesIt) {
+  Scene s = mirrorFloorAndBox();
+  Material bar;
+  bar.name = "bar";
+  bar.baseColorFactor = {0.1f, 0.9f, 0.1f, 1.0f};
+  bar.roughness = 1.0f;
+  s.materials.push_back(bar);
+  // A horizontal bar 4 cm high, facing the camera, between the floor reflection and the box.
+  addQuad(s, {-2.0f, 0.46f, 1.6f}, {4.0f, 0.0f, 0.0f}, {0.0f, 0.04f, 0.0f}, 2);
+  const Camera c = Camera::lookAt({0, 1, 4}, {0, 0.3f, 0});
+  Settings st;
+  const reference::ReflectionTracer tracer(s);
+  for (bool hiz : {true, false}) {
+    const Preset preset = hiz ? Preset::Quality : Preset::Reference;
+    Frame stop = renderSsr(ctx, s, c, hiz, preset);
+    Frame pass = renderSsr(ctx, s, c, hiz, preset, kW, kH, [](SsrSettings& r) { r.recover = 1; });
+    const reference::ReflectionReference ref =
+        tracer.trace(c, *stop.find(Aov::Depth), *stop.find(Aov::Normal), *stop.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+    const ImageData& albedo = *stop.find(Aov::Albedo);
+    const auto isBar = [&](uint32_t x, uint32_t y) {
+      return albedo.at(x, y, 1) > 0.5f && albedo.at(x, y, 0) < 0.3f;
+    };
+    size_t crossing = 0, foundStop = 0, foundPass = 0;
+    for (size_t i = 0; i < ref.cls.size(); ++i) {
+      if (ref.cls[i] != reference::ReflectionClass::VisibleHit) continue;
+      const glm::vec2 from(float(i % kW) + 0.5f, float(i / kW) + 0.5f), to = ref.hitPixel[i];
+      if (isBar(uint32_t(to.x), uint32_t(to.y))) continue;  // rays that hit the bar itself
+      // Along the projected ray 1 / view depth is affine: the ray is behind the bar where
+      // its depth exceeds the bar's by more than the thickness.
+      const ImageData& depth = *stop.find(Aov::Depth);
+      const float invFrom = 1.0f / depth.at(uint32_t(from.x), uint32_t(from.y), 0);
+      const float invTo = 1.0f / depth.at(uint32_t(to.x), uint32_t(to.y), 0);
+      bool crossesBar = false;
+      for (int k = 1; k < 128 && !crossesBar; ++k) {
+        const float f = float(k) / 128.0f;
+        const glm::vec2 q = glm::mix(from, to, f);
+        const float rayDepth = 1.0f / glm::mix(invFrom, invTo, f);
+        crossesBar = isBar(uint32_t(q.x), uint32_t(q.y)) &&
+                     rayDepth > depth.at(uint32_t(q.x), uint32_t(q.y), 0) + st.ssr.thickness;
+      }
+      if (!crossesBar) continue;
+      ++crossing;
+      const auto found = [&](const Frame& f) {
+        const glm::vec2 hit(f.reflectionHits.pixels[i * 3], f.reflectionHits.pixels[i * 3 + 1]);
+        return hit.x >= 0.0f && glm::length(hit - to) <= 2.0f;
+      };
+      foundStop += found(stop);
+      foundPass += found(pass);
+    }
+    std::printf("%s: %zu true visible hits behind the bar on screen; found without recovery %zu, "
+                "with 1 %zu\n",
+                hiz ? "hi-z quality" : "linear reference", crossing, foundStop, foundPass);
+    ASSERT_GT(crossing, 30u);
+    EXPECT_LE(double(foundStop), 0.1 * double(crossing)) << "the bar must stop the ray";
+    EXPECT_GE(double(foundPass), 0.8 * double(crossing)) << "recovery must pass the bar";
+  }
+}
+
+// Odd sizes: the pyramid's last row and column cover the image's last pixels (ceil halving),
+// and the traversal samples a ray's last pixel at the screen edge, so Hi-Z finds the hits
+// there. The box straddles the right edge (and, with the camera rolled 90 degrees, the
+// bottom edge) of a 1921x1079 frame. The baseline is the linear march in one-pixel steps
+// (2048 of them, to reach across 1921 px): it shares the hit logic, so any hit it finds on
+// the last two columns (rows) that Hi-Z misses is a traversal or pyramid miss. Embree's
+// visible hits there are reported too (the grazing hits on the box's side face land a few
+// pixels from Embree's in both marches: the shared thickness test, not the pyramid).
+TEST_F(GpuTest, SsrFindsHitsAlongTheLastRowAndColumnAtOddSizes) {
+  constexpr uint32_t w = 1921, h = 1079;
+  // Only the floor around the box is a mirror (the rest rough: no rays), so that the
+  // one-pixel march over two million pixels stays affordable.
+  Scene s = mirrorFloorAndBox();
+  Material rough = s.materials[1];
+  rough.baseColorFactor = {0.5f, 0.5f, 0.5f, 1.0f};
+  s.materials.push_back(rough);
+  s.meshes.erase(s.meshes.begin());
+  s.draws.erase(s.draws.begin());
+  for (Draw& d : s.draws) --d.mesh;
+  addQuad(s, {-1.2f, 0, 2.7f}, {2.4f, 0, 0}, {0, 0, -3.4f}, 0);        // the mirror patch
+  addQuad(s, {-50, 0, 50}, {100, 0, 0}, {0, 0, -47.3f}, 2);            // in front of it
+  addQuad(s, {-50, 0, -0.7f}, {100, 0, 0}, {0, 0, -49.3f}, 2);         // behind it
+  addQuad(s, {-50, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);         // left
+  addQuad(s, {1.2f, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);        // right
+  const Camera right = Camera::lookAt({-2.2f, 1.0f, 2.5f}, {-2.2f, 0.5f, 0.0f});
+  const Camera bottom = Camera::lookAt({-0.4f, 1.0f, 2.5f}, {-0.4f, 0.5f, 0.0f}, {-1, 0, 0});
+  Settings st;
+  const reference::ReflectionTracer tracer(s);
+  // Rays of at most 2 m (the box is within 2 m of most of the mirror patch): the sky rays end
+  // sooner, which keeps the 2048-step march affordable.
+  const auto shorter = [](SsrSettings& r) { r.maxDistance = 2.0f; };
+  const auto onePixelSteps = [](SsrSettings& r) {
+    r.maxDistance = 2.0f;
+    r.steps = 2048;
+  };
+  for (const Camera* cam : {&right, &bottom}) {
+    const bool isRight = cam == &right;
+    Frame hiz = renderSsr(ctx, s, *cam, true, Preset::Quality, w, h, shorter);
+    Frame lin = renderSsr(ctx, s, *cam, false, Preset::Reference, w, h, onePixelSteps);
+    const reference::ReflectionReference ref =
+        tracer.trace(*cam, *hiz.find(Aov::Depth), *hiz.find(Aov::Normal),
+                     *hiz.find(Aov::Roughness), st.ssr.roughnessCutoff,
+                     packLights(s.lights, st.lightCutoff), {});
+    const auto onEdge = [&](glm::vec2 p) {
+      return p.x >= 0.0f && (isRight ? p.x >= float(w) - 2.0f : p.y >= float(h) - 2.0f);
+    };
+    const auto hitAt = [](const Frame& f, size_t i) {
+      return glm::vec2(f.reflectionHits.pixels[i * 3], f.reflectionHits.pixels[i * 3 + 1]);
+    };
+    size_t linEdge = 0, hizAgrees = 0, refEdge = 0, hizFindsRef = 0, linFindsRef = 0;
+    for (size_t i = 0; i < size_t(w) * h; ++i) {
+      const glm::vec2 a = hitAt(hiz, i), b = hitAt(lin, i);
+      if (onEdge(b)) {
+        ++linEdge;
+        hizAgrees += a.x >= 0.0f && glm::length(a - b) <= 2.0f;
+      }
+      if (ref.cls[i] == reference::ReflectionClass::VisibleHit && onEdge(ref.hitPixel[i])) {
+        ++refEdge;
+        hizFindsRef += a.x >= 0.0f && glm::length(a - ref.hitPixel[i]) <= 2.0f;
+        linFindsRef += b.x >= 0.0f && glm::length(b - ref.hitPixel[i]) <= 2.0f;
+      }
+    }
+    std::printf("1921x1079, last two %s: the one-pixel march hits %zu, hi-z agrees on %zu; Embree "
+                "sees %zu, hi-z finds %zu, the one-pixel march %zu\n",
+                isRight ? "columns" : "rows", linEdge, hizAgrees, refEdge, hizFindsRef,
+                linFindsRef);
+    EXPECT_GT(linEdge, 50u);
+    EXPECT_GE(double(hizAgrees) / double(std::max<size_t>(linEdge, 1)), 0.95);
+  }
 }

@@ -2,6 +2,8 @@
 // ShadingPass: deferred lighting in compute. Tiled mode loops over the pixel's tile list
 // (LightCullingPass); deferred mode loops over every light (the untiled baseline).
 // hdr holds emissive on entry (written by GBufferPass) and the lit colour on exit.
+// kWriteDiffuse (SSR's diffuse-only option): `diffuse` also gets the view-independent part
+// of the lit colour: emissive, the ambient's diffuse part and every light's diffuse lobe.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "lib/lighting.glsl"
@@ -11,6 +13,7 @@
 
 layout(constant_id = 0) const uint kTileSize = 16;
 layout(constant_id = 1) const bool kTiled = true;
+layout(constant_id = 2) const bool kWriteDiffuse = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -26,7 +29,17 @@ layout(set = 0, binding = 8, rgba32f) uniform image2D hdr;
 #else
 layout(set = 0, binding = 8, rgba16f) uniform image2D hdr;
 #endif
+layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D diffuse;
 layout(push_constant, std430) uniform Push { GpuShadingPush pc; };
+
+vec3 color;       // the lit colour, accumulated
+vec3 diffuseSum;  // its diffuse part (kWriteDiffuse)
+
+void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm) {
+  BrdfLobes lobes = evalPackedLightLobes(light, pos, n, v, baseColor, rm.y, rm.x);
+  color += lobes.diffuse + lobes.specular;
+  if (kWriteDiffuse) diffuseSum += lobes.diffuse;
+}
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -34,6 +47,7 @@ void main() {
   float d = texelFetch(depthImage, p, 0).r;
   if (!(d > 0.0)) {
     imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
+    if (kWriteDiffuse) imageStore(diffuse, p, vec4(camera.ambientSky.rgb, 1.0));
     return;
   }
   vec4 gb0 = texelFetch(gbuffer0, p, 0);
@@ -48,21 +62,23 @@ void main() {
   vec3 pos = w.xyz / w.w;
   vec3 v = normalize(camera.position.xyz - pos);
 
-  vec3 color = imageLoad(hdr, p).rgb;  // emissive
+  vec3 emissive = imageLoad(hdr, p).rgb;
+  color = emissive;
   color += ambientEvaluate(n, baseColor, rm.y, camera.ambientSky.rgb, camera.ambientGround.rgb, ao);
-  for (uint i = 0u; i < pc.lights.x; ++i)
-    color += evalPackedLight(lights[i], pos, n, v, baseColor, rm.y, rm.x);
+  if (kWriteDiffuse)
+    diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
+                                           camera.ambientGround.rgb, ao);
+  for (uint i = 0u; i < pc.lights.x; ++i) addLight(lights[i], pos, n, v, baseColor, rm);
   if (kTiled) {
     uvec2 tile = uvec2(p) / kTileSize;
     uint tileIndex = tile.y * pc.extent.z + tile.x;
     uint tiles = pc.extent.z * pc.extent.w;
     uint count = data[tileIndex];
     uint base = tiles + tileIndex * pc.lights.z;
-    for (uint i = 0u; i < count; ++i)
-      color += evalPackedLight(lights[data[base + i]], pos, n, v, baseColor, rm.y, rm.x);
+    for (uint i = 0u; i < count; ++i) addLight(lights[data[base + i]], pos, n, v, baseColor, rm);
   } else {
-    for (uint i = pc.lights.x; i < pc.lights.y; ++i)
-      color += evalPackedLight(lights[i], pos, n, v, baseColor, rm.y, rm.x);
+    for (uint i = pc.lights.x; i < pc.lights.y; ++i) addLight(lights[i], pos, n, v, baseColor, rm);
   }
   imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
+  if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));
 }

@@ -18,6 +18,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.hdr32 = hdr32;
   s.ssao.enabled = !l.noSsao;
   s.ssr.enabled = !l.noSsr;
+  s.ssr.diffuseOnly = l.ssrDiffuseOnly;
   if (l.aoRadius >= 0.0f) s.ssao.radius = s.ssao.range = l.aoRadius;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
@@ -38,6 +39,8 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_option("--exposure", l.exposure, "linear exposure before the tonemap curve");
   cmd->add_flag("--no-ssao", l.noSsao, "switch SSAO off (the AO input is 1)");
   cmd->add_flag("--no-ssr", l.noSsr, "switch screen-space reflections off");
+  cmd->add_flag("--ssr-diffuse-only", l.ssrDiffuseOnly,
+                "reflect only the diffuse (view-independent) part of the lit colour");
   cmd->add_option("--ao-radius", l.aoRadius, "SSAO radius and range check in world units");
 }
 

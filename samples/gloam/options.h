@@ -14,6 +14,7 @@ struct LightingArgs {
   float exposure = 1.0f;
   bool noSsao = false;
   bool noSsr = false;
+  bool ssrDiffuseOnly = false;
   float aoRadius = -1.0f;  // < 0: the default
 };
 

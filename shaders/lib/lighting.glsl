@@ -11,6 +11,13 @@ vec3 evalPackedLight(GpuLight L, vec3 p, vec3 n, vec3 v, vec3 baseColor, float m
                        L.positionRange.w, L.spot.x, L.spot.y);
 }
 
+BrdfLobes evalPackedLightLobes(GpuLight L, vec3 p, vec3 n, vec3 v, vec3 baseColor, float metallic,
+                               float roughness) {
+  return lightEvaluateLobes(p, n, v, baseColor, metallic, roughness, L.positionRange.xyz,
+                            L.directionType.xyz, L.directionType.w, L.colorIntensity.rgb,
+                            L.positionRange.w, L.spot.x, L.spot.y);
+}
+
 // No Inf/NaN may leave a pass, and fp16 targets overflow above 65504.
 vec3 sanitizeHdr(vec3 c) {
   if (any(isnan(c))) return vec3(0.0);

@@ -42,12 +42,23 @@ GLOAM_FN real3 brdfFresnelSchlick(real VoH, real3 f0) {
   return f0 + (real3(real(1.0)) - f0) * (m2 * m2 * m);
 }
 
-// Outgoing radiance towards v from unit irradiance arriving along l (BRDF x NoL).
+// brdfEvaluate's two lobes (each x NoL). The diffuse lobe scatters the same radiance in
+// every direction; the specular one depends on v (SSR's diffuse-only option reflects the
+// former, docs/ssr.md).
+struct BrdfLobes {
+  real3 diffuse;
+  real3 specular;
+};
+
+// Outgoing radiance towards v from unit irradiance arriving along l (BRDF x NoL), by lobe.
 // n, v, l unit vectors; v and l point away from the surface.
-GLOAM_FN real3 brdfEvaluate(real3 n, real3 v, real3 l, real3 baseColor, real metallic,
-                            real roughness) {
+GLOAM_FN BrdfLobes brdfEvaluateLobes(real3 n, real3 v, real3 l, real3 baseColor, real metallic,
+                                     real roughness) {
+  BrdfLobes lobes;
+  lobes.diffuse = real3(real(0.0));
+  lobes.specular = real3(real(0.0));
   real NoL = dot(n, l);
-  if (!(NoL > real(0.0))) return real3(real(0.0));
+  if (!(NoL > real(0.0))) return lobes;
   // Back-facing view (grazing normals, normal-mapped silhouettes): clamp, don't go dark.
   real NoV = max(dot(n, v), real(1e-4));
   real3 h = v + l;
@@ -62,7 +73,16 @@ GLOAM_FN real3 brdfEvaluate(real3 n, real3 v, real3 l, real3 baseColor, real met
   real D = brdfDistributionGgx(n, h, NoH, alpha);
   real3 specular = F * (D * brdfVisibilitySmith(NoV, NoL, alpha));
   real3 diffuse = (real3(real(1.0)) - F) * (real(1.0) - metallic) * baseColor / GLOAM_PI;
-  return (diffuse + specular) * NoL;
+  lobes.diffuse = diffuse * NoL;
+  lobes.specular = specular * NoL;
+  return lobes;
+}
+
+// Outgoing radiance towards v from unit irradiance arriving along l (BRDF x NoL).
+GLOAM_FN real3 brdfEvaluate(real3 n, real3 v, real3 l, real3 baseColor, real metallic,
+                            real roughness) {
+  BrdfLobes lobes = brdfEvaluateLobes(n, v, l, baseColor, metallic, roughness);
+  return lobes.diffuse + lobes.specular;
 }
 
 // KHR_lights_punctual range window: smooth to 0 at `range`, inverse square inside it.
@@ -95,9 +115,13 @@ GLOAM_FN real lightRangeFromIntensity(real3 colorIntensity, real threshold) {
 // One punctual light's outgoing radiance towards v at surface point p (light types and
 // packing in gpu_types.h: GpuLight). `lightVector` points from p to the light for point and
 // spot lights; directional lights pass the negated travel direction and distance2 < 0.
-GLOAM_FN real3 lightEvaluate(real3 p, real3 n, real3 v, real3 baseColor, real metallic,
-                             real roughness, real3 lightPos, real3 lightDir, real lightType,
-                             real3 colorIntensity, real range, real spotScale, real spotOffset) {
+GLOAM_FN BrdfLobes lightEvaluateLobes(real3 p, real3 n, real3 v, real3 baseColor, real metallic,
+                                      real roughness, real3 lightPos, real3 lightDir,
+                                      real lightType, real3 colorIntensity, real range,
+                                      real spotScale, real spotOffset) {
+  BrdfLobes none;
+  none.diffuse = real3(real(0.0));
+  none.specular = real3(real(0.0));
   real3 l;
   real attenuation = real(1.0);
   if (lightType > real(1.5)) {  // directional
@@ -105,19 +129,37 @@ GLOAM_FN real3 lightEvaluate(real3 p, real3 n, real3 v, real3 baseColor, real me
   } else {
     real3 toLight = lightPos - p;
     real d2 = dot(toLight, toLight);
-    if (!(d2 < range * range)) return real3(real(0.0));
+    if (!(d2 < range * range)) return none;
     l = d2 > real(0.0) ? toLight / sqrt(d2) : n;
     attenuation = lightDistanceAttenuation(d2, range);
     if (lightType > real(0.5)) {  // spot
       attenuation *= lightSpotAttenuation(dot(lightDir, -l), spotScale, spotOffset);
     }
   }
-  if (!(attenuation > real(0.0))) return real3(real(0.0));
-  return brdfEvaluate(n, v, l, baseColor, metallic, roughness) * colorIntensity * attenuation;
+  if (!(attenuation > real(0.0))) return none;
+  BrdfLobes lobes = brdfEvaluateLobes(n, v, l, baseColor, metallic, roughness);
+  lobes.diffuse *= colorIntensity * attenuation;
+  lobes.specular *= colorIntensity * attenuation;
+  return lobes;
+}
+
+GLOAM_FN real3 lightEvaluate(real3 p, real3 n, real3 v, real3 baseColor, real metallic,
+                             real roughness, real3 lightPos, real3 lightDir, real lightType,
+                             real3 colorIntensity, real range, real spotScale, real spotOffset) {
+  BrdfLobes lobes = lightEvaluateLobes(p, n, v, baseColor, metallic, roughness, lightPos, lightDir,
+                                       lightType, colorIntensity, range, spotScale, spotOffset);
+  return lobes.diffuse + lobes.specular;
 }
 
 // Hemispherical ambient (sky above, ground below, blended by the normal's y), scaled by
 // ambient occlusion. Metals reflect it with their F0 colour, dielectrics diffusely.
+// The diffuse part of ambientEvaluate: what dielectrics scatter (metals scatter none).
+GLOAM_FN real3 ambientDiffuse(real3 n, real3 baseColor, real metallic, real3 sky, real3 ground,
+                              real ao) {
+  real t = clamp(n.y * real(0.5) + real(0.5), real(0.0), real(1.0));
+  return mix(ground, sky, t) * baseColor * (real(1.0) - metallic) * ao;
+}
+
 GLOAM_FN real3 ambientEvaluate(real3 n, real3 baseColor, real metallic, real3 sky, real3 ground,
                                real ao) {
   real t = clamp(n.y * real(0.5) + real(0.5), real(0.0), real(1.0));

@@ -7,6 +7,7 @@
 
 #include "frame/lights.h"
 #include "gpu_fixture.h"
+#include "reference/lighting_reference.h"
 #include "reference/reflection_reference.h"
 
 using namespace gloam;
@@ -220,9 +221,10 @@ TEST_F(GpuTest, SsrRejectsBackFacesWithoutTheOccluderRule) {
     hizHits += f.reflectionHits.pixels[i * 3] >= 0.0f;
     linHits += lin.reflectionHits.pixels[i * 3] >= 0.0f;
   }
-  std::printf("slab underside, thickness 100: %zu hidden reference hits, reported by hi-z %zu, "
-              "by linear %zu\n",
-              hidden, hizHits, linHits);
+  std::printf(
+      "slab underside, thickness 100: %zu hidden reference hits, reported by hi-z %zu, "
+      "by linear %zu\n",
+      hidden, hizHits, linHits);
   ASSERT_GT(hidden, 50u);
   EXPECT_LE(double(hizHits), 0.02 * double(hidden));
   EXPECT_LE(double(linHits), 0.02 * double(hidden));
@@ -284,9 +286,10 @@ TEST_F(GpuTest, SsrStopsAtAThinOccluderAndRecoveryPassesIt) {
       foundStop += found(stop);
       foundPass += found(pass);
     }
-    std::printf("%s: %zu true visible hits behind the bar on screen; found without recovery %zu, "
-                "with 1 %zu\n",
-                hiz ? "hi-z quality" : "linear reference", crossing, foundStop, foundPass);
+    std::printf(
+        "%s: %zu true visible hits behind the bar on screen; found without recovery %zu, "
+        "with 1 %zu\n",
+        hiz ? "hi-z quality" : "linear reference", crossing, foundStop, foundPass);
     ASSERT_GT(crossing, 30u);
     EXPECT_LE(double(foundStop), 0.1 * double(crossing)) << "the bar must stop the ray";
     EXPECT_GE(double(foundPass), 0.8 * double(crossing)) << "recovery must pass the bar";
@@ -312,11 +315,11 @@ TEST_F(GpuTest, SsrFindsHitsAlongTheLastRowAndColumnAtOddSizes) {
   s.meshes.erase(s.meshes.begin());
   s.draws.erase(s.draws.begin());
   for (Draw& d : s.draws) --d.mesh;
-  addQuad(s, {-1.2f, 0, 2.7f}, {2.4f, 0, 0}, {0, 0, -3.4f}, 0);        // the mirror patch
-  addQuad(s, {-50, 0, 50}, {100, 0, 0}, {0, 0, -47.3f}, 2);            // in front of it
-  addQuad(s, {-50, 0, -0.7f}, {100, 0, 0}, {0, 0, -49.3f}, 2);         // behind it
-  addQuad(s, {-50, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);         // left
-  addQuad(s, {1.2f, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);        // right
+  addQuad(s, {-1.2f, 0, 2.7f}, {2.4f, 0, 0}, {0, 0, -3.4f}, 0);  // the mirror patch
+  addQuad(s, {-50, 0, 50}, {100, 0, 0}, {0, 0, -47.3f}, 2);      // in front of it
+  addQuad(s, {-50, 0, -0.7f}, {100, 0, 0}, {0, 0, -49.3f}, 2);   // behind it
+  addQuad(s, {-50, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);   // left
+  addQuad(s, {1.2f, 0, 2.7f}, {48.8f, 0, 0}, {0, 0, -3.4f}, 2);  // right
   const Camera right = Camera::lookAt({-2.2f, 1.0f, 2.5f}, {-2.2f, 0.5f, 0.0f});
   const Camera bottom = Camera::lookAt({-0.4f, 1.0f, 2.5f}, {-0.4f, 0.5f, 0.0f}, {-1, 0, 0});
   Settings st;
@@ -333,9 +336,8 @@ TEST_F(GpuTest, SsrFindsHitsAlongTheLastRowAndColumnAtOddSizes) {
     Frame hiz = renderSsr(ctx, s, *cam, true, Preset::Quality, w, h, shorter);
     Frame lin = renderSsr(ctx, s, *cam, false, Preset::Reference, w, h, onePixelSteps);
     const reference::ReflectionReference ref =
-        tracer.trace(*cam, *hiz.find(Aov::Depth), *hiz.find(Aov::Normal),
-                     *hiz.find(Aov::Roughness), st.ssr.roughnessCutoff,
-                     packLights(s.lights, st.lightCutoff), {});
+        tracer.trace(*cam, *hiz.find(Aov::Depth), *hiz.find(Aov::Normal), *hiz.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
     const auto onEdge = [&](glm::vec2 p) {
       return p.x >= 0.0f && (isRight ? p.x >= float(w) - 2.0f : p.y >= float(h) - 2.0f);
     };
@@ -355,11 +357,76 @@ TEST_F(GpuTest, SsrFindsHitsAlongTheLastRowAndColumnAtOddSizes) {
         linFindsRef += b.x >= 0.0f && glm::length(b - ref.hitPixel[i]) <= 2.0f;
       }
     }
-    std::printf("1921x1079, last two %s: the one-pixel march hits %zu, hi-z agrees on %zu; Embree "
-                "sees %zu, hi-z finds %zu, the one-pixel march %zu\n",
-                isRight ? "columns" : "rows", linEdge, hizAgrees, refEdge, hizFindsRef,
-                linFindsRef);
+    std::printf(
+        "1921x1079, last two %s: the one-pixel march hits %zu, hi-z agrees on %zu; Embree "
+        "sees %zu, hi-z finds %zu, the one-pixel march %zu\n",
+        isRight ? "columns" : "rows", linEdge, hizAgrees, refEdge, hizFindsRef, linFindsRef);
     EXPECT_GT(linEdge, 50u);
     EXPECT_GE(double(hizAgrees) / double(std::max<size_t>(linEdge, 1)), 0.95);
   }
+}
+
+// The diffuse-only option: the same rays (same hits and weights), but each hit reflects the
+// diffuse part of its lit colour. Checked against the double-precision reference's diffuse
+// and full shading of the hit pixel's G-buffer surface, on a box with a strong specular lobe
+// (a point light close to it).
+TEST_F(GpuTest, SsrDiffuseOnlyReflectsTheDiffusePartOfTheHit) {
+  Scene s = mirrorFloorAndBox();
+  s.materials[1].metallic = 0.4f;
+  s.materials[1].roughness = 0.55f;  // above the cutoff: the box itself reflects nothing
+  Light lamp;
+  lamp.type = LightType::Point;
+  lamp.position = {0.4f, 1.2f, 1.4f};
+  lamp.color = {1.0f, 0.9f, 0.8f};
+  lamp.intensity = 6.0f;
+  s.lights.push_back(lamp);
+  const Camera c = Camera::lookAt({0, 1, 4}, {0, 0.3f, 0});
+  Frame full = renderSsr(ctx, s, c, true, Preset::Quality);
+  Frame diff = renderSsr(ctx, s, c, true, Preset::Quality, kW, kH,
+                         [](SsrSettings& r) { r.diffuseOnly = true; });
+  Settings st;
+  const PackedLights packed = packLights(s.lights, st.lightCutoff);
+  const reference::Ambient ambient{{st.ambientSky[0], st.ambientSky[1], st.ambientSky[2]},
+                                   {st.ambientGround[0], st.ambientGround[1], st.ambientGround[2]}};
+  const ImageData& rf = *full.find(Aov::Reflection);
+  const ImageData& rd = *diff.find(Aov::Reflection);
+  size_t hits = 0;
+  double worstFull = 0, worstDiffuse = 0, sumSpecular = 0, sumFull = 0;
+  for (size_t i = 0; i < size_t(kW) * kH; ++i) {
+    ASSERT_EQ(full.reflectionHits.pixels[i * 3], diff.reflectionHits.pixels[i * 3]);
+    ASSERT_EQ(rf.pixels[i * 4 + 3], rd.pixels[i * 4 + 3]) << "same rays, same weight";
+    if (!(rf.pixels[i * 4 + 3] > 0.0f)) continue;
+    const uint32_t x = uint32_t(full.reflectionHits.pixels[i * 3]);
+    const uint32_t y = uint32_t(full.reflectionHits.pixels[i * 3 + 1]);
+    reference::Surface surf;
+    surf.position = reference::worldPosition(c, kW, kH, x, y, full.find(Aov::Depth)->at(x, y, 0));
+    for (int ch = 0; ch < 3; ++ch) {
+      surf.normal[ch] = full.find(Aov::Normal)->at(x, y, ch);
+      surf.baseColor[ch] = full.find(Aov::Albedo)->at(x, y, ch);
+      surf.emissive[ch] = full.find(Aov::Emissive)->at(x, y, ch);
+    }
+    surf.roughness = full.find(Aov::Roughness)->at(x, y, 0);
+    surf.metallic = full.find(Aov::Metallic)->at(x, y, 0);
+    const glm::dvec3 refFull = reference::shade(packed, ambient, surf, glm::dvec3(c.position()));
+    const glm::dvec3 refDiffuse =
+        reference::shadeDiffuse(packed, ambient, surf, glm::dvec3(c.position()));
+    for (int ch = 0; ch < 3; ++ch) {
+      // RGBA16F storage: 2^-11 relative, plus the hit pixel's own rounding.
+      worstFull = std::max(worstFull, std::abs(rf.pixels[i * 4 + ch] - refFull[ch]) /
+                                          (std::abs(refFull[ch]) + 1e-2));
+      worstDiffuse = std::max(worstDiffuse, std::abs(rd.pixels[i * 4 + ch] - refDiffuse[ch]) /
+                                                (std::abs(refDiffuse[ch]) + 1e-2));
+      sumSpecular += refFull[ch] - refDiffuse[ch];
+      sumFull += refFull[ch];
+    }
+    ++hits;
+  }
+  std::printf(
+      "diffuse-only SSR: %zu hits; worst relative error full %.2e, diffuse %.2e; the "
+      "specular part is %.1f %% of the reflected light\n",
+      hits, worstFull, worstDiffuse, 100.0 * sumSpecular / sumFull);
+  ASSERT_GT(hits, 200u);
+  EXPECT_LT(worstFull, 2e-3);
+  EXPECT_LT(worstDiffuse, 2e-3);
+  EXPECT_GT(sumSpecular / sumFull, 0.05) << "the test needs a visible specular part";
 }

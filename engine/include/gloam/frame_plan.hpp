@@ -41,6 +41,7 @@ enum class ImageId {
   Ao,
   Reflection,
   ReflectionHits,
+  Diffuse,  // the lit colour's diffuse part, for SSR's diffuse-only option
   Ldr,
   Count
 };

@@ -77,7 +77,11 @@ struct SsrSettings {
   float maxDistance = 8.0f;      // world units
   float thickness = 0.15f;       // world units: how far behind a surface still counts as a hit
   float roughnessCutoff = 0.5f;  // rougher surfaces get no reflection
-  bool readHits = false;         // read back each ray's hit pixel and iterations (bench, tests)
+  // Reflect only the view-independent part of the lit colour (emissive, diffuse light and
+  // ambient): the specular part at the hit was shaded for the camera's view direction, not
+  // the reflected ray's (docs/ssr.md). Costs one RGBA16F image written by shading.
+  bool diffuseOnly = false;
+  bool readHits = false;  // read back each ray's hit pixel and iterations (bench, tests)
 };
 
 struct Settings {

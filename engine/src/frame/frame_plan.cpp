@@ -63,6 +63,8 @@ std::string_view toString(ImageId i) {
       return "reflection";
     case ImageId::ReflectionHits:
       return "reflection_hits";
+    case ImageId::Diffuse:
+      return "diffuse";
     case ImageId::Ldr:
       return "ldr";
     case ImageId::Count:
@@ -185,8 +187,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     if (cull) {
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes =
-          LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
+      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
       if (plan.tileBufferBytes > kMaxStorageBufferBytes)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
@@ -226,10 +227,13 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.images.push_back({ImageId::Reflection, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
       if (s.ssr.readHits)
         plan.images.push_back({ImageId::ReflectionHits, VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 16});
+      if (s.ssr.diffuseOnly)
+        plan.images.push_back({ImageId::Diffuse, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
       plan.notes.push_back(std::string("ssr: ") +
-                           (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) +
-                                            " iterations"
-                                      : "linear, " + std::to_string(s.ssr.steps) + " steps"));
+                           (s.ssr.hiz
+                                ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
+                                : "linear, " + std::to_string(s.ssr.steps) + " steps") +
+                           (s.ssr.diffuseOnly ? ", diffuse only" : ""));
     } else if (s.ssr.enabled) {
       plan.notes.push_back("no surface below the reflection roughness cutoff: no SSR");
     }

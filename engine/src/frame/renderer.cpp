@@ -39,6 +39,7 @@ VkImageUsageFlags usageFor(ImageId id) {
       return readable | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
     case ImageId::PyramidClosest:
     case ImageId::PyramidFarthest:
+    case ImageId::Diffuse:
       return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
     case ImageId::Reflection:
     case ImageId::ReflectionHits:  // cleared before the trace, which writes only reflectors
@@ -80,6 +81,7 @@ struct Renderer::Impl {
   vk::Image aoWhite;       // the AO input when SSAO is off: 1x1, value 1
   vk::Image ssaoNoise;     // the 4x4 noise tile, uploaded once when SSAO first runs
   vk::Image ssrDummyHits;  // bound when the reflection hits are not read back
+  vk::Image dummyDiffuse;  // bound when shading writes no diffuse image
   std::unique_ptr<GpuScene> scene;
   vk::Buffer cameraBuffer;
   vk::Buffer lightsBuffer;
@@ -104,6 +106,7 @@ struct Renderer::Impl {
     bool ssr = false, ssrHiz = false;
     uint32_t ssrIterations = 0, ssrSteps = 0, ssrRecover = 0;
     bool ssrReadHits = false;
+    bool ssrDiffuseOnly = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -181,6 +184,10 @@ struct Renderer::Impl {
     return aoWhite;
   }
 
+  vk::Image& diffuseTarget() {
+    return plan.image(ImageId::Diffuse) ? image(ImageId::Diffuse) : dummyDiffuse;
+  }
+
   void buildPipelines(const SceneFeatures& features) {
     const SsaoSettings& a = settings.ssao;
     PipelineKey key{features.maskDraws > 0,
@@ -201,7 +208,8 @@ struct Renderer::Impl {
                     settings.ssr.maxIterations,
                     settings.ssr.steps,
                     settings.ssr.recover,
-                    settings.ssr.readHits};
+                    settings.ssr.readHits,
+                    plan.image(ImageId::Diffuse) != nullptr};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -211,8 +219,11 @@ struct Renderer::Impl {
     if (plan.has(PassId::GBuffer)) {
       gbuffer = GBufferPass::create(device, features, hdrFormat);
       gbufferSet = pool.allocate(gbuffer.opaque.setLayout(0), "gbuffer.frame.set");
-      shading =
-          ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32, pool);
+      shading = ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32,
+                                    plan.image(ImageId::Diffuse) != nullptr, pool);
+      if (!dummyDiffuse)
+        dummyDiffuse = vk::Image(device, {"shading.unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT,
+                                          1, 1, 1, VK_IMAGE_USAGE_STORAGE_BIT});
     }
     if (plan.has(PassId::Forward)) {
       forward = ForwardPass::create(device, features, hdrFormat);
@@ -272,7 +283,9 @@ struct Renderer::Impl {
     slots.clear();
     VkDeviceSize offset = 0;
     for (const ImagePlan& ip : plan.images) {
-      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest) continue;
+      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest ||
+          ip.id == ImageId::Diffuse)
+        continue;  // intermediate images: no AOV reads them
       slots.push_back({ip.id, offset});
       offset += align256(ip.bytes());
     }
@@ -335,7 +348,7 @@ struct Renderer::Impl {
           device,
           {cameraBuffer.handle(), lightsBuffer.handle(), tiles, image(ImageId::Depth),
            image(ImageId::GBuffer0), image(ImageId::GBuffer1), image(ImageId::GBuffer2), aoInput()},
-          {image(ImageId::Hdr)});
+          {image(ImageId::Hdr), diffuseTarget()});
     }
     if (plan.has(PassId::Forward)) {
       vk::DescriptorWriter(forwardSet)
@@ -363,7 +376,7 @@ struct Renderer::Impl {
           device,
           {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer0),
            image(ImageId::GBuffer1), image(ImageId::GBuffer2), image(ImageId::PyramidClosest),
-           ssaoNoise},
+           ssaoNoise, plan.image(ImageId::Diffuse) ? diffuseTarget() : image(ImageId::Hdr)},
           {image(ImageId::Reflection), image(ImageId::Hdr),
            plan.image(ImageId::ReflectionHits) ? image(ImageId::ReflectionHits) : ssrDummyHits});
     if (plan.has(PassId::Translucent))
@@ -533,6 +546,8 @@ struct Renderer::Impl {
       for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2})
         image(id).use(barriers, vk::Use::SampledCompute);
       hdr.use(barriers, vk::Use::StorageReadWriteCompute);
+      diffuseTarget().use(barriers, vk::Use::Undefined);
+      diffuseTarget().use(barriers, vk::Use::StorageWriteCompute);
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "shading");
       shading.record(cmd, w, h, packed.directionalCount, uint32_t(packed.lights.size()),
@@ -544,6 +559,8 @@ struct Renderer::Impl {
       for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2,
                          ImageId::PyramidClosest, ImageId::Hdr})
         image(id).use(barriers, vk::Use::SampledCompute);
+      if (plan.image(ImageId::Diffuse))
+        image(ImageId::Diffuse).use(barriers, vk::Use::SampledCompute);
       // Most pixels reflect nothing: clearing the outputs (a fill) is cheaper than a store
       // from every invocation, so the trace writes only pixels below the roughness cutoff.
       vk::Image& reflection = image(ImageId::Reflection);
@@ -559,13 +576,13 @@ struct Renderer::Impl {
       vk::PassScope scope(device, cmd, &timestamps, "reflections");
       const VkImageSubresourceRange color{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       const VkClearColorValue none{{0.0f, 0.0f, 0.0f, 0.0f}};
-      vkCmdClearColorImage(cmd, reflection.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none,
-                           1, &color);
+      vkCmdClearColorImage(cmd, reflection.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none, 1,
+                           &color);
       reflection.use(barriers, vk::Use::StorageWriteCompute);
       if (hitsImage) {
         const VkClearColorValue noHit{{-1.0f, -1.0f, 0.0f, 0.0f}};
-        vkCmdClearColorImage(cmd, hitsImage->handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             &noHit, 1, &color);
+        vkCmdClearColorImage(cmd, hitsImage->handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &noHit,
+                             1, &color);
         hitsImage->use(barriers, vk::Use::StorageWriteCompute);
       } else {
         ssrDummyHits.use(barriers, vk::Use::Undefined);

@@ -7,7 +7,7 @@
 namespace gloam {
 
 ShadingPass ShadingPass::create(vk::Device& device, bool tiled, uint32_t tileSize, bool hdr32,
-                                vk::DescriptorPool& pool) {
+                                bool writeDiffuse, vk::DescriptorPool& pool) {
   vk::ComputeProgramDesc desc;
   desc.name = tiled ? "shading.tiled" : "shading.deferred";
   desc.shader = hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp;
@@ -20,9 +20,10 @@ ShadingPass ShadingPass::create(vk::Device& device, bool tiled, uint32_t tileSiz
                 {5, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
                 {6, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
                 {7, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
-                {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}}};
+                {8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
+                {9, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}}};
   desc.pushBytes = sizeof(shared::GpuShadingPush);
-  desc.spec = {{0, tileSize}, {1, tiled ? 1u : 0u}};
+  desc.spec = {{0, tileSize}, {1, tiled ? 1u : 0u}, {2, writeDiffuse ? 1u : 0u}};
   ShadingPass pass;
   pass.program = vk::Program(device, desc);
   pass.set = pool.allocate(pass.program.setLayout(0), desc.name + ".set");
@@ -42,6 +43,7 @@ void ShadingPass::bind(vk::Device& device, const Inputs& in, const Outputs& out)
       .image(6, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.gbuffer2.view(), ro)
       .image(7, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.ao.view(), ro)
       .image(8, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.hdr.view(), VK_IMAGE_LAYOUT_GENERAL)
+      .image(9, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.diffuse.view(), VK_IMAGE_LAYOUT_GENERAL)
       .commit(device.handle());
 }
 

@@ -19,11 +19,14 @@ struct ShadingPass {
     vk::Image& ao;  // 1x1 white until SSAO exists
   };
   struct Outputs {
-    vk::Image& hdr;  // emissive on entry, lit colour on exit
+    vk::Image& hdr;      // emissive on entry, lit colour on exit
+    vk::Image& diffuse;  // the lit colour's diffuse part (writeDiffuse), or any RGBA16F image
   };
 
+  // writeDiffuse: also write the view-independent part of the lit colour (SSR's
+  // diffuse-only option).
   static ShadingPass create(vk::Device& device, bool tiled, uint32_t tileSize, bool hdr32,
-                            vk::DescriptorPool& pool);
+                            bool writeDiffuse, vk::DescriptorPool& pool);
   void bind(vk::Device& device, const Inputs& in, const Outputs& out);
   void record(VkCommandBuffer cmd, uint32_t width, uint32_t height, uint32_t directionalCount,
               uint32_t lightCount, uint32_t capacity) const;

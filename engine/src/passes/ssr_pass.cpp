@@ -54,7 +54,7 @@ void SsrPass::bind(vk::Device& device, const Inputs& in, const Outputs& out) {
       .image(1, img, in.depth.view(), ro)
       .image(2, img, in.gbuffer1.view(), ro)
       .image(3, img, in.gbuffer2.view(), ro)
-      .image(4, img, out.hdr.view(), ro)
+      .image(4, img, in.reflected.view(), ro)
       .image(5, img, in.pyramidClosest.view(), ro)
       .image(6, img, in.noise.view(), ro)
       .image(7, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.reflection.view(), VK_IMAGE_LAYOUT_GENERAL)

@@ -18,6 +18,7 @@ struct SsrPass {
     vk::Image& gbuffer2;
     vk::Image& pyramidClosest;
     vk::Image& noise;
+    vk::Image& reflected;  // what a hit reflects: the HDR image, or its diffuse part
   };
   struct Outputs {
     vk::Image& reflection;  // RGBA16F: colour, weight

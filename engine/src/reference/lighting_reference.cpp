@@ -44,19 +44,36 @@ std::vector<uint32_t> lightsReaching(const PackedLights& lights, glm::dvec3 p) {
   return out;
 }
 
+namespace {
+// Every light's lobes at the surface; the packed (float) light parameters are the input both
+// precisions share.
+template <typename Add>
+void forEachLightLobes(const PackedLights& lights, const Surface& s, glm::dvec3 cameraPos,
+                       Add add) {
+  const glm::dvec3 v = glm::normalize(cameraPos - s.position);
+  for (const shared::GpuLight& l : lights.lights)
+    add(shared_d::lightEvaluateLobes(s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
+                                     glm::dvec3(glm::vec3(l.positionRange)),
+                                     glm::dvec3(glm::vec3(l.directionType)), l.directionType.w,
+                                     glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w,
+                                     l.spot.x, l.spot.y));
+}
+}  // namespace
+
 glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surface& s,
                  glm::dvec3 cameraPos, double ao) {
-  const glm::dvec3 v = glm::normalize(cameraPos - s.position);
   glm::dvec3 c = s.emissive + shared_d::ambientEvaluate(s.normal, s.baseColor, s.metallic,
                                                         ambient.sky, ambient.ground, ao);
-  for (const shared::GpuLight& l : lights.lights) {
-    // The packed (float) light parameters are the input both precisions share.
-    c += shared_d::lightEvaluate(s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
-                                 glm::dvec3(glm::vec3(l.positionRange)),
-                                 glm::dvec3(glm::vec3(l.directionType)), l.directionType.w,
-                                 glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w,
-                                 l.spot.x, l.spot.y);
-  }
+  forEachLightLobes(lights, s, cameraPos,
+                    [&](const shared_d::BrdfLobes& b) { c += b.diffuse + b.specular; });
+  return c;
+}
+
+glm::dvec3 shadeDiffuse(const PackedLights& lights, const Ambient& ambient, const Surface& s,
+                        glm::dvec3 cameraPos, double ao) {
+  glm::dvec3 c = s.emissive + shared_d::ambientDiffuse(s.normal, s.baseColor, s.metallic,
+                                                       ambient.sky, ambient.ground, ao);
+  forEachLightLobes(lights, s, cameraPos, [&](const shared_d::BrdfLobes& b) { c += b.diffuse; });
   return c;
 }
 

@@ -54,4 +54,10 @@ struct Ambient {
 glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surface& surface,
                  glm::dvec3 cameraPos, double ao = 1.0);
 
+// The diffuse part of shade() (what ShadingPass writes for SSR's diffuse-only option):
+// emissive + the ambient's diffuse part + every light's diffuse lobe, seen from cameraPos
+// (the lobe's (1 - F) weight depends on the half vector).
+glm::dvec3 shadeDiffuse(const PackedLights& lights, const Ambient& ambient, const Surface& surface,
+                        glm::dvec3 cameraPos, double ao = 1.0);
+
 }  // namespace gloam::reference

@@ -9,6 +9,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
+    ${PROJECT_SOURCE_DIR}/shaders/debug_view.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
@@ -33,6 +34,7 @@ add_library(gloam STATIC
   src/passes/light_culling_pass.cpp
   src/passes/shading_pass.cpp
   src/passes/tonemap_pass.cpp
+  src/passes/debug_view_pass.cpp
   src/passes/ssao_pass.cpp
   src/passes/translucent_pass.cpp
   src/passes/ssr_pass.cpp

@@ -24,7 +24,8 @@ add_executable(gloam_unit_tests
   unit/brdf_test.cpp
   unit/ao_reference_test.cpp
   unit/reflection_reference_test.cpp
-  unit/gltf_test.cpp)
+  unit/gltf_test.cpp
+  unit/view_plan_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_unit_tests PRIVATE
@@ -47,7 +48,8 @@ add_executable(gloam_gpu_tests
   gpu/ssao_nan_test.cpp
   gpu/translucent_test.cpp
   gpu/shared_scenes_test.cpp
-  gpu/ssr_test.cpp)
+  gpu/ssr_test.cpp
+  gpu/view_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -105,6 +105,15 @@ GLOAM_STRUCT(GpuTonemapPush) {
 };
 GLOAM_ASSERT_SIZE(GpuTonemapPush, 32)
 
+// DebugViewPass (push constants): one AOV visualised into the LDR image (docs/viewer.md).
+GLOAM_STRUCT(GpuViewPush) {
+  uvec4 extent;  // xy image size, z view (GLOAM_VIEW_*, = gloam::View), w flags (GLOAM_VIEW_*_BIT)
+  uvec4 tiles;   // x tile size, y tiles per row, z tile capacity, w heat-map full scale (lights)
+  vec4 params;   // x exposure, y zNear, z zFar (<= 0: infinite), w far end of the depth log scale
+};
+GLOAM_ASSERT_SIZE(GpuViewPush, 48)
+#define GLOAM_VIEW_TILES_BIT 1u  // tile lists are bound (tiled mode with local lights)
+
 // SsaoPass and SsaoBlurPass (push constants). Knobs that change the loop structure (rays,
 // steps, noise, range check) are specialization constants instead.
 GLOAM_STRUCT(GpuSsaoPush) {

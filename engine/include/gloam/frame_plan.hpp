@@ -24,7 +24,8 @@ enum class PassId {
   Reflections,
   Composite,
   Translucent,
-  Tonemap
+  Tonemap,
+  View  // a debug view of one AOV into the LDR image, instead of Tonemap (Settings::view)
 };
 std::string_view toString(PassId pass);  // the bench JSON key
 
@@ -42,6 +43,7 @@ enum class ImageId {
   Reflection,
   ReflectionHits,
   Ldr,
+  Emissive,  // the HDR target right after the G-buffer pass, for View::Emissive only
   Count
 };
 std::string_view toString(ImageId image);

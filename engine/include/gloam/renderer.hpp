@@ -48,7 +48,14 @@ class Renderer {
   void record(VkCommandBuffer cmd, const Scene& scene, const Camera& camera,
               const HostTarget& target);
 
-  // Changes size, preset or AOVs; images are reallocated on the next frame if needed.
+  // The Stats of the last frame render() or record() recorded: per-pass GPU ms and frame ms
+  // from its timestamp queries, planned passes, bytes allocated, notes. For a host using
+  // record(), call it only after the submission holding that frame has completed (it reads
+  // the queries, waiting for them). Tile-list counters need the read-back of render() and
+  // are absent after record(). Empty before the first frame.
+  Stats lastStats() const;
+
+  // Changes size, preset, AOVs or view; images are reallocated on the next frame if needed.
   void setSettings(const Settings& settings);
   const Settings& settings() const;
   const FramePlan& plan() const;

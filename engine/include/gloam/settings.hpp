@@ -28,6 +28,30 @@ enum class Aov : uint32_t {
 
 std::string_view toString(Aov aov);
 std::optional<Aov> parseAov(std::string_view name);
+
+// What a frame's LDR output shows (Frame::ldrRgba8, and the image Renderer::record() writes):
+// the tonemapped beauty, or a visualisation of one AOV computed on the GPU in place of the
+// tonemap (docs/viewer.md gives every mapping). The HDR beauty and read-back AOVs are the
+// same in every view.
+enum class View : uint32_t {
+  Beauty,
+  Albedo,            // sRGB-coded base colour as stored
+  Normal,            // world normal * 0.5 + 0.5, sky black
+  Depth,             // linear depth on a log scale, near white, sky black
+  Roughness,         // grey
+  Metallic,          // grey
+  Ao,                // grey, the AO shading uses (blurred when the blur runs)
+  AoRaw,             // grey, before the blur
+  Reflection,        // reflected colour, tonemapped like the beauty
+  ReflectionWeight,  // grey
+  Lights,            // lights per tile as a heat-map ramp; full lists magenta on overflow
+  Emissive,          // emissive colour, tonemapped like the beauty
+  Count
+};
+std::string_view toString(View view);
+std::optional<View> parseView(std::string_view name);
+// The AOV a view shows (ReflectionWeight: Reflection); the plan needs that AOV's producer.
+Aov sourceAov(View view);
 std::string_view toString(Preset preset);
 std::optional<Preset> parsePreset(std::string_view name);
 std::string_view toString(LightingMode mode);
@@ -88,6 +112,8 @@ struct Settings {
   bool hdr32 = false;  // RGBA32F HDR target (the accuracy setting) instead of RGBA16F
   // Outputs to read back after the frame. Beauty is always produced.
   AovSet aovs = AovSet::of({Aov::Beauty});
+  // What the LDR output shows (see View); planFrame() throws when no pass produces it.
+  View view = View::Beauty;
 
   // Tiled light culling.
   uint32_t tileSize = 16;       // 8, 16 or 32 pixels (a specialization constant)

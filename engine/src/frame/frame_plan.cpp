@@ -35,6 +35,8 @@ std::string_view toString(PassId p) {
       return "translucent";
     case PassId::Tonemap:
       return "tonemap";
+    case PassId::View:
+      return "debug_view";
   }
   return "?";
 }
@@ -65,6 +67,8 @@ std::string_view toString(ImageId i) {
       return "reflection_hits";
     case ImageId::Ldr:
       return "ldr";
+    case ImageId::Emissive:
+      return "emissive";
     case ImageId::Count:
       break;
   }
@@ -240,7 +244,21 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     plan.notes.push_back(std::to_string(f.blendDraws) + " BLEND draws: translucent pass, at most " +
                          std::to_string(s.translucentLights) + " lights each");
   }
-  plan.passes.push_back(PassId::Tonemap);
+  // The LDR output: the tonemapped beauty, or a debug view of one AOV in its place (the
+  // rest of the frame still runs: the HDR beauty and the timings stay those of the frame).
+  if (s.view == View::Beauty) {
+    plan.passes.push_back(PassId::Tonemap);
+  } else {
+    const std::string missing = missingProducer(sourceAov(s.view), plan, s.mode);
+    if (!missing.empty())
+      throw Error("view '" + std::string(toString(s.view)) + "' cannot be shown: " + missing);
+    plan.passes.push_back(PassId::View);
+    // Emissive is only in the HDR target until shading adds light: keep a copy of it.
+    if (s.view == View::Emissive)
+      plan.images.push_back({ImageId::Emissive, hdrFormat, w, h, hdrBytes});
+    plan.notes.push_back("debug view: " + std::string(toString(s.view)) +
+                         " instead of the tonemap");
+  }
   plan.images.push_back({ImageId::Ldr, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
 
   if (f.maskDraws == 0)

@@ -10,6 +10,7 @@
 #include "frame/lights.h"
 #include "frame/readback.h"
 #include "gloam/error.hpp"
+#include "passes/debug_view_pass.h"
 #include "passes/depth_pyramid_pass.h"
 #include "passes/forward_pass.h"
 #include "passes/gbuffer_pass.h"
@@ -40,6 +41,8 @@ VkImageUsageFlags usageFor(ImageId id) {
     case ImageId::PyramidClosest:
     case ImageId::PyramidFarthest:
       return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+    case ImageId::Emissive:
+      return VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     case ImageId::Ldr:
     case ImageId::AoRaw:
     case ImageId::Ao:
@@ -102,6 +105,7 @@ struct Renderer::Impl {
     bool ssr = false, ssrHiz = false;
     uint32_t ssrIterations = 0, ssrSteps = 0, ssrRecover = 0;
     bool ssrReadHits = false;
+    bool debugView = false;
     bool operator==(const PipelineKey&) const = default;
   };
   std::optional<PipelineKey> pipelineKey;
@@ -112,6 +116,7 @@ struct Renderer::Impl {
   LightCullingPass culling;
   ShadingPass shading;
   TonemapPass tonemap;
+  DebugViewPass debugView;
   SsaoPass ssao;
   TranslucentPass translucent;
   SsrPass ssr;
@@ -199,7 +204,8 @@ struct Renderer::Impl {
                     settings.ssr.maxIterations,
                     settings.ssr.steps,
                     settings.ssr.recover,
-                    settings.ssr.readHits};
+                    settings.ssr.readHits,
+                    plan.has(PassId::View)};
     if (pipelineKey && *pipelineKey == key) return;
     vk::check(vkDeviceWaitIdle(device.handle()), "vkDeviceWaitIdle", "renderer");
     pool = vk::DescriptorPool(device, "renderer.pool", 16);
@@ -238,7 +244,10 @@ struct Renderer::Impl {
       translucent = TranslucentPass::create(device, hdrFormat);
       translucentSet = pool.allocate(translucent.program.setLayout(0), "translucent.frame.set");
     }
-    tonemap = TonemapPass::create(device, pool);
+    tonemap = {};
+    debugView = {};
+    if (plan.has(PassId::Tonemap)) tonemap = TonemapPass::create(device, pool);
+    if (plan.has(PassId::View)) debugView = DebugViewPass::create(device, pool);
     pipelineKey = key;
   }
 
@@ -270,7 +279,9 @@ struct Renderer::Impl {
     slots.clear();
     VkDeviceSize offset = 0;
     for (const ImagePlan& ip : plan.images) {
-      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest) continue;
+      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest ||
+          ip.id == ImageId::Emissive)
+        continue;
       slots.push_back({ip.id, offset});
       offset += align256(ip.bytes());
     }
@@ -371,7 +382,36 @@ struct Renderer::Impl {
           .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, lightsBuffer.handle())
           .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, drawLightsBuffer.handle())
           .commit(device.handle());
-    tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
+    if (plan.has(PassId::Tonemap)) tonemap.bind(device, image(ImageId::Hdr), image(ImageId::Ldr));
+    if (plan.has(PassId::View))
+      debugView.bind(device,
+                     {viewSource(), image(ImageId::Depth),
+                      tilesBuffer ? tilesBuffer.handle() : lightsBuffer.handle()},
+                     {image(ImageId::Ldr)});
+  }
+
+  // The image a debug view reads (the plan guarantees it exists).
+  vk::Image& viewSource() {
+    switch (settings.view) {
+      case View::Albedo:
+        return image(ImageId::GBuffer0);
+      case View::Normal:
+        return image(ImageId::GBuffer1);
+      case View::Roughness:
+      case View::Metallic:
+        return image(ImageId::GBuffer2);
+      case View::Ao:
+        return aoInput();
+      case View::AoRaw:
+        return image(ImageId::AoRaw);
+      case View::Reflection:
+      case View::ReflectionWeight:
+        return image(ImageId::Reflection);
+      case View::Emissive:
+        return image(ImageId::Emissive);
+      default:
+        return image(ImageId::Depth);  // the depth and lights views read depth (or nothing)
+    }
   }
 
   // `readback`: render() reads the frame back; record() does not, so it allocates no
@@ -396,7 +436,12 @@ struct Renderer::Impl {
     bindDescriptors();
   }
 
+  bool recorded = false;  // record() has recorded a frame (lastStats() may read its queries)
+  float cameraNear = 0.05f, cameraFar = 0.0f;  // this frame's camera planes (debug views)
+
   void updateCamera(const Camera& camera) {
+    cameraNear = camera.zNear;
+    cameraFar = camera.zFar;
     shared::GpuCamera c{};
     const float aspect = float(settings.width) / float(settings.height);
     c.view = camera.view();
@@ -463,6 +508,19 @@ struct Renderer::Impl {
       hdr.use(barriers, vk::Use::TransferSrc);
       barriers.flush(cmd);
       copyToReadback(cmd, hdr, emissiveOffset);
+    }
+    // The emissive debug view keeps that state of the HDR target on the GPU.
+    if (plan.image(ImageId::Emissive)) {
+      vk::Image& emissive = image(ImageId::Emissive);
+      hdr.use(barriers, vk::Use::TransferSrc);
+      emissive.use(barriers, vk::Use::Undefined);
+      emissive.use(barriers, vk::Use::TransferDst);
+      barriers.flush(cmd);
+      VkImageCopy copy{};
+      copy.srcSubresource = copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.extent = {w, h, 1};
+      vkCmdCopyImage(cmd, hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, emissive.handle(),
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
     }
 
     // Depth pyramid: per-tile depth bounds for culling, without reading every pixel per tile.
@@ -572,13 +630,32 @@ struct Renderer::Impl {
     }
 
     // Tonemap: the display image (PNG); the EXR keeps linear HDR.
-    {
+    if (plan.has(PassId::Tonemap)) {
       hdr.use(barriers, vk::Use::SampledCompute);
       image(ImageId::Ldr).use(barriers, vk::Use::Undefined);
       image(ImageId::Ldr).use(barriers, vk::Use::StorageWriteCompute);
       barriers.flush(cmd);
       vk::PassScope scope(device, cmd, &timestamps, "tonemap");
       tonemap.record(cmd, w, h, settings.exposure);
+    }
+    // Debug view: one AOV made visible in the display image instead of the beauty.
+    if (plan.has(PassId::View)) {
+      viewSource().use(barriers, vk::Use::SampledCompute);
+      depth.use(barriers, vk::Use::SampledCompute);
+      image(ImageId::Ldr).use(barriers, vk::Use::Undefined);
+      image(ImageId::Ldr).use(barriers, vk::Use::StorageWriteCompute);
+      barriers.flush(cmd);
+      vk::PassScope scope(device, cmd, &timestamps, "debug_view");
+      DebugViewPass::Params vp;
+      vp.view = settings.view;
+      vp.exposure = settings.exposure;
+      vp.zNear = cameraNear, vp.zFar = cameraFar;
+      vp.tiled = plan.has(PassId::LightCulling);
+      vp.tileSize = settings.tileSize;
+      vp.tilesX = tileCountX();
+      vp.capacity = settings.tileCapacity;
+      vp.fullScale = std::max(1u, std::min(settings.tileCapacity, packed.localCount()));
+      debugView.record(cmd, w, h, vp);
     }
 
     if (!readback) return;
@@ -664,8 +741,12 @@ struct Renderer::Impl {
     return f;
   }
 
-  void fillStats(Frame& f) {
-    Stats& st = f.stats;
+  void fillStats(Frame& f) { f.stats = stats(f.tiles); }
+
+  // The last frame's stats: timings from its timestamps, the plan, memory, tile counters
+  // when the lists were read back.
+  Stats stats(const TileLists& tiles) const {
+    Stats st;
     st.passes = timestamps.read(&st.frameMs);
     for (PassId p : plan.passes) st.plannedPasses.emplace_back(toString(p));
     for (const vk::Image& img : images) st.bytesAllocated += img.bytes();
@@ -678,23 +759,24 @@ struct Renderer::Impl {
     st.notes = plan.notes;
     st.counters["lights"] = double(packed.lights.size());
     if (plan.has(PassId::GBuffer)) st.counters["gbuffer_bytes_per_pixel"] = 16;
-    if (!f.tiles.counts.empty()) {
+    if (!tiles.counts.empty()) {
       double sum = 0;
       uint32_t mx = 0;
-      for (uint32_t c : f.tiles.counts) {
+      for (uint32_t c : tiles.counts) {
         sum += c;
         mx = std::max(mx, c);
       }
-      st.counters["lights_per_tile_mean"] = sum / double(f.tiles.counts.size());
+      st.counters["lights_per_tile_mean"] = sum / double(tiles.counts.size());
       st.counters["lights_per_tile_max"] = mx;
-      st.counters["tile_overflows"] = f.tiles.overflowTiles;
-      st.counters["tile_dropped_lights"] = f.tiles.droppedPairs;
-      if (f.tiles.overflowTiles > 0)
-        st.notes.push_back(std::to_string(f.tiles.overflowTiles) + " tiles overflowed their " +
-                           std::to_string(f.tiles.capacity) + "-light lists (" +
-                           std::to_string(f.tiles.droppedPairs) +
+      st.counters["tile_overflows"] = tiles.overflowTiles;
+      st.counters["tile_dropped_lights"] = tiles.droppedPairs;
+      if (tiles.overflowTiles > 0)
+        st.notes.push_back(std::to_string(tiles.overflowTiles) + " tiles overflowed their " +
+                           std::to_string(tiles.capacity) + "-light lists (" +
+                           std::to_string(tiles.droppedPairs) +
                            " light-tile pairs dropped; raise the tile capacity)");
     }
+    return st;
   }
 };
 
@@ -743,6 +825,7 @@ void Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& cam
         "(the frame is blitted; an _SRGB target would be encoded twice)");
   r.prepare(scene, camera, false);
   r.recordFrame(cmd, false);
+  r.recorded = true;
   vk::Image& ldr = r.image(ImageId::Ldr);
   vk::BarrierBatch batch;
   ldr.use(batch, vk::Use::TransferSrc);
@@ -778,9 +861,15 @@ Frame Renderer::render(const Scene& scene, const Camera& camera) {
   checkCamera(camera);
   r.prepare(scene, camera);
   r.device.submitAndWait([&](VkCommandBuffer cmd) { r.recordFrame(cmd); }, "frame");
+  r.recorded = true;
   Frame f = r.decode(camera);
   r.fillStats(f);
   return f;
+}
+
+Stats Renderer::lastStats() const {
+  if (!impl_->scene || !impl_->recorded) return {};
+  return impl_->stats({});
 }
 
 }  // namespace gloam

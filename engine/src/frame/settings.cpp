@@ -11,6 +11,10 @@ namespace {
 constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
     "beauty", "albedo", "normal",     "depth",  "roughness", "metallic",
     "ao",     "ao_raw", "reflection", "lights", "emissive"};
+constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
+    "beauty",   "albedo",  "normal", "depth",      "roughness",
+    "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",
+    "lights",   "emissive"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
@@ -23,6 +27,43 @@ std::optional<Aov> parseAov(std::string_view name) {
   for (size_t i = 0; i < kAovNames.size(); ++i)
     if (kAovNames[i] == name) return Aov(i);
   return std::nullopt;
+}
+std::string_view toString(View v) {
+  return kViewNames.at(size_t(v));
+}
+std::optional<View> parseView(std::string_view name) {
+  for (size_t i = 0; i < kViewNames.size(); ++i)
+    if (kViewNames[i] == name) return View(i);
+  return std::nullopt;
+}
+Aov sourceAov(View v) {
+  switch (v) {
+    case View::Beauty:
+      return Aov::Beauty;
+    case View::Albedo:
+      return Aov::Albedo;
+    case View::Normal:
+      return Aov::Normal;
+    case View::Depth:
+      return Aov::Depth;
+    case View::Roughness:
+      return Aov::Roughness;
+    case View::Metallic:
+      return Aov::Metallic;
+    case View::Ao:
+      return Aov::Ao;
+    case View::AoRaw:
+      return Aov::AoRaw;
+    case View::Reflection:
+    case View::ReflectionWeight:
+      return Aov::Reflection;
+    case View::Lights:
+      return Aov::Lights;
+    case View::Emissive:
+    case View::Count:
+      break;
+  }
+  return Aov::Emissive;
 }
 std::string_view toString(Preset p) {
   return kPresetNames.at(size_t(p));
@@ -125,6 +166,8 @@ void applyPreset(Settings& s, Preset p) {
 }
 
 void validate(const Settings& s, uint32_t maxDimension) {
+  if (uint32_t(s.view) >= uint32_t(View::Count))
+    throw Error("view " + std::to_string(uint32_t(s.view)) + " is not a known debug view");
   if (s.width == 0 || s.height == 0)
     throw Error("image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                 " is invalid: width and height must be at least 1");

@@ -1,0 +1,63 @@
+#version 460
+// DebugViewPass: one AOV, visualised into the RGBA8 LDR image in place of the tonemap
+// (Settings::view). Mappings in shaders/shared/debug_view.h, documented in docs/viewer.md.
+// `source` is the image the view reads (a G-buffer image, AO, reflection or the emissive
+// copy); `depth` masks the sky; the tile lists feed the lights heat map.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+#include "shared/gpu_types.h"
+#include "shared/color.h"
+#include "shared/debug_view.h"
+#include "shared/depth.h"
+#include "shared/octahedral.h"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform texture2D source;
+layout(set = 0, binding = 1) uniform texture2D depth;
+layout(set = 0, binding = 2, std430) readonly buffer Tiles { uint data[]; };
+layout(set = 0, binding = 3, rgba8) uniform writeonly image2D ldr;
+layout(push_constant, std430) uniform Push { GpuViewPush pc; };
+
+vec3 tonemapped(vec3 c) {
+  c = max(c * pc.params.x, vec3(0.0));
+  if (any(isnan(c))) c = vec3(0.0);
+  return srgbEncode(viewAces(c));
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+  const uint view = pc.extent.z;
+  const float d = texelFetch(depth, p, 0).r;
+  const bool sky = !(d > 0.0);
+  const vec4 s = texelFetch(source, p, 0);
+  vec3 c = vec3(0.0);
+  if (view == GLOAM_VIEW_ALBEDO) {
+    c = s.rgb;  // stored sRGB-coded: already a display value
+  } else if (view == GLOAM_VIEW_NORMAL) {
+    c = sky ? vec3(0.0) : viewNormal(octDecode(max(s.xy, vec2(-1.0))));
+  } else if (view == GLOAM_VIEW_DEPTH) {
+    c = sky ? vec3(0.0) : vec3(viewDepth(linearizeReversedZ(d, pc.params.y, pc.params.z), pc.params.y,
+                                         pc.params.w));
+  } else if (view == GLOAM_VIEW_ROUGHNESS) {
+    c = vec3(s.r);
+  } else if (view == GLOAM_VIEW_METALLIC) {
+    c = vec3(s.g);
+  } else if (view == GLOAM_VIEW_AO || view == GLOAM_VIEW_AO_RAW) {
+    c = vec3(clamp(s.r, 0.0, 1.0));
+  } else if (view == GLOAM_VIEW_REFLECTION || view == GLOAM_VIEW_EMISSIVE) {
+    c = tonemapped(s.rgb);
+  } else if (view == GLOAM_VIEW_REFLECTION_WEIGHT) {
+    c = vec3(clamp(s.a, 0.0, 1.0));
+  } else if (view == GLOAM_VIEW_LIGHTS) {
+    uint count = 0u;
+    bool overflow = false;
+    if ((pc.extent.w & GLOAM_VIEW_TILES_BIT) != 0u) {
+      const uvec2 tile = uvec2(p) / pc.tiles.x;
+      count = data[GLOAM_TILE_HEADER_UINTS + tile.y * pc.tiles.y + tile.x];
+      overflow = data[0] != 0u;  // header[0]: tiles that overflowed this frame
+    }
+    c = viewLights(count, pc.tiles.z, pc.tiles.w, overflow);
+  }
+  imageStore(ldr, p, vec4(c, 1.0));
+}

@@ -1,0 +1,66 @@
+// Debug-view mappings (docs/viewer.md), shared by shaders/debug_view.comp and the tests'
+// CPU mapping, so a test compares the GPU's view with literally the same formula applied to
+// the read-back AOV.
+#ifndef GLOAM_SHARED_DEBUG_VIEW_H
+#define GLOAM_SHARED_DEBUG_VIEW_H
+#include "compat.h"
+GLOAM_NAMESPACE_BEGIN
+
+// The values of gloam::View (engine/include/gloam/settings.hpp; static_asserted there).
+#define GLOAM_VIEW_BEAUTY 0u
+#define GLOAM_VIEW_ALBEDO 1u
+#define GLOAM_VIEW_NORMAL 2u
+#define GLOAM_VIEW_DEPTH 3u
+#define GLOAM_VIEW_ROUGHNESS 4u
+#define GLOAM_VIEW_METALLIC 5u
+#define GLOAM_VIEW_AO 6u
+#define GLOAM_VIEW_AO_RAW 7u
+#define GLOAM_VIEW_REFLECTION 8u
+#define GLOAM_VIEW_REFLECTION_WEIGHT 9u
+#define GLOAM_VIEW_LIGHTS 10u
+#define GLOAM_VIEW_EMISSIVE 11u
+
+// World normal to colour: n * 0.5 + 0.5.
+GLOAM_FN vec3 viewNormal(vec3 n) {
+  return clamp(n * 0.5f + vec3(0.5f), vec3(0.0f), vec3(1.0f));
+}
+
+// Linear view depth t (> 0) on a log scale from zNear (1, white) to `far` (0, black).
+GLOAM_FN float viewDepth(float t, float zNear, float far) {
+  float v = log(max(t, zNear) / zNear) / log(far / zNear);
+  return 1.0f - clamp(v, 0.0f, 1.0f);
+}
+
+// The far end of the depth log scale: the far plane, or 1000 zNear for an infinite one (a
+// scene a few hundred near-plane distances deep then spans most of the grey range).
+GLOAM_FN float viewDepthFar(float zNear, float zFar) {
+  return zFar > 0.0f ? zFar : zNear * 1000.0f;
+}
+
+// Heat map for t in [0, 1]: black (0) -> blue -> cyan -> green -> yellow -> red (1),
+// piecewise linear through those five stops after black.
+GLOAM_FN vec3 heatRamp(float t) {
+  t = clamp(t, 0.0f, 1.0f);
+  if (t <= 0.0f) return vec3(0.0f);
+  if (t < 0.25f) return mix(vec3(0.0f, 0.0f, 0.5f), vec3(0.0f, 0.0f, 1.0f), t / 0.25f);
+  if (t < 0.5f) return mix(vec3(0.0f, 0.0f, 1.0f), vec3(0.0f, 1.0f, 1.0f), (t - 0.25f) / 0.25f);
+  if (t < 0.75f) return mix(vec3(0.0f, 1.0f, 1.0f), vec3(1.0f, 1.0f, 0.0f), (t - 0.5f) / 0.25f);
+  return mix(vec3(1.0f, 1.0f, 0.0f), vec3(1.0f, 0.0f, 0.0f), (t - 0.75f) / 0.25f);
+}
+
+// Overflowing tiles (their list is full and some tile dropped lights) are magenta.
+#define GLOAM_VIEW_OVERFLOW_COLOR vec3(1.0f, 0.0f, 1.0f)
+
+// Lights listed in a tile, as a colour: heat ramp of count / fullScale, magenta on overflow.
+GLOAM_FN vec3 viewLights(uint count, uint capacity, uint fullScale, bool anyOverflow) {
+  if (anyOverflow && count >= capacity) return GLOAM_VIEW_OVERFLOW_COLOR;
+  return heatRamp(float(count) / float(max(fullScale, 1u)));
+}
+
+// The ACES filmic fit of shaders/tonemap.comp (Narkowicz 2015), for HDR colours in a view.
+GLOAM_FN vec3 viewAces(vec3 x) {
+  return clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), vec3(0.0f), vec3(1.0f));
+}
+
+GLOAM_NAMESPACE_END
+#endif

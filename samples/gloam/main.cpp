@@ -26,6 +26,7 @@ struct RenderArgs {
   std::string png = "gloam.png";
   std::string aov = "all";
   std::string stats;
+  std::string view = "beauty";
   bool hdr32 = false;
 };
 
@@ -66,6 +67,7 @@ int runRender(const RenderArgs& a) {
   Settings settings = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   settings.mode = parseMode(a.mode);
   settings.aovs = parseAovList(a.aov);
+  settings.view = parseViewName(a.view);
   checkWritable(a.out, "--out");
   if (!a.png.empty()) checkWritable(a.png, "--png");
   if (!a.stats.empty()) checkWritable(a.stats, "--stats");
@@ -110,6 +112,8 @@ int main(int argc, char** argv) {
   rc->add_option("--aov", render.aov, "AOV list, e.g. albedo,normal,depth, or all");
   rc->add_option("--stats", render.stats, "write passes planned and run, ms, bytes as JSON");
   rc->add_flag("--hdr32", render.hdr32, "RGBA32F HDR target (accuracy setting)");
+  rc->add_option("--view", render.view,
+                 "what the PNG shows: beauty, or a debug view of one AOV (docs/viewer.md)");
 
   BenchArgs bench;
   CLI::App* bc = app.add_subcommand("bench", "GPU timings per pass (medians over repeats)");

@@ -32,6 +32,14 @@ LightingMode parseMode(const std::string& name) {
   return *m;
 }
 
+View parseViewName(const std::string& name) {
+  if (auto v = parseView(name)) return *v;
+  std::string known;
+  for (uint32_t i = 0; i < uint32_t(View::Count); ++i)
+    known += (i ? ", " : "") + std::string(toString(View(i)));
+  throw Error("unknown view '" + name + "' (known: " + known + ")");
+}
+
 void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_option("--tile-size", l.tileSize, "light culling tile size: 8, 16 or 32");
   cmd->add_option("--tile-capacity", l.tileCapacity, "lights per tile list (overflow is counted)");

@@ -20,6 +20,8 @@ struct LightingArgs {
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
                       const LightingArgs& l);
 LightingMode parseMode(const std::string& name);
+// A debug view by name (--view); throws gloam::Error listing the known views.
+View parseViewName(const std::string& name);
 void addLightingOptions(CLI::App* cmd, LightingArgs& l);
 void reportOverflow(const Frame& f);
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights);

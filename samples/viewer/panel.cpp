@@ -1,0 +1,142 @@
+#include "panel.h"
+
+#include <imgui.h>
+
+#include <cstdio>
+
+namespace viewer {
+
+namespace {
+
+template <typename E>
+bool combo(const char* label, E& value, uint32_t count) {
+  bool changed = false;
+  if (ImGui::BeginCombo(label, std::string(gloam::toString(value)).c_str())) {
+    for (uint32_t i = 0; i < count; ++i) {
+      const bool selected = uint32_t(value) == i;
+      if (ImGui::Selectable(std::string(gloam::toString(E(i))).c_str(), selected)) {
+        changed = !selected;
+        value = E(i);
+      }
+    }
+    ImGui::EndCombo();
+  }
+  return changed;
+}
+
+bool sliderU(const char* label, uint32_t& v, uint32_t lo, uint32_t hi, bool log = false) {
+  int i = int(v);
+  const bool changed = ImGui::SliderInt(label, &i, int(lo), int(hi), "%d",
+                                        log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None);
+  if (changed) v = uint32_t(i);
+  return changed;
+}
+
+void settingsSection(PanelState& st, const PanelInfo& info) {
+  gloam::Settings& s = st.settings;
+  bool c = false;
+  c |= combo("view", s.view, uint32_t(gloam::View::Count));
+  gloam::Preset preset = s.preset;
+  if (combo("preset", preset, 4)) {
+    gloam::applyPreset(s, preset);
+    c = true;
+  }
+  c |= combo("mode", s.mode, 3);
+  int tile = s.tileSize == 8 ? 0 : s.tileSize == 16 ? 1 : 2;
+  if (ImGui::Combo("tile size", &tile,
+                   "8\0"
+                   "16\0"
+                   "32\0")) {
+    s.tileSize = 8u << tile;
+    c = true;
+  }
+  c |= sliderU("tile capacity", s.tileCapacity, 1, 1024, true);
+  c |= ImGui::SliderFloat("exposure", &s.exposure, 0.05f, 16.0f, "%.2f",
+                          ImGuiSliderFlags_Logarithmic);
+  if (info.demo) {
+    sliderU("lights", st.lights, 0, 4096, true);
+    st.lightsChanged |= ImGui::IsItemDeactivatedAfterEdit();
+  } else {
+    ImGui::Text("lights: %zu (from the file)", info.scene.lights.size());
+  }
+  if (ImGui::CollapsingHeader("SSAO", ImGuiTreeNodeFlags_DefaultOpen)) {
+    c |= ImGui::Checkbox("ssao on", &s.ssao.enabled);
+    c |= ImGui::SliderFloat("radius", &s.ssao.radius, 0.01f, 10.0f, "%.3f",
+                            ImGuiSliderFlags_Logarithmic);
+    c |= sliderU("rays", s.ssao.rays, 1, 64);
+    c |= sliderU("steps##ssao", s.ssao.steps, 1, 32);
+    c |= ImGui::Checkbox("blur", &s.ssao.blur);
+    ImGui::SameLine();
+    c |= ImGui::Checkbox("noise", &s.ssao.noise);
+  }
+  if (ImGui::CollapsingHeader("SSR", ImGuiTreeNodeFlags_DefaultOpen)) {
+    c |= ImGui::Checkbox("ssr on", &s.ssr.enabled);
+    int mode = s.ssr.hiz ? 0 : 1;
+    if (ImGui::Combo("march", &mode,
+                     "hi-z\0"
+                     "linear\0")) {
+      s.ssr.hiz = mode == 0;
+      c = true;
+    }
+    c |= sliderU("iterations", s.ssr.maxIterations, 1, 512, true);
+    c |= sliderU("steps##ssr", s.ssr.steps, 1, 512, true);
+    c |= ImGui::SliderFloat("roughness cutoff", &s.ssr.roughnessCutoff, 0.0f, 1.0f);
+  }
+  if (ImGui::CollapsingHeader("Translucency")) c |= sliderU("lights K", s.translucentLights, 0, 64);
+  st.changed |= c;
+}
+
+void camerasSection(PanelState& st, const PanelInfo& info) {
+  ImGui::Text("fly: WASD, Q/E, Shift; drag to turn (%.2f units/s)", info.flySpeed);
+  const size_t n = info.scene.cameras.size();
+  if (n == 0 && ImGui::Button("default camera")) st.cameraRequest = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const std::string label =
+        std::to_string(i + 1) + ": " +
+        (info.scene.cameras[i].name.empty() ? "camera" : info.scene.cameras[i].name);
+    if (ImGui::Button(label.c_str())) st.cameraRequest = int(i);
+    if (i + 1 < n && (i + 1) % 4 != 0) ImGui::SameLine();
+  }
+}
+
+void statsSection(const PanelInfo& info) {
+  const gloam::Stats& s = info.stats;
+  ImGui::Text("GPU %.2f ms  CPU %.1f ms", s.frameMs, info.cpuFrameMs);
+  if (ImGui::BeginTable("passes", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+    for (const gloam::PassTiming& t : s.passes) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(t.name.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%8.3f ms", t.ms);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Text("allocated: frame %.2f MiB, scene %.2f MiB", double(s.bytesAllocated) / 1048576.0,
+              double(s.sceneBytes) / 1048576.0);
+  ImGui::Text("triangles: %llu", static_cast<unsigned long long>(s.triangles));
+  if (ImGui::TreeNode("plan notes")) {
+    for (const std::string& n : s.notes) ImGui::BulletText("%s", n.c_str());
+    ImGui::TreePop();
+  }
+}
+
+}  // namespace
+
+void drawPanel(PanelState& st, const PanelInfo& info) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Gloam");
+  ImGui::Text("%s  %ux%u", info.scene.name.c_str(), info.width, info.height);
+  ImGui::TextDisabled("%s", info.device.c_str());
+  settingsSection(st, info);
+  if (!st.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", st.error.c_str());
+  if (ImGui::CollapsingHeader("Cameras", ImGuiTreeNodeFlags_DefaultOpen)) camerasSection(st, info);
+  if (ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen))
+    statsSection(info);
+  if (ImGui::Button("save EXR + PNG (F12 / P)")) st.saveRequested = true;
+  if (!st.lastSaved.empty()) ImGui::TextWrapped("saved %s", st.lastSaved.c_str());
+  ImGui::End();
+}
+
+}  // namespace viewer

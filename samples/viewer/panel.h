@@ -1,0 +1,33 @@
+#pragma once
+// The viewer's ImGui panel: frame settings (preset, mode, tiles, effects and their knobs,
+// lights, debug view), scene cameras, and the live per-pass GPU timings and memory.
+#include <string>
+
+#include "gloam/gloam.hpp"
+
+namespace viewer {
+
+struct PanelState {
+  gloam::Settings settings;  // edited in place; `changed` says when
+  bool changed = false;
+  uint32_t lights = 64;  // the demo scene's light count (glTF scenes bring their own)
+  bool lightsChanged = false;
+  int cameraRequest = -1;  // a scene camera to jump to
+  bool saveRequested = false;
+  std::string error;      // why the last change was refused
+  std::string lastSaved;  // the files the last save wrote
+};
+
+struct PanelInfo {
+  const gloam::Scene& scene;
+  bool demo;
+  const gloam::Stats& stats;
+  const std::string& device;
+  uint32_t width, height;
+  double cpuFrameMs;
+  float flySpeed;
+};
+
+void drawPanel(PanelState& state, const PanelInfo& info);
+
+}  // namespace viewer

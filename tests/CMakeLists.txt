@@ -175,3 +175,8 @@ if(GLOAM_IDIFF)
   set_tests_properties(embed.matches_render PROPERTIES LABELS embed ENVIRONMENT "${GLOAM_GPU_ENV}"
     FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
 endif()
+
+# gloam-viewer under Xvfb (built when GLFW and ImGui are installed).
+if(TARGET gloam_viewer)
+  add_subdirectory(viewer)
+endif()

@@ -1,0 +1,83 @@
+# gloam-viewer under Xvfb on lavapipe with validation + synchronization validation (label
+# viewer). Each test skips with a clear message when xvfb-run (or a shared scene) is absent.
+find_program(GLOAM_XVFB_RUN xvfb-run)
+if(NOT GLOAM_XVFB_RUN)
+  message(STATUS "xvfb-run not found (Debian: xvfb xauth): the viewer tests will skip")
+  set(GLOAM_XVFB_RUN "")
+endif()
+set(out ${GLOAM_TEST_OUTPUT_DIR}/viewer)
+set(viewer_display 300)
+function(gloam_viewer_test name)
+  cmake_parse_arguments(T "" "SCENE;SAVED" "ARGS;EXPECT;RENDER_ARGS" ${ARGN})
+  math(EXPR display "${viewer_display} + 10")
+  set(viewer_display ${display} PARENT_SCOPE)
+  set(extra)
+  if(T_SCENE)
+    list(APPEND extra -DSCENE=${T_SCENE})
+  endif()
+  if(T_SAVED)
+    list(APPEND extra -DSAVED=${T_SAVED})
+  endif()
+  add_test(NAME viewer.${name}
+    COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:gloam_viewer> -DXVFB_RUN=${GLOAM_XVFB_RUN}
+            -DDISPLAY_BASE=${display} -DOUT_DIR=${out} -DNAME=${name}
+            -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
+            "-DARGS=${T_ARGS}" "-DEXPECT=${T_EXPECT}" "-DRENDER_ARGS=${T_RENDER_ARGS}"
+            ${extra}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer.cmake)
+  set_tests_properties(viewer.${name} PROPERTIES LABELS viewer ENVIRONMENT "${GLOAM_GPU_ENV}"
+    FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD" SKIP_REGULAR_EXPRESSION "SKIPPED:" TIMEOUT 180)
+endfunction()
+
+# (a) A fixed number of frames: exit 0, no validation message, and the screenshot (Gloam's
+# image without the panel) matches `gloam render` of the same scene, camera and size; the
+# F12/P save path (--save-last) writes the EXR and the same PNG.
+set(size --width;320;--height;180)
+gloam_viewer_test(screenshot_matches_render
+  ARGS ${size};--frames;3;--screenshot;${out}/screenshot_matches_render.png;--save-last;${out}/saved
+  RENDER_ARGS ${size}
+  SAVED saved
+  EXPECT "screenshot .*screenshot_matches_render.png \\(320x180\\)")
+# (d) A debug view is what it says: the viewer's normal view matches `gloam render --view
+# normal`, whose mapping the GPU test (view_test.cpp) checks against the normal AOV.
+gloam_viewer_test(normal_view_matches_render
+  ARGS ${size};--view;normal;--frames;2;--screenshot;${out}/normal_view_matches_render.png
+  RENDER_ARGS ${size};--view;normal)
+# (b) Resizes (larger, odd, smaller), an iconify and restore, back to the start size.
+gloam_viewer_test(resize
+  ARGS --width;160;--height;90;--resize-test
+  EXPECT "swapchain recreated at 240x135;swapchain recreated at 81x46;swapchain recreated at 160x90;12 frames")
+# (c) Every debug view on the demo scene, then a few frames of each shared glTF scene, each
+# starting at another view so the shared scenes together cover all of them.
+gloam_viewer_test(cycle_views_demo
+  ARGS --width;160;--height;90;--cycle-views;--frames;12
+  EXPECT "frame 0: view beauty;frame 11: view emissive")
+set(views beauty albedo normal depth roughness metallic ao ao_raw reflection reflection_weight
+          lights emissive)
+set(i 0)
+foreach(model AlphaBlendModeTest BoxTextured Cameras DamagedHelmet LightsPunctualLamp
+              MetalRoughSpheresNoTextures NegativeScaleTest NormalTangentMirrorTest
+              NormalTangentTest OrientationTest TextureCoordinateTest ToyCar TwoSidedPlane
+              WaterBottle)
+  math(EXPR first "(${i} * 3) % 12")
+  list(GET views ${first} view)
+  gloam_viewer_test(cycle_views_${model}
+    SCENE ${PROJECT_SOURCE_DIR}/../shared/assets/gltf/${model}/glTF/${model}.gltf
+    ARGS --width;160;--height;90;--cycle-views;--view;${view};--frames;3;--hide-ui
+    EXPECT "3 frames")
+  math(EXPR i "${i} + 1")
+endforeach()
+
+# Bad input: a message naming the problem, a non-zero exit, no window needed.
+function(gloam_viewer_fail name expect)
+  add_test(NAME viewer.${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_viewer> -DEXPECT=${expect}
+            "-DARGS=${ARGN}" -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_fail.cmake)
+  set_tests_properties(viewer.${name} PROPERTIES LABELS viewer ENVIRONMENT "${GLOAM_GPU_ENV}")
+endfunction()
+gloam_viewer_fail(missing_scene "/nonexistent/x.gltf" --scene;/nonexistent/x.gltf)
+gloam_viewer_fail(zero_size "width and height must be at least 1" --width;0)
+gloam_viewer_fail(absurd_size "exceeds the maximum 16384" --width;100000;--height;100000)
+gloam_viewer_fail(unknown_view "unknown view 'bogus'" --view;bogus)
+gloam_viewer_fail(unavailable_view "view 'normal' cannot be shown: the forward mode"
+                  --mode;forward;--view;normal)

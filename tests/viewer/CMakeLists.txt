@@ -5,15 +5,24 @@ if(NOT GLOAM_XVFB_RUN)
   message(STATUS "xvfb-run not found (Debian: xvfb xauth): the viewer tests will skip")
   set(GLOAM_XVFB_RUN "")
 endif()
+# Xvfb has no window manager; test_wm is the least one that makes iconify happen.
+find_package(X11 QUIET)
+if(X11_FOUND)
+  add_executable(gloam_test_wm test_wm.cpp)
+  target_link_libraries(gloam_test_wm PRIVATE X11::X11 gloam_warnings)
+endif()
 set(out ${GLOAM_TEST_OUTPUT_DIR}/viewer)
 set(viewer_display 300)
 function(gloam_viewer_test name)
-  cmake_parse_arguments(T "" "SCENE;SAVED" "ARGS;EXPECT;RENDER_ARGS" ${ARGN})
+  cmake_parse_arguments(T "WM" "SCENE;SAVED" "ARGS;EXPECT;RENDER_ARGS" ${ARGN})
   math(EXPR display "${viewer_display} + 10")
   set(viewer_display ${display} PARENT_SCOPE)
   set(extra)
   if(T_SCENE)
     list(APPEND extra -DSCENE=${T_SCENE})
+  endif()
+  if(T_WM)
+    list(APPEND extra -DWM=$<TARGET_FILE:gloam_test_wm>)
   endif()
   if(T_SAVED)
     list(APPEND extra -DSAVED=${T_SAVED})
@@ -43,10 +52,18 @@ gloam_viewer_test(screenshot_matches_render
 gloam_viewer_test(normal_view_matches_render
   ARGS ${size};--view;normal;--frames;2;--screenshot;${out}/normal_view_matches_render.png
   RENDER_ARGS ${size};--view;normal)
-# (b) Resizes (larger, odd, smaller), an iconify and restore, back to the start size.
-gloam_viewer_test(resize
-  ARGS --width;160;--height;90;--resize-test
-  EXPECT "swapchain recreated at 240x135;swapchain recreated at 81x46;swapchain recreated at 160x90;12 frames")
+# (b) Resizes (larger, odd, smaller), an iconify and restore, back to the start size; with
+# test_wm the iconify takes effect and the viewer must wait, not present, while minimised.
+set(resize_expect "swapchain recreated at 240x135;swapchain recreated at 81x46"
+                  "swapchain recreated at 160x90;12 frames")
+if(TARGET gloam_test_wm)
+  gloam_viewer_test(resize WM
+    ARGS --width;160;--height;90;--resize-test
+    EXPECT ${resize_expect} "test_wm: iconify" "minimised \\(81x46\\): waiting")
+else()
+  message(STATUS "libx11-dev not found: viewer.resize runs without a window manager")
+  gloam_viewer_test(resize ARGS --width;160;--height;90;--resize-test EXPECT ${resize_expect})
+endif()
 # (c) Every debug view on the demo scene, then a few frames of each shared glTF scene, each
 # starting at another view so the shared scenes together cover all of them.
 gloam_viewer_test(cycle_views_demo

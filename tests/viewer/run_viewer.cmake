@@ -2,6 +2,7 @@
 # its exit code, its log and, when asked, its screenshot against a `gloam render` PNG.
 #   VIEWER, XVFB_RUN (may be empty), DISPLAY_BASE (first X display number to try),
 #   OUT_DIR, NAME, ARGS (viewer arguments), SCENE (optional: skip when absent),
+#   WM (optional: tests/viewer/test_wm, run around the viewer as its window manager),
 #   EXPECT (optional: regexes the log must match, ';'-separated),
 #   GLOAM + IDIFF + RENDER_ARGS (optional: render a reference PNG and compare the screenshot
 #   OUT_DIR/NAME.png with it: -fail 0.004 -failpercent 0.1 -hardfail 0.02, i.e. at most 0.1 %
@@ -26,7 +27,7 @@ file(MAKE_DIRECTORY ${OUT_DIR})
 # A 24-bit screen (xvfb-run's default is 8-bit, which lavapipe's X11 surface cannot use);
 # -n gives each test its own first display number so parallel tests do not race for one.
 execute_process(
-  COMMAND ${XVFB_RUN} -a -n ${DISPLAY_BASE} -s "-screen 0 1024x768x24" ${VIEWER} ${ARGS}
+  COMMAND ${XVFB_RUN} -a -n ${DISPLAY_BASE} -s "-screen 0 1024x768x24" ${WM} ${VIEWER} ${ARGS}
   RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE log TIMEOUT 120)
 message(STATUS "${log}")
 if(NOT rc EQUAL 0)

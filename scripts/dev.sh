@@ -10,7 +10,7 @@ PACKAGES=(cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libtinygltf-dev libopenexr-dev libpng-dev libgtest-dev libcli11-dev
   openimageio-tools libembree-dev clang-14 libclang-rt-14-dev
-  libglfw3-dev libimgui-dev xvfb xauth)
+  libglfw3-dev libimgui-dev xvfb xauth libx11-dev)
 
 install_missing() {
   local missing=()

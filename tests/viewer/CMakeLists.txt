@@ -14,7 +14,7 @@ endif()
 set(out ${GLOAM_TEST_OUTPUT_DIR}/viewer)
 set(viewer_display 300)
 function(gloam_viewer_test name)
-  cmake_parse_arguments(T "WM" "SCENE;SAVED" "ARGS;EXPECT;RENDER_ARGS" ${ARGN})
+  cmake_parse_arguments(T "WM" "SCENE;SAVED;UI_SHOT" "ARGS;EXPECT;RENDER_ARGS" ${ARGN})
   math(EXPR display "${viewer_display} + 10")
   set(viewer_display ${display} PARENT_SCOPE)
   set(extra)
@@ -23,6 +23,9 @@ function(gloam_viewer_test name)
   endif()
   if(T_WM)
     list(APPEND extra -DWM=$<TARGET_FILE:gloam_test_wm>)
+  endif()
+  if(T_UI_SHOT)
+    list(APPEND extra -DUI_SHOT=${T_UI_SHOT})
   endif()
   if(T_SAVED)
     list(APPEND extra -DSAVED=${T_SAVED})
@@ -40,12 +43,14 @@ endfunction()
 
 # (a) A fixed number of frames: exit 0, no validation message, and the screenshot (Gloam's
 # image without the panel) matches `gloam render` of the same scene, camera and size; the
-# F12/P save path (--save-last) writes the EXR and the same PNG.
+# F12/P save path (--save-last) writes the EXR and the same PNG; --screenshot-ui shows the
+# panel that --screenshot leaves out.
 set(size --width;320;--height;180)
 gloam_viewer_test(screenshot_matches_render
-  ARGS ${size};--frames;3;--screenshot;${out}/screenshot_matches_render.png;--save-last;${out}/saved
+  ARGS ${size};--frames;3;--screenshot;${out}/screenshot_matches_render.png;--save-last;${out}/saved;--screenshot-ui;${out}/screenshot_ui.png
   RENDER_ARGS ${size}
   SAVED saved
+  UI_SHOT ${out}/screenshot_ui.png
   EXPECT "screenshot .*screenshot_matches_render.png \\(320x180\\)")
 # (d) A debug view is what it says: the viewer's normal view matches `gloam render --view
 # normal`, whose mapping the GPU test (view_test.cpp) checks against the normal AOV.
@@ -96,5 +101,7 @@ gloam_viewer_fail(missing_scene "/nonexistent/x.gltf" --scene;/nonexistent/x.glt
 gloam_viewer_fail(zero_size "width and height must be at least 1" --width;0)
 gloam_viewer_fail(absurd_size "exceeds the maximum 16384" --width;100000;--height;100000)
 gloam_viewer_fail(unknown_view "unknown view 'bogus'" --view;bogus)
+gloam_viewer_fail(no_display "GLFW could not open the display" --frames;1)
+set_tests_properties(viewer.no_display PROPERTIES ENVIRONMENT "${GLOAM_GPU_ENV};DISPLAY=:4242")
 gloam_viewer_fail(unavailable_view "view 'normal' cannot be shown: the forward mode"
                   --mode;forward;--view;normal)

@@ -7,6 +7,8 @@
 #   GLOAM + IDIFF + RENDER_ARGS (optional: render a reference PNG and compare the screenshot
 #   OUT_DIR/NAME.png with it: -fail 0.004 -failpercent 0.1 -hardfail 0.02, i.e. at most 0.1 %
 #   of pixels may differ by more than 1/255 and none by more than 5/255).
+#   UI_SHOT (optional): the --screenshot-ui image, which must differ from the screenshot in
+#   more than 5 % of its pixels (the panel).
 #   SAVED (optional): also compare the --save-last PNG with the screenshot and require its EXR.
 if(NOT XVFB_RUN)
   message(STATUS "SKIPPED: xvfb-run not found (Debian: apt-get install xvfb xauth)")
@@ -61,6 +63,14 @@ if(RENDER_ARGS)
     message(FATAL_ERROR "gloam render failed (${rc})")
   endif()
   compare(${OUT_DIR}/${NAME}.render.png ${OUT_DIR}/${NAME}.png "screenshot vs gloam render")
+endif()
+if(DEFINED UI_SHOT)
+  # The panel is drawn (the window differs from Gloam's image) and kept out of --screenshot.
+  execute_process(COMMAND ${IDIFF} -fail 0.004 -failpercent 5 ${OUT_DIR}/${NAME}.png ${UI_SHOT}
+                  RESULT_VARIABLE drc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT drc EQUAL 2)
+    message(FATAL_ERROR "the --screenshot-ui image ${UI_SHOT} does not show the panel")
+  endif()
 endif()
 if(DEFINED SAVED)
   if(NOT EXISTS ${OUT_DIR}/${SAVED}.exr)

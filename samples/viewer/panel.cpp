@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace viewer {
@@ -124,16 +125,19 @@ void statsSection(const PanelInfo& info) {
 }  // namespace
 
 void drawPanel(PanelState& st, const PanelInfo& info) {
+  // At most half the window wide and its height tall (it scrolls), so the scene stays visible.
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(
+      ImVec2(std::min(340.0f, 0.5f * float(info.width)), std::max(60.0f, float(info.height) - 16)),
+      ImGuiCond_FirstUseEver);
   ImGui::Begin("Gloam");
   ImGui::Text("%s  %ux%u", info.scene.name.c_str(), info.width, info.height);
   ImGui::TextDisabled("%s", info.device.c_str());
+  if (ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen))
+    statsSection(info);
   settingsSection(st, info);
   if (!st.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", st.error.c_str());
   if (ImGui::CollapsingHeader("Cameras", ImGuiTreeNodeFlags_DefaultOpen)) camerasSection(st, info);
-  if (ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen))
-    statsSection(info);
   if (ImGui::Button("save EXR + PNG (F12 / P)")) st.saveRequested = true;
   if (!st.lastSaved.empty()) ImGui::TextWrapped("saved %s", st.lastSaved.c_str());
   ImGui::End();

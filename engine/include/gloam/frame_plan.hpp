@@ -24,7 +24,8 @@ enum class PassId {
   Reflections,
   Composite,
   Translucent,
-  Tonemap
+  Tonemap,
+  View  // a debug view of one AOV into the LDR image, instead of Tonemap (Settings::view)
 };
 std::string_view toString(PassId pass);  // the bench JSON key
 
@@ -43,6 +44,7 @@ enum class ImageId {
   ReflectionHits,
   Diffuse,  // the lit colour's diffuse part, for SSR's diffuse-only option
   Ldr,
+  Emissive,  // the HDR target right after the G-buffer pass, for View::Emissive only
   Count
 };
 std::string_view toString(ImageId image);

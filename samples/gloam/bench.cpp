@@ -107,7 +107,8 @@ SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
     visible += isVisible;
     hits += ssrHit;
     found += ok;
-    if (ok && refl)
+    // Colour where both hit and the hit was kept (a faded-out hit, weight 0, stores no colour).
+    if (ok && refl && refl->pixels[i * 4 + 3] > 0.0f)
       for (size_t c = 0; c < 3; ++c) {
         const double d = double(refl->pixels[i * 4 + c]) - ref.color.pixels[i * 3 + c];
         err += d * d;

@@ -82,6 +82,9 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     c |= sliderU("iterations", s.ssr.maxIterations, 1, 512, true);
     c |= sliderU("steps##ssr", s.ssr.steps, 1, 512, true);
     c |= ImGui::SliderFloat("roughness cutoff", &s.ssr.roughnessCutoff, 0.0f, 1.0f);
+    c |= sliderU("recover", s.ssr.recover, 0, 8);
+    c |= ImGui::SliderFloat("thickness", &s.ssr.thickness, 0.01f, 1.0f);
+    c |= ImGui::Checkbox("diffuse only", &s.ssr.diffuseOnly);
   }
   if (ImGui::CollapsingHeader("Translucency")) c |= sliderU("lights K", s.translucentLights, 0, 64);
   st.changed |= c;

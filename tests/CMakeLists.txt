@@ -60,10 +60,12 @@ gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_
 
 # The extremes matrix (issue: speed/accuracy atlas): sizes, planes, offsets, light counts,
 # intensities, materials and cameras at their limits; no Inf/NaN, no validation message.
-add_executable(gloam_extremes_tests extremes/extremes_test.cpp gpu/gpu_fixture.cpp)
+add_executable(gloam_extremes_tests extremes/extremes_test.cpp extremes/precision_test.cpp
+                                    gpu/gpu_fixture.cpp)
 target_include_directories(gloam_extremes_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                            ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
-target_link_libraries(gloam_extremes_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
+target_link_libraries(gloam_extremes_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
+                      gloam_warnings)
 gtest_discover_tests(gloam_extremes_tests PROPERTIES LABELS extremes ENVIRONMENT "${GLOAM_GPU_ENV}"
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 

@@ -76,6 +76,11 @@ target_include_directories(gloam_soak_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine
 target_link_libraries(gloam_soak_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
 gtest_discover_tests(gloam_soak_tests PROPERTIES LABELS soak ENVIRONMENT "${GLOAM_GPU_ENV}"
   TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+# gtest_discover_tests hands only the first entry of an ENVIRONMENT list to each test (its
+# generated script splits the list), so the fixture also knows the output directory.
+foreach(t gloam_gpu_tests gloam_extremes_tests gloam_soak_tests)
+  target_compile_definitions(${t} PRIVATE GLOAM_TEST_OUTPUT_DEFAULT="${GLOAM_TEST_OUTPUT_DIR}")
+endforeach()
 
 # CLI on bad input: a message naming the problem, exit != 0, no crash, no validation message.
 function(gloam_cli_fail name expect)

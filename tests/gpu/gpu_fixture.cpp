@@ -9,6 +9,9 @@ std::shared_ptr<Context> GpuTest::ctx;
 
 void GpuTest::SetUpTestSuite() {
   if (ctx) return;
+  // What GLOAM_GPU_ENV sets for the other tests (ctest passes gtest-discovered tests only
+  // its first entry): lavapipe's thread count, before the device exists.
+  setenv("LP_NUM_THREADS", "2", 0);
   ContextOptions o;
   o.validation = true;  // regardless of the environment
   o.onMessage = [](const ValidationMessage& m) {
@@ -34,6 +37,9 @@ void GpuTest::TearDown() {
 
 std::string outputPath(const std::string& file) {
   const char* dir = std::getenv("GLOAM_TEST_OUTPUT_DIR");
+#ifdef GLOAM_TEST_OUTPUT_DEFAULT
+  if (!dir || !*dir) dir = GLOAM_TEST_OUTPUT_DEFAULT;
+#endif
   std::filesystem::path p = dir && *dir ? dir : std::filesystem::temp_directory_path().string();
   std::filesystem::create_directories(p);
   return (p / file).string();

@@ -9,6 +9,7 @@
 #include "frame/lights.h"
 #include "gpu_fixture.h"
 #include "reference/lighting_reference.h"
+#include "surface_from_aovs.h"
 
 using namespace gloam;
 using gloam::test::GpuTest;
@@ -143,7 +144,7 @@ TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
   st.width = w;
   st.height = h;
   st.aovs = AovSet::all();
-  st.hdr32 = true;  // compare the lighting maths, not fp16 storage
+  st.hdr32 = true;         // compare the lighting maths, not fp16 storage
   st.ssr.enabled = false;  // reflections are added after shading
   Frame f = Renderer(ctx, st).render(scene, cam);
   const PackedLights packed = packLights(scene.lights, st.lightCutoff);
@@ -157,15 +158,7 @@ TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {
     const uint32_t x = ux(rng), y = uy(rng);
     const float d = f.find(Aov::Depth)->at(x, y, 0);
     if (!(d > 0.0f)) continue;
-    reference::Surface s;
-    s.position = reference::worldPosition(cam, w, h, x, y, d);
-    for (int c = 0; c < 3; ++c) {
-      s.normal[c] = f.find(Aov::Normal)->at(x, y, c);
-      s.baseColor[c] = f.find(Aov::Albedo)->at(x, y, c);
-      s.emissive[c] = f.find(Aov::Emissive)->at(x, y, c);
-    }
-    s.roughness = f.find(Aov::Roughness)->at(x, y, 0);
-    s.metallic = f.find(Aov::Metallic)->at(x, y, 0);
+    const reference::Surface s = gloam::test::surfaceFromAovs(f, cam, x, y);
     // The AO input is the frame's own (blurred) SSAO: the reference checks the lighting.
     const double ao = f.find(Aov::Ao)->at(x, y, 0);
     const glm::dvec3 ref = reference::shade(packed, ambient, s, glm::dvec3(cam.position()), ao);

@@ -9,6 +9,7 @@
 #include "gpu_fixture.h"
 #include "reference/lighting_reference.h"
 #include "reference/reflection_reference.h"
+#include "surface_from_aovs.h"
 
 using namespace gloam;
 using gloam::test::addQuad;
@@ -398,15 +399,7 @@ TEST_F(GpuTest, SsrDiffuseOnlyReflectsTheDiffusePartOfTheHit) {
     if (!(rf.pixels[i * 4 + 3] > 0.0f)) continue;
     const uint32_t x = uint32_t(full.reflectionHits.pixels[i * 3]);
     const uint32_t y = uint32_t(full.reflectionHits.pixels[i * 3 + 1]);
-    reference::Surface surf;
-    surf.position = reference::worldPosition(c, kW, kH, x, y, full.find(Aov::Depth)->at(x, y, 0));
-    for (int ch = 0; ch < 3; ++ch) {
-      surf.normal[ch] = full.find(Aov::Normal)->at(x, y, ch);
-      surf.baseColor[ch] = full.find(Aov::Albedo)->at(x, y, ch);
-      surf.emissive[ch] = full.find(Aov::Emissive)->at(x, y, ch);
-    }
-    surf.roughness = full.find(Aov::Roughness)->at(x, y, 0);
-    surf.metallic = full.find(Aov::Metallic)->at(x, y, 0);
+    const reference::Surface surf = gloam::test::surfaceFromAovs(full, c, x, y);
     const glm::dvec3 refFull = reference::shade(packed, ambient, surf, glm::dvec3(c.position()));
     const glm::dvec3 refDiffuse =
         reference::shadeDiffuse(packed, ambient, surf, glm::dvec3(c.position()));

@@ -10,6 +10,7 @@
 #include "common.h"
 #include "options.h"
 #include "reference/ao_reference.h"
+#include "sweep.h"
 
 using namespace gloam;
 using namespace gloam::cli;
@@ -141,9 +142,25 @@ int main(int argc, char** argv) {
   bc->add_option("--repeats", bench.repeats, "timed frames per run");
   bc->add_option("--json", bench.json, "write results in the bench JSON schema");
   bc->add_flag("--hdr32", bench.hdr32, "RGBA32F HDR target");
+  SweepArgs sweep;
+  CLI::Option* so = bc->add_option(
+      "--sweep", sweep.file,
+      "run the knob sweep described in FILE.json (docs/tradeoffs.md) instead of the lists");
+  bc->add_option("--csv", sweep.csv, "with --sweep: the CSV (default: the --json path, .csv)")
+      ->needs(so);
+  bc->add_option("--images", sweep.images,
+                 "with --sweep: write the presets' AO/reflection EXRs and the references here")
+      ->needs(so);
+  for (const char* other : {"--modes", "--presets", "--ssr", "--lights", "--preset", "--width",
+                            "--height", "--repeats", "--reference", "--scene", "--demo"})
+    so->excludes(bc->get_option(other));
 
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*bc && !sweep.file.empty()) {
+      sweep.json = bench.json;
+      return runSweep(sweep);
+    }
     if (*bc) return runBench(bench);
     if (*fc) return runReference(ref);
     return runRender(render);  // no subcommand: render the demo scene with defaults

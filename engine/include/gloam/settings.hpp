@@ -52,6 +52,19 @@ inline constexpr uint32_t kMaxImageDimension = 16384;  // lavapipe's maxImageDim
 
 inline constexpr uint64_t kMaxStorageBufferBytes = 128ull << 20;  // lavapipe's limit
 
+// Where SSAO runs: every pixel, or half the pixels each way on the depth pyramid's half-size
+// closest depth, upsampled to full size by a depth-aware blur (docs/ssao.md).
+enum class SsaoResolution { Full, Half };
+std::string_view toString(SsaoResolution r);
+std::optional<SsaoResolution> parseSsaoResolution(std::string_view name);
+
+// G-buffer formats (docs/gbuffer.md): the compact 16 B/pixel layout, or a high-precision one
+// (16-bit base colour and material, 32-bit float octahedral normal; 28 B/pixel) that shows
+// what the compact layout's quantization costs.
+enum class GBufferPrecision { Compact, High };
+std::string_view toString(GBufferPrecision p);
+std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name);
+
 // Screen-space ambient occlusion (docs/ssao.md). rays/steps/noise/blur come from the preset
 // (applyPreset); radius and range are in world units.
 struct SsaoSettings {
@@ -65,6 +78,7 @@ struct SsaoSettings {
   float radius = 0.5f;      // world units
   float range = 0.5f;       // world units: nearer occluders than this in front are ignored
   float bias = 0.02f;       // x radius: depth tolerance against self-occlusion
+  SsaoResolution resolution = SsaoResolution::Full;
 };
 
 // Screen-space reflections (docs/ssr.md). Mode, iterations and steps come from the preset.
@@ -86,6 +100,7 @@ struct Settings {
   Preset preset = Preset::Balanced;
   LightingMode mode = LightingMode::Tiled;
   bool hdr32 = false;  // RGBA32F HDR target (the accuracy setting) instead of RGBA16F
+  GBufferPrecision gbuffer = GBufferPrecision::Compact;
   // Outputs to read back after the frame. Beauty is always produced.
   AovSet aovs = AovSet::of({Aov::Beauty});
 

@@ -41,6 +41,23 @@ std::optional<LightingMode> parseLightingMode(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view toString(SsaoResolution r) {
+  return r == SsaoResolution::Half ? "half" : "full";
+}
+std::optional<SsaoResolution> parseSsaoResolution(std::string_view name) {
+  if (name == "full") return SsaoResolution::Full;
+  if (name == "half") return SsaoResolution::Half;
+  return std::nullopt;
+}
+std::string_view toString(GBufferPrecision p) {
+  return p == GBufferPrecision::High ? "high" : "compact";
+}
+std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name) {
+  if (name == "compact") return GBufferPrecision::Compact;
+  if (name == "high") return GBufferPrecision::High;
+  return std::nullopt;
+}
+
 AovSet AovSet::all() {
   AovSet s;
   for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i) s.add(Aov(i));

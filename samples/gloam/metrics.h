@@ -1,0 +1,45 @@
+#pragma once
+// Errors of a frame against its references, shared by `gloam bench` and `gloam bench --sweep`
+// (DESIGN.md §3, bench JSON error fields).
+#include <memory>
+#include <vector>
+
+#include "gloam/gloam.hpp"
+#include "reference/reflection_reference.h"
+
+namespace gloam::cli {
+
+struct Summary {
+  double median = 0, min = 0, max = 0;
+};
+Summary summarize(std::vector<double> v);
+
+// rgb_rmse_vs_forward: RMSE of (image - forward) over the RMS of forward, on pixels covered
+// by opaque geometry (`depth` > 0).
+double relativeRmse(const ImageData& img, const ImageData& fwd, const ImageData& depth);
+
+// The restricted light set's reference (DESIGN.md: translucent surfaces get at most K lights):
+// the same frame with every light on every translucent draw, and the pixels translucent
+// surfaces cover (where that frame differs from one without them). `full.beauty` is empty
+// when the scene has no translucent draw.
+struct TranslucentReference {
+  ImageData full;
+  std::vector<bool> covered;
+};
+TranslucentReference translucentReference(const std::shared_ptr<Context>& ctx, const Scene& scene,
+                                          const Camera& camera, const Settings& settings);
+// Relative RMSE of `frame` against the reference over the covered pixels; -1 without one.
+double translucentRmse(const TranslucentReference& ref, const Frame& frame);
+double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
+                       const Camera& camera, const Settings& settings, const Frame& frame);
+
+// SSR against the ray-traced mirror hits: recall over reference hits that are visible on
+// screen, precision over SSR's hits (a hit is true when it lands within 2 px of the
+// reference's), colour RMSE where both hit (relative), and iterations per ray.
+struct SsrError {
+  double recall = 0, precision = 0, colorRmse = 0, meanIterations = 0;
+};
+SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
+                  const ImageData& roughness);
+
+}  // namespace gloam::cli

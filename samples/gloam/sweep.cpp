@@ -1,0 +1,486 @@
+// gloam bench --sweep: the speed/accuracy atlas (docs/tradeoffs.md). Runs every group's
+// knob product (plus its presets) on every scene, with references computed once per scene,
+// and writes the bench JSON schema plus a flat CSV with the Pareto front marked.
+#include "sweep.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "frame/lights.h"
+#include "json.h"
+#include "metrics.h"
+#include "options.h"
+#include "pareto.h"
+#include "progress.h"
+#include "reference/ao_metrics.h"
+#include "reference/ao_reference.h"
+#include "reference/reflection_reference.h"
+#include "sweep_spec.h"
+
+namespace gloam::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct Run {
+  size_t scene = 0, group = 0;
+  RunConfig config;
+  std::string preset;  // set for a group's preset runs
+  std::vector<Knob> swept;
+};
+
+struct Result {
+  Summary frame;
+  std::vector<std::pair<std::string, Summary>> passes;  // in recording order
+  std::map<std::string, double> counters;
+  std::map<std::string, double> errors;
+  double cost = 0, error = 0;
+  bool pareto = false;
+  double margin = 0;
+};
+
+// The passes whose GPU time is a group's cost, and the error it minimizes.
+const char* errorMetric(Effect e) {
+  switch (e) {
+    case Effect::Ssao:
+      return "ao_mae";
+    case Effect::Ssr:
+      return "ssr_error";
+    case Effect::Translucent:
+      return "translucent_rmse_vs_all_lights";
+    default:
+      return "rgb_rmse_vs_forward";
+  }
+}
+std::vector<std::string> costPasses(Effect e, bool pyramidForSsao) {
+  switch (e) {
+    case Effect::Ssao:
+      if (pyramidForSsao) return {"ssao", "ssao_blur", "depth_pyramid"};
+      return {"ssao", "ssao_blur"};
+    case Effect::Ssr:
+      return {"reflections", "composite"};
+    case Effect::Tiles:
+      return {"depth_pyramid", "light_culling", "shading"};
+    case Effect::Translucent:
+      return {"translucent"};
+    default:
+      return {};  // the whole frame
+  }
+}
+
+std::string runLabel(const Run& r) {
+  if (!r.preset.empty()) return "preset " + r.preset;
+  std::string s;
+  for (const Knob& k : r.swept)
+    s += (s.empty() ? "" : " ") + k.name + "=" +
+         (k.value.is_string() ? k.value.get<std::string>() : k.value.dump());
+  return s.empty() ? "base" : s;
+}
+
+std::string identity(const RunConfig& c) {
+  std::string s;
+  for (const auto& [k, v] : knobValues(c)) s += k + "=" + v + ";";
+  return s;
+}
+
+std::string csvField(std::string s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Per scene: the loaded scene (per light count for the demo) and its references, computed
+// once and shared by every run that needs them.
+struct SceneState {
+  SweepScene desc;
+  std::map<uint32_t, Scene> byLights;
+  Frame geometry;                          // deferred, no effects: depth, normal, roughness AOVs
+  std::map<float, ImageData> aoReference;  // by radius
+  std::map<uint32_t, reference::ReflectionReference> mirrors;  // by light count
+  std::map<std::string, Frame> forward32;                      // by lights + K
+  std::map<std::string, TranslucentReference> translucent;     // by run identity at K = all
+};
+
+}  // namespace
+
+int runSweep(const SweepArgs& a) {
+  const SweepSpec spec = parseSweep(a.file);
+  std::string csvPath = a.csv;
+  if (csvPath.empty() && !a.json.empty())
+    csvPath = std::filesystem::path(a.json).replace_extension(".csv").string();
+  if (!a.json.empty()) checkWritable(a.json, "--json");
+  if (!csvPath.empty()) checkWritable(csvPath, "--csv");
+  if (!a.images.empty() && !std::filesystem::is_directory(a.images))
+    throw Error("--images '" + a.images + "': not a directory");
+
+  // Scenes first: which groups apply to a scene depends on what it contains.
+  std::vector<SceneState> scenes(spec.scenes.size());
+  for (size_t i = 0; i < spec.scenes.size(); ++i) {
+    scenes[i].desc = spec.scenes[i];
+    scenes[i].byLights.emplace(spec.scenes[i].args.lights, loadScene(spec.scenes[i].args));
+  }
+
+  // Every run, validated before anything renders.
+  std::vector<Run> runs;
+  std::vector<std::string> skipped;
+  for (size_t si = 0; si < scenes.size(); ++si) {
+    const SweepScene& sd = scenes[si].desc;
+    const Scene& scene0 = scenes[si].byLights.begin()->second;
+    const SceneFeatures features = scene0.features();
+    const bool demo = sd.args.scene.empty();
+    for (size_t gi = 0; gi < spec.groups.size(); ++gi) {
+      const SweepGroup& g = spec.groups[gi];
+      if (!g.scenes.empty() &&
+          std::find(g.scenes.begin(), g.scenes.end(), sd.label) == g.scenes.end())
+        continue;
+      bool sweepsLights = g.effect == Effect::Lights;
+      for (const auto& [name, values] : g.knobs) sweepsLights |= name == "lights";
+      const char* why = nullptr;
+      if (sweepsLights && !demo) why = "a glTF scene brings its own lights";
+      if (g.effect == Effect::Translucent && features.blendDraws == 0) why = "no BLEND material";
+      if (g.effect == Effect::Ssr && !(features.minRoughness < SsrSettings{}.roughnessCutoff))
+        why = "no surface smooth enough to reflect";
+      if (why) {
+        skipped.push_back("group '" + g.name + "' skips scene '" + sd.label + "': " + why);
+        continue;
+      }
+      auto make = [&](Preset p, const std::vector<Knob>& swept) {
+        Run r;
+        r.scene = si;
+        r.group = gi;
+        r.config.settings.width = spec.width;
+        r.config.settings.height = spec.height;
+        r.config.lights = demo ? sd.args.lights : uint32_t(scene0.lights.size());
+        applyPreset(r.config.settings, p);
+        if (sd.aoRadius > 0)
+          r.config.settings.ssao.radius = r.config.settings.ssao.range = sd.aoRadius;
+        for (const Knob& k : g.fixed) applyKnob(r.config, k.name, k.value);
+        for (const Knob& k : swept) applyKnob(r.config, k.name, k.value);
+        r.swept = swept;
+        try {
+          planFrame(features, r.config.settings);
+        } catch (const Error& e) {
+          throw Error("sweep '" + a.file + "': group '" + g.name + "', " + runLabel(r) + ": " +
+                      e.what());
+        }
+        return r;
+      };
+      std::set<std::string> seen;
+      for (Preset p : g.presets) {
+        Run r = make(p, {});
+        r.preset = std::string(toString(p));
+        seen.insert(identity(r.config));
+        runs.push_back(r);
+      }
+      // The cartesian product of this group's knobs, on top of its base preset.
+      std::vector<size_t> idx(g.knobs.size(), 0);
+      while (!g.knobs.empty()) {
+        std::vector<Knob> swept;
+        for (size_t k = 0; k < g.knobs.size(); ++k)
+          swept.push_back({g.knobs[k].first, g.knobs[k].second[idx[k]]});
+        Run r = make(g.base, swept);
+        if (seen.insert(identity(r.config)).second) runs.push_back(r);
+        size_t k = 0;
+        while (k < idx.size() && ++idx[k] == g.knobs[k].second.size()) idx[k++] = 0;
+        if (k == idx.size()) break;
+      }
+    }
+  }
+  for (const std::string& s : skipped) std::fprintf(stderr, "gloam: note: %s\n", s.c_str());
+  if (runs.empty()) throw Error("sweep '" + a.file + "': no run applies to any scene");
+
+  auto ctx = makeContext();
+  std::vector<Result> results(runs.size());
+  Progress progress(runs.size());
+  std::unique_ptr<Renderer> renderer;
+  const Scene* rendererScene = nullptr;
+  std::set<std::string> imagesWritten;
+
+  for (size_t ri = 0; ri < runs.size(); ++ri) {
+    const Run& run = runs[ri];
+    const SweepGroup& g = spec.groups[run.group];
+    SceneState& st = scenes[run.scene];
+    const bool demo = st.desc.args.scene.empty();
+    const uint32_t lightKey = demo ? run.config.lights : st.desc.args.lights;
+    if (!st.byLights.count(lightKey)) {
+      SceneArgs sa = st.desc.args;
+      sa.lights = lightKey;
+      st.byLights.emplace(lightKey, loadScene(sa));
+    }
+    const Scene& scene = st.byLights.at(lightKey);
+    const Camera camera = pickCamera(scene, st.desc.args.camera);
+    Settings s = run.config.settings;
+
+    // References (once per scene, radius, light count).
+    if (st.geometry.beauty.pixels.empty()) {
+      Settings ds = s;
+      ds.mode = LightingMode::Deferred;
+      ds.ssao.enabled = ds.ssr.enabled = false;
+      ds.aovs = AovSet::of({Aov::Depth, Aov::Normal, Aov::Roughness});
+      Scene unlit = scene;  // depth and normals do not depend on the lights
+      unlit.lights.clear();
+      st.geometry = Renderer(ctx, ds).render(unlit, camera);
+    }
+    const ImageData& depth = *st.geometry.find(Aov::Depth);
+    const bool gbufferRun = s.mode != LightingMode::Forward;
+    const float radius = s.ssao.radius;
+    if (gbufferRun && !st.aoReference.count(radius)) {
+      st.aoReference[radius] = reference::AoReference(scene).aoImage(
+          camera, depth, *st.geometry.find(Aov::Normal), radius, spec.referenceRays);
+      if (!a.images.empty() && st.aoReference.size() == 1) {
+        ImageData ao = st.aoReference[radius];
+        ao.layer = "ao";
+        writeExr(a.images + "/" + st.desc.label + "_ao_reference.exr", {&ao});
+      }
+    }
+    const std::string fwdKey = std::to_string(lightKey) + "/" + std::to_string(s.translucentLights);
+    if (!st.forward32.count(fwdKey)) {
+      Settings fs = s;
+      fs.mode = LightingMode::Forward;
+      fs.hdr32 = true;
+      fs.aovs = AovSet::of({});
+      st.forward32[fwdKey] = Renderer(ctx, fs).render(scene, camera);
+    }
+    const bool ssrRun = g.effect == Effect::Ssr && gbufferRun;
+    if (ssrRun && !st.mirrors.count(lightKey)) {
+      st.mirrors[lightKey] = reference::ReflectionTracer(scene).trace(
+          camera, depth, *st.geometry.find(Aov::Normal), *st.geometry.find(Aov::Roughness),
+          s.ssr.roughnessCutoff, packLights(scene.lights, s.lightCutoff), {});
+      if (!a.images.empty()) {
+        ImageData c = st.mirrors[lightKey].color;
+        c.layer = "reflection";
+        writeExr(a.images + "/" + st.desc.label + "_ssr_reference.exr", {&c});
+      }
+    }
+    const TranslucentReference* tref = nullptr;
+    if (g.effect == Effect::Translucent) {
+      RunConfig all = run.config;
+      all.settings.translucentLights = 1024;
+      const std::string key = identity(all);
+      if (!st.translucent.count(key))
+        st.translucent[key] = translucentReference(ctx, scene, camera, s);
+      tref = &st.translucent[key];
+    }
+
+    // The run: one warm-up frame, then `repeats` timed frames (GPU timestamps).
+    s.ssr.readHits = ssrRun && s.ssr.enabled;
+    if (gbufferRun && s.ssao.enabled) s.aovs.add(Aov::Ao);
+    if (s.ssr.readHits) s.aovs.add(Aov::Reflection);
+    s.aovs.bits |= AovSet::kAllAvailable;
+    if (!renderer || rendererScene != &scene) {
+      renderer = std::make_unique<Renderer>(ctx, s);
+      rendererScene = &scene;
+    } else {
+      renderer->setSettings(s);
+    }
+    renderer->render(scene, camera);
+    std::vector<double> frameMs;
+    std::map<std::string, std::vector<double>> passMs;
+    Frame last;
+    for (uint32_t r = 0; r < spec.repeats; ++r) {
+      last = renderer->render(scene, camera);
+      frameMs.push_back(last.stats.frameMs);
+      for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
+    }
+    reportOverflow(last);
+
+    Result& res = results[ri];
+    res.frame = summarize(frameMs);
+    for (const PassTiming& t : last.stats.passes)
+      res.passes.push_back({t.name, summarize(passMs[t.name])});
+    res.counters["bytes_allocated"] = double(last.stats.bytesAllocated);
+    for (const char* key : {"lights_per_tile_mean", "lights_per_tile_max", "tile_overflows"}) {
+      auto it = last.stats.counters.find(key);
+      res.counters[key] = it != last.stats.counters.end() ? it->second : 0.0;
+    }
+    res.errors["rgb_rmse_vs_forward"] =
+        relativeRmse(last.beauty, st.forward32[fwdKey].beauty, depth);
+    if (gbufferRun) {
+      // SSAO off is a point too: AO = 1 everywhere, against the same reference.
+      ImageData ones = st.aoReference[radius];
+      std::fill(ones.pixels.begin(), ones.pixels.end(), 1.0f);
+      const ImageData& ao = s.ssao.enabled && last.find(Aov::Ao) ? *last.find(Aov::Ao) : ones;
+      const reference::AoError e = reference::aoError(ao, st.aoReference[radius], depth);
+      res.errors["ao_mae"] = e.mae;
+      res.errors["ao_rmse"] = e.rmse;
+      res.errors["ao_mae_halo"] = e.haloMae;
+      res.errors["ao_mae_border"] = e.borderMae;
+    }
+    if (ssrRun) {
+      SsrError e;  // SSR off: nothing found
+      if (s.ssr.enabled && !last.reflectionHits.pixels.empty())
+        e = ssrError(last, st.mirrors[lightKey], *st.geometry.find(Aov::Roughness));
+      else
+        e.precision = 1.0;
+      res.errors["ssr_recall"] = e.recall;
+      res.errors["ssr_precision"] = e.precision;
+      res.errors["ssr_color_rmse"] = e.colorRmse;
+      res.errors["ssr_mean_iterations"] = e.meanIterations;
+      const double f1 =
+          e.recall + e.precision > 0 ? 2 * e.recall * e.precision / (e.recall + e.precision) : 0.0;
+      res.errors["ssr_error"] = 1.0 - f1;
+    }
+    if (tref) res.errors["translucent_rmse_vs_all_lights"] = translucentRmse(*tref, last);
+
+    // Cost: the group's passes (the pyramid counts for SSAO only where SSAO alone needs it).
+    Settings full = s;
+    full.ssao.resolution = SsaoResolution::Full;
+    const bool pyramidForSsao = s.ssao.resolution == SsaoResolution::Half &&
+                                !planFrame(scene.features(), full).has(PassId::DepthPyramid);
+    const std::vector<std::string> cost = costPasses(g.effect, pyramidForSsao);
+    if (cost.empty()) res.cost = res.frame.median;
+    for (const auto& [name, sum] : res.passes)
+      if (std::find(cost.begin(), cost.end(), name) != cost.end()) res.cost += sum.median;
+    auto it = res.errors.find(errorMetric(g.effect));
+    res.error = it != res.errors.end() ? it->second : std::nan("");
+
+    if (!a.images.empty() && !run.preset.empty()) {
+      const std::string path =
+          a.images + "/" + st.desc.label + "_" + g.name + "_" + run.preset + ".exr";
+      if (imagesWritten.insert(path).second) {
+        std::vector<const ImageData*> layers{&last.beauty};
+        for (Aov aov : {Aov::Ao, Aov::Reflection})
+          if (last.find(aov)) layers.push_back(last.find(aov));
+        writeExr(path, layers);
+      }
+    }
+    progress.step(st.desc.label + " " + g.name + ": " + runLabel(run));
+  }
+  progress.finish();
+  const double seconds = progress.seconds();
+
+  // The Pareto front per scene and group.
+  std::map<std::pair<size_t, size_t>, std::vector<size_t>> cells;
+  for (size_t i = 0; i < runs.size(); ++i) cells[{runs[i].scene, runs[i].group}].push_back(i);
+  for (const auto& [cell, members] : cells) {
+    std::vector<ParetoPoint> pts;
+    for (size_t i : members) pts.push_back({results[i].cost, results[i].error});
+    const std::vector<bool> front = paretoFront(pts);
+    const std::vector<double> margin = frontMargins(pts);
+    for (size_t k = 0; k < members.size(); ++k) {
+      results[members[k]].pareto = front[k];
+      results[members[k]].margin = margin[k];
+    }
+  }
+
+  // JSON (the bench schema, plus group, knobs, cost and front) and the flat CSV.
+  JsonWriter j;
+  j.beginObject();
+  j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
+  j.value("sweep", spec.name).value("seconds", seconds);
+  j.beginArray("runs");
+  std::vector<std::string> passKeys = {"gbuffer",     "depth_pyramid", "light_culling", "ssao",
+                                       "ssao_blur",   "shading",       "reflections",   "composite",
+                                       "translucent", "tonemap",       "forward"};
+  std::vector<std::string> errorKeys = {"ao_mae",
+                                        "ao_rmse",
+                                        "ao_mae_halo",
+                                        "ao_mae_border",
+                                        "ssr_recall",
+                                        "ssr_precision",
+                                        "ssr_color_rmse",
+                                        "ssr_mean_iterations",
+                                        "ssr_error",
+                                        "rgb_rmse_vs_forward",
+                                        "translucent_rmse_vs_all_lights"};
+  std::string csv = "scene,group,effect,preset,width,height,repeats";
+  for (const std::string& k : knobNames()) csv += "," + k;
+  csv += ",frame_ms";
+  for (const std::string& p : passKeys) csv += "," + p + "_ms";
+  csv += ",cost_ms,error_metric,error";
+  for (const std::string& e : errorKeys) csv += "," + e;
+  csv += ",bytes_allocated,pareto,front_margin\n";
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = runs[i];
+    const Result& res = results[i];
+    const SweepGroup& g = spec.groups[run.group];
+    const Settings& s = run.config.settings;
+    const std::string label = scenes[run.scene].desc.label;
+    j.beginObject();
+    j.value("scene", label).value("width", spec.width).value("height", spec.height);
+    j.value("mode", toString(s.mode)).value("preset", run.preset.empty() ? "" : run.preset);
+    j.value("group", g.name).value("effect", toString(g.effect));
+    j.value("ssr_mode", s.ssr.hiz ? "hiz" : "linear");
+    j.value("ssao", s.ssao.enabled
+                        ? std::to_string(s.ssao.rays) + "x" + std::to_string(s.ssao.steps)
+                        : std::string("off"));
+    j.value("lights", run.config.lights).value("repeats", spec.repeats);
+    j.beginObject("knobs");
+    for (const auto& [k, v] : knobValues(run.config)) j.value(k, v);
+    j.endObject();
+    j.beginObject("frame_ms").value("median", res.frame.median).value("min", res.frame.min);
+    j.value("max", res.frame.max).endObject();
+    j.beginObject("passes");
+    for (const auto& [name, sum] : res.passes) {
+      j.beginObject(name).value("median_ms", sum.median).value("min_ms", sum.min);
+      j.value("max_ms", sum.max).endObject();
+    }
+    j.endObject();
+    j.beginObject("counters");
+    for (const auto& [k, v] : res.counters) j.value(k, v);
+    j.endObject();
+    j.beginObject("error");
+    for (const auto& [k, v] : res.errors) j.value(k, v);
+    j.endObject();
+    j.value("cost_ms", res.cost).value("error_metric", errorMetric(g.effect));
+    j.value("error_value", res.error).value("pareto", res.pareto);
+    j.value("front_margin", res.margin);
+    j.endObject();
+
+    csv += csvField(label) + "," + csvField(g.name) + "," + std::string(toString(g.effect)) + "," +
+           run.preset + "," + std::to_string(spec.width) + "," + std::to_string(spec.height) + "," +
+           std::to_string(spec.repeats);
+    for (const auto& [k, v] : knobValues(run.config)) csv += "," + v;
+    csv += "," + num(res.frame.median);
+    for (const std::string& p : passKeys) {
+      std::string v;
+      for (const auto& [name, sum] : res.passes)
+        if (name == p) v = num(sum.median);
+      csv += "," + v;
+    }
+    csv += "," + num(res.cost) + "," + errorMetric(g.effect) + "," + num(res.error);
+    for (const std::string& e : errorKeys) {
+      auto it = res.errors.find(e);
+      csv += "," + (it != res.errors.end() ? num(it->second) : std::string());
+    }
+    csv += "," + num(res.counters.at("bytes_allocated")) + "," + (res.pareto ? "1" : "0") + "," +
+           num(res.margin) + "\n";
+  }
+  j.endArray();
+  j.endObject();
+  if (!a.json.empty()) writeText(a.json, j.str());
+  if (!csvPath.empty()) {
+    std::ofstream f(csvPath);
+    f << csv;
+    if (!f) throw Error("cannot write '" + csvPath + "'");
+  }
+
+  // The summary: per scene and group, the presets and the front.
+  std::printf("%-12s %-12s %-28s %10s %12s %6s %7s\n", "scene", "group", "run", "cost_ms", "error",
+              "front", "margin");
+  for (const auto& [cell, members] : cells)
+    for (size_t i : members)
+      if (results[i].pareto || !runs[i].preset.empty())
+        std::printf("%-12s %-12s %-28.28s %10.2f %12.4g %6s %7.3f\n",
+                    scenes[cell.first].desc.label.c_str(), spec.groups[cell.second].name.c_str(),
+                    runLabel(runs[i]).c_str(), results[i].cost, results[i].error,
+                    results[i].pareto ? "yes" : "", results[i].margin);
+  std::printf("(%zu runs in %.0f s, %ux%u, GPU ms from timestamps, medians of %u repeats; %s)\n",
+              runs.size(), seconds, spec.width, spec.height, spec.repeats,
+              ctx->deviceName().c_str());
+  return validationExitCode(*ctx);
+}
+
+}  // namespace gloam::cli

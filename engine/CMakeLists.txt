@@ -11,6 +11,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
+    ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_HALF
+    ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp

@@ -15,6 +15,8 @@ layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec2 inUv;
 layout(location = 3) in vec4 inTangent;
 
+// Formats of the compact layout; the high-precision one (Settings::gbuffer) holds the same
+// values in RGBA16_UNORM / RG32F / RGBA16_UNORM (docs/gbuffer.md), with this same shader.
 layout(location = 0) out vec4 outGBuffer0;  // RGBA8_UNORM: sRGB-encoded base colour, a: material AO
 layout(location = 1) out vec2 outGBuffer1;  // RG16_SNORM: octahedral world normal
 layout(location = 2) out vec4 outGBuffer2;  // RGBA8_UNORM: roughness, metallic, flags, unused

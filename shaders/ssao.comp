@@ -9,6 +9,16 @@
 // pixel (more than `range` world units) is not an occluder, so a floating foreground object
 // does not darken the background. Border check: a ray that leaves the screen is ignored
 // (counted as open), so AO fades out at the edges instead of darkening them.
+// SSAO_HALF (Settings::ssao.resolution = half): one texel per 2x2 pixels. The texel stands for
+// the nearest of its four pixels (the depth pyramid's closest depth, with that pixel's own
+// position and normal), and occluders are looked up in the pyramid's half-size mip, rebuilt at
+// the 2x2 block's centre. There the depth is the mean of the block's closest and farthest
+// depth: for a plane (depth affine in screen space) that is exactly its depth at the centre,
+// where the closest alone would stand up to a pixel's slope in front of it and make planes
+// occlude themselves. Where the block spans more than 5 % in depth (a silhouette, or a plane
+// seen at a grazing angle: two values cannot tell them apart) the farthest is used, which
+// never stands in front of a plane: such a block never invents an occluder, at the price of
+// missing one within a pixel of its own silhouette. SsaoBlurPass upsamples.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -26,23 +36,43 @@ layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D noiseTile;
 layout(set = 0, binding = 4, r16f) uniform writeonly image2D aoRaw;
-layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };
+#ifdef SSAO_HALF
+layout(set = 0, binding = 5) uniform texture2D pyramidClosest;   // mip 0: half size
+layout(set = 0, binding = 6) uniform texture2D pyramidFarthest;  // 2.0: nothing drawn
+#endif
+layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: AO size, full size
 
 const float kGoldenAngle = 2.39996323;
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+#ifdef SSAO_HALF
+  ivec2 full = ivec2(pc.extent.zw);
+  ivec2 src = 2 * p;
+  float d = -1.0;  // stays < 0 (sky) when all four are sky or NaN
+  for (int k = 0; k < 4; ++k) {
+    ivec2 q = min(2 * p + ivec2(k & 1, k >> 1), full - 1);
+    float dq = texelFetch(depthImage, q, 0).r;
+    if (dq > d) {
+      d = dq;
+      src = q;
+    }
+  }
+#else
+  ivec2 full = ivec2(pc.extent.xy);
+  ivec2 src = p;
   float d = texelFetch(depthImage, p, 0).r;
+#endif
   if (!(d > 0.0) || !(pc.params.x > 0.0)) {
     imageStore(aoRaw, p, vec4(1.0));  // sky, or a zero radius: nothing occludes
     return;
   }
   float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
-  vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+  vec2 ndc = (vec2(src) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 P = w.xyz / w.w;
-  vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  vec3 N = octDecode(texelFetch(gbuffer1, src, 0).rg);
   float tPixel = linearizeReversedZ(d, zNear, zFar);
 
   // Orthonormal basis around N (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
@@ -72,13 +102,26 @@ void main() {
       if (!(clip.w > zNear)) break;  // behind the camera: off screen
       vec2 q = clip.xy / clip.w;
       if (any(greaterThan(abs(q), vec2(1.0)))) break;  // border check: ignore the ray
-      ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(pc.extent.xy)), ivec2(pc.extent.xy) - 1);
+      ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(full)), full - 1);
+#ifdef SSAO_HALF
+      pix >>= 1;
+      float ds = texelFetch(pyramidClosest, pix, 0).r;
+      float df = texelFetch(pyramidFarthest, pix, 0).r;
+      if (ds > 0.0 && df <= 1.0) {
+        float tNear = linearizeReversedZ(ds, zNear, zFar);
+        float tFar = linearizeReversedZ(df, zNear, zFar);
+        ds = tFar - tNear < 0.05 * tNear ? 0.5 * (ds + df) : df;
+      }
+      vec2 centre = min(vec2(pix * 2) + 1.0, vec2(full) - 0.5);  // the 2x2 block's centre
+#else
       float ds = texelFetch(depthImage, pix, 0).r;
+      vec2 centre = vec2(pix) + 0.5;
+#endif
       if (!(ds > 0.0)) continue;  // sky at that pixel: open
       float tScene = linearizeReversedZ(ds, zNear, zFar);
       float tSample = clip.w;  // view distance of the sample (clip.w = -z_view)
       // The surface seen at that pixel, rebuilt at the pixel's centre.
-      vec2 qc = (vec2(pix) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+      vec2 qc = centre * camera.viewport.zw * 2.0 - 1.0;
       vec4 ws = camera.invViewProj * vec4(qc, ds, 1.0);
       float height = dot(ws.xyz / ws.w - P, N);
       if (tScene < tSample && height > bias) {

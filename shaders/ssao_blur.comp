@@ -4,6 +4,11 @@
 // bleed across silhouettes or between surfaces. Each 8x8 workgroup first decodes the
 // 11x11 texels its taps touch (depth, normal, raw AO) into shared memory once, instead of
 // 16 times per pixel: decoding dominated the blur's cost.
+// SSAO_HALF: the raw AO is half size (ssao.comp's SSAO_HALF); the same 4x4 box over one noise
+// period of half-size texels around the pixel's own texel, weighted against the full-size
+// pixel's own depth and normal, upsamples it without crossing silhouettes (a depth-aware
+// upsample). A texel's depth and normal are those of the nearest of its 2x2 pixels, as
+// SsaoPass chose them.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -18,23 +23,46 @@ layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D aoRaw;
 layout(set = 0, binding = 4, r16f) uniform writeonly image2D aoOut;
-layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };
-
+#ifdef SSAO_HALF
+const int kApron = 7;  // 4 half-size texels per 8 pixels + 3
+#else
 const int kApron = 11;  // 8 + 3: taps reach 2 texels left/up and 1 right/down
+#endif
+layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: output, raw AO size
 shared float sDepth[kApron * kApron];  // linear depth, 0 for sky
 shared vec3 sNormal[kApron * kApron];
 shared float sAo[kApron * kApron];
 
 void main() {
+  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
+#ifdef SSAO_HALF
+  ivec2 origin = ivec2(gl_WorkGroupID.xy) * 4 - 2;
+  ivec2 hi = ivec2(pc.extent.zw) - 1;
+  ivec2 full = ivec2(pc.extent.xy);
+#else
   ivec2 origin = ivec2(gl_WorkGroupID.xy) * 8 - 2;
   ivec2 hi = ivec2(pc.extent.xy) - 1;
-  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
+#endif
   for (uint i = gl_LocalInvocationIndex; i < uint(kApron * kApron); i += 64u) {
     ivec2 q = clamp(origin + ivec2(int(i) % kApron, int(i) / kApron), ivec2(0), hi);
+#ifdef SSAO_HALF
+    ivec2 src = 2 * q;
+    float d = -1.0;
+    for (int k = 0; k < 4; ++k) {
+      ivec2 s = min(2 * q + ivec2(k & 1, k >> 1), full - 1);
+      float ds = texelFetch(depthImage, s, 0).r;
+      if (ds > d) {
+        d = ds;
+        src = s;
+      }
+    }
+#else
+    ivec2 src = q;
     float d = texelFetch(depthImage, q, 0).r;
+#endif
     bool covered = d > 0.0;  // false for sky and NaN
     sDepth[i] = covered ? linearizeReversedZ(d, zNear, zFar) : 0.0;
-    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, q, 0).rg) : vec3(0.0);
+    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, src, 0).rg) : vec3(0.0);
     float ao = texelFetch(aoRaw, q, 0).r;
     sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
   }
@@ -42,6 +70,17 @@ void main() {
 
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+#ifdef SSAO_HALF
+  ivec2 local = (p >> 1) - origin;
+  int c = local.y * kApron + local.x;
+  float dc = texelFetch(depthImage, p, 0).r;
+  if (!(dc > 0.0)) {
+    imageStore(aoOut, p, vec4(1.0));
+    return;
+  }
+  float tc = linearizeReversedZ(dc, zNear, zFar);
+  vec3 nc = kNormalWeights ? octDecode(texelFetch(gbuffer1, p, 0).rg) : vec3(0.0);
+#else
   ivec2 local = ivec2(gl_LocalInvocationID.xy) + 2;
   int c = local.y * kApron + local.x;
   float tc = sDepth[c];
@@ -50,6 +89,7 @@ void main() {
     return;
   }
   vec3 nc = sNormal[c];
+#endif
   float sum = 0.0, weight = 0.0;
   for (int dy = -2; dy <= 1; ++dy) {
     for (int dx = -2; dx <= 1; ++dx) {

@@ -24,9 +24,10 @@ add_executable(gloam_unit_tests
   unit/brdf_test.cpp
   unit/ao_reference_test.cpp
   unit/reflection_reference_test.cpp
-  unit/gltf_test.cpp)
+  unit/gltf_test.cpp
+  unit/sweep_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
-  ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
+  ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/samples/gloam)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
@@ -47,7 +48,8 @@ add_executable(gloam_gpu_tests
   gpu/ssao_nan_test.cpp
   gpu/translucent_test.cpp
   gpu/shared_scenes_test.cpp
-  gpu/ssr_test.cpp)
+  gpu/ssr_test.cpp
+  gpu/precision_knobs_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -19,6 +19,12 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssao.enabled = !l.noSsao;
   s.ssr.enabled = !l.noSsr;
   if (l.aoRadius >= 0.0f) s.ssao.radius = s.ssao.range = l.aoRadius;
+  auto res = parseSsaoResolution(l.ssaoResolution);
+  if (!res) throw Error("unknown --ssao-resolution '" + l.ssaoResolution + "' (full, half)");
+  s.ssao.resolution = *res;
+  auto gb = parseGBufferPrecision(l.gbuffer);
+  if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
+  s.gbuffer = *gb;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -39,6 +45,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_flag("--no-ssao", l.noSsao, "switch SSAO off (the AO input is 1)");
   cmd->add_flag("--no-ssr", l.noSsr, "switch screen-space reflections off");
   cmd->add_option("--ao-radius", l.aoRadius, "SSAO radius and range check in world units");
+  cmd->add_option("--ssao-resolution", l.ssaoResolution,
+                  "full, or half (SSAO on the half-size depth, depth-aware upsample)");
+  cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
 }
 
 // Overflowing tile lists drop lights: never silently.

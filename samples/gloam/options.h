@@ -15,6 +15,8 @@ struct LightingArgs {
   bool noSsao = false;
   bool noSsr = false;
   float aoRadius = -1.0f;  // < 0: the default
+  std::string ssaoResolution = "full";
+  std::string gbuffer = "compact";
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,

@@ -204,23 +204,19 @@ int runSweep(const SweepArgs& a) {
   auto ctx = makeContext();
   std::vector<Result> results(runs.size());
   Progress progress(runs.size());
-  std::unique_ptr<Renderer> renderer;
-  const Scene* rendererScene = nullptr;
   std::set<std::string> imagesWritten;
 
-  for (size_t ri = 0; ri < runs.size(); ++ri) {
+  // References for run `ri`, computed once per scene, radius and light count; and the
+  // run's settings completed with what its errors need read back.
+  std::vector<Settings> runSettings(runs.size());
+  std::vector<std::string> fwdKeys(runs.size());
+  std::vector<const TranslucentReference*> trefs(runs.size(), nullptr);
+  auto prepareReferencesImpl = [&](size_t ri, const Scene& scene, const Camera& camera) {
     const Run& run = runs[ri];
     const SweepGroup& g = spec.groups[run.group];
     SceneState& st = scenes[run.scene];
     const bool demo = st.desc.args.scene.empty();
     const uint32_t lightKey = demo ? run.config.lights : st.desc.args.lights;
-    if (!st.byLights.count(lightKey)) {
-      SceneArgs sa = st.desc.args;
-      sa.lights = lightKey;
-      st.byLights.emplace(lightKey, loadScene(sa));
-    }
-    const Scene& scene = st.byLights.at(lightKey);
-    const Camera camera = pickCamera(scene, st.desc.args.camera);
     Settings s = run.config.settings;
 
     // References (once per scene, radius, light count).
@@ -250,6 +246,7 @@ int runSweep(const SweepArgs& a) {
       Settings fs = s;
       fs.mode = LightingMode::Forward;
       fs.hdr32 = true;
+      fs.gbuffer = GBufferPrecision::High;  // forward shades unquantized material inputs
       fs.aovs = AovSet::of({});
       st.forward32[fwdKey] = Renderer(ctx, fs).render(scene, camera);
     }
@@ -264,7 +261,7 @@ int runSweep(const SweepArgs& a) {
         writeExr(a.images + "/" + st.desc.label + "_ssr_reference.exr", {&c});
       }
     }
-    const TranslucentReference* tref = nullptr;
+    const TranslucentReference*& tref = trefs[ri];
     if (g.effect == Effect::Translucent) {
       RunConfig all = run.config;
       all.settings.translucentLights = 1024;
@@ -279,23 +276,25 @@ int runSweep(const SweepArgs& a) {
     if (gbufferRun && s.ssao.enabled) s.aovs.add(Aov::Ao);
     if (s.ssr.readHits) s.aovs.add(Aov::Reflection);
     s.aovs.bits |= AovSet::kAllAvailable;
-    if (!renderer || rendererScene != &scene) {
-      renderer = std::make_unique<Renderer>(ctx, s);
-      rendererScene = &scene;
-    } else {
-      renderer->setSettings(s);
-    }
-    renderer->render(scene, camera);
-    std::vector<double> frameMs;
-    std::map<std::string, std::vector<double>> passMs;
-    Frame last;
-    for (uint32_t r = 0; r < spec.repeats; ++r) {
-      last = renderer->render(scene, camera);
-      frameMs.push_back(last.stats.frameMs);
-      for (const PassTiming& t : last.stats.passes) passMs[t.name].push_back(t.ms);
-    }
+    runSettings[ri] = s;
+    fwdKeys[ri] = fwdKey;
+  };
+  auto finishRun = [&](size_t ri, const Frame& last, const std::vector<double>& frameMs,
+                       std::map<std::string, std::vector<double>>& passMs) {
+    const Run& run = runs[ri];
+    const SweepGroup& g = spec.groups[run.group];
+    SceneState& st = scenes[run.scene];
+    const bool demo = st.desc.args.scene.empty();
+    const uint32_t lightKey = demo ? run.config.lights : st.desc.args.lights;
+    const Scene& scene = st.byLights.at(lightKey);
+    const Settings& s = runSettings[ri];
+    const std::string& fwdKey = fwdKeys[ri];
+    const TranslucentReference* tref = trefs[ri];
+    const ImageData& depth = *st.geometry.find(Aov::Depth);
+    const bool gbufferRun = s.mode != LightingMode::Forward;
+    const bool ssrRun = g.effect == Effect::Ssr && gbufferRun;
+    const float radius = s.ssao.radius;
     reportOverflow(last);
-
     Result& res = results[ri];
     res.frame = summarize(frameMs);
     for (const PassTiming& t : last.stats.passes)
@@ -356,7 +355,72 @@ int runSweep(const SweepArgs& a) {
         writeExr(path, layers);
       }
     }
-    progress.step(st.desc.label + " " + g.name + ": " + runLabel(run));
+  };
+
+  // A run alive while its cell (scene x group) is timed.
+  struct Live {
+    std::unique_ptr<Renderer> renderer;
+    const Scene* scene = nullptr;
+    Camera camera;
+    Settings settings;
+    std::vector<double> frameMs;
+    std::map<std::string, std::vector<double>> passMs;
+    Frame last;
+  };
+  // Cell by cell: every run of a cell gets its own renderer and warm-up frame, then the cell's
+  // runs take turns, one timed frame each per round. A burst of load on this shared machine
+  // then spreads over all of a cell's runs instead of inflating one run's median.
+  for (size_t cellBegin = 0; cellBegin < runs.size();) {
+    size_t cellEnd = cellBegin;
+    while (cellEnd < runs.size() && runs[cellEnd].scene == runs[cellBegin].scene &&
+           runs[cellEnd].group == runs[cellBegin].group)
+      ++cellEnd;
+    std::vector<Live> live(cellEnd - cellBegin);
+    const double perRun = 1.0 / double(spec.repeats + 2);
+    double done = double(cellBegin);
+    for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
+      const Run& run = runs[ri];
+      SceneState& st = scenes[run.scene];
+      const bool demo = st.desc.args.scene.empty();
+      const uint32_t lightKey = demo ? run.config.lights : st.desc.args.lights;
+      if (!st.byLights.count(lightKey)) {
+        SceneArgs sa = st.desc.args;
+        sa.lights = lightKey;
+        st.byLights.emplace(lightKey, loadScene(sa));
+      }
+      Live& l = live[ri - cellBegin];
+      l.scene = &st.byLights.at(lightKey);
+      l.camera = pickCamera(*l.scene, st.desc.args.camera);
+      l.settings = run.config.settings;
+      prepareReferencesImpl(ri, *l.scene, l.camera);
+      l.settings = runSettings[ri];
+      // One warm-up frame: upload, pipeline creation, first touch.
+      l.renderer = std::make_unique<Renderer>(ctx, l.settings);
+      l.renderer->render(*l.scene, l.camera);
+      done += perRun;
+      progress.update(done, scenes[run.scene].desc.label + " " + spec.groups[run.group].name +
+                                ": warm-up " + runLabel(run));
+    }
+    for (uint32_t r = 0; r < spec.repeats; ++r)
+      for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
+        Live& l = live[ri - cellBegin];
+        l.last = l.renderer->render(*l.scene, l.camera);
+        l.frameMs.push_back(l.last.stats.frameMs);
+        for (const PassTiming& t : l.last.stats.passes) l.passMs[t.name].push_back(t.ms);
+        done += perRun;
+        progress.update(done, scenes[runs[ri].scene].desc.label + " " +
+                                  spec.groups[runs[ri].group].name + ": round " +
+                                  std::to_string(r + 1) + "/" + std::to_string(spec.repeats));
+      }
+    for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
+      Live& l = live[ri - cellBegin];
+      finishRun(ri, l.last, l.frameMs, l.passMs);
+      l = Live{};
+      done += perRun;
+      progress.update(done, scenes[runs[ri].scene].desc.label + " " +
+                                spec.groups[runs[ri].group].name + ": " + runLabel(runs[ri]));
+    }
+    cellBegin = cellEnd;
   }
   progress.finish();
   const double seconds = progress.seconds();

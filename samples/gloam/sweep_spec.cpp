@@ -132,8 +132,6 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     auto r = parseSsaoResolution(asString(k, v, "full, half"));
     if (!r) badChoice(k, v, "full, half");
     s.ssao.resolution = *r;
-    if (*r == SsaoResolution::Half)
-      throw Error("knob 'ssao.resolution': \"half\" is not implemented");
   } else if (k == "ssr.enabled")
     s.ssr.enabled = asBool(k, v);
   else if (k == "ssr.mode") {
@@ -156,7 +154,6 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     auto p = parseGBufferPrecision(asString(k, v, "compact, high"));
     if (!p) badChoice(k, v, "compact, high");
     s.gbuffer = *p;
-    if (*p == GBufferPrecision::High) throw Error("knob 'gbuffer': \"high\" is not implemented");
   } else if (k == "hdr32")
     s.hdr32 = asBool(k, v);
   else if (k == "translucent_lights")

@@ -7,7 +7,9 @@
 
 #include "gloam/error.hpp"
 #include "passes/depth_pyramid_pass.h"
+#include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
+#include "passes/ssao_pass.h"
 
 namespace gloam {
 
@@ -161,17 +163,26 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     // G-buffer: rasterize opaque and masked surfaces once; lighting reads it.
     plan.passes.push_back(PassId::GBuffer);
     plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
-    plan.images.push_back({ImageId::GBuffer0, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
-    plan.images.push_back({ImageId::GBuffer1, VK_FORMAT_R16G16_SNORM, w, h, 4});
-    plan.images.push_back({ImageId::GBuffer2, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
+    // Compact (16 B/pixel with depth) or high precision (28 B), docs/gbuffer.md.
+    const GBufferPass::Layout gl = GBufferPass::layout(s.gbuffer);
+    plan.images.push_back({ImageId::GBuffer0, gl.formats[0], w, h, gl.bytes[0]});
+    plan.images.push_back({ImageId::GBuffer1, gl.formats[1], w, h, gl.bytes[1]});
+    plan.images.push_back({ImageId::GBuffer2, gl.formats[2], w, h, gl.bytes[2]});
+    if (s.gbuffer == GBufferPrecision::High)
+      plan.notes.push_back("g-buffer: high precision (16-bit colour/material, float normal)");
     plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
     const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
     // Reflections march the pyramid's full chain; culling reads only one texel per tile.
     const bool ssr = s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff;
-    if (cull || ssr) {
+    // Half-resolution SSAO looks occluders up in the pyramid's first (half-size) mip.
+    const bool ssao = s.ssao.enabled && s.ssao.radius > 0.0f;
+    const bool ssaoHalf = ssao && s.ssao.resolution == SsaoResolution::Half;
+    if (cull || ssr || ssaoHalf) {
       const uint32_t full = DepthPyramidPass::fullChainLevels(w, h);
       const uint32_t levels =
-          ssr ? full : std::min(full, LightCullingPass::pyramidLevelFor(s.tileSize) + 1);
+          ssr    ? full
+          : cull ? std::min(full, LightCullingPass::pyramidLevelFor(s.tileSize) + 1)
+                 : 1u;
       // Vulkan mips halve with floor, the pyramid with ceil (to stay exact for odd sizes):
       // a power-of-two base keeps every Vulkan mip at least as large as the pyramid needs.
       const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
@@ -180,13 +191,14 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.images.push_back({ImageId::PyramidClosest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
       plan.images.push_back({ImageId::PyramidFarthest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
       plan.notes.push_back("depth pyramid: " + std::to_string(levels) + " mips" +
-                           (ssr ? " (full chain for reflections)" : " (culling only)"));
+                           (ssr    ? " (full chain for reflections)"
+                            : cull ? " (culling only)"
+                                   : " (half-resolution SSAO only)"));
     }
     if (cull) {
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes =
-          LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
+      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
       if (plan.tileBufferBytes > kMaxStorageBufferBytes)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
@@ -202,9 +214,11 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
                            " lights");
     }
     // SSAO: ambient visibility from depth + normals, multiplied into the ambient term.
-    if (s.ssao.enabled && s.ssao.radius > 0.0f) {
+    if (ssao) {
       plan.passes.push_back(PassId::Ssao);
-      plan.images.push_back({ImageId::AoRaw, VK_FORMAT_R16_SFLOAT, w, h, 2});
+      plan.images.push_back({ImageId::AoRaw, VK_FORMAT_R16_SFLOAT,
+                             SsaoPass::rawSize(w, s.ssao.resolution),
+                             SsaoPass::rawSize(h, s.ssao.resolution), 2});
       if (s.ssao.blur) {
         plan.passes.push_back(PassId::SsaoBlur);
         plan.images.push_back({ImageId::Ao, VK_FORMAT_R16_SFLOAT, w, h, 2});
@@ -214,7 +228,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       plan.notes.push_back("ssao: " + std::to_string(s.ssao.rays) + " rays x " +
                            std::to_string(s.ssao.steps) + " steps, radius " + radius +
                            (s.ssao.noise ? ", 4x4 noise" : "") +
-                           (s.ssao.blur ? ", bilateral blur" : ", no blur"));
+                           (ssaoHalf      ? ", half resolution, depth-aware upsample"
+                            : s.ssao.blur ? ", bilateral blur"
+                                          : ", no blur"));
     } else {
       plan.notes.push_back("SSAO off: the AO input is 1");
     }
@@ -227,9 +243,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
       if (s.ssr.readHits)
         plan.images.push_back({ImageId::ReflectionHits, VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 16});
       plan.notes.push_back(std::string("ssr: ") +
-                           (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) +
-                                            " iterations"
-                                      : "linear, " + std::to_string(s.ssr.steps) + " steps"));
+                           (s.ssr.hiz
+                                ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
+                                : "linear, " + std::to_string(s.ssr.steps) + " steps"));
     } else if (s.ssr.enabled) {
       plan.notes.push_back("no surface below the reflection roughness cutoff: no SSR");
     }

@@ -64,6 +64,37 @@ ImageData metallic(const uint8_t* p, uint32_t w, uint32_t h) {
   return d;
 }
 
+ImageData albedo16(const uint16_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("albedo", w, h, {"R", "G", "B"});
+  for (size_t i = 0; i < size_t(w) * h; ++i)
+    for (int c = 0; c < 3; ++c) d.pixels[i * 3 + c] = srgbToLinear(p[i * 4 + c] / 65535.0f);
+  return d;
+}
+
+ImageData normalF32(const float* p, const float* depth, uint32_t w, uint32_t h) {
+  ImageData d = make("normal", w, h, {"X", "Y", "Z"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    glm::vec3 n =
+        depth[i] > 0.0f ? shared::octDecode(glm::vec2(p[i * 2], p[i * 2 + 1])) : glm::vec3(0.0f);
+    d.pixels[i * 3 + 0] = n.x;
+    d.pixels[i * 3 + 1] = n.y;
+    d.pixels[i * 3 + 2] = n.z;
+  }
+  return d;
+}
+
+ImageData roughness16(const uint16_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("roughness", w, h, {"Y"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 0] / 65535.0f;
+  return d;
+}
+
+ImageData metallic16(const uint16_t* p, uint32_t w, uint32_t h) {
+  ImageData d = make("metallic", w, h, {"Y"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 1] / 65535.0f;
+  return d;
+}
+
 ImageData depth(const float* p, uint32_t w, uint32_t h, float zNear, float zFar) {
   ImageData d = make("depth", w, h, {"Z"}, PixelType::Float);
   for (size_t i = 0; i < size_t(w) * h; ++i)

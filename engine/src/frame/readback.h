@@ -14,6 +14,11 @@ ImageData albedo(const uint8_t* rgba8srgb, uint32_t w, uint32_t h);
 ImageData normal(const int16_t* rg16snorm, const float* depth, uint32_t w, uint32_t h);
 ImageData roughness(const uint8_t* rgba8, uint32_t w, uint32_t h);
 ImageData metallic(const uint8_t* rgba8, uint32_t w, uint32_t h);
+// The high-precision layout: RGBA16_UNORM colour and material, RG32F octahedral normal.
+ImageData albedo16(const uint16_t* rgba16srgb, uint32_t w, uint32_t h);
+ImageData normalF32(const float* rg32f, const float* depth, uint32_t w, uint32_t h);
+ImageData roughness16(const uint16_t* rgba16, uint32_t w, uint32_t h);
+ImageData metallic16(const uint16_t* rgba16, uint32_t w, uint32_t h);
 // Linear view depth (metres along -Z); 0 where nothing was drawn (reversed-Z clear value).
 ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFar);
 // RGBA16F or RGBA32F pixels to float RGBA; `layer` "" for beauty.

@@ -92,12 +92,14 @@ struct Renderer::Impl {
   struct PipelineKey {
     bool mask = false;
     bool hdr32 = false;
+    GBufferPrecision gbuffer = GBufferPrecision::Compact;
     uint32_t tileSize = 16;
     bool tiled = false;
     LightingMode mode = LightingMode::Tiled;
     bool ssao = false;
     uint32_t ssaoRays = 0, ssaoSteps = 0;
     bool ssaoNoise = false, ssaoBlur = false, ssaoRange = false, ssaoBlurNormals = false;
+    SsaoResolution ssaoResolution = SsaoResolution::Full;
     bool translucent = false;
     bool ssr = false, ssrHiz = false;
     uint32_t ssrIterations = 0, ssrSteps = 0, ssrRecover = 0;
@@ -183,6 +185,7 @@ struct Renderer::Impl {
     const SsaoSettings& a = settings.ssao;
     PipelineKey key{features.maskDraws > 0,
                     settings.hdr32,
+                    settings.gbuffer,
                     settings.tileSize,
                     plan.tiledShading,
                     settings.mode,
@@ -193,6 +196,7 @@ struct Renderer::Impl {
                     plan.has(PassId::SsaoBlur),
                     a.rangeCheck,
                     a.blurNormals,
+                    a.resolution,
                     plan.has(PassId::Translucent),
                     plan.has(PassId::Reflections),
                     settings.ssr.hiz,
@@ -207,13 +211,14 @@ struct Renderer::Impl {
     gbuffer = {};
     forward = {};
     if (plan.has(PassId::GBuffer)) {
-      gbuffer = GBufferPass::create(device, features, hdrFormat);
+      gbuffer = GBufferPass::create(device, features, hdrFormat, settings.gbuffer);
       gbufferSet = pool.allocate(gbuffer.opaque.setLayout(0), "gbuffer.frame.set");
       shading =
           ShadingPass::create(device, plan.tiledShading, settings.tileSize, settings.hdr32, pool);
     }
     if (plan.has(PassId::Forward)) {
-      forward = ForwardPass::create(device, features, hdrFormat);
+      forward = ForwardPass::create(device, features, hdrFormat,
+                                    settings.gbuffer == GBufferPrecision::Compact);
       forwardSet = pool.allocate(forward.opaque.setLayout(0), "forward.frame.set");
     }
     if (plan.has(PassId::DepthPyramid)) pyramid = DepthPyramidPass::create(device);
@@ -352,8 +357,12 @@ struct Renderer::Impl {
                    {tilesBuffer.handle()});
     if (plan.has(PassId::Ssao)) {
       vk::Image& aoRaw = image(ImageId::AoRaw);
+      const bool half = settings.ssao.resolution == SsaoResolution::Half;
+      vk::Image* closest = half ? &image(ImageId::PyramidClosest) : nullptr;
+      vk::Image* farthest = half ? &image(ImageId::PyramidFarthest) : nullptr;
       ssao.bind(device,
-                {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1), ssaoNoise},
+                {cameraBuffer.handle(), image(ImageId::Depth), image(ImageId::GBuffer1), ssaoNoise,
+                 closest, farthest},
                 {aoRaw, plan.has(PassId::SsaoBlur) ? image(ImageId::Ao) : aoRaw});
     }
     if (plan.has(PassId::Reflections))
@@ -509,6 +518,10 @@ struct Renderer::Impl {
     if (plan.has(PassId::Ssao)) {
       image(ImageId::Depth).use(barriers, vk::Use::SampledCompute);
       image(ImageId::GBuffer1).use(barriers, vk::Use::SampledCompute);
+      if (settings.ssao.resolution == SsaoResolution::Half) {
+        image(ImageId::PyramidClosest).use(barriers, vk::Use::SampledCompute);
+        image(ImageId::PyramidFarthest).use(barriers, vk::Use::SampledCompute);
+      }
       image(ImageId::AoRaw).use(barriers, vk::Use::Undefined);
       image(ImageId::AoRaw).use(barriers, vk::Use::StorageWriteCompute);
       barriers.flush(cmd);
@@ -637,14 +650,24 @@ struct Renderer::Impl {
     auto depth = reinterpret_cast<const float*>(slotData(ImageId::Depth));
     auto gb0 = slotData(ImageId::GBuffer0);
     auto gb2 = slotData(ImageId::GBuffer2);
-    if (plan.aovs.has(Aov::Albedo)) f.aovs[Aov::Albedo] = readback::albedo(gb0, w, h);
-    if (plan.aovs.has(Aov::Normal))
-      f.aovs[Aov::Normal] = readback::normal(
-          reinterpret_cast<const int16_t*>(slotData(ImageId::GBuffer1)), depth, w, h);
+    const bool high = settings.gbuffer == GBufferPrecision::High;
+    auto u16 = [](const uint8_t* p) { return reinterpret_cast<const uint16_t*>(p); };
+    if (plan.aovs.has(Aov::Albedo))
+      f.aovs[Aov::Albedo] = high ? readback::albedo16(u16(gb0), w, h) : readback::albedo(gb0, w, h);
+    if (plan.aovs.has(Aov::Normal)) {
+      const uint8_t* gb1 = slotData(ImageId::GBuffer1);
+      f.aovs[Aov::Normal] =
+          high ? readback::normalF32(reinterpret_cast<const float*>(gb1), depth, w, h)
+               : readback::normal(reinterpret_cast<const int16_t*>(gb1), depth, w, h);
+    }
     if (plan.aovs.has(Aov::Depth))
       f.aovs[Aov::Depth] = readback::depth(depth, w, h, camera.zNear, camera.zFar);
-    if (plan.aovs.has(Aov::Roughness)) f.aovs[Aov::Roughness] = readback::roughness(gb2, w, h);
-    if (plan.aovs.has(Aov::Metallic)) f.aovs[Aov::Metallic] = readback::metallic(gb2, w, h);
+    if (plan.aovs.has(Aov::Roughness))
+      f.aovs[Aov::Roughness] =
+          high ? readback::roughness16(u16(gb2), w, h) : readback::roughness(gb2, w, h);
+    if (plan.aovs.has(Aov::Metallic))
+      f.aovs[Aov::Metallic] =
+          high ? readback::metallic16(u16(gb2), w, h) : readback::metallic(gb2, w, h);
     if (plan.aovs.has(Aov::Emissive))
       f.aovs[Aov::Emissive] =
           readback::hdr(mapped(emissiveOffset), is32, w, h, "emissive", {"R", "G", "B"});
@@ -655,8 +678,24 @@ struct Renderer::Impl {
     if (plan.aovs.has(Aov::Reflection))
       f.aovs[Aov::Reflection] = readback::hdr(slotData(ImageId::Reflection), false, w, h,
                                               "reflection", {"R", "G", "B", "A"});
-    if (plan.aovs.has(Aov::AoRaw))
-      f.aovs[Aov::AoRaw] = readback::scalar16f(slotData(ImageId::AoRaw), w, h, "ao_raw");
+    if (plan.aovs.has(Aov::AoRaw)) {
+      // At half resolution each raw texel covers 2x2 pixels of the AOV (nearest).
+      const ImagePlan& raw = *plan.image(ImageId::AoRaw);
+      ImageData half =
+          readback::scalar16f(slotData(ImageId::AoRaw), raw.width, raw.height, "ao_raw");
+      if (raw.width == w && raw.height == h) {
+        f.aovs[Aov::AoRaw] = std::move(half);
+      } else {
+        ImageData full = half;
+        full.width = w;
+        full.height = h;
+        full.pixels.resize(size_t(w) * h);
+        for (uint32_t y = 0; y < h; ++y)
+          for (uint32_t x = 0; x < w; ++x)
+            full.pixels[size_t(y) * w + x] = half.pixels[size_t(y / 2) * raw.width + x / 2];
+        f.aovs[Aov::AoRaw] = std::move(full);
+      }
+    }
     if (plan.aovs.has(Aov::Ao)) {
       const ImageId src = plan.has(PassId::SsaoBlur) ? ImageId::Ao : ImageId::AoRaw;
       f.aovs[Aov::Ao] = readback::scalar16f(slotData(src), w, h, "ao");
@@ -677,7 +716,11 @@ struct Renderer::Impl {
     st.drawsSkipped = plan.skippedDraws;
     st.notes = plan.notes;
     st.counters["lights"] = double(packed.lights.size());
-    if (plan.has(PassId::GBuffer)) st.counters["gbuffer_bytes_per_pixel"] = 16;
+    if (plan.has(PassId::GBuffer))
+      st.counters["gbuffer_bytes_per_pixel"] =
+          double(4 + plan.image(ImageId::GBuffer0)->bytesPerPixel +
+                 plan.image(ImageId::GBuffer1)->bytesPerPixel +
+                 plan.image(ImageId::GBuffer2)->bytesPerPixel);
     if (!f.tiles.counts.empty()) {
       double sum = 0;
       uint32_t mx = 0;

@@ -152,14 +152,18 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (r.maxIterations < 1 || r.maxIterations > 4096 || r.steps < 1 || r.steps > 4096 ||
       r.recover > 64)
     throw Error("SSR iterations and steps must be 1..4096 and recovery 0..64");
-  if (!(r.maxDistance > 0.0f && r.maxDistance < 1e30f) || !(r.thickness > 0.0f && r.thickness < 1e30f) ||
+  if (!(r.maxDistance > 0.0f && r.maxDistance < 1e30f) ||
+      !(r.thickness > 0.0f && r.thickness < 1e30f) ||
       !(r.roughnessCutoff >= 0.0f && r.roughnessCutoff <= 1.0f))
-    throw Error("SSR max distance and thickness must be positive and finite, the roughness "
-                "cutoff in [0, 1]");
+    throw Error(
+        "SSR max distance and thickness must be positive and finite, the roughness "
+        "cutoff in [0, 1]");
   const SsaoSettings& a = s.ssao;
   if (a.rays < 1 || a.rays > 64 || a.steps < 1 || a.steps > 32)
     throw Error("SSAO rays must be 1..64 and steps 1..32 (got " + std::to_string(a.rays) + " x " +
                 std::to_string(a.steps) + ")");
+  if (a.resolution == SsaoResolution::Half && !a.blur)
+    throw Error("SSAO at half resolution needs the blur: it is the depth-aware upsample");
   if (!(a.radius >= 0.0f && a.radius < 1e30f) || !(a.range >= 0.0f && a.range < 1e30f) ||
       !(a.bias >= 0.0f && a.bias < 1.0f))
     throw Error("SSAO radius and range must be finite and >= 0, bias in [0, 1)");

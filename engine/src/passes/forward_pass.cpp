@@ -14,14 +14,16 @@ vk::SetLayout ForwardPass::frameSetLayout() {
 }
 
 ForwardPass ForwardPass::create(vk::Device& device, const SceneFeatures& features,
-                                VkFormat hdrFormat) {
+                                VkFormat hdrFormat, bool matchCompactGBuffer) {
+  const uint32_t match = matchCompactGBuffer ? 1u : 0u;
   vk::GraphicsProgramDesc desc =
       sceneRasterDesc("forward.opaque", spv::forward_frag, frameSetLayout(), {hdrFormat});
+  desc.fragmentSpec = {{0, 0}, {1, match}};
   ForwardPass pass;
   pass.opaque = vk::Program(device, desc);
   if (features.maskDraws > 0) {
     desc.name = "forward.mask";
-    desc.fragmentSpec = {{0, 1}, {1, 1}};
+    desc.fragmentSpec = {{0, 1}, {1, match}};
     pass.mask = vk::Program(device, desc);
   }
   return pass;

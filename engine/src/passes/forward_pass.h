@@ -20,7 +20,11 @@ struct ForwardPass {
   };
 
   static vk::SetLayout frameSetLayout();
-  static ForwardPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat);
+  // `matchCompactGBuffer`: round material inputs as the compact G-buffer stores them (the
+  // forward/deferred comparison then measures lighting alone); off for the high-precision
+  // layout, whose forward frame is the unquantized reference.
+  static ForwardPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat,
+                            bool matchCompactGBuffer = true);
   // `sky`: the clear colour where nothing is drawn (ShadingPass writes the same).
   void record(VkCommandBuffer cmd, const Inputs& in, const Outputs& out, glm::vec3 sky) const;
 

@@ -11,15 +11,22 @@ vk::SetLayout GBufferPass::frameSetLayout() {
           {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
 }
 
+GBufferPass::Layout GBufferPass::layout(GBufferPrecision p) {
+  if (p == GBufferPrecision::High)
+    return {{kHighGBuffer0Format, kHighGBuffer1Format, kHighGBuffer2Format}, {8, 8, 8}};
+  return {{kGBuffer0Format, kGBuffer1Format, kGBuffer2Format}, {4, 4, 4}};
+}
+
 GBufferPass GBufferPass::create(vk::Device& device, const SceneFeatures& features,
-                                VkFormat hdrFormat) {
-  vk::GraphicsProgramDesc desc =
-      sceneRasterDesc("gbuffer.opaque", spv::gbuffer_frag, frameSetLayout(),
-                      {kGBuffer0Format, kGBuffer1Format, kGBuffer2Format, hdrFormat});
+                                VkFormat hdrFormat, GBufferPrecision precision) {
+  const Layout l = layout(precision);
+  vk::GraphicsProgramDesc desc = sceneRasterDesc(
+      precision == GBufferPrecision::High ? "gbuffer.opaque.high" : "gbuffer.opaque",
+      spv::gbuffer_frag, frameSetLayout(), {l.formats[0], l.formats[1], l.formats[2], hdrFormat});
   GBufferPass pass;
   pass.opaque = vk::Program(device, desc);
   if (features.maskDraws > 0) {
-    desc.name = "gbuffer.mask";
+    desc.name = precision == GBufferPrecision::High ? "gbuffer.mask.high" : "gbuffer.mask";
     desc.fragmentSpec = {{0, 1}, {1, 1}};
     pass.mask = vk::Program(device, desc);
   }

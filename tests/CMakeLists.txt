@@ -95,6 +95,25 @@ gloam_cli_fail(unknown_demo "unknown demo scene 'nowhere'" render;--demo;nowhere
 gloam_cli_fail(bad_camera "--camera 7 out of range" render;--camera;7;${small})
 gloam_cli_fail(bad_repeats "--repeats must be at least 1" bench;--repeats;0)
 gloam_cli_fail(bad_number "--width" render;--width;abc)
+# gloam bench --sweep on bad sweep files (tests/cli/sweeps/): each names the problem.
+set(sweeps ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweeps)
+gloam_cli_fail(sweep_missing_file "cannot open the file" bench;--sweep;${sweeps}/none.json)
+gloam_cli_fail(sweep_malformed "not valid JSON" bench;--sweep;${sweeps}/malformed.json)
+gloam_cli_fail(sweep_unknown_knob "unknown knob 'ssao.raise'"
+               bench;--sweep;${sweeps}/unknown_knob.json)
+gloam_cli_fail(sweep_bad_type "knob 'ssao.rays' wants a non-negative integer, got \"many\""
+               bench;--sweep;${sweeps}/bad_type.json)
+gloam_cli_fail(sweep_bad_range "SSAO rays must be 1..64" bench;--sweep;${sweeps}/bad_range.json)
+gloam_cli_fail(sweep_bad_choice "knob 'ssao.resolution': unknown value \"quarter\""
+               bench;--sweep;${sweeps}/bad_choice.json)
+gloam_cli_fail(sweep_unknown_effect "unknown effect 'bloom'"
+               bench;--sweep;${sweeps}/unknown_effect.json)
+gloam_cli_fail(sweep_half_without_blur "SSAO at half resolution needs the blur"
+               bench;--sweep;${sweeps}/half_without_blur.json)
+gloam_cli_fail(sweep_missing_scene "not found" bench;--sweep;${sweeps}/missing_scene.json)
+gloam_cli_fail(sweep_bad_front_check "--front-check '10%'"
+               bench;--sweep;${sweeps}/bad_range.json;--front-check;10%)
+gloam_cli_fail(sweep_with_list_option "excludes" bench;--sweep;${sweeps}/bad_range.json;--lights;4)
 
 # A successful CLI render with validation on: writes the EXR + PNG + stats, exit 0.
 add_test(NAME cli.render_small
@@ -108,6 +127,15 @@ add_test(NAME cli.bench_small
           --json ${GLOAM_TEST_OUTPUT_DIR}/cli_bench.json)
 set_tests_properties(cli.bench_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+
+# The presets against the Pareto front (docs/tradeoffs.md): a small sweep on the courtyard at
+# 320x180 (about 20-30 s); fails when another setting is more than 10 % cheaper (fastest of 7
+# interleaved repeats) and more than 2 % more accurate than a preset.
+add_test(NAME bench.presets_on_the_front
+  COMMAND gloam_cli bench --sweep ${PROJECT_SOURCE_DIR}/bench/presets_front.json
+          --json ${GLOAM_TEST_OUTPUT_DIR}/presets_front.json --front-check 0.1,0.02)
+set_tests_properties(bench.presets_on_the_front PROPERTIES LABELS bench
+  ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
 
 # A host project: install Gloam into a temporary prefix, build tests/consumer against it
 # with find_package(Gloam), run it (it creates its own device and borrows it to Gloam).

@@ -151,6 +151,10 @@ int main(int argc, char** argv) {
   bc->add_option("--images", sweep.images,
                  "with --sweep: write the presets' AO/reflection EXRs and the references here")
       ->needs(so);
+  bc->add_option("--front-check", sweep.frontCheck,
+                 "with --sweep: COST,ERROR (e.g. 0.1,0.02): exit 4 when another setting is more "
+                 "than COST cheaper and ERROR more accurate than a preset")
+      ->needs(so);
   for (const char* other : {"--modes", "--presets", "--ssr", "--lights", "--preset", "--width",
                             "--height", "--repeats", "--reference", "--scene", "--demo"})
     so->excludes(bc->get_option(other));

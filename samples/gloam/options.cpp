@@ -25,6 +25,10 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   auto gb = parseGBufferPrecision(l.gbuffer);
   if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
   s.gbuffer = *gb;
+  if (l.ssaoRays) s.ssao.rays = l.ssaoRays;
+  if (l.ssaoSteps) s.ssao.steps = l.ssaoSteps;
+  if (l.noSsaoBlur) s.ssao.blur = false;
+  if (l.noSsaoNoise) s.ssao.noise = false;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -47,6 +51,10 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_option("--ao-radius", l.aoRadius, "SSAO radius and range check in world units");
   cmd->add_option("--ssao-resolution", l.ssaoResolution,
                   "full, or half (SSAO on the half-size depth, depth-aware upsample)");
+  cmd->add_option("--ssao-rays", l.ssaoRays, "SSAO directions per pixel (default: the preset's)");
+  cmd->add_option("--ssao-steps", l.ssaoSteps, "SSAO steps per direction (default: the preset's)");
+  cmd->add_flag("--no-ssao-blur", l.noSsaoBlur, "raw SSAO, no bilateral blur");
+  cmd->add_flag("--no-ssao-noise", l.noSsaoNoise, "the same SSAO directions at every pixel");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
 }
 

@@ -16,6 +16,8 @@ struct LightingArgs {
   bool noSsr = false;
   float aoRadius = -1.0f;  // < 0: the default
   std::string ssaoResolution = "full";
+  uint32_t ssaoRays = 0, ssaoSteps = 0;  // 0: the preset's
+  bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
 };
 

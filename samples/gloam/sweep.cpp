@@ -39,6 +39,7 @@ struct Result {
   std::map<std::string, double> counters;
   std::map<std::string, double> errors;
   double cost = 0, error = 0;
+  double costMin = 0;  // the same passes' fastest repeat: least disturbed by other load
   bool pareto = false;
   double margin = 0;
 };
@@ -117,6 +118,16 @@ struct SceneState {
 
 int runSweep(const SweepArgs& a) {
   const SweepSpec spec = parseSweep(a.file);
+  struct {
+    double cost = 0, error = 0;
+  } check;
+  if (!a.frontCheck.empty()) {
+    char tail = 0;
+    if (std::sscanf(a.frontCheck.c_str(), "%lf,%lf%c", &check.cost, &check.error, &tail) != 2 ||
+        !(check.cost >= 0 && check.cost < 1) || !(check.error >= 0 && check.error < 1))
+      throw Error("--front-check '" + a.frontCheck +
+                  "': expected COST,ERROR as fractions in [0, 1), e.g. 0.1,0.02");
+  }
   std::string csvPath = a.csv;
   if (csvPath.empty() && !a.json.empty())
     csvPath = std::filesystem::path(a.json).replace_extension(".csv").string();
@@ -134,6 +145,7 @@ int runSweep(const SweepArgs& a) {
 
   // Every run, validated before anything renders.
   std::vector<Run> runs;
+  std::map<std::pair<size_t, int>, std::set<std::string>> seenByEffect;
   std::vector<std::string> skipped;
   for (size_t si = 0; si < scenes.size(); ++si) {
     const SweepScene& sd = scenes[si].desc;
@@ -177,12 +189,12 @@ int runSweep(const SweepArgs& a) {
         }
         return r;
       };
-      std::set<std::string> seen;
+      // A setting already run for this scene and effect (by another group) is not repeated.
+      std::set<std::string>& seen = seenByEffect[{si, int(g.effect)}];
       for (Preset p : g.presets) {
         Run r = make(p, {});
         r.preset = std::string(toString(p));
-        seen.insert(identity(r.config));
-        runs.push_back(r);
+        if (seen.insert(identity(r.config)).second) runs.push_back(r);
       }
       // The cartesian product of this group's knobs, on top of its base preset.
       std::vector<size_t> idx(g.knobs.size(), 0);
@@ -339,9 +351,10 @@ int runSweep(const SweepArgs& a) {
     const bool pyramidForSsao = s.ssao.resolution == SsaoResolution::Half &&
                                 !planFrame(scene.features(), full).has(PassId::DepthPyramid);
     const std::vector<std::string> cost = costPasses(g.effect, pyramidForSsao);
-    if (cost.empty()) res.cost = res.frame.median;
+    if (cost.empty()) res.cost = res.frame.median, res.costMin = res.frame.min;
     for (const auto& [name, sum] : res.passes)
-      if (std::find(cost.begin(), cost.end(), name) != cost.end()) res.cost += sum.median;
+      if (std::find(cost.begin(), cost.end(), name) != cost.end())
+        res.cost += sum.median, res.costMin += sum.min;
     auto it = res.errors.find(errorMetric(g.effect));
     res.error = it != res.errors.end() ? it->second : std::nan("");
 
@@ -425,9 +438,10 @@ int runSweep(const SweepArgs& a) {
   progress.finish();
   const double seconds = progress.seconds();
 
-  // The Pareto front per scene and group.
-  std::map<std::pair<size_t, size_t>, std::vector<size_t>> cells;
-  for (size_t i = 0; i < runs.size(); ++i) cells[{runs[i].scene, runs[i].group}].push_back(i);
+  // The Pareto front per scene and effect (an effect's groups are one front).
+  std::map<std::pair<size_t, int>, std::vector<size_t>> cells;
+  for (size_t i = 0; i < runs.size(); ++i)
+    cells[{runs[i].scene, int(spec.groups[runs[i].group].effect)}].push_back(i);
   for (const auto& [cell, members] : cells) {
     std::vector<ParetoPoint> pts;
     for (size_t i : members) pts.push_back({results[i].cost, results[i].error});
@@ -463,7 +477,7 @@ int runSweep(const SweepArgs& a) {
   for (const std::string& k : knobNames()) csv += "," + k;
   csv += ",frame_ms";
   for (const std::string& p : passKeys) csv += "," + p + "_ms";
-  csv += ",cost_ms,error_metric,error";
+  csv += ",cost_ms,cost_min_ms,error_metric,error";
   for (const std::string& e : errorKeys) csv += "," + e;
   csv += ",bytes_allocated,pareto,front_margin\n";
   for (size_t i = 0; i < runs.size(); ++i) {
@@ -498,7 +512,8 @@ int runSweep(const SweepArgs& a) {
     j.beginObject("error");
     for (const auto& [k, v] : res.errors) j.value(k, v);
     j.endObject();
-    j.value("cost_ms", res.cost).value("error_metric", errorMetric(g.effect));
+    j.value("cost_ms", res.cost).value("cost_min_ms", res.costMin);
+    j.value("error_metric", errorMetric(g.effect));
     j.value("error_value", res.error).value("pareto", res.pareto);
     j.value("front_margin", res.margin);
     j.endObject();
@@ -514,7 +529,8 @@ int runSweep(const SweepArgs& a) {
         if (name == p) v = num(sum.median);
       csv += "," + v;
     }
-    csv += "," + num(res.cost) + "," + errorMetric(g.effect) + "," + num(res.error);
+    csv += "," + num(res.cost) + "," + num(res.costMin) + "," + errorMetric(g.effect) + "," +
+           num(res.error);
     for (const std::string& e : errorKeys) {
       auto it = res.errors.find(e);
       csv += "," + (it != res.errors.end() ? num(it->second) : std::string());
@@ -538,13 +554,54 @@ int runSweep(const SweepArgs& a) {
     for (size_t i : members)
       if (results[i].pareto || !runs[i].preset.empty())
         std::printf("%-12s %-12s %-28.28s %10.2f %12.4g %6s %7.3f\n",
-                    scenes[cell.first].desc.label.c_str(), spec.groups[cell.second].name.c_str(),
+                    scenes[cell.first].desc.label.c_str(), spec.groups[runs[i].group].name.c_str(),
                     runLabel(runs[i]).c_str(), results[i].cost, results[i].error,
                     results[i].pareto ? "yes" : "", results[i].margin);
   std::printf("(%zu runs in %.0f s, %ux%u, GPU ms from timestamps, medians of %u repeats; %s)\n",
               runs.size(), seconds, spec.width, spec.height, spec.repeats,
               ctx->deviceName().c_str());
-  return validationExitCode(*ctx);
+  const int validation = validationExitCode(*ctx);
+  if (validation != 0 || a.frontCheck.empty()) return validation;
+  // The presets against the front: a preset fails when another setting of the same scene and
+  // effect is both cheaper and more accurate by more than the stated fractions. Cost here is
+  // the fastest repeat (other load on a shared machine only ever adds time), not the median.
+  int behind = 0;
+  for (const auto& [cell, members] : cells)
+    for (size_t i : members) {
+      if (runs[i].preset.empty()) continue;
+      const Result& p = results[i];
+      std::string by;
+      double cheaper = 0, better = 0;
+      for (size_t k : members) {
+        const Result& q = results[k];
+        if (k == i || !(p.costMin > 0) || !(p.error > 0)) continue;
+        const double dc = (p.costMin - q.costMin) / p.costMin, de = (p.error - q.error) / p.error;
+        if (dc > check.cost && de > check.error && (by.empty() || de > better)) {
+          by = runLabel(runs[k]);
+          cheaper = dc;
+          better = de;
+        }
+      }
+      char verdict[256];
+      if (by.empty())
+        std::snprintf(verdict, sizeof verdict, "on or near the front");
+      else
+        std::snprintf(verdict, sizeof verdict,
+                      "BEHIND: %s is %.1f %% cheaper and %.1f %% more accurate", by.c_str(),
+                      100 * cheaper, 100 * better);
+      std::printf(
+          "front check (%.0f %% cost, %.0f %% error): %s %s preset %s (%.2f ms, %.4g): %s\n",
+          100 * check.cost, 100 * check.error, scenes[cell.first].desc.label.c_str(),
+          std::string(toString(Effect(cell.second))).c_str(), runs[i].preset.c_str(), p.costMin,
+          p.error, verdict);
+      behind += !by.empty();
+    }
+  if (behind > 0) {
+    std::fprintf(stderr, "gloam: error: %d preset(s) behind the Pareto front (--front-check %s)\n",
+                 behind, a.frontCheck.c_str());
+    return 4;
+  }
+  return 0;
 }
 
 }  // namespace gloam::cli

@@ -69,7 +69,8 @@ TEST(FramePlan, PresetsSetTheSsaoKnobs) {
   applyPreset(s, Preset::Fast);
   EXPECT_EQ(s.ssao.rays * s.ssao.steps, 4u);
   applyPreset(s, Preset::Quality);
-  EXPECT_GT(s.ssao.rays, 4u);
+  EXPECT_GT(s.ssao.rays * s.ssao.steps, 12u);  // more work per pixel than balanced's 4 x 3
+  EXPECT_GT(s.translucentLights, 8u);
   applyPreset(s, Preset::Reference);
   EXPECT_FALSE(s.ssao.noise);
   EXPECT_FALSE(s.ssao.blur);

@@ -122,7 +122,8 @@ struct Settings {
   uint32_t translucentLights = 8;
 };
 
-// Sets the preset's knobs (SSAO rays, steps, noise, blur) and Settings::preset.
+// Sets the preset's knobs (SSAO rays, steps, noise, blur; SSR iterations and steps; lights per
+// translucent draw) and Settings::preset. Chosen from measurements: docs/tradeoffs.md.
 void applyPreset(Settings& settings, Preset preset);
 
 // Throws gloam::Error naming the bad value (zero or absurd size, ...).

@@ -105,8 +105,12 @@ AovSet parseAovList(std::string_view list) {
 void applyPreset(Settings& s, Preset p) {
   s.preset = p;
   SsaoSettings& a = s.ssao;
-  // Measured trade-offs in docs/ssao.md. `reference` is the best screen space can do: many
-  // rays and steps, the same directions at every pixel, no blur.
+  // Chosen from the Pareto front of `gloam bench --sweep bench/atlas.json` (docs/tradeoffs.md):
+  // among full-resolution, noise-rotated, blurred settings (without the noise and the blur the
+  // error turns into visible streaks that the MAE under-weights), fast is the cheapest point
+  // on the courtyard's front, balanced the knee, and quality 4 rays x 6 steps, which beat
+  // 8 x 3 (the old quality) on every atlas scene in both cost and error. `reference` is the
+  // best screen space can do: many rays and steps, the same directions everywhere, no blur.
   switch (p) {
     case Preset::Fast:
       a.rays = 2, a.steps = 2, a.noise = a.blur = true, a.blurNormals = false;
@@ -115,12 +119,16 @@ void applyPreset(Settings& s, Preset p) {
       a.rays = 4, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
       break;
     case Preset::Quality:
-      a.rays = 8, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
+      a.rays = 4, a.steps = 6, a.noise = a.blur = a.blurNormals = true;
       break;
     case Preset::Reference:
       a.rays = 64, a.steps = 16, a.noise = a.blur = false;
       break;
   }
+  // Translucent surfaces: lights per blended draw. On the courtyard 8 lights leave 3.7 %
+  // relative error against all lights and 16 leave 0.27 % for +30 % of a pass that is under
+  // 1 % of the frame: quality takes 16; `reference` all of them.
+  s.translucentLights = p == Preset::Quality ? 16u : p == Preset::Reference ? 1024u : 8u;
   // SSR: the preset sets the Hi-Z iteration cap and the linear march's step count; the
   // mode (Hi-Z or linear) is a separate choice. `reference` with the linear march takes
   // 256 steps of at most one pixel: the accuracy baseline.

@@ -548,12 +548,12 @@ int runSweep(const SweepArgs& a) {
   }
 
   // The summary: per scene and group, the presets and the front.
-  std::printf("%-12s %-12s %-28s %10s %12s %6s %7s\n", "scene", "group", "run", "cost_ms", "error",
+  std::printf("%-28s %-12s %-44s %10s %12s %6s %7s\n", "scene", "group", "run", "cost_ms", "error",
               "front", "margin");
   for (const auto& [cell, members] : cells)
     for (size_t i : members)
       if (results[i].pareto || !runs[i].preset.empty())
-        std::printf("%-12s %-12s %-28.28s %10.2f %12.4g %6s %7.3f\n",
+        std::printf("%-28s %-12s %-44.44s %10.2f %12.4g %6s %7.3f\n",
                     scenes[cell.first].desc.label.c_str(), spec.groups[runs[i].group].name.c_str(),
                     runLabel(runs[i]).c_str(), results[i].cost, results[i].error,
                     results[i].pareto ? "yes" : "", results[i].margin);

@@ -126,8 +126,8 @@ void applyPreset(Settings& s, Preset p) {
       break;
   }
   // Translucent surfaces: lights per blended draw. On the courtyard 8 lights leave 3.7 %
-  // relative error against all lights and 16 leave 0.27 % for +30 % of a pass that is under
-  // 1 % of the frame: quality takes 16; `reference` all of them.
+  // relative error against all lights and 16 leave 0.27 % for +0.1-0.2 ms of a pass that is
+  // under 1 % of the frame: quality takes 16; `reference` all of them.
   s.translucentLights = p == Preset::Quality ? 16u : p == Preset::Reference ? 1024u : 8u;
   // SSR: the preset sets the Hi-Z iteration cap and the linear march's step count; the
   // mode (Hi-Z or linear) is a separate choice. `reference` with the linear march takes

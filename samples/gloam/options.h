@@ -16,6 +16,10 @@ struct LightingArgs {
   bool noSsr = false;
   bool ssrDiffuseOnly = false;
   float aoRadius = -1.0f;  // < 0: the default
+  std::string ssaoResolution = "full";
+  uint32_t ssaoRays = 0, ssaoSteps = 0;  // 0: the preset's
+  bool noSsaoBlur = false, noSsaoNoise = false;
+  std::string gbuffer = "compact";
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,

@@ -82,6 +82,23 @@ std::optional<LightingMode> parseLightingMode(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view toString(SsaoResolution r) {
+  return r == SsaoResolution::Half ? "half" : "full";
+}
+std::optional<SsaoResolution> parseSsaoResolution(std::string_view name) {
+  if (name == "full") return SsaoResolution::Full;
+  if (name == "half") return SsaoResolution::Half;
+  return std::nullopt;
+}
+std::string_view toString(GBufferPrecision p) {
+  return p == GBufferPrecision::High ? "high" : "compact";
+}
+std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name) {
+  if (name == "compact") return GBufferPrecision::Compact;
+  if (name == "high") return GBufferPrecision::High;
+  return std::nullopt;
+}
+
 AovSet AovSet::all() {
   AovSet s;
   for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i) s.add(Aov(i));
@@ -129,8 +146,12 @@ AovSet parseAovList(std::string_view list) {
 void applyPreset(Settings& s, Preset p) {
   s.preset = p;
   SsaoSettings& a = s.ssao;
-  // Measured trade-offs in docs/ssao.md. `reference` is the best screen space can do: many
-  // rays and steps, the same directions at every pixel, no blur.
+  // Chosen from the Pareto front of `gloam bench --sweep bench/atlas.json` (docs/tradeoffs.md):
+  // among full-resolution, noise-rotated, blurred settings (without the noise and the blur the
+  // error turns into visible streaks that the MAE under-weights), fast is the cheapest point
+  // on the courtyard's front, balanced the knee, and quality 4 rays x 6 steps, which beat
+  // 8 x 3 (the old quality) on every atlas scene in both cost and error. `reference` is the
+  // best screen space can do: many rays and steps, the same directions everywhere, no blur.
   switch (p) {
     case Preset::Fast:
       a.rays = 2, a.steps = 2, a.noise = a.blur = true, a.blurNormals = false;
@@ -139,12 +160,16 @@ void applyPreset(Settings& s, Preset p) {
       a.rays = 4, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
       break;
     case Preset::Quality:
-      a.rays = 8, a.steps = 3, a.noise = a.blur = a.blurNormals = true;
+      a.rays = 4, a.steps = 6, a.noise = a.blur = a.blurNormals = true;
       break;
     case Preset::Reference:
       a.rays = 64, a.steps = 16, a.noise = a.blur = false;
       break;
   }
+  // Translucent surfaces: lights per blended draw. On the courtyard 8 lights leave 3.7 %
+  // relative error against all lights and 16 leave 0.27 % for +0.1-0.2 ms of a pass that is
+  // under 1 % of the frame: quality takes 16; `reference` all of them.
+  s.translucentLights = p == Preset::Quality ? 16u : p == Preset::Reference ? 1024u : 8u;
   // SSR: the preset sets the Hi-Z iteration cap and the linear march's step count; the
   // mode (Hi-Z or linear) is a separate choice. `reference` with the linear march takes
   // 256 steps of at most one pixel: the accuracy baseline.
@@ -178,14 +203,18 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (r.maxIterations < 1 || r.maxIterations > 4096 || r.steps < 1 || r.steps > 4096 ||
       r.recover > 64)
     throw Error("SSR iterations and steps must be 1..4096 and recovery 0..64");
-  if (!(r.maxDistance > 0.0f && r.maxDistance < 1e30f) || !(r.thickness > 0.0f && r.thickness < 1e30f) ||
+  if (!(r.maxDistance > 0.0f && r.maxDistance < 1e30f) ||
+      !(r.thickness > 0.0f && r.thickness < 1e30f) ||
       !(r.roughnessCutoff >= 0.0f && r.roughnessCutoff <= 1.0f))
-    throw Error("SSR max distance and thickness must be positive and finite, the roughness "
-                "cutoff in [0, 1]");
+    throw Error(
+        "SSR max distance and thickness must be positive and finite, the roughness "
+        "cutoff in [0, 1]");
   const SsaoSettings& a = s.ssao;
   if (a.rays < 1 || a.rays > 64 || a.steps < 1 || a.steps > 32)
     throw Error("SSAO rays must be 1..64 and steps 1..32 (got " + std::to_string(a.rays) + " x " +
                 std::to_string(a.steps) + ")");
+  if (a.resolution == SsaoResolution::Half && !a.blur)
+    throw Error("SSAO at half resolution needs the blur: it is the depth-aware upsample");
   if (!(a.radius >= 0.0f && a.radius < 1e30f) || !(a.range >= 0.0f && a.range < 1e30f) ||
       !(a.bias >= 0.0f && a.bias < 1.0f))
     throw Error("SSAO radius and range must be finite and >= 0, bias in [0, 1)");

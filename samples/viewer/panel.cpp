@@ -69,7 +69,20 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     c |= ImGui::Checkbox("blur", &s.ssao.blur);
     ImGui::SameLine();
     c |= ImGui::Checkbox("noise", &s.ssao.noise);
+    bool half = s.ssao.resolution == gloam::SsaoResolution::Half;
+    if (ImGui::Checkbox("half resolution", &half)) {
+      s.ssao.resolution = half ? gloam::SsaoResolution::Half : gloam::SsaoResolution::Full;
+      c = true;
+    }
+    if (half) s.ssao.blur = true;  // the blur upsamples half-resolution AO
   }
+  bool high = s.gbuffer == gloam::GBufferPrecision::High;
+  if (ImGui::Checkbox("high-precision G-buffer", &high)) {
+    s.gbuffer = high ? gloam::GBufferPrecision::High : gloam::GBufferPrecision::Compact;
+    c = true;
+  }
+  ImGui::SameLine();
+  c |= ImGui::Checkbox("RGBA32F HDR", &s.hdr32);
   if (ImGui::CollapsingHeader("SSR", ImGuiTreeNodeFlags_DefaultOpen)) {
     c |= ImGui::Checkbox("ssr on", &s.ssr.enabled);
     int mode = s.ssr.hiz ? 0 : 1;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "shared/color.h"
 #include "shared/depth.h"
@@ -30,69 +31,73 @@ ImageData make(const char* layer, uint32_t w, uint32_t h, std::vector<std::strin
   d.pixels.resize(size_t(w) * h * d.channels.size());
   return d;
 }
+
+// One UNORM channel of an RGBA texel (8 or 16 bits), or the sRGB-coded RGB of it.
+template <typename T>
+float unorm(T v) {
+  return float(v) / float(std::numeric_limits<T>::max());
+}
+template <typename T>
+ImageData unormChannel(const T* p, uint32_t w, uint32_t h, const char* layer, int channel) {
+  ImageData d = make(layer, w, h, {"Y"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = unorm(p[i * 4 + channel]);
+  return d;
+}
+template <typename T>
+ImageData srgbRgb(const T* p, uint32_t w, uint32_t h) {
+  ImageData d = make("albedo", w, h, {"R", "G", "B"});
+  for (size_t i = 0; i < size_t(w) * h; ++i)
+    for (int c = 0; c < 3; ++c) d.pixels[i * 3 + c] = srgbToLinear(unorm(p[i * 4 + c]));
+  return d;
+}
+// World normals from two octahedral components per texel (sky: 0).
+template <typename Decode>
+ImageData octNormals(const float* depth, uint32_t w, uint32_t h, Decode components) {
+  ImageData d = make("normal", w, h, {"X", "Y", "Z"});
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
+    const glm::vec3 n = depth[i] > 0.0f ? shared::octDecode(components(i)) : glm::vec3(0.0f);
+    d.pixels[i * 3 + 0] = n.x;
+    d.pixels[i * 3 + 1] = n.y;
+    d.pixels[i * 3 + 2] = n.z;
+  }
+  return d;
+}
 }  // namespace
 
 ImageData albedo(const uint8_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("albedo", w, h, {"R", "G", "B"});
-  for (size_t i = 0; i < size_t(w) * h; ++i)
-    for (int c = 0; c < 3; ++c) d.pixels[i * 3 + c] = srgbToLinear(p[i * 4 + c] / 255.0f);
-  return d;
+  return srgbRgb(p, w, h);
 }
 
 ImageData normal(const int16_t* p, const float* depth, uint32_t w, uint32_t h) {
-  ImageData d = make("normal", w, h, {"X", "Y", "Z"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) {
-    // SNORM decode per the Vulkan spec: max(c / 32767, -1).
-    glm::vec2 e(std::max(p[i * 2] / 32767.0f, -1.0f), std::max(p[i * 2 + 1] / 32767.0f, -1.0f));
-    glm::vec3 n = depth[i] > 0.0f ? shared::octDecode(e) : glm::vec3(0.0f);
-    d.pixels[i * 3 + 0] = n.x;
-    d.pixels[i * 3 + 1] = n.y;
-    d.pixels[i * 3 + 2] = n.z;
-  }
-  return d;
+  // SNORM decode per the Vulkan spec: max(c / 32767, -1).
+  return octNormals(depth, w, h, [p](size_t i) {
+    return glm::vec2(std::max(p[i * 2] / 32767.0f, -1.0f),
+                     std::max(p[i * 2 + 1] / 32767.0f, -1.0f));
+  });
 }
 
 ImageData roughness(const uint8_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("roughness", w, h, {"Y"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 0] / 255.0f;
-  return d;
+  return unormChannel(p, w, h, "roughness", 0);
 }
 
 ImageData metallic(const uint8_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("metallic", w, h, {"Y"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 1] / 255.0f;
-  return d;
+  return unormChannel(p, w, h, "metallic", 1);
 }
 
 ImageData albedo16(const uint16_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("albedo", w, h, {"R", "G", "B"});
-  for (size_t i = 0; i < size_t(w) * h; ++i)
-    for (int c = 0; c < 3; ++c) d.pixels[i * 3 + c] = srgbToLinear(p[i * 4 + c] / 65535.0f);
-  return d;
+  return srgbRgb(p, w, h);
 }
 
 ImageData normalF32(const float* p, const float* depth, uint32_t w, uint32_t h) {
-  ImageData d = make("normal", w, h, {"X", "Y", "Z"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) {
-    glm::vec3 n =
-        depth[i] > 0.0f ? shared::octDecode(glm::vec2(p[i * 2], p[i * 2 + 1])) : glm::vec3(0.0f);
-    d.pixels[i * 3 + 0] = n.x;
-    d.pixels[i * 3 + 1] = n.y;
-    d.pixels[i * 3 + 2] = n.z;
-  }
-  return d;
+  return octNormals(depth, w, h, [p](size_t i) { return glm::vec2(p[i * 2], p[i * 2 + 1]); });
 }
 
 ImageData roughness16(const uint16_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("roughness", w, h, {"Y"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 0] / 65535.0f;
-  return d;
+  return unormChannel(p, w, h, "roughness", 0);
 }
 
 ImageData metallic16(const uint16_t* p, uint32_t w, uint32_t h) {
-  ImageData d = make("metallic", w, h, {"Y"});
-  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = p[i * 4 + 1] / 65535.0f;
-  return d;
+  return unormChannel(p, w, h, "metallic", 1);
 }
 
 ImageData depth(const float* p, uint32_t w, uint32_t h, float zNear, float zFar) {

@@ -39,13 +39,7 @@ void ForwardPass::record(VkCommandBuffer cmd, const Inputs& in, const Outputs& o
   color.clearValue.color = {{sky.r, sky.g, sky.b, 1.0f}};
   VkRenderingAttachmentInfo depth = GBufferPass::depthAttachment(out.depth);
   const uint32_t w = out.depth.width(), h = out.depth.height();
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &color;
-  ri.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &ri);
+  beginRendering(cmd, w, h, &color, 1, &depth);
   drawScene(cmd, in.scene, opaque, mask, in.frameSet, w, h);
   vkCmdEndRendering(cmd);
 }

@@ -48,13 +48,7 @@ void GBufferPass::record(vk::Device&, VkCommandBuffer cmd, const Inputs& in,
                                          color(out.gbuffer2), color(out.hdr)};
   VkRenderingAttachmentInfo depth = depthAttachment(out.depth);
   const uint32_t w = out.depth.width(), h = out.depth.height();
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 4;
-  ri.pColorAttachments = colors;
-  ri.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &ri);
+  beginRendering(cmd, w, h, colors, 4, &depth);
   drawScene(cmd, in.scene, opaque, mask, in.frameSet, w, h);
   vkCmdEndRendering(cmd);
 }

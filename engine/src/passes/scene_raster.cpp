@@ -14,8 +14,8 @@ vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragm
   desc.fragment = fragment;
   vk::SetLayout materialSet;  // the five glTF texture slots (shaders/lib/material.glsl)
   for (uint32_t b = 0; b < 5; ++b)
-    materialSet.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                           VK_SHADER_STAGE_FRAGMENT_BIT});
+    materialSet.push_back(
+        {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
   desc.sets = {std::move(frameSet), std::move(materialSet)};
   desc.pushBytes = sizeof(shared::GpuDrawPush);
   desc.vertexLayout.bindings = {{0, sizeof(shared::GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
@@ -39,8 +39,19 @@ shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
   return push;
 }
 
-void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
-               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
+void beginRendering(VkCommandBuffer cmd, uint32_t w, uint32_t h,
+                    const VkRenderingAttachmentInfo* colors, uint32_t colorCount,
+                    const VkRenderingAttachmentInfo* depth) {
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = colorCount;
+  ri.pColorAttachments = colors;
+  ri.pDepthAttachment = depth;
+  vkCmdBeginRendering(cmd, &ri);
+}
+
+void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t w, uint32_t h) {
   VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, {w, h}};
   vkCmdSetViewport(cmd, 0, 1, &vp);
@@ -52,7 +63,20 @@ void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& op
   VkBuffer vb = scene.vertices.handle();
   vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
   vkCmdBindIndexBuffer(cmd, scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+}
 
+void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::DrawRange& d,
+               const shared::GpuDrawPush& push) {
+  vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+  // A mirroring transform turns counter-clockwise triangles clockwise on screen.
+  vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  program.push(cmd, &push, sizeof(push));
+  vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+}
+
+void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
+               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
+  bindSceneGeometry(cmd, scene, w, h);
   const vk::Program* bound = nullptr;
   for (const GpuScene::DrawRange& d : scene.draws) {
     if (d.alphaMode == AlphaMode::Blend) continue;  // the translucent pass's job
@@ -64,12 +88,7 @@ void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& op
       bound = program;
     }
     program->bindSet(cmd, 1, scene.materialSets[d.material]);
-    vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
-    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-    const shared::GpuDrawPush push = drawPush(d);
-    program->push(cmd, &push, sizeof(push));
-    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    drawRange(cmd, *program, d, drawPush(d));
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// What the raster passes over scene geometry (GBufferPass, ForwardPass) share: the vertex
-// layout, the per-material set, and the draw loop with its opaque/mask variants.
+// What the raster passes over scene geometry (GBufferPass, ForwardPass, TranslucentPass)
+// share: the vertex layout, the per-material set, the rendering and draw state, and the
+// draw loop with its opaque/mask variants.
 #include "scene/gpu_scene.h"
 #include "shared/gpu_types.h"
 #include "vk/program.h"
@@ -14,6 +15,19 @@ vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragm
 
 // The per-draw push constants: model and normal matrix, material.
 shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
+
+// Begins dynamic rendering over the full w x h area with these attachments.
+void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
+                    const VkRenderingAttachmentInfo* colors, uint32_t colorCount,
+                    const VkRenderingAttachmentInfo* depth);
+
+// The state every scene draw loop starts from: full viewport and scissor, counter-clockwise
+// front faces, the scene's vertex and index buffers.
+void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t width, uint32_t height);
+
+// One draw's own state (cull mode, front face for mirrored transforms), then the draw.
+void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::DrawRange& d,
+               const shared::GpuDrawPush& push);
 
 // Draws every opaque and masked draw (blended draws belong to the translucent pass), binding
 // `mask` for masked materials; a variant that was not built skips its draws.

@@ -88,35 +88,17 @@ void TranslucentPass::record(VkCommandBuffer cmd, const Inputs& in, const Output
   depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   depth.storeOp = VK_ATTACHMENT_STORE_OP_NONE;  // tested, never written
   const uint32_t w = out.hdr.width(), h = out.hdr.height();
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &color;
-  ri.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &ri);
-  VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, {w, h}};
-  vkCmdSetViewport(cmd, 0, 1, &vp);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
-  vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-  VkDeviceSize offset = 0;
-  VkBuffer vb = in.scene.vertices.handle();
-  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-  vkCmdBindIndexBuffer(cmd, in.scene.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+  beginRendering(cmd, w, h, &color, 1, &depth);
+  bindSceneGeometry(cmd, in.scene, w, h);
   program.bind(cmd);
   program.bindSet(cmd, 0, in.frameSet);
   for (const DrawOrder& o : draws) {
     const GpuScene::DrawRange& d = in.scene.draws[o.draw];
     program.bindSet(cmd, 1, in.scene.materialSets[d.material]);
-    vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-    // A mirroring transform turns counter-clockwise triangles clockwise on screen.
-    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
     shared::GpuDrawPush push = drawPush(d);
     push.lightListOffset = o.lightOffset;
     push.lightCount = o.lightCount;
-    program.push(cmd, &push, sizeof(push));
-    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+    drawRange(cmd, program, d, push);
   }
   vkCmdEndRendering(cmd);
 }

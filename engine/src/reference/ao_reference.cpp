@@ -3,16 +3,14 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include "gloam/error.hpp"
 #include "reference/embree_scene.h"
 #include "reference/lighting_reference.h"
+#include "reference/parallel_rows.h"
 
 namespace gloam::reference {
 
@@ -144,35 +142,18 @@ ImageData AoReference::aoImage(const Camera& cam, const ImageData& depthAov,
   out.pixels.assign(size_t(w) * h, 1.0f);
   if (w == 0 || h == 0) return out;
 
-  std::atomic<uint32_t> nextRow{0};
-  auto worker = [&] {
-    for (uint32_t y = nextRow.fetch_add(1); y < h; y = nextRow.fetch_add(1)) {
-      for (uint32_t x = 0; x < w; ++x) {
-        const size_t i = size_t(y) * w + x;
-        const double depth = depthAov.pixels[i];
-        if (!(depth > 0.0) || !std::isfinite(depth)) continue;  // sky: nothing to occlude
-        const glm::dvec3 n(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
-                           normalAov.pixels[i * 3 + 2]);
-        const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
-        out.pixels[i] = visibility(p, n, radius, rays, pixelSeed(seed, i));
-      }
+  // Each pixel's result depends only on its own seed: the thread count does not change it.
+  forEachRowParallel(h, [&](uint32_t y) {
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
+      const double depth = depthAov.pixels[i];
+      if (!(depth > 0.0) || !std::isfinite(depth)) continue;  // sky: nothing to occlude
+      const glm::dvec3 n(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
+                         normalAov.pixels[i * 3 + 2]);
+      const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
+      out.pixels[i] = visibility(p, n, radius, rays, pixelSeed(seed, i));
     }
-  };
-  // Rows are handed out dynamically (rows near occluders are slower); each pixel's result
-  // depends only on its own seed, so the thread count does not change the image.
-  const uint32_t threads = std::min(std::max(1u, std::thread::hardware_concurrency()), h);
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (uint32_t k = 1; k < threads; ++k) {
-    // Fewer threads only make it slower (the rows are shared), so a refused thread is fine.
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  worker();
-  for (std::thread& th : pool) th.join();
+  });
   return out;
 }
 

@@ -3,16 +3,14 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include "gloam/error.hpp"
 #include "reference/embree_scene.h"
+#include "reference/parallel_rows.h"
 
 namespace gloam::reference {
 
@@ -202,25 +200,10 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     for (int k = 0; k < 3; ++k) out.color.pixels[i * 3 + k] = float(col[k]);
   };
 
-  std::atomic<uint32_t> nextRow{0};
-  auto worker = [&] {
-    for (uint32_t y = nextRow.fetch_add(1); y < h; y = nextRow.fetch_add(1))
-      for (uint32_t x = 0; x < w; ++x) tracePixel(size_t(y) * w + x, x, y);
-  };
-  // Each pixel writes only its own outputs and depends on nothing else: the thread count
-  // cannot change the result.
-  const uint32_t threads = std::min(std::max(1u, std::thread::hardware_concurrency()), h);
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (uint32_t k = 1; k < threads; ++k) {
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  worker();
-  for (std::thread& th : pool) th.join();
+  // Each pixel writes only its own outputs: the thread count cannot change the result.
+  forEachRowParallel(h, [&](uint32_t y) {
+    for (uint32_t x = 0; x < w; ++x) tracePixel(size_t(y) * w + x, x, y);
+  });
   return out;
 }
 

@@ -34,7 +34,7 @@ target_compile_definitions(gloam_unit_tests PRIVATE
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       TinyGLTF::TinyGLTF gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
-  ENVIRONMENT "GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR};GLOAM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
+  ENVIRONMENT GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
   DISCOVERY_TIMEOUT 60)
 
 add_executable(gloam_gpu_tests
@@ -57,7 +57,7 @@ target_include_directories(gloam_gpu_tests PRIVATE
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       gloam_warnings)
-gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT "${GLOAM_GPU_ENV}"
+gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT GLOAM_VALIDATION=1
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
 # The extremes matrix (issue: speed/accuracy atlas): sizes, planes, offsets, light counts,
@@ -68,7 +68,7 @@ target_include_directories(gloam_extremes_tests PRIVATE ${PROJECT_SOURCE_DIR}/en
                            ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
 target_link_libraries(gloam_extremes_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       gloam_warnings)
-gtest_discover_tests(gloam_extremes_tests PROPERTIES LABELS extremes ENVIRONMENT "${GLOAM_GPU_ENV}"
+gtest_discover_tests(gloam_extremes_tests PROPERTIES LABELS extremes ENVIRONMENT GLOAM_VALIDATION=1
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
 # A 2,000-frame soak (own label: too long to repeat under the sanitizers).
@@ -76,10 +76,12 @@ add_executable(gloam_soak_tests gpu/soak_test.cpp gpu/gpu_fixture.cpp)
 target_include_directories(gloam_soak_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                            ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/gpu)
 target_link_libraries(gloam_soak_tests PRIVATE gloam GTest::gtest_main gloam_warnings)
-gtest_discover_tests(gloam_soak_tests PROPERTIES LABELS soak ENVIRONMENT "${GLOAM_GPU_ENV}"
+gtest_discover_tests(gloam_soak_tests PROPERTIES LABELS soak ENVIRONMENT GLOAM_VALIDATION=1
   TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 # gtest_discover_tests hands only the first entry of an ENVIRONMENT list to each test (its
-# generated script splits the list), so the fixture also knows the output directory.
+# generated script splits the list), so discovered tests get one variable each and the GPU
+# fixture supplies the rest of GLOAM_GPU_ENV itself: lavapipe's two threads, this output
+# directory (below), and ../shared (a compiled-in fallback, GLOAM_SOURCE_DIR).
 foreach(t gloam_gpu_tests gloam_extremes_tests gloam_soak_tests)
   target_compile_definitions(${t} PRIVATE GLOAM_TEST_OUTPUT_DEFAULT="${GLOAM_TEST_OUTPUT_DIR}")
 endforeach()
@@ -143,7 +145,9 @@ set_tests_properties(cli.bench_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_
 add_test(NAME bench.presets_on_the_front
   COMMAND gloam_cli bench --sweep ${PROJECT_SOURCE_DIR}/bench/presets_front.json
           --json ${GLOAM_TEST_OUTPUT_DIR}/presets_front.json --front-check 0.1,0.02)
-set_tests_properties(bench.presets_on_the_front PROPERTIES LABELS bench
+# Its verdict compares GPU times, so it runs alone: under ctest -j another test's load made a
+# preset look slower than its neighbour and the check failed (seen once, locally).
+set_tests_properties(bench.presets_on_the_front PROPERTIES LABELS bench RUN_SERIAL TRUE
   ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
 
 # A host project: install Gloam into a temporary prefix, build tests/consumer against it

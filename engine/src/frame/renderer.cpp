@@ -293,13 +293,39 @@ struct Renderer::Impl {
     }
   }
 
+  // The images decode() reads for the requested AOVs: beauty and the display image always,
+  // the rest only when an AOV needs them (a beauty-only frame copies two images back).
+  bool decodeReads(ImageId id) const {
+    const AovSet& a = plan.aovs;
+    switch (id) {
+      case ImageId::Hdr:
+      case ImageId::Ldr:
+      case ImageId::ReflectionHits:  // planned only when asked for (SsrSettings::readHits)
+        return true;
+      case ImageId::Depth:
+        return a.has(Aov::Depth) || a.has(Aov::Normal);  // normals are 0 where depth is sky
+      case ImageId::GBuffer0:
+        return a.has(Aov::Albedo);
+      case ImageId::GBuffer1:
+        return a.has(Aov::Normal);
+      case ImageId::GBuffer2:
+        return a.has(Aov::Roughness) || a.has(Aov::Metallic);
+      case ImageId::Reflection:
+        return a.has(Aov::Reflection);
+      case ImageId::AoRaw:
+        return a.has(Aov::AoRaw) || (a.has(Aov::Ao) && !plan.has(PassId::SsaoBlur));
+      case ImageId::Ao:
+        return a.has(Aov::Ao);
+      default:  // the pyramid and intermediates (diffuse, emissive copy): never an AOV
+        return false;
+    }
+  }
+
   void allocateReadback() {
     slots.clear();
     VkDeviceSize offset = 0;
     for (const ImagePlan& ip : plan.images) {
-      if (ip.id == ImageId::PyramidClosest || ip.id == ImageId::PyramidFarthest ||
-          ip.id == ImageId::Diffuse || ip.id == ImageId::Emissive)
-        continue;  // intermediate images: no AOV reads them back
+      if (!decodeReads(ip.id)) continue;
       slots.push_back({ip.id, offset});
       offset += align256(ip.bytes());
     }

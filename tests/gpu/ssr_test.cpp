@@ -146,6 +146,7 @@ TEST_F(GpuTest, SsrFadesNearTheScreenBorder) {
     }
   }
   std::printf("hits within 1.5 px of the border: %zu\n", nearBorder);
+  EXPECT_GT(nearBorder, 10u) << "the camera must put hits at the border (34 when written)";
 }
 
 TEST_F(GpuTest, HiZAndLinearAgreeOnTheMirrorFloor) {

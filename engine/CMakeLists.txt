@@ -29,6 +29,9 @@ add_library(gloam STATIC
   src/vk/resources.cpp
   src/vk/sync.cpp
   src/vk/timestamps.cpp
+  src/graph/frame_graph.cpp
+  src/graph/executor.cpp
+  src/graph/graph_dot.cpp
   src/passes/gbuffer_pass.cpp
   src/passes/scene_raster.cpp
   src/passes/forward_pass.cpp
@@ -41,6 +44,8 @@ add_library(gloam STATIC
   src/passes/translucent_pass.cpp
   src/passes/ssr_pass.cpp
   src/frame/frame_plan.cpp
+  src/frame/frame_builder.cpp
+  src/frame/frame_decode.cpp
   src/frame/lights.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp

@@ -63,7 +63,10 @@ int main(int argc, char** argv) {
   qci.queueCount = 1;
   qci.pQueuePriorities = &prio;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-  dci.pNext = &f13;
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  f12.timelineSemaphore = VK_TRUE;  // Gloam's frame completion (FrameSignal)
+  f12.pNext = &f13;
+  dci.pNext = &f12;
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
   VkDevice device;
@@ -144,7 +147,7 @@ int main(int argc, char** argv) {
     t.layoutAfter = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;  // our copy comes next
     t.stageAfter = VK_PIPELINE_STAGE_2_COPY_BIT;
     t.accessAfter = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    renderer.record(cmd, scene, scene.cameras.at(0), t);
+    const gloam::FrameSignal done = renderer.record(cmd, scene, scene.cameras.at(0), t);
 
     // 4. Our own pass: the badge into the top-left corner, then the whole image read back.
     VkBufferImageCopy region{};
@@ -184,11 +187,20 @@ int main(int argc, char** argv) {
     vkCmdPipelineBarrier2(cmd, &dep2);
     CHECK(vkEndCommandBuffer(cmd));
 
-    // 5. Submit and wait: the host owns the queue and the synchronisation.
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    CHECK(vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE));
+    // 5. Submit, signalling Gloam's timeline so it knows the frame completed, and wait: the
+    // host owns the queue and the synchronisation.
+    VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cbi.commandBuffer = cmd;
+    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    signal.semaphore = done.semaphore;
+    signal.value = done.value;
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    si.commandBufferInfoCount = 1;
+    si.pCommandBufferInfos = &cbi;
+    si.signalSemaphoreInfoCount = 1;
+    si.pSignalSemaphoreInfos = &signal;
+    CHECK(vkQueueSubmit2(queue, 1, &si, VK_NULL_HANDLE));
     CHECK(vkQueueWaitIdle(queue));
     std::vector<uint8_t> pixels(mapped, mapped + badgeOffset);
     gloam::writePng(out, W, H, pixels);

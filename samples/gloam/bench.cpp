@@ -105,7 +105,7 @@ int runBench(const BenchArgs& a) {
           Summary fsum = summarize(frameMs);
           j.beginObject();
           j.value("scene", scene.name).value("width", a.width).value("height", a.height);
-          j.value("mode", toString(mode)).value("preset", toString(settings.preset));
+          j.value("mode", toString(mode)).value("preset", toString(preset));
           j.value("ssr_mode", hiz ? "hiz" : "linear");
           j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
                                                       std::to_string(settings.ssao.steps)

@@ -8,6 +8,7 @@
 
 #include "bench.h"
 #include "common.h"
+#include "graph_output.h"
 #include "options.h"
 #include "reference/ao_reference.h"
 #include "sweep.h"
@@ -28,6 +29,8 @@ struct RenderArgs {
   std::string aov = "all";
   std::string stats;
   std::string view = "beauty";
+  std::string graph;          // --graph F.svg|F.dot
+  std::string pipelineCache;  // --pipeline-cache F
   bool hdr32 = false;
 };
 
@@ -51,7 +54,7 @@ int runReference(const ReferenceArgs& a) {
   s.mode = LightingMode::Deferred;
   s.ssao.enabled = false;
   s.aovs = AovSet::of({Aov::Depth, Aov::Normal});
-  validate(s);
+  validate(s, ~0u);
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
   auto ctx = makeContext();
@@ -72,18 +75,23 @@ int runRender(const RenderArgs& a) {
   checkWritable(a.out, "--out");
   if (!a.png.empty()) checkWritable(a.png, "--png");
   if (!a.stats.empty()) checkWritable(a.stats, "--stats");
+  if (!a.graph.empty()) checkWritable(a.graph, "--graph");
+  if (!a.pipelineCache.empty()) checkWritable(a.pipelineCache, "--pipeline-cache");
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
-  // Plan before touching the GPU, so a bad request fails fast.
-  planFrame(scene.features(), settings);
 
   auto ctx = makeContext();
+  // Plan before building anything, so a bad request fails fast.
+  planFrame(scene.features(), settings, ctx->limits());
+  if (!a.pipelineCache.empty()) loadCache(*ctx, a.pipelineCache);
   Renderer renderer(ctx, settings);
   Frame frame = renderer.render(scene, camera);
   reportOverflow(frame);
   writeExr(a.out, frame, settings.aovs);
   if (!a.png.empty()) writePng(a.png, frame.width, frame.height, frame.ldrRgba8);
-  if (!a.stats.empty()) writeText(a.stats, statsJson(*ctx, settings, frame));
+  if (!a.stats.empty()) writeText(a.stats, statsJson(*ctx, settings, a.preset, frame));
+  if (!a.graph.empty()) writeFrameGraph(renderer, a.graph);
+  if (!a.pipelineCache.empty()) saveCache(*ctx, a.pipelineCache);
   std::printf("gloam render: %s %ux%u on %s: %.2f ms GPU (", scene.name.c_str(), frame.width,
               frame.height, ctx->deviceName().c_str(), frame.stats.frameMs);
   for (size_t i = 0; i < frame.stats.passes.size(); ++i)
@@ -115,6 +123,11 @@ int main(int argc, char** argv) {
   rc->add_flag("--hdr32", render.hdr32, "RGBA32F HDR target (accuracy setting)");
   rc->add_option("--view", render.view,
                  "what the PNG shows: beauty, or a debug view of one AOV (docs/viewer.md)");
+  rc->add_option("--graph", render.graph,
+                 "draw the compiled frame graph: F.svg (Graphviz) or F.dot (docs/architecture.md)");
+  rc->add_option(
+      "--pipeline-cache", render.pipelineCache,
+      "load the Vulkan pipeline cache from F if it exists, save it there after the frame");
 
   BenchArgs bench;
   CLI::App* bc = app.add_subcommand("bench", "GPU timings per pass (medians over repeats)");

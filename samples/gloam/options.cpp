@@ -33,7 +33,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
-  validate(s);
+  validate(s, ~0u);  // the size against the device's limits when the frame is planned
   return s;
 }
 
@@ -69,6 +69,15 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
 }
 
+DeviceLimits anyDeviceLimits() {
+  DeviceLimits l;
+  l.maxImageDimension2D = ~0u;
+  l.maxStorageBufferRange = ~0ull;
+  l.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[1] = ~0u;
+  l.maxColorAttachments = 8;
+  return l;
+}
+
 // Overflowing tile lists drop lights: never silently.
 void reportOverflow(const Frame& f) {
   if (f.tiles.overflowTiles == 0) return;
@@ -85,20 +94,35 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
   cmd->add_option("--camera", a.camera, "scene camera index");
 }
 
-std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {
+std::string statsJson(const Context& ctx, const Settings& s, const std::string& preset,
+                      const Frame& f) {
   JsonWriter j;
   j.beginObject();
   j.value("device", ctx.deviceName()).value("driver", ctx.driverInfo());
   j.value("width", s.width).value("height", s.height);
-  j.value("preset", toString(s.preset)).value("mode", toString(s.mode));
+  j.value("preset", preset).value("mode", toString(s.mode));
   j.beginArray("passes_planned");
   for (const std::string& p : f.stats.plannedPasses) j.value("", p);
+  j.endArray();
+  j.beginArray("passes_culled");
+  for (const std::string& p : f.stats.culledPasses) j.value("", p);
   j.endArray();
   j.beginObject("passes");
   for (const PassTiming& t : f.stats.passes) j.beginObject(t.name).value("ms", t.ms).endObject();
   j.endObject();
   j.value("frame_ms", f.stats.frameMs);
   j.value("bytes_allocated", f.stats.bytesAllocated);
+  j.value("transient_bytes_unaliased", f.stats.transientBytesUnaliased);
+  j.value("transient_bytes_aliased", f.stats.transientBytesAliased);
+  j.value("readback_bytes", f.stats.readbackBytes);
+  j.beginObject("resources");
+  for (const ResourceBytes& r : f.stats.resources) {
+    j.beginObject(r.name).value("bytes", r.bytes);
+    if (r.arena >= 0) j.value("arena", uint64_t(r.arena)).value("offset", r.offset);
+    if (r.persistent) j.value("persistent", true);
+    j.endObject();
+  }
+  j.endObject();
   j.value("scene_bytes", f.stats.sceneBytes);
   j.value("triangles", f.stats.triangles);
   j.value("draws_skipped", f.stats.drawsSkipped);

@@ -29,7 +29,11 @@ LightingMode parseMode(const std::string& name);
 View parseViewName(const std::string& name);
 void addLightingOptions(CLI::App* cmd, LightingArgs& l);
 void reportOverflow(const Frame& f);
+// Limits for planning before a device exists (knobs, AOVs, views); the Renderer plans again
+// against its device's real limits.
+DeviceLimits anyDeviceLimits();
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights);
-std::string statsJson(const Context& ctx, const Settings& s, const Frame& f);
+std::string statsJson(const Context& ctx, const Settings& s, const std::string& preset,
+                      const Frame& f);
 
 }  // namespace gloam::cli

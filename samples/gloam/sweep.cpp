@@ -182,7 +182,7 @@ int runSweep(const SweepArgs& a) {
         for (const Knob& k : swept) applyKnob(r.config, k.name, k.value);
         r.swept = swept;
         try {
-          planFrame(features, r.config.settings);
+          planFrame(features, r.config.settings, anyDeviceLimits());
         } catch (const Error& e) {
           throw Error("sweep '" + a.file + "': group '" + g.name + "', " + runLabel(r) + ": " +
                       e.what());
@@ -348,8 +348,9 @@ int runSweep(const SweepArgs& a) {
     // Cost: the group's passes (the pyramid counts for SSAO only where SSAO alone needs it).
     Settings full = s;
     full.ssao.resolution = SsaoResolution::Full;
-    const bool pyramidForSsao = s.ssao.resolution == SsaoResolution::Half &&
-                                !planFrame(scene.features(), full).has(PassId::DepthPyramid);
+    const bool pyramidForSsao =
+        s.ssao.resolution == SsaoResolution::Half &&
+        !planFrame(scene.features(), full, anyDeviceLimits()).has(PassId::DepthPyramid);
     const std::vector<std::string> cost = costPasses(g.effect, pyramidForSsao);
     if (cost.empty()) res.cost = res.frame.median, res.costMin = res.frame.min;
     for (const auto& [name, sum] : res.passes)

@@ -211,8 +211,8 @@ SweepSpec parseSweep(const std::string& path) {
             where);
   SweepSpec spec;
   if (doc.contains("name")) spec.name = stringField(doc, "name", where);
-  spec.width = uintField(doc, "width", spec.width, 1, kMaxImageDimension, where);
-  spec.height = uintField(doc, "height", spec.height, 1, kMaxImageDimension, where);
+  spec.width = uintField(doc, "width", spec.width, 1, 16384, where);
+  spec.height = uintField(doc, "height", spec.height, 1, 16384, where);
   spec.repeats = uintField(doc, "repeats", spec.repeats, 1, 1000, where);
   spec.referenceRays = uintField(doc, "reference_rays", spec.referenceRays, 1, 65536, where);
 

@@ -37,9 +37,8 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
   gloam::Settings& s = st.settings;
   bool c = false;
   c |= combo("view", s.view, uint32_t(gloam::View::Count));
-  gloam::Preset preset = s.preset;
-  if (combo("preset", preset, 4)) {
-    gloam::applyPreset(s, preset);
+  if (combo("preset", st.preset, 4)) {
+    gloam::applyPreset(s, st.preset);
     c = true;
   }
   c |= combo("mode", s.mode, 3);

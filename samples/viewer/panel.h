@@ -8,7 +8,8 @@
 namespace viewer {
 
 struct PanelState {
-  gloam::Settings settings;  // edited in place; `changed` says when
+  gloam::Settings settings;                        // edited in place; `changed` says when
+  gloam::Preset preset = gloam::Preset::Balanced;  // the last preset applied to `settings`
   bool changed = false;
   uint32_t lights = 64;  // the demo scene's light count (glTF scenes bring their own)
   bool lightsChanged = false;

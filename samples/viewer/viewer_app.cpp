@@ -135,6 +135,7 @@ class Viewer {
         renderer_(context_, settings),
         readback_(host) {
     panel_.settings = settings;
+    panel_.preset = parsePreset(args.preset).value_or(Preset::Balanced);
     panel_.lights = args.scene.lights;
     goodSettings_ = settings;
     firstView_ = firstView;
@@ -259,7 +260,7 @@ void Viewer::handleKeys() {
 // otherwise the panel shows why and keeps the last good settings.
 bool Viewer::tryApply(const Settings& candidate) {
   try {
-    planFrame(scene_.features(), candidate);
+    planFrame(scene_.features(), candidate, context_->limits());
     renderer_.setSettings(candidate);
     goodSettings_ = candidate;
     panel_.error.clear();
@@ -353,7 +354,7 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
     t.stageAfter = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     t.accessAfter = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
   }
-  renderer_.record(cmd, scene_, fly_.camera(), t);
+  const FrameSignal done = renderer_.record(cmd, scene_, fly_.camera(), t);
   recorded_ = true;
   if (shot) {  // Gloam's image alone, before the panel
     host_.beginLabel(cmd, "viewer.screenshot");
@@ -415,9 +416,14 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
   wait.semaphore = host_.acquired;
   wait.stageMask = VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;
-  VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-  signal.semaphore = host_.rendered[index];
-  signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  // The swapchain's semaphore, and Gloam's timeline: the frame it recorded is complete.
+  VkSemaphoreSubmitInfo signal[2] = {{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO},
+                                     {VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}};
+  signal[0].semaphore = host_.rendered[index];
+  signal[0].stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  signal[1].semaphore = done.semaphore;
+  signal[1].value = done.value;
+  signal[1].stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
   VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   cbi.commandBuffer = cmd;
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
@@ -425,8 +431,8 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   submit.pWaitSemaphoreInfos = &wait;
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &cbi;
-  submit.signalSemaphoreInfoCount = 1;
-  submit.pSignalSemaphoreInfos = &signal;
+  submit.signalSemaphoreInfoCount = 2;
+  submit.pSignalSemaphoreInfos = signal;
   check(vkQueueSubmit2(host_.queue, 1, &submit, host_.frameFence), "vkQueueSubmit2");
 
   VkSwapchainKHR swapchain = host_.swapchain();
@@ -565,7 +571,10 @@ int run(const Args& a) {
   if (!a.saveLast.empty()) checkWritable(a.saveLast + ".exr", "--save-last");
   Scene scene = loadScene(a.scene);
   pickCamera(scene, a.scene.camera);
-  planFrame(scene.features(), settings);
+  // A window is at most 16384 px a side here (no display makes larger ones); the device's own
+  // limits are checked again once it exists.
+  validate(settings, 16384);
+  planFrame(scene.features(), settings, anyDeviceLimits());
 
   glfwSetErrorCallback([](int code, const char* text) {
     std::fprintf(stderr, "gloam-viewer: GLFW %d: %s\n", code, text);

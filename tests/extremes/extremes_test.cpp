@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "frame/frame_builder.h"
 #include "gpu_fixture.h"
 
 using namespace gloam;
@@ -48,9 +49,12 @@ TEST_F(GpuTest, ExtremeResolutions) {
   Settings big;
   big.width = 7680;
   big.height = 4320;
-  FramePlan plan = planFrame(s.features(), big);
-  EXPECT_LE(plan.tileBufferBytes, kMaxStorageBufferBytes);
-  EXPECT_GT(plan.bytes(), uint64_t(7680) * 4320 * 24);
+  const DeviceLimits limits = ctx->limits();
+  const PureFrame plan = describeFrame(s.features(), big, limits);
+  EXPECT_LE(plan.plan.tileBufferBytes, limits.maxStorageBufferRange);
+  EXPECT_GT(plan.compiled.transientBytes, uint64_t(7680) * 4320 * 24);
+  // Aliasing: the arena is smaller than the resources it holds, never larger.
+  EXPECT_LE(plan.compiled.aliasedBytes, plan.compiled.transientBytes);
 }
 
 TEST_F(GpuTest, ExtremeNearAndFarPlanes) {

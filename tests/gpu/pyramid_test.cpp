@@ -6,6 +6,7 @@
 #include <random>
 
 #include "gpu_fixture.h"
+#include "graph_run.h"
 #include "passes/depth_pyramid_pass.h"
 #include "vk/device.h"
 
@@ -52,18 +53,12 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
   const CpuPyramid ref = reduce(depth, w, h, levels);
   ASSERT_EQ(ref.sizes.back(), (std::pair<uint32_t, uint32_t>{1, 1}));
 
+  // The depth buffer is an import (uploaded by the graph); the pyramid is the pass's own.
   vk::Image depthImage(device, {"test.depth", VK_FORMAT_D32_SFLOAT, w, h, 1,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                                     VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
-  const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
-  const uint32_t ph = std::bit_ceil(DepthPyramidPass::levelSize(h, 0));
-  const VkImageUsageFlags usage =
-      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  vk::Image closest(device, {"test.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
-  vk::Image farthest(device,
-                     {"test.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels, usage});
   vk::Buffer upload(device, "test.depth_upload", depth.size() * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                    true);
+                    vk::MemoryUsage::Upload);
   std::memcpy(upload.mapped(), depth.data(), depth.size() * 4);
   size_t readBytes = 0;
   std::vector<size_t> offsets;
@@ -72,41 +67,21 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
     readBytes += size_t(lw) * lh * 4 * 2;
   }
   vk::Buffer readback(device, "test.pyramid_readback", readBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                      true);
+                      vk::MemoryUsage::Readback);
 
-  DepthPyramidPass pass = DepthPyramidPass::create(device);
-  pass.bindImages(device, {depthImage}, {closest, farthest});
-  device.submitAndWait(
-      [&](VkCommandBuffer cmd) {
-        vk::BarrierBatch b;
-        depthImage.use(b, vk::Use::TransferDst);
-        b.flush(cmd);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-        region.imageExtent = {w, h, 1};
-        vkCmdCopyBufferToImage(cmd, upload.handle(), depthImage.handle(),
-                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        pass.record(device, cmd, {depthImage}, {closest, farthest});
-        closest.use(b, vk::Use::TransferSrc);
-        farthest.use(b, vk::Use::TransferSrc);
-        b.flush(cmd);
-        for (uint32_t k = 0; k < levels; ++k) {
-          auto [lw, lh] = ref.sizes[k];
-          VkBufferImageCopy r{};
-          r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, k, 0, 1};
-          r.imageExtent = {lw, lh, 1};
-          r.bufferOffset = offsets[k];
-          vkCmdCopyImageToBuffer(cmd, closest.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                 readback.handle(), 1, &r);
-          r.bufferOffset = offsets[k] + size_t(lw) * lh * 4;
-          vkCmdCopyImageToBuffer(cmd, farthest.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                 readback.handle(), 1, &r);
-        }
-        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-        b.flush(cmd);
-      },
-      "pyramid test");
+  graph::FrameGraph g;
+  const graph::ImageRef d = g.importImage(depthImage);
+  test::addUpload(g, d, g.importBuffer(upload), 0);
+  const DepthPyramidPass::Outputs pyr = DepthPyramidPass::add(g, d, w, h, levels);
+  const graph::BufferRef rb = test::importReadback(g, readback);
+  for (uint32_t k = 0; k < levels; ++k) {
+    // The images are the power-of-two base; each mip's first lw x lh texels are the pyramid's.
+    const auto [lw, lh] = ref.sizes[k];
+    test::addDownload(g, pyr.closest, k, rb, offsets[k], lw, lh);
+    test::addDownload(g, pyr.farthest, k, rb, offsets[k] + size_t(lw) * lh * 4, lw, lh);
+  }
+  test::runGraph(device, std::move(g), "pyramid test");
+  readback.invalidate();
   const float* data = static_cast<const float*>(readback.mapped());
   for (uint32_t k = 0; k < levels; ++k) {
     auto [lw, lh] = ref.sizes[k];

@@ -47,13 +47,18 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
                           n->pixels[i * 3 + 2] * n->pixels[i * 3 + 2]);
     ASSERT_NEAR(len, 1.0f, 1e-3f);
   }
-  ASSERT_EQ(f.stats.plannedPasses.size(), 10u);
-  EXPECT_EQ(f.stats.plannedPasses[0], "gbuffer");
-  EXPECT_EQ(f.stats.plannedPasses[2], "light_culling");
-  EXPECT_EQ(f.stats.plannedPasses[3], "ssao");
-  ASSERT_EQ(f.stats.passes.size(), 10u);
-  EXPECT_EQ(f.stats.plannedPasses[6], "reflections");
-  EXPECT_EQ(f.stats.plannedPasses[8], "translucent");
+  // The emissive AOV adds the copy of the HDR target after the G-buffer pass.
+  const std::vector<std::string> expected{
+      "gbuffer", "emissive_copy", "depth_pyramid", "light_culling", "ssao",   "ssao_blur",
+      "shading", "reflections",   "composite",     "translucent",   "tonemap"};
+  EXPECT_EQ(f.stats.plannedPasses, expected);
+  // Every planned pass is timed, and so is the read-back; nothing was culled.
+  std::vector<std::string> timed;
+  for (const PassTiming& t : f.stats.passes) timed.push_back(t.name);
+  std::vector<std::string> expectedTimed = expected;
+  expectedTimed.push_back("readback");
+  EXPECT_EQ(timed, expectedTimed);
+  EXPECT_TRUE(f.stats.culledPasses.empty());
   EXPECT_GT(f.stats.passes[0].ms, 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 0u);  // the translucent panes are drawn
@@ -111,6 +116,13 @@ TEST_F(GpuTest, ResizingAndHdr32ReuseOneRenderer) {
   Frame b = r.render(scene, scene.cameras.at(0));
   EXPECT_EQ(b.width, 32u);
   expectFinite(b.beauty, "hdr32");
-  EXPECT_EQ(r.plan().image(ImageId::Hdr)->format, VK_FORMAT_R32G32B32A32_SFLOAT);
-  (void)a;
+  EXPECT_EQ(b.beauty.pixels.size(), size_t(32) * 18 * 4);
+  // The RGBA32F target holds twice the bytes of RGBA16F (per resource, from the graph).
+  auto hdrBytes = [](const Frame& f) {
+    for (const ResourceBytes& res : f.stats.resources)
+      if (res.name == "frame.hdr") return res.bytes;
+    return uint64_t(0);
+  };
+  EXPECT_GE(hdrBytes(b), uint64_t(32) * 18 * 16);
+  EXPECT_GE(hdrBytes(a), uint64_t(64) * 36 * 8);
 }

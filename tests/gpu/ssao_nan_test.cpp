@@ -8,6 +8,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "gpu_fixture.h"
+#include "graph_run.h"
 #include "passes/ssao_pass.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
@@ -27,10 +28,6 @@ std::vector<float> runSsao(vk::Device& device, const std::vector<float>& depth) 
                               in | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
   vk::Image normals(device, {"test.normals", VK_FORMAT_R16G16_SNORM, kW, kH, 1, in});
   vk::Image noise(device, {"test.noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4, 1, in});
-  const VkImageUsageFlags out =
-      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  vk::Image aoRaw(device, {"test.ao_raw", VK_FORMAT_R16_SFLOAT, kW, kH, 1, out});
-  vk::Image ao(device, {"test.ao", VK_FORMAT_R16_SFLOAT, kW, kH, 1, out});
 
   // A plane facing the camera, normals +Z, camera at the origin looking down -Z.
   Camera cam;
@@ -42,11 +39,13 @@ std::vector<float> runSsao(vk::Device& device, const std::vector<float>& depth) 
   c.invViewProj = glm::inverse(c.viewProj);
   c.depthParams = glm::vec4(cam.zNear, cam.zFar, 0, 0);
   c.viewport = glm::vec4(kW, kH, 1.0f / kW, 1.0f / kH);
-  vk::Buffer camera(device, "test.camera", sizeof(c), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+  vk::Buffer camera(device, "test.camera", sizeof(c), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                    vk::MemoryUsage::Upload);
   std::memcpy(camera.mapped(), &c, sizeof(c));
 
   const size_t n = size_t(kW) * kH;
-  vk::Buffer upload(device, "test.upload", n * 8 + 64, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  vk::Buffer upload(device, "test.upload", n * 8 + 64, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    vk::MemoryUsage::Upload);
   char* up = static_cast<char*>(upload.mapped());
   std::memcpy(up, depth.data(), n * 4);
   std::vector<int16_t> nrm(n * 2);
@@ -58,54 +57,31 @@ std::vector<float> runSsao(vk::Device& device, const std::vector<float>& depth) 
   std::memcpy(up + n * 4, nrm.data(), n * 4);
   const auto tile = SsaoPass::noiseTile();
   std::memcpy(up + n * 8, tile.data(), 64);
-  vk::Buffer readback(device, "test.readback", n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  vk::Buffer readback(device, "test.readback", n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
 
   SsaoSettings s;
   s.rays = 8;
   s.radius = s.range = 0.3f;
-  vk::DescriptorPool pool(device, "test.pool", 4);
-  SsaoPass pass = SsaoPass::create(device, s, pool);
-  pass.bind(device, {camera.handle(), depthImg, normals, noise}, {aoRaw, ao});
-  device.submitAndWait(
-      [&](VkCommandBuffer cmd) {
-        vk::BarrierBatch b;
-        for (vk::Image* img : {&depthImg, &normals, &noise}) img->use(b, vk::Use::TransferDst);
-        b.flush(cmd);
-        auto copy = [&](vk::Image& img, VkDeviceSize offset, uint32_t w, uint32_t h) {
-          VkBufferImageCopy r{};
-          r.bufferOffset = offset;
-          r.imageSubresource = {img.aspect(), 0, 0, 1};
-          r.imageExtent = {w, h, 1};
-          vkCmdCopyBufferToImage(cmd, upload.handle(), img.handle(),
-                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
-        };
-        copy(depthImg, 0, kW, kH);
-        copy(normals, n * 4, kW, kH);
-        copy(noise, n * 8, 4, 4);
-        for (vk::Image* img : {&depthImg, &normals, &noise}) img->use(b, vk::Use::SampledCompute);
-        aoRaw.use(b, vk::Use::StorageWriteCompute);
-        b.flush(cmd);
-        pass.recordAo(cmd, kW, kH, s);
-        aoRaw.use(b, vk::Use::SampledCompute);
-        ao.use(b, vk::Use::StorageWriteCompute);
-        b.flush(cmd);
-        pass.recordBlur(cmd, kW, kH, s);
-        aoRaw.use(b, vk::Use::TransferSrc);
-        ao.use(b, vk::Use::TransferSrc);
-        b.flush(cmd);
-        VkBufferImageCopy r{};
-        r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        r.imageExtent = {kW, kH, 1};
-        vkCmdCopyImageToBuffer(cmd, aoRaw.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               readback.handle(), 1, &r);
-        r.bufferOffset = n * 2;
-        vkCmdCopyImageToBuffer(cmd, ao.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               readback.handle(), 1, &r);
-        b.addBuffer(readback.handle(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-        b.flush(cmd);
-      },
-      "ssao nan test");
+  graph::FrameGraph g;
+  const graph::BufferRef staging = g.importBuffer(upload);
+  const SsaoPass::Inputs inputs{g.importBuffer(camera),
+                                g.importImage(depthImg),
+                                g.importImage(normals),
+                                g.importImage(noise),
+                                {},
+                                {}};
+  test::addUpload(g, inputs.depth, staging, 0);
+  test::addUpload(g, inputs.gbuffer1, staging, n * 4);
+  test::addUpload(g, inputs.noise, staging, n * 8);
+  const SsaoPass::Settings settings{kW, kH, s};
+  const graph::ImageRef aoRaw = SsaoPass::addAo(g, inputs, settings);
+  const graph::ImageRef ao = SsaoPass::addBlur(g, inputs, aoRaw, settings);
+  const graph::BufferRef rb = test::importReadback(g, readback);
+  test::addDownload(g, aoRaw, 0, rb, 0);
+  test::addDownload(g, ao, 0, rb, n * 2);
+  test::runGraph(device, std::move(g), "ssao nan test");
+  readback.invalidate();
   std::vector<float> result(n * 2);
   const uint16_t* h = static_cast<const uint16_t*>(readback.mapped());
   for (size_t i = 0; i < n * 2; ++i) result[i] = glm::unpackHalf1x16(h[i]);

@@ -152,7 +152,10 @@ TEST_F(GpuTest, LastStatsAfterRenderReportsTheFramesPasses) {
   const Frame f = r.render(scene, scene.cameras.at(0));
   const Stats st = r.lastStats();
   ASSERT_EQ(st.passes.size(), f.stats.passes.size());
-  EXPECT_EQ(st.passes.back().name, "debug_view");
+  ASSERT_GE(st.passes.size(), 2u);
+  // The read-back of render() is a timed pass of its own, after the view.
+  EXPECT_EQ(st.passes.back().name, "readback");
+  EXPECT_EQ(st.passes[st.passes.size() - 2].name, "debug_view");
   EXPECT_EQ(st.plannedPasses, f.stats.plannedPasses);
   EXPECT_EQ(st.bytesAllocated, f.stats.bytesAllocated);
   EXPECT_GT(st.frameMs, 0.0);

@@ -1,11 +1,17 @@
-// planFrame is pure: passes, images and buffers follow from the scene's features and the
-// settings, and nothing is planned that the frame does not need.
+// planFrame is pure: passes follow from the scene's features, the settings and the device's
+// limits, and nothing is planned that the frame does not need. The images the passes need
+// are checked on the frame graph built from the plan, compiled without a device
+// (describeFrame): what a frame allocates is what its graph declares.
 #include <gtest/gtest.h>
 
+#include "frame/frame_builder.h"
 #include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
+#include "test_limits.h"
+#include "vk/resources.h"
 
 using namespace gloam;
+using gloam::test::lavapipeLimits;
 
 namespace {
 SceneFeatures opaqueOnly(uint32_t lights = 4) {
@@ -20,12 +26,24 @@ bool hasNote(const FramePlan& p, const std::string& needle) {
     if (n.find(needle) != std::string::npos) return true;
   return false;
 }
+FramePlan plan(const SceneFeatures& f, const Settings& s) {
+  return planFrame(f, s, lavapipeLimits());
+}
+PureFrame frame(const SceneFeatures& f, const Settings& s) {
+  return describeFrame(f, s, lavapipeLimits());
+}
+uint64_t imageBytes(const PureFrame& f) {
+  uint64_t b = 0;
+  for (const graph::Resource& r : f.graph.resources())
+    if (r.isImage && r.lifetime == graph::Lifetime::Transient) b += graph::estimateNeeds(r, 0).size;
+  return b;
+}
 std::vector<PassId> passesOf(LightingMode mode, uint32_t lights = 4) {
   Settings s;
   s.width = 320;
   s.height = 180;
   s.mode = mode;
-  return planFrame(opaqueOnly(lights), s).passes;
+  return plan(opaqueOnly(lights), s).passes;
 }
 }  // namespace
 
@@ -46,22 +64,22 @@ TEST(FramePlan, SsaoImagesOnlyWhenSsaoRuns) {
   Settings s;
   s.width = 64;
   s.height = 32;
-  FramePlan on = planFrame(opaqueOnly(), s);
-  ASSERT_NE(on.image(ImageId::AoRaw), nullptr);
-  ASSERT_NE(on.image(ImageId::Ao), nullptr);
-  EXPECT_EQ(on.image(ImageId::AoRaw)->format, VK_FORMAT_R16_SFLOAT);
+  const PureFrame on = frame(opaqueOnly(), s);
+  ASSERT_NE(on.image("frame.ao_raw"), nullptr);
+  ASSERT_NE(on.image("frame.ao"), nullptr);
+  EXPECT_EQ(on.image("frame.ao_raw")->image.format, VK_FORMAT_R16_SFLOAT);
   applyPreset(s, Preset::Reference);  // no blur: no blurred image, no blur pass
-  FramePlan raw = planFrame(opaqueOnly(), s);
-  EXPECT_TRUE(raw.has(PassId::Ssao));
-  EXPECT_FALSE(raw.has(PassId::SsaoBlur));
-  EXPECT_EQ(raw.image(ImageId::Ao), nullptr);
+  const PureFrame raw = frame(opaqueOnly(), s);
+  EXPECT_TRUE(raw.plan.has(PassId::Ssao));
+  EXPECT_FALSE(raw.plan.has(PassId::SsaoBlur));
+  EXPECT_EQ(raw.image("frame.ao"), nullptr);
   s.ssao.enabled = false;
-  FramePlan off = planFrame(opaqueOnly(), s);
-  EXPECT_FALSE(off.has(PassId::Ssao));
-  EXPECT_EQ(off.image(ImageId::AoRaw), nullptr);
-  EXPECT_EQ(on.imageBytes() - off.imageBytes(), 2u * 2 * 64 * 32);
+  const PureFrame off = frame(opaqueOnly(), s);
+  EXPECT_FALSE(off.plan.has(PassId::Ssao));
+  EXPECT_EQ(off.image("frame.ao_raw"), nullptr);
+  EXPECT_EQ(imageBytes(on) - imageBytes(off), 2u * 2 * 64 * 32);
   s.aovs = AovSet::of({Aov::Ao});
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);  // SSAO is off: no AO to read back
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);  // SSAO is off: no AO to read back
 }
 
 TEST(FramePlan, PresetsSetTheSsaoKnobs) {
@@ -74,94 +92,127 @@ TEST(FramePlan, PresetsSetTheSsaoKnobs) {
   applyPreset(s, Preset::Reference);
   EXPECT_FALSE(s.ssao.noise);
   EXPECT_FALSE(s.ssao.blur);
-  EXPECT_EQ(s.preset, Preset::Reference);
   s.ssao.rays = 0;
-  EXPECT_THROW(validate(s), Error);
+  EXPECT_THROW(validate(s, 16384), Error);
+}
+
+TEST(FramePlan, PresetSettingsCarryThePresetsKnobs) {
+  // The bug this replaces: Settings::preset was a field the engine never read, so
+  // Renderer(ctx, {.preset = Preset::Quality}) rendered balanced.
+  const Settings q = presetSettings(Preset::Quality, 320, 180);
+  Settings expected;
+  expected.width = 320, expected.height = 180;
+  applyPreset(expected, Preset::Quality);
+  EXPECT_EQ(q.ssao.steps, expected.ssao.steps);
+  EXPECT_EQ(q.ssr.maxIterations, expected.ssr.maxIterations);
+  EXPECT_NE(q.ssao.steps, Settings{}.ssao.steps);
+  EXPECT_TRUE(hasNote(plan(opaqueOnly(), q), "4 rays x 6 steps"));
 }
 
 TEST(FramePlan, GBufferIsSixteenBytesPerPixelWithDepth) {
   Settings s;
   s.width = 17;
   s.height = 9;
-  FramePlan p = planFrame(opaqueOnly(), s);
+  const PureFrame f = frame(opaqueOnly(), s);
   uint64_t gbuffer = 0;
-  for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2}) {
-    ASSERT_NE(p.image(id), nullptr);
-    EXPECT_EQ(p.image(id)->width, 17u);
-    EXPECT_EQ(p.image(id)->height, 9u);
-    gbuffer += p.image(id)->bytes();
+  for (const char* name : {"frame.depth", "frame.gbuffer0", "frame.gbuffer1", "frame.gbuffer2"}) {
+    const graph::Resource* r = f.image(name);
+    ASSERT_NE(r, nullptr) << name;
+    EXPECT_EQ(r->image.width, 17u);
+    EXPECT_EQ(r->image.height, 9u);
+    gbuffer += graph::estimateNeeds(*r, 0).size;
   }
   EXPECT_EQ(gbuffer, 16u * 17 * 9);
-  EXPECT_EQ(p.image(ImageId::Depth)->format, VK_FORMAT_D32_SFLOAT);
-  EXPECT_EQ(p.image(ImageId::Hdr)->format, VK_FORMAT_R16G16B16A16_SFLOAT);
+  EXPECT_EQ(f.image("frame.depth")->image.format, VK_FORMAT_D32_SFLOAT);
+  EXPECT_EQ(f.image("frame.hdr")->image.format, VK_FORMAT_R16G16B16A16_SFLOAT);
 }
 
 TEST(FramePlan, PyramidHasOnlyTheLevelsCullingUses) {
   Settings s;
   s.width = 1280;
   s.height = 720;
-  FramePlan p = planFrame(opaqueOnly(), s);
-  const ImagePlan* pyr = p.image(ImageId::PyramidClosest);
+  const PureFrame f = frame(opaqueOnly(), s);
+  const graph::Resource* pyr = f.image("frame.pyramid_closest");
   ASSERT_NE(pyr, nullptr);
-  EXPECT_EQ(pyr->mipLevels, 4u);  // 2, 4, 8, 16 px per texel: one texel per 16 px tile
-  EXPECT_EQ(pyr->width, 1024u);   // power-of-two base >= ceil(1280 / 2)
-  EXPECT_EQ(pyr->height, 512u);
+  EXPECT_EQ(pyr->image.mips, 4u);      // 2, 4, 8, 16 px per texel: one texel per 16 px tile
+  EXPECT_EQ(pyr->image.width, 1024u);  // power-of-two base >= ceil(1280 / 2)
+  EXPECT_EQ(pyr->image.height, 512u);
+  EXPECT_EQ(f.plan.pyramidLevels, 4u);
   s.tileSize = 32;
-  EXPECT_EQ(planFrame(opaqueOnly(), s).image(ImageId::PyramidClosest)->mipLevels, 5u);
+  EXPECT_EQ(plan(opaqueOnly(), s).pyramidLevels, 5u);
   s.width = 3;
   s.height = 2;  // the full chain is shorter than the tile: 2x1, 1x1
-  EXPECT_EQ(planFrame(opaqueOnly(), s).image(ImageId::PyramidClosest)->mipLevels, 2u);
+  EXPECT_EQ(frame(opaqueOnly(), s).image("frame.pyramid_closest")->image.mips, 2u);
 }
 
 TEST(FramePlan, ForwardModeAllocatesNoGBuffer) {
   Settings s;
   s.mode = LightingMode::Forward;
-  FramePlan p = planFrame(opaqueOnly(), s);
-  EXPECT_EQ(p.image(ImageId::GBuffer0), nullptr);
-  EXPECT_EQ(p.image(ImageId::PyramidClosest), nullptr);
-  EXPECT_EQ(p.tileBufferBytes, 0u);
+  const PureFrame f = frame(opaqueOnly(), s);
+  EXPECT_EQ(f.image("frame.gbuffer0"), nullptr);
+  EXPECT_EQ(f.image("frame.pyramid_closest"), nullptr);
+  EXPECT_EQ(f.plan.tileBufferBytes, 0u);
   s.aovs = AovSet::of({Aov::Albedo});
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
 }
 
-TEST(FramePlan, TileListsAreSizedAndBounded) {
+TEST(FramePlan, TileListsAreSizedAndBoundedByTheDevice) {
   Settings s;
   s.width = 1280;
   s.height = 720;
-  FramePlan p = planFrame(opaqueOnly(), s);
-  EXPECT_EQ(p.tileBufferBytes, 4ull * (4 + 80 * 45 * 257));
+  EXPECT_EQ(plan(opaqueOnly(), s).tileBufferBytes, 4ull * (4 + 80 * 45 * 257));
   // 8K with 16 px tiles just fits in 128 MiB; with 8 px tiles the plan refuses, by name.
   s.width = 7680;
   s.height = 4320;
-  EXPECT_NO_THROW(planFrame(opaqueOnly(), s));
+  EXPECT_NO_THROW(plan(opaqueOnly(), s));
   s.tileSize = 8;
   try {
-    planFrame(opaqueOnly(), s);
+    plan(opaqueOnly(), s);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("128 MiB"), std::string::npos) << e.what();
   }
+  // The limit is the device's, not a constant: a device with 64 MiB refuses 16 px tiles too.
+  s.tileSize = 16;
+  DeviceLimits small = lavapipeLimits();
+  small.maxStorageBufferRange = 64ull << 20;
+  EXPECT_THROW(planFrame(opaqueOnly(), s, small), Error);
   s.tileSize = 12;
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
   s.tileSize = 16;
   s.tileCapacity = 0;
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
+}
+
+TEST(FramePlan, DeviceLimitsAreTheOnesGiven) {
+  Settings s;
+  s.width = 8192;
+  s.height = 64;
+  DeviceLimits l = lavapipeLimits();
+  EXPECT_NO_THROW(planFrame(opaqueOnly(), s, l));
+  l.maxImageDimension2D = 4096;  // the Vulkan minimum
+  EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
+  l = lavapipeLimits();
+  l.maxComputeWorkGroupCount[0] = 512;  // 8192 / 8 = 1024 groups
+  EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
+  l = lavapipeLimits();
+  l.maxColorAttachments = 2;  // the G-buffer writes four
+  EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
 }
 
 TEST(FramePlan, AccuracySettingUsesRgba32fHdr) {
   Settings s;
   s.hdr32 = true;
-  FramePlan p = planFrame(opaqueOnly(), s);
-  EXPECT_EQ(p.image(ImageId::Hdr)->format, VK_FORMAT_R32G32B32A32_SFLOAT);
-  EXPECT_EQ(p.image(ImageId::Hdr)->bytesPerPixel, 16u);
+  s.width = 64, s.height = 32;
+  EXPECT_EQ(frame(opaqueOnly(), s).image("frame.hdr")->image.format, VK_FORMAT_R32G32B32A32_SFLOAT);
 }
 
 TEST(FramePlan, TranslucentPassOnlyForBlendMaterials) {
   SceneFeatures f = opaqueOnly();
   f.maskDraws = 1;
-  EXPECT_FALSE(planFrame(f, Settings{}).has(PassId::Translucent));
+  EXPECT_FALSE(plan(f, Settings{}).has(PassId::Translucent));
   f.blendDraws = 2;
-  FramePlan p = planFrame(f, Settings{});
+  FramePlan p = plan(f, Settings{});
   ASSERT_TRUE(p.has(PassId::Translucent));
   EXPECT_EQ(p.passes[p.passes.size() - 2], PassId::Translucent);  // after shading, before tonemap
   EXPECT_EQ(p.skippedDraws, 0u);
@@ -169,23 +220,23 @@ TEST(FramePlan, TranslucentPassOnlyForBlendMaterials) {
   EXPECT_TRUE(hasNote(p, "alpha-mask variant built"));
   Settings forward;
   forward.mode = LightingMode::Forward;
-  EXPECT_TRUE(planFrame(f, forward).has(PassId::Translucent));
+  EXPECT_TRUE(plan(f, forward).has(PassId::Translucent));
   Settings tooMany;
   tooMany.translucentLights = 5000;
-  EXPECT_THROW(planFrame(f, tooMany), Error);
+  EXPECT_THROW(plan(f, tooMany), Error);
 }
 
 TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {
   Settings s;
   s.aovs = AovSet::of({Aov::Beauty, Aov::Reflection});
   try {
-    planFrame(opaqueOnly(), s);
+    plan(opaqueOnly(), s);
     FAIL() << "expected gloam::Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("'reflection'"), std::string::npos) << e.what();
   }
   s.aovs = AovSet::all();
-  FramePlan p = planFrame(opaqueOnly(), s);
+  FramePlan p = plan(opaqueOnly(), s);
   EXPECT_TRUE(p.aovs.has(Aov::Albedo));
   EXPECT_TRUE(p.aovs.has(Aov::Lights));
   EXPECT_TRUE(p.aovs.has(Aov::Emissive));
@@ -195,22 +246,22 @@ TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {
   EXPECT_TRUE(hasNote(p, "AOV 'reflection' omitted"));
   s.mode = LightingMode::Deferred;
   s.aovs = AovSet::of({Aov::Lights});
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
 }
 
 TEST(FramePlan, InvalidSizesThrow) {
   Settings s;
   s.width = 0;
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
   s.width = 100000;
   s.height = 100000;
-  EXPECT_THROW(planFrame(opaqueOnly(), s), Error);
+  EXPECT_THROW(plan(opaqueOnly(), s), Error);
   s.width = 1;
   s.height = 1;
-  EXPECT_NO_THROW(planFrame(opaqueOnly(), s));
-  s.width = kMaxImageDimension;
+  EXPECT_NO_THROW(plan(opaqueOnly(), s));
+  s.width = lavapipeLimits().maxImageDimension2D;
   s.height = 2;
-  EXPECT_NO_THROW(planFrame(opaqueOnly(), s));
+  EXPECT_NO_THROW(plan(opaqueOnly(), s));
 }
 
 TEST(FramePlan, ReflectionsOnlyForSmoothSurfacesAndWithTheFullPyramid) {
@@ -219,22 +270,22 @@ TEST(FramePlan, ReflectionsOnlyForSmoothSurfacesAndWithTheFullPyramid) {
   s.height = 1079;
   SceneFeatures rough = opaqueOnly(0);
   rough.minRoughness = 0.8f;
-  FramePlan none = planFrame(rough, s);
-  EXPECT_FALSE(none.has(PassId::Reflections));
-  EXPECT_EQ(none.image(ImageId::Reflection), nullptr);
-  EXPECT_EQ(none.image(ImageId::PyramidClosest), nullptr);  // no culling, no SSR: no pyramid
+  const PureFrame none = frame(rough, s);
+  EXPECT_FALSE(none.plan.has(PassId::Reflections));
+  EXPECT_EQ(none.image("frame.reflection"), nullptr);
+  EXPECT_EQ(none.image("frame.pyramid_closest"), nullptr);  // no culling, no SSR: no pyramid
   SceneFeatures smooth = rough;
   smooth.minRoughness = 0.1f;
-  FramePlan p = planFrame(smooth, s);
-  ASSERT_TRUE(p.has(PassId::Reflections));
-  ASSERT_TRUE(p.has(PassId::Composite));
-  ASSERT_TRUE(p.has(PassId::DepthPyramid));
-  EXPECT_FALSE(p.has(PassId::LightCulling));  // no local lights
-  EXPECT_EQ(p.image(ImageId::PyramidClosest)->mipLevels, 11u);  // 961x540 .. 1x1
-  EXPECT_EQ(p.image(ImageId::Reflection)->format, VK_FORMAT_R16G16B16A16_SFLOAT);
+  const PureFrame p = frame(smooth, s);
+  ASSERT_TRUE(p.plan.has(PassId::Reflections));
+  ASSERT_TRUE(p.plan.has(PassId::Composite));
+  ASSERT_TRUE(p.plan.has(PassId::DepthPyramid));
+  EXPECT_FALSE(p.plan.has(PassId::LightCulling));                // no local lights
+  EXPECT_EQ(p.image("frame.pyramid_closest")->image.mips, 11u);  // 961x540 .. 1x1
+  EXPECT_EQ(p.image("frame.reflection")->image.format, VK_FORMAT_R16G16B16A16_SFLOAT);
   s.ssr.enabled = false;
-  EXPECT_FALSE(planFrame(smooth, s).has(PassId::Reflections));
+  EXPECT_FALSE(plan(smooth, s).has(PassId::Reflections));
   s.ssr.enabled = true;
   s.mode = LightingMode::Forward;
-  EXPECT_FALSE(planFrame(smooth, s).has(PassId::Reflections));
+  EXPECT_FALSE(plan(smooth, s).has(PassId::Reflections));
 }

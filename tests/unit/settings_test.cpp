@@ -42,13 +42,13 @@ TEST(Settings, ValidateNamesTheBadSize) {
   Settings s;
   s.width = 0;
   try {
-    validate(s);
+    validate(s, 16384);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("0x720"), std::string::npos) << e.what();
   }
   s.width = 20000;
-  EXPECT_THROW(validate(s), Error);
+  EXPECT_THROW(validate(s, 16384), Error);
   s.width = 1920;
-  EXPECT_NO_THROW(validate(s));
+  EXPECT_NO_THROW(validate(s, 16384));
 }

@@ -2,12 +2,15 @@
 // added: half-resolution SSAO and the high-precision G-buffer.
 #include <gtest/gtest.h>
 
+#include "frame/frame_builder.h"
 #include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
 #include "pareto.h"
+#include "test_limits.h"
 
 using namespace gloam;
 using gloam::cli::ParetoPoint;
+using gloam::test::lavapipeLimits;
 
 TEST(Pareto, FrontKeepsOnlyUndominatedPoints) {
   // (cost, error): b dominates d; a, b, c trade off; e ties b on cost with more error.
@@ -42,17 +45,17 @@ TEST(FramePlan, HalfResolutionSsaoPlansAHalfSizeRawImageAndThePyramid) {
   s.width = 17;
   s.height = 9;
   s.mode = LightingMode::Deferred;  // no culling, no SSR: the pyramid is for SSAO alone
-  EXPECT_FALSE(planFrame(opaque(0), s).has(PassId::DepthPyramid));
+  EXPECT_FALSE(planFrame(opaque(0), s, lavapipeLimits()).has(PassId::DepthPyramid));
   s.ssao.resolution = SsaoResolution::Half;
-  const FramePlan p = planFrame(opaque(0), s);
-  ASSERT_TRUE(p.has(PassId::DepthPyramid));
-  EXPECT_EQ(p.image(ImageId::PyramidClosest)->mipLevels, 1u);
-  EXPECT_EQ(p.image(ImageId::AoRaw)->width, 9u);  // ceil: the pyramid's mip 0
-  EXPECT_EQ(p.image(ImageId::AoRaw)->height, 5u);
-  EXPECT_EQ(p.image(ImageId::Ao)->width, 17u);
-  EXPECT_EQ(p.image(ImageId::Ao)->height, 9u);
+  const PureFrame p = describeFrame(opaque(0), s, lavapipeLimits());
+  ASSERT_TRUE(p.plan.has(PassId::DepthPyramid));
+  EXPECT_EQ(p.image("frame.pyramid_closest")->image.mips, 1u);
+  EXPECT_EQ(p.image("frame.ao_raw")->image.width, 9u);  // ceil: the pyramid's mip 0
+  EXPECT_EQ(p.image("frame.ao_raw")->image.height, 5u);
+  EXPECT_EQ(p.image("frame.ao")->image.width, 17u);
+  EXPECT_EQ(p.image("frame.ao")->image.height, 9u);
   s.ssao.blur = false;  // the blur is the upsample
-  EXPECT_THROW(planFrame(opaque(0), s), Error);
+  EXPECT_THROW(planFrame(opaque(0), s, lavapipeLimits()), Error);
 }
 
 TEST(FramePlan, HighPrecisionGBufferIsTwentyEightBytesPerPixel) {
@@ -60,11 +63,11 @@ TEST(FramePlan, HighPrecisionGBufferIsTwentyEightBytesPerPixel) {
   s.width = 17;
   s.height = 9;
   s.gbuffer = GBufferPrecision::High;
-  const FramePlan p = planFrame(opaque(4), s);
+  const PureFrame p = describeFrame(opaque(4), s, lavapipeLimits());
   uint64_t bytes = 0;
-  for (ImageId id : {ImageId::Depth, ImageId::GBuffer0, ImageId::GBuffer1, ImageId::GBuffer2})
-    bytes += p.image(id)->bytes();
+  for (const char* name : {"frame.depth", "frame.gbuffer0", "frame.gbuffer1", "frame.gbuffer2"})
+    bytes += graph::estimateNeeds(*p.image(name), 0).size;
   EXPECT_EQ(bytes, 28u * 17 * 9);
-  EXPECT_EQ(p.image(ImageId::GBuffer1)->format, VK_FORMAT_R32G32_SFLOAT);
-  EXPECT_EQ(p.image(ImageId::GBuffer0)->format, VK_FORMAT_R16G16B16A16_UNORM);
+  EXPECT_EQ(p.image("frame.gbuffer1")->image.format, VK_FORMAT_R32G32_SFLOAT);
+  EXPECT_EQ(p.image("frame.gbuffer0")->image.format, VK_FORMAT_R16G16B16A16_UNORM);
 }

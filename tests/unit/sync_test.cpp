@@ -16,7 +16,8 @@ TEST(UseTable, WritesHaveWriteAccessAndReadsDoNot) {
     SCOPED_TRACE(std::string(toString(Use(i))));
     EXPECT_NE(u.stage, VK_PIPELINE_STAGE_2_NONE);
     EXPECT_NE(u.access, VK_ACCESS_2_NONE);
-    EXPECT_NE(u.layout, VK_IMAGE_LAYOUT_UNDEFINED);
+    // Image uses name a layout; buffer uses have none.
+    EXPECT_EQ(u.layout == VK_IMAGE_LAYOUT_UNDEFINED, u.target == UseTarget::Buffer);
     EXPECT_EQ(u.writes, (u.access & writeBits) != 0);
   }
 }

@@ -2,10 +2,13 @@
 // emissive copy), and a view no planned pass can produce is an error that says why.
 #include <gtest/gtest.h>
 
+#include "frame/frame_builder.h"
 #include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
+#include "test_limits.h"
 
 using namespace gloam;
+using gloam::test::lavapipeLimits;
 
 namespace {
 SceneFeatures courtyardLike() {
@@ -35,38 +38,47 @@ TEST(ViewPlan, NamesRoundTrip) {
 }
 
 TEST(ViewPlan, BeautyTonemapsAndAViewReplacesIt) {
-  const FramePlan beauty = planFrame(courtyardLike(), small(View::Beauty));
+  const FramePlan beauty = planFrame(courtyardLike(), small(View::Beauty), lavapipeLimits());
   EXPECT_EQ(beauty.passes.back(), PassId::Tonemap);
   EXPECT_FALSE(beauty.has(PassId::View));
   for (uint32_t i = 1; i < uint32_t(View::Count); ++i) {
-    const FramePlan p = planFrame(courtyardLike(), small(View(i)));
+    const PureFrame f = describeFrame(courtyardLike(), small(View(i)), lavapipeLimits());
+    const FramePlan& p = f.plan;
     SCOPED_TRACE(std::string(toString(View(i))));
     EXPECT_EQ(p.passes.back(), PassId::View);
     EXPECT_FALSE(p.has(PassId::Tonemap));
-    // Everything else in the frame is the beauty's.
-    std::vector<PassId> rest(p.passes.begin(), p.passes.end() - 1);
+    // Everything else in the frame is the beauty's, but the emissive view's copy of the HDR
+    // target after the G-buffer pass: the only view that needs an image of its own.
+    std::vector<PassId> rest;
+    for (PassId q : p.passes)
+      if (q != PassId::View && q != PassId::EmissiveCopy) rest.push_back(q);
     EXPECT_EQ(rest, std::vector<PassId>(beauty.passes.begin(), beauty.passes.end() - 1));
-    // Only the emissive view needs an image of its own.
-    EXPECT_EQ(p.image(ImageId::Emissive) != nullptr, View(i) == View::Emissive);
-    EXPECT_EQ(p.imageBytes() - beauty.imageBytes(), View(i) == View::Emissive ? 160u * 90 * 8 : 0u);
+    EXPECT_EQ(p.has(PassId::EmissiveCopy), View(i) == View::Emissive);
+    const graph::Resource* copy = f.image("frame.emissive");
+    EXPECT_EQ(copy != nullptr, View(i) == View::Emissive);
+    if (copy) {
+      EXPECT_EQ(graph::estimateNeeds(*copy, 0).size, 160u * 90 * 8);
+    }
   }
 }
 
 TEST(ViewPlan, AViewWithoutItsProducerIsAnErrorThatSaysWhy) {
   try {
-    planFrame(courtyardLike(), small(View::Normal, LightingMode::Forward));
+    planFrame(courtyardLike(), small(View::Normal, LightingMode::Forward), lavapipeLimits());
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "view 'normal' cannot be shown: the forward mode writes no G-buffer");
   }
   Settings noAo = small(View::AoRaw);
   noAo.ssao.enabled = false;
-  EXPECT_THROW(planFrame(courtyardLike(), noAo), Error);
+  EXPECT_THROW(planFrame(courtyardLike(), noAo, lavapipeLimits()), Error);
   Settings noSsr = small(View::ReflectionWeight);
   noSsr.ssr.enabled = false;
-  EXPECT_THROW(planFrame(courtyardLike(), noSsr), Error);
-  EXPECT_THROW(planFrame(courtyardLike(), small(View::Lights, LightingMode::Deferred)), Error);
+  EXPECT_THROW(planFrame(courtyardLike(), noSsr, lavapipeLimits()), Error);
+  EXPECT_THROW(
+      planFrame(courtyardLike(), small(View::Lights, LightingMode::Deferred), lavapipeLimits()),
+      Error);
   Settings bad = small(View::Beauty);
   bad.view = View(99);
-  EXPECT_THROW(validate(bad), Error);
+  EXPECT_THROW(validate(bad, 16384), Error);
 }

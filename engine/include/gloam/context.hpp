@@ -30,8 +30,9 @@ struct ContextOptions {
 };
 
 // Handles a host application owns and lends to Gloam. Gloam never destroys them.
-// The device must be Vulkan 1.3 with dynamicRendering, synchronization2 and maintenance4
-// enabled (see docs/embedding.md); createHeadless() enables exactly these.
+// The device must be Vulkan 1.3 with dynamicRendering, synchronization2, maintenance4 and
+// (Vulkan 1.2) timelineSemaphore enabled (see docs/embedding.md); createHeadless() enables
+// exactly these.
 struct BorrowedDevice {
   VkInstance instance = VK_NULL_HANDLE;
   VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
@@ -44,6 +45,7 @@ struct BorrowedDevice {
 namespace vk {
 class Device;
 }
+struct DeviceLimits;
 
 class Context {
  public:
@@ -61,6 +63,15 @@ class Context {
   // Validation warnings and errors seen so far (tests assert this stays 0).
   uint32_t validationMessageCount() const;
   std::vector<ValidationMessage> validationMessages() const;
+
+  // The device limits frames are planned against (planFrame).
+  DeviceLimits limits() const;
+
+  // The VkPipelineCache every pipeline goes through. loadPipelineCache() seeds it with bytes
+  // pipelineCacheData() returned earlier (a file the host or `--pipeline-cache F` names);
+  // data from another device or driver is ignored and the reason returned (empty: loaded).
+  std::string loadPipelineCache(const std::vector<uint8_t>& data);
+  std::vector<uint8_t> pipelineCacheData() const;
 
   vk::Device& device();  // the thin Vulkan layer, for engine code
 

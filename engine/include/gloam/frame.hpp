@@ -31,12 +31,28 @@ struct PassTiming {
   double ms = 0.0;   // GPU time from timestamps
 };
 
+// One resource of the frame graph (docs/architecture.md): transient resources are placed in
+// an arena, where those whose lifetimes do not overlap share memory.
+struct ResourceBytes {
+  std::string name;  // "frame.hdr", ...
+  uint64_t bytes = 0;
+  int32_t arena = -1;   // -1: owns its memory (persistent)
+  uint64_t offset = 0;  // in its arena
+  bool persistent = false;
+};
+
 struct Stats {
   std::vector<std::string> plannedPasses;  // in recording order
-  std::vector<PassTiming> passes;          // passes that ran, GPU ms each
+  std::vector<std::string> culledPasses;   // frame-graph passes nobody's output needed
+  std::vector<PassTiming> passes;          // timing scopes that ran, GPU ms each
   double frameMs = 0.0;                    // first pass start to last pass end (GPU)
-  uint64_t bytesAllocated = 0;             // device memory held for this frame's images
-  uint64_t sceneBytes = 0;                 // device memory held for the scene
+  uint64_t bytesAllocated = 0;             // device memory held for this frame's resources
+  // Transient images and buffers: memory if each had its own, and the arenas they share.
+  uint64_t transientBytesUnaliased = 0;
+  uint64_t transientBytesAliased = 0;
+  uint64_t readbackBytes = 0;  // the host-visible read-back buffer (part of bytesAllocated)
+  std::vector<ResourceBytes> resources;
+  uint64_t sceneBytes = 0;  // device memory held for the scene
   uint64_t triangles = 0;
   uint32_t drawsSkipped = 0;       // draws no planned pass can render yet
   std::vector<std::string> notes;  // human-readable planning decisions

@@ -28,6 +28,15 @@ struct HostTarget {
   VkAccessFlags2 accessAfter = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
 };
 
+// What the host's submission of a frame recorded with Renderer::record() must signal: the
+// Renderer's timeline semaphore to `value` (a VkSemaphoreSubmitInfo in vkQueueSubmit2's
+// signal list). It tells Gloam the frame completed, so its resources can be reused and what
+// it retired destroyed (docs/embedding.md).
+struct FrameSignal {
+  VkSemaphore semaphore = VK_NULL_HANDLE;
+  uint64_t value = 0;
+};
+
 // Renders scenes with one Context. Owns the frame's images (allocated for the current
 // plan only) and the uploaded scene (cached by Scene::geometryId()).
 class Renderer {
@@ -44,18 +53,25 @@ class Renderer {
   // Records one frame into the host's command buffer (which must be recording, on the
   // context's queue family) and writes it into `target`. Scene uploads and pipeline builds
   // happen before anything is recorded; invalid input throws then, never mid-recording.
-  // Nothing is read back: the host submits, synchronizes and reads its own image.
-  void record(VkCommandBuffer cmd, const Scene& scene, const Camera& camera,
-              const HostTarget& target);
+  // Nothing is read back: the host submits, signals the returned FrameSignal, and reads its
+  // own image. Recording while the previous frame recorded into the same frame slot has not
+  // completed (its signal not reached) throws gloam::Error.
+  FrameSignal record(VkCommandBuffer cmd, const Scene& scene, const Camera& camera,
+                     const HostTarget& target);
 
-  // The Stats of the last frame render() or record() recorded: per-pass GPU ms and frame ms
-  // from its timestamp queries, planned passes, bytes allocated, notes. For a host using
-  // record(), call it only after the submission holding that frame has completed (it reads
-  // the queries, waiting for them). Tile-list counters need the read-back of render() and
-  // are absent after record(). Empty before the first frame.
+  // The Stats of the newest completed frame render() or record() recorded: per-pass GPU ms
+  // and frame ms from its timestamp queries, planned and culled passes, bytes per resource,
+  // notes. Never waits: a frame whose signal the GPU has not reached yet is not reported.
+  // Tile-list counters need the read-back of render() and are absent after record(). Empty
+  // before the first completed frame.
   Stats lastStats() const;
 
-  // Changes size, preset, AOVs or view; images are reallocated on the next frame if needed.
+  // The last prepared frame's graph in Graphviz DOT (gloam render --graph): passes in order
+  // (culled ones greyed), resources with lifetimes and arena offsets, every read and write.
+  std::string frameGraphDot() const;
+
+  // Changes size, knobs, AOVs or view; the next frame reallocates only the images whose
+  // description changed and rebuilds only the pipelines whose specialisation changed.
   void setSettings(const Settings& settings);
   const Settings& settings() const;
   const FramePlan& plan() const;

@@ -72,10 +72,6 @@ struct AovSet {
 // Parses "albedo,normal" or "all"; throws gloam::Error naming an unknown AOV.
 AovSet parseAovList(std::string_view list);
 
-inline constexpr uint32_t kMaxImageDimension = 16384;  // lavapipe's maxImageDimension2D
-
-inline constexpr uint64_t kMaxStorageBufferBytes = 128ull << 20;  // lavapipe's limit
-
 // Where SSAO runs: every pixel, or half the pixels each way on the depth pyramid's half-size
 // closest depth, upsampled to full size by a depth-aware blur (docs/ssao.md).
 enum class SsaoResolution { Full, Half };
@@ -125,7 +121,6 @@ struct SsrSettings {
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
-  Preset preset = Preset::Balanced;
   LightingMode mode = LightingMode::Tiled;
   bool hdr32 = false;  // RGBA32F HDR target (the accuracy setting) instead of RGBA16F
   GBufferPrecision gbuffer = GBufferPrecision::Compact;
@@ -153,10 +148,15 @@ struct Settings {
 };
 
 // Sets the preset's knobs (SSAO rays, steps, noise, blur; SSR iterations and steps; lights per
-// translucent draw) and Settings::preset. Chosen from measurements: docs/tradeoffs.md.
+// translucent draw). Chosen from measurements: docs/tradeoffs.md. A default Settings holds
+// the balanced knobs; a preset is applied to settings, it is not a field of them (one field
+// that named a preset while the knobs said otherwise was ignored by the engine).
 void applyPreset(Settings& settings, Preset preset);
+// Default settings at this size with the preset's knobs.
+Settings presetSettings(Preset preset, uint32_t width = 1280, uint32_t height = 720);
 
-// Throws gloam::Error naming the bad value (zero or absurd size, ...).
-void validate(const Settings& settings, uint32_t maxDimension = kMaxImageDimension);
+// Throws gloam::Error naming the bad value (zero size, a size over `maxDimension` per side,
+// knobs out of range, ...). The frame planner checks the device's limits (planFrame).
+void validate(const Settings& settings, uint32_t maxDimension);
 
 }  // namespace gloam

@@ -1,7 +1,6 @@
 #include "gloam/frame_plan.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdio>
 #include <string>
 
@@ -19,6 +18,8 @@ std::string_view toString(PassId p) {
       return "gbuffer";
     case PassId::Forward:
       return "forward";
+    case PassId::EmissiveCopy:
+      return "emissive_copy";
     case PassId::DepthPyramid:
       return "depth_pyramid";
     case PassId::LightCulling:
@@ -43,67 +44,8 @@ std::string_view toString(PassId p) {
   return "?";
 }
 
-std::string_view toString(ImageId i) {
-  switch (i) {
-    case ImageId::Depth:
-      return "depth";
-    case ImageId::GBuffer0:
-      return "gbuffer0";
-    case ImageId::GBuffer1:
-      return "gbuffer1";
-    case ImageId::GBuffer2:
-      return "gbuffer2";
-    case ImageId::Hdr:
-      return "hdr";
-    case ImageId::PyramidClosest:
-      return "pyramid_closest";
-    case ImageId::PyramidFarthest:
-      return "pyramid_farthest";
-    case ImageId::AoRaw:
-      return "ao_raw";
-    case ImageId::Ao:
-      return "ao";
-    case ImageId::Reflection:
-      return "reflection";
-    case ImageId::ReflectionHits:
-      return "reflection_hits";
-    case ImageId::Diffuse:
-      return "diffuse";
-    case ImageId::Ldr:
-      return "ldr";
-    case ImageId::Emissive:
-      return "emissive";
-    case ImageId::Count:
-      break;
-  }
-  return "?";
-}
-
-uint64_t ImagePlan::bytes() const {
-  uint64_t b = 0;
-  uint32_t w = width, h = height;
-  for (uint32_t m = 0; m < mipLevels; ++m) {
-    b += uint64_t(w) * h * bytesPerPixel;
-    w = std::max(1u, w / 2);
-    h = std::max(1u, h / 2);
-  }
-  return b;
-}
-
 bool FramePlan::has(PassId p) const {
   return std::find(passes.begin(), passes.end(), p) != passes.end();
-}
-
-const ImagePlan* FramePlan::image(ImageId id) const {
-  for (const ImagePlan& i : images)
-    if (i.id == id) return &i;
-  return nullptr;
-}
-
-uint64_t FramePlan::imageBytes() const {
-  uint64_t b = 0;
-  for (const ImagePlan& i : images) b += i.bytes();
-  return b;
 }
 
 namespace {
@@ -148,35 +90,39 @@ void checkLightingSettings(const Settings& s) {
 
 }  // namespace
 
-FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
-  validate(s);
+FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimits& limits) {
+  validate(s, limits.maxImageDimension2D);
   checkLightingSettings(s);
   FramePlan plan;
   const uint32_t w = s.width, h = s.height;
-  const VkFormat hdrFormat =
-      s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
-  const uint32_t hdrBytes = s.hdr32 ? 16u : 8u;
   const uint32_t localLights = f.localLights;  // directional lights are never culled
+  // Compute passes run 8x8 work groups; culling one group per tile.
+  const uint64_t groupsX = (w + 7) / 8, groupsY = (h + 7) / 8;
+  if (groupsX > limits.maxComputeWorkGroupCount[0] || groupsY > limits.maxComputeWorkGroupCount[1])
+    throw Error("image size " + std::to_string(w) + "x" + std::to_string(h) +
+                " needs more compute work groups than this device allows (" +
+                std::to_string(limits.maxComputeWorkGroupCount[0]) + "x" +
+                std::to_string(limits.maxComputeWorkGroupCount[1]) + ")");
 
   if (s.mode == LightingMode::Forward) {
     // The conventional baseline: geometry shaded once per fragment with every light.
     plan.passes.push_back(PassId::Forward);
-    plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
-    plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
     plan.notes.push_back("forward: every fragment evaluates all " + std::to_string(f.lights) +
                          " lights");
   } else {
     // G-buffer: rasterize opaque and masked surfaces once; lighting reads it.
+    if (limits.maxColorAttachments < 4)
+      throw Error("the G-buffer pass needs 4 colour attachments; this device allows " +
+                  std::to_string(limits.maxColorAttachments));
     plan.passes.push_back(PassId::GBuffer);
-    plan.images.push_back({ImageId::Depth, VK_FORMAT_D32_SFLOAT, w, h, 4});
-    // Compact (16 B/pixel with depth) or high precision (28 B), docs/gbuffer.md.
-    const GBufferPass::Layout gl = GBufferPass::layout(s.gbuffer);
-    plan.images.push_back({ImageId::GBuffer0, gl.formats[0], w, h, gl.bytes[0]});
-    plan.images.push_back({ImageId::GBuffer1, gl.formats[1], w, h, gl.bytes[1]});
-    plan.images.push_back({ImageId::GBuffer2, gl.formats[2], w, h, gl.bytes[2]});
     if (s.gbuffer == GBufferPrecision::High)
       plan.notes.push_back("g-buffer: high precision (16-bit colour/material, float normal)");
-    plan.images.push_back({ImageId::Hdr, hdrFormat, w, h, hdrBytes});
+    // Emissive is only in the HDR target until shading adds light: keep a copy of it for the
+    // emissive view and AOV.
+    if (s.view == View::Emissive || s.aovs.has(Aov::Emissive)) {
+      plan.passes.push_back(PassId::EmissiveCopy);
+      plan.notes.push_back("emissive: the HDR target copied after the G-buffer pass");
+    }
     const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
     // Reflections march the pyramid's full chain; culling reads only one texel per tile.
     const bool ssr = s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff;
@@ -185,18 +131,12 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     const bool ssaoHalf = ssao && s.ssao.resolution == SsaoResolution::Half;
     if (cull || ssr || ssaoHalf) {
       const uint32_t full = DepthPyramidPass::fullChainLevels(w, h);
-      const uint32_t levels =
-          ssr    ? full
-          : cull ? std::min(full, LightCullingPass::pyramidLevelFor(s.tileSize) + 1)
-                 : 1u;
-      // Vulkan mips halve with floor, the pyramid with ceil (to stay exact for odd sizes):
-      // a power-of-two base keeps every Vulkan mip at least as large as the pyramid needs.
-      const uint32_t pw = std::bit_ceil(DepthPyramidPass::levelSize(w, 0));
-      const uint32_t ph = std::bit_ceil(DepthPyramidPass::levelSize(h, 0));
+      plan.pyramidLevels = ssr ? full
+                           : cull
+                               ? std::min(full, LightCullingPass::pyramidLevelFor(s.tileSize) + 1)
+                               : 1u;
       plan.passes.push_back(PassId::DepthPyramid);
-      plan.images.push_back({ImageId::PyramidClosest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
-      plan.images.push_back({ImageId::PyramidFarthest, VK_FORMAT_R32_SFLOAT, pw, ph, 4, levels});
-      plan.notes.push_back("depth pyramid: " + std::to_string(levels) + " mips" +
+      plan.notes.push_back("depth pyramid: " + std::to_string(plan.pyramidLevels) + " mips" +
                            (ssr    ? " (full chain for reflections)"
                             : cull ? " (culling only)"
                                    : " (half-resolution SSAO only)"));
@@ -204,14 +144,14 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     if (cull) {
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, {s.tileSize, s.tileCapacity});
-      if (plan.tileBufferBytes > kMaxStorageBufferBytes)
+      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, s.tileSize, s.tileCapacity);
+      if (plan.tileBufferBytes > limits.maxStorageBufferRange)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
                     std::to_string(s.tileCapacity) + " need " +
-                    std::to_string(plan.tileBufferBytes >> 20) +
-                    " MiB, over the 128 MiB storage-buffer limit: use larger tiles or a "
-                    "smaller capacity");
+                    std::to_string(plan.tileBufferBytes >> 20) + " MiB, over this device's " +
+                    std::to_string(limits.maxStorageBufferRange >> 20) +
+                    " MiB storage-buffer range: use larger tiles or a smaller capacity");
       plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles");
     } else if (s.mode == LightingMode::Tiled) {
       plan.notes.push_back("no point or spot lights: no culling");
@@ -222,13 +162,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     // SSAO: ambient visibility from depth + normals, multiplied into the ambient term.
     if (ssao) {
       plan.passes.push_back(PassId::Ssao);
-      plan.images.push_back({ImageId::AoRaw, VK_FORMAT_R16_SFLOAT,
-                             SsaoPass::rawSize(w, s.ssao.resolution),
-                             SsaoPass::rawSize(h, s.ssao.resolution), 2});
-      if (s.ssao.blur) {
-        plan.passes.push_back(PassId::SsaoBlur);
-        plan.images.push_back({ImageId::Ao, VK_FORMAT_R16_SFLOAT, w, h, 2});
-      }
+      if (s.ssao.blur) plan.passes.push_back(PassId::SsaoBlur);
       char radius[32];
       std::snprintf(radius, sizeof radius, "%g", double(s.ssao.radius));
       plan.notes.push_back("ssao: " + std::to_string(s.ssao.rays) + " rays x " +
@@ -242,14 +176,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     }
     plan.passes.push_back(PassId::Shading);
     // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.
-    if (s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff) {
+    if (ssr) {
       plan.passes.push_back(PassId::Reflections);
       plan.passes.push_back(PassId::Composite);
-      plan.images.push_back({ImageId::Reflection, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
-      if (s.ssr.readHits)
-        plan.images.push_back({ImageId::ReflectionHits, VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 16});
-      if (s.ssr.diffuseOnly)
-        plan.images.push_back({ImageId::Diffuse, VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 8});
       plan.notes.push_back(std::string("ssr: ") +
                            (s.ssr.hiz
                                 ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
@@ -266,7 +195,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
                          std::to_string(s.translucentLights) + " lights each");
   }
   // The LDR output: the tonemapped beauty, or a debug view of one AOV in its place (the
-  // rest of the frame still runs: the HDR beauty and the timings stay those of the frame).
+  // rest of the frame still runs where the beauty is read back; a host target that shows
+  // only the view lets the frame graph cull what the view does not need).
   if (s.view == View::Beauty) {
     plan.passes.push_back(PassId::Tonemap);
   } else {
@@ -274,13 +204,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s) {
     if (!missing.empty())
       throw Error("view '" + std::string(toString(s.view)) + "' cannot be shown: " + missing);
     plan.passes.push_back(PassId::View);
-    // Emissive is only in the HDR target until shading adds light: keep a copy of it.
-    if (s.view == View::Emissive)
-      plan.images.push_back({ImageId::Emissive, hdrFormat, w, h, hdrBytes});
     plan.notes.push_back("debug view: " + std::string(toString(s.view)) +
                          " instead of the tonemap");
   }
-  plan.images.push_back({ImageId::Ldr, VK_FORMAT_R8G8B8A8_UNORM, w, h, 4});
 
   if (f.maskDraws == 0)
     plan.notes.push_back("no MASK materials: alpha-mask variant not built");

@@ -143,8 +143,15 @@ AovSet parseAovList(std::string_view list) {
   return set;
 }
 
+Settings presetSettings(Preset p, uint32_t width, uint32_t height) {
+  Settings s;
+  s.width = width;
+  s.height = height;
+  applyPreset(s, p);
+  return s;
+}
+
 void applyPreset(Settings& s, Preset p) {
-  s.preset = p;
   SsaoSettings& a = s.ssao;
   // Chosen from the Pareto front of `gloam bench --sweep bench/atlas.json` (docs/tradeoffs.md):
   // among full-resolution, noise-rotated, blurred settings (without the noise and the blur the

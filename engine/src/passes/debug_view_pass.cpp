@@ -1,9 +1,9 @@
 #include "passes/debug_view_pass.h"
 
 #include "gloam_spv.h"
+#include "graph/executor.h"
 #include "shared/debug_view.h"
 #include "shared/gpu_types.h"
-#include "vk/device.h"
 
 namespace gloam {
 
@@ -21,42 +21,29 @@ static_assert(GLOAM_VIEW_LIGHTS == uint32_t(View::Lights));
 static_assert(GLOAM_VIEW_EMISSIVE == uint32_t(View::Emissive));
 static_assert(uint32_t(View::Count) == 12);
 
-DebugViewPass DebugViewPass::create(vk::Device& device, vk::DescriptorPool& pool) {
-  vk::ComputeProgramDesc desc;
-  desc.name = "debug_view";
-  desc.shader = spv::debug_view_comp;
-  desc.sets = {{{0, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                {1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
-                {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}}};
-  desc.pushBytes = sizeof(shared::GpuViewPush);
-  DebugViewPass pass;
-  pass.program = vk::Program(device, desc);
-  pass.set = pool.allocate(pass.program.setLayout(0), "debug_view.set");
-  return pass;
-}
-
-void DebugViewPass::bind(vk::Device& device, const Inputs& in, const Outputs& out) {
-  vk::DescriptorWriter(set)
-      .image(0, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.source.view(),
-             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)
-      .image(1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.depth.view(),
-             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)
-      .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, in.tiles)
-      .image(3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.ldr.view(), VK_IMAGE_LAYOUT_GENERAL)
-      .commit(device.handle());
-}
-
-void DebugViewPass::record(VkCommandBuffer cmd, uint32_t width, uint32_t height,
-                           const Params& p) const {
-  shared::GpuViewPush push{};
-  push.extent = glm::uvec4(width, height, uint32_t(p.view), p.tiled ? GLOAM_VIEW_TILES_BIT : 0u);
-  push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
-  push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
-  program.bind(cmd);
-  program.bindSet(cmd, 0, set);
-  program.push(cmd, &push, sizeof(push));
-  vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
+graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const Params& p) {
+  graph::ImageRef ldr;
+  g.addPass("debug_view", [&](graph::PassBuilder& b) {
+    ldr = b.createImage({"frame.ldr", VK_FORMAT_R8G8B8A8_UNORM, p.width, p.height});
+    b.sampled(0, in.source);
+    b.sampled(1, in.depth);
+    b.storage(2, in.tiles, vk::Use::StorageBufferReadCompute);
+    b.storage(3, ldr, vk::Use::StorageWriteCompute);
+    const graph::ProgramRef prog =
+        b.program({"debug_view", spv::debug_view_comp, {}, sizeof(shared::GpuViewPush)});
+    shared::GpuViewPush push{};
+    push.extent =
+        glm::uvec4(p.width, p.height, uint32_t(p.view), p.tiled ? GLOAM_VIEW_TILES_BIT : 0u);
+    push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
+    push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
+    const uint32_t w = p.width, h = p.height;
+    b.execute([=](graph::PassContext& c) {
+      c.bind(prog);
+      c.push(prog, push);
+      c.dispatch((w + 7) / 8, (h + 7) / 8);
+    });
+  });
+  return ldr;
 }
 
 }  // namespace gloam

@@ -1,7 +1,6 @@
 #pragma once
 #include "gloam/settings.hpp"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
@@ -9,14 +8,12 @@ namespace gloam {
 // (Settings::view; shaders/debug_view.comp, mappings in shaders/shared/debug_view.h).
 struct DebugViewPass {
   struct Inputs {
-    vk::Image& source;  // the image the view reads (G-buffer image, AO, reflection, emissive)
-    vk::Image& depth;   // sky mask and the depth view
-    VkBuffer tiles;     // tile light lists, or any storage buffer when `tiled` is false
-  };
-  struct Outputs {
-    vk::Image& ldr;
+    graph::ImageRef source;  // the image the view reads (G-buffer image, AO, reflection, emissive)
+    graph::ImageRef depth;   // sky mask and the depth view
+    graph::BufferRef tiles;  // tile light lists, or any storage buffer when `tiled` is false
   };
   struct Params {
+    uint32_t width = 1, height = 1;
     View view = View::Beauty;
     float exposure = 1.0f;
     float zNear = 0.05f, zFar = 0.0f;
@@ -25,12 +22,7 @@ struct DebugViewPass {
     uint32_t fullScale = 1;  // lights at which the heat map reaches red
   };
 
-  static DebugViewPass create(vk::Device& device, vk::DescriptorPool& pool);
-  void bind(vk::Device& device, const Inputs& in, const Outputs& out);
-  void record(VkCommandBuffer cmd, uint32_t width, uint32_t height, const Params& p) const;
-
-  vk::Program program;
-  VkDescriptorSet set = VK_NULL_HANDLE;
+  static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Params& p);
 };
 
 }  // namespace gloam

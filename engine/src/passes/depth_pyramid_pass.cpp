@@ -1,8 +1,10 @@
 #include "passes/depth_pyramid_pass.h"
 
+#include <bit>
+
 #include "gloam_spv.h"
+#include "graph/executor.h"
 #include "shared/gpu_types.h"
-#include "vk/device.h"
 
 namespace gloam {
 
@@ -18,65 +20,47 @@ uint32_t DepthPyramidPass::fullChainLevels(uint32_t w, uint32_t h) {
   return levels;
 }
 
-DepthPyramidPass DepthPyramidPass::create(vk::Device& device) {
-  vk::ComputeProgramDesc desc;
-  desc.name = "depth_pyramid";
-  desc.shader = spv::depth_pyramid_comp;
-  desc.sets = {{{0, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                {1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                {2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
-                {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT}}};
-  desc.pushBytes = sizeof(shared::GpuPyramidPush);
-  DepthPyramidPass pass;
-  pass.program = vk::Program(device, desc);
-  return pass;
+uint32_t DepthPyramidPass::baseSize(uint32_t size) {
+  return std::bit_ceil(levelSize(size, 0));
 }
 
-void DepthPyramidPass::bindImages(vk::Device& device, const Inputs& in, const Outputs& out) {
-  const uint32_t levels = out.closest.mipLevels();
-  pool = vk::DescriptorPool(device, "depth_pyramid.pool", levels);
-  sets.clear();
+DepthPyramidPass::Outputs DepthPyramidPass::add(graph::FrameGraph& g, graph::ImageRef depth,
+                                                uint32_t w, uint32_t h, uint32_t levels) {
+  Outputs out;
+  uint32_t srcW = w, srcH = h;
   for (uint32_t l = 0; l < levels; ++l) {
-    VkDescriptorSet set =
-        pool.allocate(program.setLayout(0), "depth_pyramid.set.mip" + std::to_string(l));
-    const bool fromDepth = l == 0;
-    const VkImageLayout srcLayout =
-        fromDepth ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_GENERAL;
-    vk::DescriptorWriter(set)
-        .image(0, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-               fromDepth ? in.depth.view() : out.closest.view(), srcLayout)
-        .image(1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-               fromDepth ? in.depth.view() : out.farthest.view(), srcLayout)
-        .image(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.closest.mipView(l), VK_IMAGE_LAYOUT_GENERAL)
-        .image(3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.farthest.mipView(l),
-               VK_IMAGE_LAYOUT_GENERAL)
-        .commit(device.handle());
-    sets.push_back(set);
+    g.addPass("depth_pyramid/mip" + std::to_string(l), [&](graph::PassBuilder& b) {
+      if (l == 0) {
+        const uint32_t pw = baseSize(w), ph = baseSize(h);
+        out.closest =
+            b.createImage({"frame.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels});
+        out.farthest =
+            b.createImage({"frame.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels});
+        b.sampled(0, depth);
+        b.sampled(1, depth);
+      } else {
+        b.sampled(0, out.closest, vk::SubRange::mip(l - 1));
+        b.sampled(1, out.farthest, vk::SubRange::mip(l - 1));
+      }
+      b.storage(2, out.closest, vk::Use::StorageWriteCompute, vk::SubRange::mip(l));
+      b.storage(3, out.farthest, vk::Use::StorageWriteCompute, vk::SubRange::mip(l));
+      const graph::ProgramRef prog =
+          b.program({"depth_pyramid", spv::depth_pyramid_comp, {}, sizeof(shared::GpuPyramidPush)});
+      const uint32_t dstW = levelSize(w, l), dstH = levelSize(h, l);
+      shared::GpuPyramidPush push{};
+      // Every source is a single-mip view, so the shader reads its level 0.
+      push.src = glm::uvec4(srcW, srcH, 0, l == 0 ? 1 : 0);
+      push.dst = glm::uvec4(dstW, dstH, 0, 0);
+      b.execute([=](graph::PassContext& c) {
+        c.bind(prog);
+        c.push(prog, push);
+        c.dispatch((dstW + 7) / 8, (dstH + 7) / 8);
+      });
+      srcW = dstW;
+      srcH = dstH;
+    });
   }
-}
-
-void DepthPyramidPass::record(vk::Device&, VkCommandBuffer cmd, const Inputs& in,
-                              const Outputs& out) {
-  vk::BarrierBatch barriers;
-  in.depth.use(barriers, vk::Use::SampledCompute);
-  program.bind(cmd);
-  uint32_t srcW = in.depth.width(), srcH = in.depth.height();
-  for (uint32_t l = 0; l < uint32_t(sets.size()); ++l) {
-    // Each level reads the one before: the whole chain is one image, so every dispatch
-    // waits for the previous one's writes (and reads) before writing.
-    out.closest.use(barriers, vk::Use::SampledStorageCompute);
-    out.farthest.use(barriers, vk::Use::SampledStorageCompute);
-    barriers.flush(cmd);
-    const uint32_t dstW = levelSize(in.depth.width(), l), dstH = levelSize(in.depth.height(), l);
-    shared::GpuPyramidPush push{};
-    push.src = glm::uvec4(srcW, srcH, l == 0 ? 0 : l - 1, l == 0 ? 1 : 0);
-    push.dst = glm::uvec4(dstW, dstH, 0, 0);
-    program.bindSet(cmd, 0, sets[l]);
-    program.push(cmd, &push, sizeof(push));
-    vkCmdDispatch(cmd, (dstW + 7) / 8, (dstH + 7) / 8, 1);
-    srcW = dstW;
-    srcH = dstH;
-  }
+  return out;
 }
 
 }  // namespace gloam

@@ -1,8 +1,8 @@
 #pragma once
-#include "gloam/scene.hpp"
-#include "scene/gpu_scene.h"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include <glm/glm.hpp>
+
+#include "graph/frame_graph.h"
+#include "passes/scene_raster.h"
 
 namespace gloam {
 
@@ -11,25 +11,23 @@ namespace gloam {
 // deferred modes are measured against.
 struct ForwardPass {
   struct Inputs {
-    const GpuScene& scene;
-    VkDescriptorSet frameSet;  // set 0: camera UBO, materials, lights
+    graph::BufferRef camera, lights;
+    SceneBuffers scene;
   };
   struct Outputs {
-    vk::Image& depth;
-    vk::Image& hdr;
+    graph::ImageRef depth, hdr;
   };
-
-  static vk::SetLayout frameSetLayout();
-  // `matchCompactGBuffer`: round material inputs as the compact G-buffer stores them (the
-  // forward/deferred comparison then measures lighting alone); off for the high-precision
-  // layout, whose forward frame is the unquantized reference.
-  static ForwardPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat,
-                            bool matchCompactGBuffer = true);
-  // `sky`: the clear colour where nothing is drawn (ShadingPass writes the same).
-  void record(VkCommandBuffer cmd, const Inputs& in, const Outputs& out, glm::vec3 sky) const;
-
-  vk::Program opaque;
-  vk::Program mask;
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+    bool maskVariant = false;
+    // Round material inputs as the compact G-buffer stores them (the forward/deferred
+    // comparison then measures lighting alone); off for the high-precision layout, whose
+    // forward frame is the unquantized reference.
+    bool matchCompactGBuffer = true;
+    glm::vec3 sky{0.0f};  // the clear colour where nothing is drawn (ShadingPass writes it)
+  };
+  static Outputs add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 
 }  // namespace gloam

@@ -1,15 +1,9 @@
 #include "passes/gbuffer_pass.h"
 
 #include "gloam_spv.h"
-#include "passes/scene_raster.h"
-#include "vk/device.h"
+#include "graph/executor.h"
 
 namespace gloam {
-
-vk::SetLayout GBufferPass::frameSetLayout() {
-  return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
-          {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-}
 
 GBufferPass::Layout GBufferPass::layout(GBufferPrecision p) {
   if (p == GBufferPrecision::High)
@@ -17,50 +11,39 @@ GBufferPass::Layout GBufferPass::layout(GBufferPrecision p) {
   return {{kGBuffer0Format, kGBuffer1Format, kGBuffer2Format}, {4, 4, 4}};
 }
 
-GBufferPass GBufferPass::create(vk::Device& device, const SceneFeatures& features,
-                                VkFormat hdrFormat, GBufferPrecision precision) {
-  const Layout l = layout(precision);
-  vk::GraphicsProgramDesc desc = sceneRasterDesc(
-      precision == GBufferPrecision::High ? "gbuffer.opaque.high" : "gbuffer.opaque",
-      spv::gbuffer_frag, frameSetLayout(), {l.formats[0], l.formats[1], l.formats[2], hdrFormat});
-  GBufferPass pass;
-  pass.opaque = vk::Program(device, desc);
-  if (features.maskDraws > 0) {
-    desc.name = precision == GBufferPrecision::High ? "gbuffer.mask.high" : "gbuffer.mask";
-    desc.fragmentSpec = {{0, 1}, {1, 1}};
-    pass.mask = vk::Program(device, desc);
-  }
-  return pass;
-}
-
-void GBufferPass::record(vk::Device&, VkCommandBuffer cmd, const Inputs& in,
-                         const Outputs& out) const {
-  auto color = [](const vk::Image& img) {
-    VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    a.imageView = img.view();
-    a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    a.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};
-    return a;
-  };
-  VkRenderingAttachmentInfo colors[4] = {color(out.gbuffer0), color(out.gbuffer1),
-                                         color(out.gbuffer2), color(out.hdr)};
-  VkRenderingAttachmentInfo depth = depthAttachment(out.depth);
-  const uint32_t w = out.depth.width(), h = out.depth.height();
-  beginRendering(cmd, w, h, colors, 4, &depth);
-  drawScene(cmd, in.scene, opaque, mask, in.frameSet, w, h);
-  vkCmdEndRendering(cmd);
-}
-
-VkRenderingAttachmentInfo GBufferPass::depthAttachment(const vk::Image& depth) {
-  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  a.imageView = depth.view();
-  a.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  a.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is the far plane
-  return a;
+GBufferPass::Outputs GBufferPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
+  Outputs out;
+  g.addPass("gbuffer", [&](graph::PassBuilder& b) {
+    const Layout l = layout(s.precision);
+    const uint32_t w = s.width, h = s.height;
+    out.depth = b.createImage({"frame.depth", kDepthFormat, w, h});
+    out.gbuffer0 = b.createImage({"frame.gbuffer0", l.formats[0], w, h});
+    out.gbuffer1 = b.createImage({"frame.gbuffer1", l.formats[1], w, h});
+    out.gbuffer2 = b.createImage({"frame.gbuffer2", l.formats[2], w, h});
+    out.hdr = b.createImage({"frame.hdr", s.hdrFormat, w, h});
+    for (graph::ImageRef c : {out.gbuffer0, out.gbuffer1, out.gbuffer2, out.hdr})
+      b.color(c, graph::LoadOp::Clear);
+    b.depth(out.depth, graph::LoadOp::Clear, true, 0.0f);  // reversed-Z: 0 is the far plane
+    b.uniform(0, in.camera);
+    b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
+    useSceneGeometry(b, in.scene);
+    const bool high = s.precision == GBufferPrecision::High;
+    graph::GraphicsProgram p =
+        sceneRasterProgram(high ? "gbuffer.opaque.high" : "gbuffer.opaque", spv::gbuffer_frag);
+    const graph::ProgramRef opaque = b.program(p);
+    graph::ProgramRef mask;
+    if (s.maskVariant) {
+      p.name = high ? "gbuffer.mask.high" : "gbuffer.mask";
+      p.fragmentSpec = {{0, 1}, {1, 1}};
+      mask = b.program(p);
+    }
+    const GpuScene* scene = in.scene.scene;
+    b.execute([=](graph::PassContext& c) {
+      drawScene(c.cmd(), *scene, c.program(opaque),
+                mask.index != graph::kAll ? &c.program(mask) : nullptr, c.set(), w, h);
+    });
+  });
+  return out;
 }
 
 }  // namespace gloam

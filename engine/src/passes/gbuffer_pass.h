@@ -1,11 +1,9 @@
 #pragma once
 #include <array>
 
-#include "gloam/scene.hpp"
 #include "gloam/settings.hpp"
-#include "scene/gpu_scene.h"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
+#include "passes/scene_raster.h"
 
 namespace gloam {
 
@@ -13,15 +11,17 @@ namespace gloam {
 // reversed-Z depth (clear 0, GREATER), emissive into the HDR target.
 struct GBufferPass {
   struct Inputs {
-    const GpuScene& scene;
-    VkDescriptorSet frameSet;  // set 0: camera UBO, materials SSBO
+    graph::BufferRef camera;
+    SceneBuffers scene;
   };
   struct Outputs {
-    vk::Image& depth;
-    vk::Image& gbuffer0;
-    vk::Image& gbuffer1;
-    vk::Image& gbuffer2;
-    vk::Image& hdr;
+    graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr;
+  };
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+    GBufferPrecision precision = GBufferPrecision::Compact;
+    bool maskVariant = false;  // the scene has MASK draws: build the alpha-test pipeline
   };
 
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
@@ -41,18 +41,7 @@ struct GBufferPass {
   };
   static Layout layout(GBufferPrecision p);
 
-  // Builds the opaque pipeline, and the alpha-mask variant only when the scene has masked
-  // draws (a specialization constant turns the discard on).
-  static GBufferPass create(vk::Device& device, const SceneFeatures& features, VkFormat hdrFormat,
-                            GBufferPrecision precision = GBufferPrecision::Compact);
-  static vk::SetLayout frameSetLayout();
-  // Reversed-Z depth attachment, cleared to 0 (the far plane).
-  static VkRenderingAttachmentInfo depthAttachment(const vk::Image& depth);
-
-  void record(vk::Device& device, VkCommandBuffer cmd, const Inputs& in, const Outputs& out) const;
-
-  vk::Program opaque;
-  vk::Program mask;
+  static Outputs add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 
 }  // namespace gloam

@@ -1,36 +1,29 @@
 #pragma once
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
 // Compute: per screen tile, the local lights whose bounding sphere meets the tile's
 // view-space box (from the depth pyramid's bounds). Tile size is a specialization constant.
+// Two graph passes: "light_culling/reset" zeroes the list header (overflow counters),
+// "light_culling/cull" fills the lists.
 struct LightCullingPass {
   struct Inputs {
-    VkBuffer camera;
-    VkBuffer lights;
-    vk::Image& pyramidClosest;
-    vk::Image& pyramidFarthest;
-  };
-  struct Outputs {
-    VkBuffer tiles;  // header, counts[tiles], indices[tiles * capacity]
+    graph::BufferRef camera, lights;
+    graph::ImageRef pyramidClosest, pyramidFarthest;
   };
   struct Settings {
+    uint32_t width = 1, height = 1;
     uint32_t tileSize = 16;
     uint32_t capacity = 256;
+    uint32_t directionalCount = 0, lightCount = 0;
   };
 
   static uint32_t pyramidLevelFor(uint32_t tileSize);  // mip whose texels are one tile
-  static uint64_t tileBufferBytes(uint32_t w, uint32_t h, const Settings& s);
+  static uint64_t tileBufferBytes(uint32_t w, uint32_t h, uint32_t tileSize, uint32_t capacity);
 
-  static LightCullingPass create(vk::Device& device, uint32_t tileSize, vk::DescriptorPool& pool);
-  void bind(vk::Device& device, const Inputs& in, const Outputs& out);
-  void record(VkCommandBuffer cmd, const Inputs& in, uint32_t width, uint32_t height,
-              uint32_t directionalCount, uint32_t lightCount, const Settings& s) const;
-
-  vk::Program program;
-  VkDescriptorSet set = VK_NULL_HANDLE;
+  // Returns the tile lists: header, counts[tiles], indices[tiles * capacity].
+  static graph::BufferRef add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 
 }  // namespace gloam

@@ -5,28 +5,32 @@
 
 namespace gloam {
 
-vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragment,
-                                        vk::SetLayout frameSet,
-                                        std::vector<VkFormat> colorFormats) {
-  vk::GraphicsProgramDesc desc;
-  desc.name = name;
-  desc.vertex = spv::gbuffer_vert;
-  desc.fragment = fragment;
-  vk::SetLayout materialSet;  // the five glTF texture slots (shaders/lib/material.glsl)
+vk::SetLayout materialSetLayout() {
+  vk::SetLayout set;
   for (uint32_t b = 0; b < 5; ++b)
-    materialSet.push_back(
-        {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-  desc.sets = {std::move(frameSet), std::move(materialSet)};
-  desc.pushBytes = sizeof(shared::GpuDrawPush);
-  desc.vertexLayout.bindings = {{0, sizeof(shared::GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-  desc.vertexLayout.attributes = {
+    set.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+  return set;
+}
+
+graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fragment) {
+  graph::GraphicsProgram p;
+  p.name = name;
+  p.vertex = spv::gbuffer_vert;
+  p.fragment = fragment;
+  p.extraSets = {materialSetLayout()};
+  p.pushBytes = sizeof(shared::GpuDrawPush);
+  p.vertexLayout.bindings = {{0, sizeof(shared::GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  p.vertexLayout.attributes = {
       {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, positionU)},
       {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, normalV)},
       {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)}};
-  desc.colorFormats = std::move(colorFormats);
-  desc.depthFormat = VK_FORMAT_D32_SFLOAT;
-  desc.fragmentSpec = {{0, 0}, {1, 1}};
-  return desc;
+  p.fragmentSpec = {{0, 0}, {1, 1}};
+  return p;
+}
+
+void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s) {
+  b.use(s.vertices, vk::Use::VertexInput);
+  b.use(s.indices, vk::Use::VertexInput);
 }
 
 shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
@@ -37,18 +41,6 @@ shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
   for (int r = 0; r < 3; ++r) push.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
   push.materialIndex = d.material;
   return push;
-}
-
-void beginRendering(VkCommandBuffer cmd, uint32_t w, uint32_t h,
-                    const VkRenderingAttachmentInfo* colors, uint32_t colorCount,
-                    const VkRenderingAttachmentInfo* depth) {
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = colorCount;
-  ri.pColorAttachments = colors;
-  ri.pDepthAttachment = depth;
-  vkCmdBeginRendering(cmd, &ri);
 }
 
 void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t w, uint32_t h) {
@@ -75,13 +67,13 @@ void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::
 }
 
 void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
-               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
+               const vk::Program* mask, VkDescriptorSet frameSet, uint32_t w, uint32_t h) {
   bindSceneGeometry(cmd, scene, w, h);
   const vk::Program* bound = nullptr;
   for (const GpuScene::DrawRange& d : scene.draws) {
     if (d.alphaMode == AlphaMode::Blend) continue;  // the translucent pass's job
-    const vk::Program* program = d.alphaMode == AlphaMode::Mask ? &mask : &opaque;
-    if (!*program) continue;  // planFrame did not ask for this variant
+    const vk::Program* program = d.alphaMode == AlphaMode::Mask ? mask : &opaque;
+    if (!program) continue;  // planFrame did not ask for this variant
     if (program != bound) {
       program->bind(cmd);
       program->bindSet(cmd, 0, frameSet);

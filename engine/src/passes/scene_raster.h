@@ -1,25 +1,30 @@
 #pragma once
 // What the raster passes over scene geometry (GBufferPass, ForwardPass, TranslucentPass)
-// share: the vertex layout, the per-material set, the rendering and draw state, and the
-// draw loop with its opaque/mask variants.
+// share: the vertex layout, the per-material set, the per-draw state, and the draw loop
+// with its opaque/mask variants.
+#include "graph/frame_graph.h"
 #include "scene/gpu_scene.h"
 #include "shared/gpu_types.h"
 #include "vk/program.h"
 
 namespace gloam {
 
-// A pipeline description for scene geometry with shaders/gbuffer.vert; set 1 is the
-// material's base colour texture.
-vk::GraphicsProgramDesc sceneRasterDesc(const std::string& name, spv::Blob fragment,
-                                        vk::SetLayout frameSet, std::vector<VkFormat> colorFormats);
+// The scene buffers a raster pass reads, imported into the frame graph.
+struct SceneBuffers {
+  graph::BufferRef vertices, indices, materials;
+  const GpuScene* scene = nullptr;  // the execute step's draws (null in pure graph tests)
+};
+
+// A pipeline for scene geometry with shaders/gbuffer.vert; set 1 is the material's textures.
+graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fragment);
+// Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
+vk::SetLayout materialSetLayout();
+
+// Declares the vertex and index buffers' use by a raster pass.
+void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s);
 
 // The per-draw push constants: model and normal matrix, material.
 shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
-
-// Begins dynamic rendering over the full w x h area with these attachments.
-void beginRendering(VkCommandBuffer cmd, uint32_t width, uint32_t height,
-                    const VkRenderingAttachmentInfo* colors, uint32_t colorCount,
-                    const VkRenderingAttachmentInfo* depth);
 
 // The state every scene draw loop starts from: full viewport and scissor, counter-clockwise
 // front faces, the scene's vertex and index buffers.
@@ -30,8 +35,8 @@ void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::
                const shared::GpuDrawPush& push);
 
 // Draws every opaque and masked draw (blended draws belong to the translucent pass), binding
-// `mask` for masked materials; a variant that was not built skips its draws.
+// `mask` for masked materials; a variant that was not built (null) skips its draws.
 void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,
-               const vk::Program& mask, VkDescriptorSet frameSet, uint32_t width, uint32_t height);
+               const vk::Program* mask, VkDescriptorSet frameSet, uint32_t width, uint32_t height);
 
 }  // namespace gloam

@@ -1,6 +1,5 @@
 #pragma once
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
@@ -9,31 +8,24 @@ namespace gloam {
 // specialization constants of one shader, so they share every line of lighting code.
 struct ShadingPass {
   struct Inputs {
-    VkBuffer camera;
-    VkBuffer lights;
-    VkBuffer tiles;  // may be a dummy buffer in deferred mode
-    vk::Image& depth;
-    vk::Image& gbuffer0;
-    vk::Image& gbuffer1;
-    vk::Image& gbuffer2;
-    vk::Image& ao;  // 1x1 white until SSAO exists
+    graph::BufferRef camera, lights;
+    graph::BufferRef tiles;  // none in deferred mode (the lights buffer is bound in its place)
+    graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2;
+    graph::ImageRef ao;             // the blurred or raw AO, or a 1x1 white image
+    graph::ImageRef hdr;            // emissive on entry, lit colour on exit
+    graph::ImageRef unusedDiffuse;  // any RGBA16F storage image, bound when no diffuse is written
   };
-  struct Outputs {
-    vk::Image& hdr;      // emissive on entry, lit colour on exit
-    vk::Image& diffuse;  // the lit colour's diffuse part (writeDiffuse), or any RGBA16F image
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    bool tiled = false;
+    uint32_t tileSize = 16, capacity = 256;
+    bool hdr32 = false;
+    // Also write the view-independent part of the lit colour (SSR's diffuse-only option).
+    bool writeDiffuse = false;
+    uint32_t directionalCount = 0, lightCount = 0;
   };
-
-  // writeDiffuse: also write the view-independent part of the lit colour (SSR's
-  // diffuse-only option).
-  static ShadingPass create(vk::Device& device, bool tiled, uint32_t tileSize, bool hdr32,
-                            bool writeDiffuse, vk::DescriptorPool& pool);
-  void bind(vk::Device& device, const Inputs& in, const Outputs& out);
-  void record(VkCommandBuffer cmd, uint32_t width, uint32_t height, uint32_t directionalCount,
-              uint32_t lightCount, uint32_t capacity) const;
-
-  vk::Program program;
-  VkDescriptorSet set = VK_NULL_HANDLE;
-  uint32_t tileSize = 16;
+  // Returns the diffuse image (writeDiffuse) or an empty ref.
+  static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 
 }  // namespace gloam

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "gloam_spv.h"
+#include "graph/executor.h"
 #include "shared/gpu_types.h"
-#include "vk/device.h"
 
 namespace gloam {
 
@@ -26,61 +26,6 @@ uint32_t SsaoPass::rawSize(uint32_t size, SsaoResolution r) {
   return r == SsaoResolution::Half ? (size + 1) / 2 : size;  // the depth pyramid's mip 0
 }
 
-SsaoPass SsaoPass::create(vk::Device& device, const SsaoSettings& s, vk::DescriptorPool& pool) {
-  const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-  const bool half = s.resolution == SsaoResolution::Half;
-  vk::ComputeProgramDesc desc;
-  desc.name = std::string(half ? "ssao.half." : "ssao.") + std::to_string(s.rays) + "x" +
-              std::to_string(s.steps);
-  desc.shader = half ? spv::ssao_comp_SSAO_HALF : spv::ssao_comp;
-  desc.sets = {{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs},
-                {1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
-                {2, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
-                {3, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs},
-                {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}}};
-  if (half) {
-    desc.sets[0].push_back({5, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs});
-    desc.sets[0].push_back({6, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, cs});
-  }
-  desc.pushBytes = sizeof(shared::GpuSsaoPush);
-  desc.spec = {{0, s.rays}, {1, s.steps}, {2, s.noise ? 1u : 0u}, {3, s.rangeCheck ? 1u : 0u}};
-  SsaoPass pass;
-  pass.half = half;
-  pass.ao = vk::Program(device, desc);
-  pass.aoSet = pool.allocate(pass.ao.setLayout(0), "ssao.set");
-  if (half) desc.sets[0].resize(5);
-  if (s.blur) {
-    desc.name = half ? "ssao_blur.half_upsample" : "ssao_blur";
-    desc.shader = half ? spv::ssao_blur_comp_SSAO_HALF : spv::ssao_blur_comp;
-    desc.spec = {{0, s.blurNormals ? 1u : 0u}};
-    pass.blur = vk::Program(device, desc);
-    pass.blurSet = pool.allocate(pass.blur.setLayout(0), "ssao_blur.set");
-  }
-  return pass;
-}
-
-void SsaoPass::bind(vk::Device& device, const Inputs& in, const Outputs& out) {
-  const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-  vk::DescriptorWriter w(aoSet);
-  w.buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, in.camera)
-      .image(1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.depth.view(), ro)
-      .image(2, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.gbuffer1.view(), ro)
-      .image(3, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.noise.view(), ro)
-      .image(4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.aoRaw.view(), VK_IMAGE_LAYOUT_GENERAL);
-  if (half)
-    w.image(5, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.pyramidClosest->view(), ro)
-        .image(6, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.pyramidFarthest->view(), ro);
-  w.commit(device.handle());
-  if (blur)
-    vk::DescriptorWriter(blurSet)
-        .buffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, in.camera)
-        .image(1, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.depth.view(), ro)
-        .image(2, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, in.gbuffer1.view(), ro)
-        .image(3, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, out.aoRaw.view(), ro)
-        .image(4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, out.ao.view(), VK_IMAGE_LAYOUT_GENERAL)
-        .commit(device.handle());
-}
-
 namespace {
 shared::GpuSsaoPush push(uint32_t w, uint32_t h, uint32_t w2, uint32_t h2, const SsaoSettings& s) {
   shared::GpuSsaoPush p{};
@@ -88,26 +33,70 @@ shared::GpuSsaoPush push(uint32_t w, uint32_t h, uint32_t w2, uint32_t h2, const
   p.extent = glm::uvec4(w, h, w2, h2);
   return p;
 }
+
+// Bindings 0-3 both shaders share: camera, depth, normals, and the third input.
+void commonInputs(graph::PassBuilder& b, const SsaoPass::Inputs& in, graph::ImageRef third) {
+  b.uniform(0, in.camera);
+  b.sampled(1, in.depth);
+  b.sampled(2, in.gbuffer1);
+  b.sampled(3, third);
+}
 }  // namespace
 
-void SsaoPass::recordAo(VkCommandBuffer cmd, uint32_t w, uint32_t h, const SsaoSettings& s) const {
-  // Half resolution: extent = (AO size, full size); one invocation per half-size texel.
-  const uint32_t aw = rawSize(w, s.resolution), ah = rawSize(h, s.resolution);
-  shared::GpuSsaoPush p = push(aw, ah, half ? w : 0, half ? h : 0, s);
-  ao.bind(cmd);
-  ao.bindSet(cmd, 0, aoSet);
-  ao.push(cmd, &p, sizeof(p));
-  vkCmdDispatch(cmd, (aw + 7) / 8, (ah + 7) / 8, 1);
+graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Settings& st) {
+  graph::ImageRef aoRaw;
+  g.addPass("ssao", [&](graph::PassBuilder& b) {
+    const SsaoSettings& s = st.ssao;
+    const bool half = s.resolution == SsaoResolution::Half;
+    const uint32_t aw = rawSize(st.width, s.resolution), ah = rawSize(st.height, s.resolution);
+    aoRaw = b.createImage({"frame.ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah});
+    commonInputs(b, in, in.noise);
+    b.storage(4, aoRaw, vk::Use::StorageWriteCompute);
+    if (half) {
+      b.sampled(5, in.pyramidClosest);
+      b.sampled(6, in.pyramidFarthest);
+    }
+    const graph::ProgramRef prog =
+        b.program({std::string(half ? "ssao.half." : "ssao.") + std::to_string(s.rays) + "x" +
+                       std::to_string(s.steps),
+                   half ? spv::ssao_comp_SSAO_HALF : spv::ssao_comp,
+                   {{0, s.rays}, {1, s.steps}, {2, s.noise ? 1u : 0u}, {3, s.rangeCheck ? 1u : 0u}},
+                   sizeof(shared::GpuSsaoPush)});
+    // Half resolution: extent = (AO size, full size); one invocation per half-size texel.
+    const shared::GpuSsaoPush p = push(aw, ah, half ? st.width : 0, half ? st.height : 0, s);
+    b.execute([=](graph::PassContext& c) {
+      c.bind(prog);
+      c.push(prog, p);
+      c.dispatch((aw + 7) / 8, (ah + 7) / 8);
+    });
+  });
+  return aoRaw;
 }
 
-void SsaoPass::recordBlur(VkCommandBuffer cmd, uint32_t w, uint32_t h,
-                          const SsaoSettings& s) const {
-  shared::GpuSsaoPush p =
-      push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);
-  blur.bind(cmd);
-  blur.bindSet(cmd, 0, blurSet);
-  blur.push(cmd, &p, sizeof(p));
-  vkCmdDispatch(cmd, (w + 7) / 8, (h + 7) / 8, 1);
+graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
+                                  const Settings& st) {
+  graph::ImageRef ao;
+  g.addPass("ssao_blur", [&](graph::PassBuilder& b) {
+    const SsaoSettings& s = st.ssao;
+    const bool half = s.resolution == SsaoResolution::Half;
+    const uint32_t w = st.width, h = st.height;
+    ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, w, h});
+    commonInputs(b, in, aoRaw);
+    b.storage(4, ao, vk::Use::StorageWriteCompute);
+    const graph::ProgramRef prog =
+        b.program({half ? "ssao_blur.half_upsample" : "ssao_blur",
+                   half ? spv::ssao_blur_comp_SSAO_HALF : spv::ssao_blur_comp,
+                   {{0, s.blurNormals ? 1u : 0u}},
+                   sizeof(shared::GpuSsaoPush)});
+    const shared::GpuSsaoPush p =
+        push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);
+    b.execute([=](graph::PassContext& c) {
+      c.bind(prog);
+      c.push(prog, p);
+      c.dispatch((w + 7) / 8, (h + 7) / 8);
+    });
+  });
+  return ao;
 }
 
 }  // namespace gloam

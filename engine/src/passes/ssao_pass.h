@@ -3,8 +3,7 @@
 #include <cstdint>
 
 #include "gloam/settings.hpp"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
@@ -14,16 +13,13 @@ namespace gloam {
 // the raw AO is half size each way and the blur upsamples it.
 struct SsaoPass {
   struct Inputs {
-    VkBuffer camera;
-    vk::Image& depth;
-    vk::Image& gbuffer1;
-    vk::Image& noise;
-    vk::Image* pyramidClosest = nullptr;   // half resolution: mip 0 is the half-size depth
-    vk::Image* pyramidFarthest = nullptr;  // half resolution
+    graph::BufferRef camera;
+    graph::ImageRef depth, gbuffer1, noise;
+    graph::ImageRef pyramidClosest, pyramidFarthest;  // half resolution: mip 0 is half-size depth
   };
-  struct Outputs {
-    vk::Image& aoRaw;  // R16F; half size (ceil) at half resolution
-    vk::Image& ao;     // R16F, blurred (unused when the blur is off); full size
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    SsaoSettings ssao;
   };
 
   // The 4x4 noise tile, RGBA8: r = rotation of the direction set (x 2 pi), g = start offset
@@ -31,19 +27,14 @@ struct SsaoPass {
   // placed by a 4x4 Bayer matrix (neighbours differ most), offsets a shifted golden-ratio
   // sequence. Same bytes every run.
   static std::array<uint8_t, 64> noiseTile();
-
-  static SsaoPass create(vk::Device& device, const SsaoSettings& s, vk::DescriptorPool& pool);
   // The raw AO's size for a w x h frame.
   static uint32_t rawSize(uint32_t size, SsaoResolution r);
-  void bind(vk::Device& device, const Inputs& in, const Outputs& out);
-  void recordAo(VkCommandBuffer cmd, uint32_t w, uint32_t h, const SsaoSettings& s) const;
-  void recordBlur(VkCommandBuffer cmd, uint32_t w, uint32_t h, const SsaoSettings& s) const;
 
-  vk::Program ao;
-  vk::Program blur;
-  VkDescriptorSet aoSet = VK_NULL_HANDLE;
-  VkDescriptorSet blurSet = VK_NULL_HANDLE;
-  bool half = false;
+  // "ssao": the raw AO (R16F; half size, ceil, at half resolution).
+  static graph::ImageRef addAo(graph::FrameGraph& g, const Inputs& in, const Settings& s);
+  // "ssao_blur": the blurred (and, at half resolution, upsampled) AO, R16F, full size.
+  static graph::ImageRef addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
+                                 const Settings& s);
 };
 
 }  // namespace gloam

@@ -1,7 +1,6 @@
 #pragma once
 #include "gloam/settings.hpp"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
@@ -11,33 +10,27 @@ namespace gloam {
 // specialization constants.
 struct SsrPass {
   struct Inputs {
-    VkBuffer camera;
-    vk::Image& depth;
-    vk::Image& gbuffer0;
-    vk::Image& gbuffer1;
-    vk::Image& gbuffer2;
-    vk::Image& pyramidClosest;
-    vk::Image& noise;
-    vk::Image& reflected;  // what a hit reflects: the HDR image, or its diffuse part
+    graph::BufferRef camera;
+    graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, pyramidClosest, noise;
+    graph::ImageRef reflected;   // what a hit reflects: the HDR image, or its diffuse part
+    graph::ImageRef unusedHits;  // any RGBA32F storage image, bound when hits are not kept
   };
   struct Outputs {
-    vk::Image& reflection;  // RGBA16F: colour, weight
-    vk::Image& hdr;         // read by the march, then composited into
-    vk::Image& hits;        // RGBA32F hit pixel + iterations (SsrSettings::readHits), or any
-                            // RGBA32F image when not written
+    graph::ImageRef reflection;  // RGBA16F: colour, weight
+    graph::ImageRef hits;        // RGBA32F hit pixel + iterations (SsrSettings::readHits)
+  };
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    SsrSettings ssr;
   };
 
-  static SsrPass create(vk::Device& device, const SsrSettings& s, bool hdr32,
-                        vk::DescriptorPool& pool);
-  void bind(vk::Device& device, const Inputs& in, const Outputs& out);
-  void recordTrace(VkCommandBuffer cmd, uint32_t w, uint32_t h, uint32_t pyramidMips,
-                   const SsrSettings& s) const;
-  void recordComposite(VkCommandBuffer cmd, uint32_t w, uint32_t h, const SsrSettings& s) const;
-
-  vk::Program trace;
-  vk::Program composite;
-  VkDescriptorSet traceSet = VK_NULL_HANDLE;
-  VkDescriptorSet compositeSet = VK_NULL_HANDLE;
+  // "reflections/clear" then "reflections/trace". Most pixels reflect nothing: clearing the
+  // outputs (a fill) is cheaper than a store from every invocation, so the trace writes only
+  // pixels below the roughness cutoff.
+  static Outputs addTrace(graph::FrameGraph& g, const Inputs& in, const Settings& s);
+  // "composite": adds the reflection, weighted by Fresnel, to `hdr`.
+  static void addComposite(graph::FrameGraph& g, const Inputs& in, graph::ImageRef reflection,
+                           graph::ImageRef hdr, const Settings& s, bool hdr32);
 };
 
 }  // namespace gloam

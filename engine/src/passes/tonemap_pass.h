@@ -1,17 +1,13 @@
 #pragma once
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
 
 namespace gloam {
 
 // Compute: exposure + ACES fit + sRGB into an RGBA8 image (shaders/tonemap.comp).
 struct TonemapPass {
-  static TonemapPass create(vk::Device& device, vk::DescriptorPool& pool);
-  void bind(vk::Device& device, vk::Image& hdr, vk::Image& ldr);
-  void record(VkCommandBuffer cmd, uint32_t width, uint32_t height, float exposure) const;
-
-  vk::Program program;
-  VkDescriptorSet set = VK_NULL_HANDLE;
+  // Returns the LDR image (RGBA8 UNORM holding sRGB-encoded values).
+  static graph::ImageRef add(graph::FrameGraph& g, graph::ImageRef hdr, uint32_t width,
+                             uint32_t height, float exposure);
 };
 
 }  // namespace gloam

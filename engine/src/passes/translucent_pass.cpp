@@ -4,30 +4,11 @@
 #include <numeric>
 
 #include "gloam_spv.h"
+#include "graph/executor.h"
 #include "passes/scene_raster.h"
 #include "shared/brdf.h"
 
 namespace gloam {
-
-vk::SetLayout TranslucentPass::frameSetLayout() {
-  const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  const VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
-  return {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, both},
-          {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs},
-          {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs},
-          {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, fs}};
-}
-
-TranslucentPass TranslucentPass::create(vk::Device& device, VkFormat hdrFormat) {
-  vk::GraphicsProgramDesc desc =
-      sceneRasterDesc("translucent", spv::translucent_frag, frameSetLayout(), {hdrFormat});
-  desc.depthWrite = false;
-  desc.premultipliedBlend = true;
-  desc.fragmentSpec = {};
-  TranslucentPass pass;
-  pass.program = vk::Program(device, desc);
-  return pass;
-}
 
 std::vector<TranslucentPass::DrawOrder> TranslucentPass::order(const GpuScene& scene,
                                                                const PackedLights& lights,
@@ -75,32 +56,37 @@ std::vector<TranslucentPass::DrawOrder> TranslucentPass::order(const GpuScene& s
   return sorted;
 }
 
-void TranslucentPass::record(VkCommandBuffer cmd, const Inputs& in, const Outputs& out,
-                             const std::vector<DrawOrder>& draws) const {
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = out.hdr.view();
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = out.depth.view();
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_NONE;  // tested, never written
-  const uint32_t w = out.hdr.width(), h = out.hdr.height();
-  beginRendering(cmd, w, h, &color, 1, &depth);
-  bindSceneGeometry(cmd, in.scene, w, h);
-  program.bind(cmd);
-  program.bindSet(cmd, 0, in.frameSet);
-  for (const DrawOrder& o : draws) {
-    const GpuScene::DrawRange& d = in.scene.draws[o.draw];
-    program.bindSet(cmd, 1, in.scene.materialSets[d.material]);
-    shared::GpuDrawPush push = drawPush(d);
-    push.lightListOffset = o.lightOffset;
-    push.lightCount = o.lightCount;
-    drawRange(cmd, program, d, push);
-  }
-  vkCmdEndRendering(cmd);
+void TranslucentPass::add(graph::FrameGraph& g, const Inputs& in) {
+  g.addPass("translucent", [&](graph::PassBuilder& b) {
+    b.color(in.hdr, graph::LoadOp::Load);
+    b.depth(in.depth, graph::LoadOp::Load, false);  // tested, never written
+    b.uniform(0, in.camera);
+    b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
+    b.storage(2, in.lights, vk::Use::StorageBufferReadCompute);
+    b.storage(3, in.drawLights, vk::Use::StorageBufferReadCompute);
+    useSceneGeometry(b, in.scene);
+    graph::GraphicsProgram p = sceneRasterProgram("translucent", spv::translucent_frag);
+    p.premultipliedBlend = true;
+    p.fragmentSpec = {};
+    const graph::ProgramRef prog = b.program(p);
+    const graph::Resource& hdr = g.resource(in.hdr);
+    const uint32_t w = hdr.image.width, h = hdr.image.height;
+    const GpuScene* scene = in.scene.scene;
+    const std::vector<DrawOrder>* order = in.order;
+    b.execute([=](graph::PassContext& c) {
+      const vk::Program& program = c.program(prog);
+      bindSceneGeometry(c.cmd(), *scene, w, h);
+      c.bind(prog);
+      for (const DrawOrder& o : *order) {
+        const GpuScene::DrawRange& d = scene->draws[o.draw];
+        program.bindSet(c.cmd(), 1, scene->materialSets[d.material]);
+        shared::GpuDrawPush push = drawPush(d);
+        push.lightListOffset = o.lightOffset;
+        push.lightCount = o.lightCount;
+        drawRange(c.cmd(), program, d, push);
+      }
+    });
+  });
 }
 
 }  // namespace gloam

@@ -2,9 +2,8 @@
 #include <vector>
 
 #include "frame/lights.h"
-#include "scene/gpu_scene.h"
-#include "vk/program.h"
-#include "vk/resources.h"
+#include "graph/frame_graph.h"
+#include "passes/scene_raster.h"
 
 namespace gloam {
 
@@ -15,22 +14,18 @@ namespace gloam {
 // Limits (docs/lighting.md): per-draw sorting cannot order intersecting or interleaved
 // surfaces, nor the triangles within one mesh; no SSAO or SSR on translucent surfaces.
 struct TranslucentPass {
-  struct Inputs {
-    const GpuScene& scene;
-    VkDescriptorSet frameSet;  // camera, materials, lights, per-draw light lists
-  };
-  struct Outputs {
-    vk::Image& depth;  // opaque depth, read only
-    vk::Image& hdr;    // shaded opaque colour, blended onto
-  };
   struct DrawOrder {
     uint32_t draw;         // index into GpuScene::draws
     uint32_t lightOffset;  // into the light-list buffer
     uint32_t lightCount;
   };
-
-  static vk::SetLayout frameSetLayout();
-  static TranslucentPass create(vk::Device& device, VkFormat hdrFormat);
+  struct Inputs {
+    graph::BufferRef camera, lights, drawLights;
+    SceneBuffers scene;
+    graph::ImageRef depth;                          // opaque depth, read only
+    graph::ImageRef hdr;                            // shaded opaque colour, blended onto
+    const std::vector<DrawOrder>* order = nullptr;  // read by the execute step
+  };
 
   // Back-to-front order of the BLEND draws and each one's lights (appended to `lightList`):
   // the K lights with the largest estimated contribution at the closest point of the
@@ -40,10 +35,7 @@ struct TranslucentPass {
                                       glm::vec3 cameraPos, uint32_t k,
                                       std::vector<uint32_t>& lightList);
 
-  void record(VkCommandBuffer cmd, const Inputs& in, const Outputs& out,
-              const std::vector<DrawOrder>& draws) const;
-
-  vk::Program program;
+  static void add(graph::FrameGraph& g, const Inputs& in);
 };
 
 }  // namespace gloam

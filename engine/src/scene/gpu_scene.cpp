@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <map>
 #include <tuple>
-#include <cstring>
 
 #include "gloam/error.hpp"
 #include "shared/gpu_types.h"
@@ -21,31 +21,8 @@ uint32_t mipCount(uint32_t w, uint32_t h) {
   return levels;
 }
 
-VkImageMemoryBarrier2 mipBarrier(VkImage image, uint32_t mip, VkImageLayout from, VkImageLayout to,
-                                 VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                                 VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  b.srcStageMask = srcStage;
-  b.srcAccessMask = srcAccess;
-  b.dstStageMask = dstStage;
-  b.dstAccessMask = dstAccess;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, mip, 1, 0, 1};
-  return b;
-}
-
-void barrier(VkCommandBuffer cmd, const VkImageMemoryBarrier2& b) {
-  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  dep.imageMemoryBarrierCount = 1;
-  dep.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &dep);
-}
-
 // Uploads mip 0 and builds the rest of the chain on the GPU with linear blits, each mip
-// from the one above (per-mip barriers: the Use table tracks whole images).
+// from the one above (the Use table tracks each mip, so each blit waits for the one before).
 vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string& name) {
   vk::ImageDesc desc;
   desc.name = name;
@@ -57,9 +34,9 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
                VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   vk::Image image(device, desc);
   vk::Buffer staging(device, name + ".staging", t.rgba.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                     true);
+                     vk::MemoryUsage::Upload);
   std::memcpy(staging.mapped(), t.rgba.data(), t.rgba.size());
-  const VkPipelineStageFlags2 xfer = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+  staging.flush();
   device.submitAndWait(
       [&](VkCommandBuffer cmd) {
         vk::BarrierBatch batch;
@@ -72,10 +49,8 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
         int32_t w = int32_t(t.width), h = int32_t(t.height);
         for (uint32_t m = 1; m < desc.mipLevels; ++m) {
-          barrier(cmd,
-                  mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, xfer,
-                             VK_ACCESS_2_TRANSFER_WRITE_BIT, xfer, VK_ACCESS_2_TRANSFER_READ_BIT));
+          image.use(batch, vk::Use::TransferSrc, vk::SubRange::mip(m - 1));
+          batch.flush(cmd);
           const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
           VkImageBlit blit{};
           blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m - 1, 0, 1};
@@ -84,21 +59,14 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
           blit.dstOffsets[1] = {nw, nh, 1};
           vkCmdBlitImage(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.handle(),
                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
-          barrier(cmd, mipBarrier(image.handle(), m - 1, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer, VK_ACCESS_2_NONE,
-                                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
           w = nw;
           h = nh;
         }
-        barrier(cmd,
-                mipBarrier(image.handle(), desc.mipLevels - 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, xfer,
-                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+        // Sampled by the raster passes' fragment shaders from now on.
+        image.use(batch, vk::Use::SampledFragment);
+        batch.flush(cmd);
       },
       "upload " + name);
-  image.assume(vk::Use::SampledFragment);
   return image;
 }
 
@@ -237,7 +205,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                    gs->samplers[gs->textureSampler[slot]]);
     }
-    writer.commit(device.handle());
+    writer.commit(device);
     gs->materialSets.push_back(set);
   }
 

@@ -1,5 +1,6 @@
 // Context: create a headless instance + device (owned) or wrap a host's (borrowed).
 #include "gloam/context.hpp"
+#include "gloam/frame_plan.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -69,16 +70,19 @@ int typeRank(VkPhysicalDeviceType t) {
 // them and borrow() checks the host's device supports them (docs/embedding.md).
 void requireFeatures(VkPhysicalDevice pd, const std::string& deviceName) {
   VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  f12.pNext = &f13;
   VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-  f2.pNext = &f13;
+  f2.pNext = &f12;
   vkGetPhysicalDeviceFeatures2(pd, &f2);
   std::string missing;
+  if (!f12.timelineSemaphore) missing += " timelineSemaphore";
   if (!f13.dynamicRendering) missing += " dynamicRendering";
   if (!f13.synchronization2) missing += " synchronization2";
   if (!f13.maintenance4) missing += " maintenance4";
   if (!missing.empty())
     throw Error("Vulkan device '" + deviceName +
-                "' lacks required Vulkan 1.3 feature(s):" + missing);
+                "' lacks required Vulkan 1.2/1.3 feature(s):" + missing);
 }
 
 }  // namespace
@@ -199,8 +203,11 @@ std::shared_ptr<Context> Context::createHeadless(const ContextOptions& optionsIn
   f13.dynamicRendering = VK_TRUE;
   f13.synchronization2 = VK_TRUE;
   f13.maintenance4 = VK_TRUE;
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  f12.timelineSemaphore = VK_TRUE;  // frame completion (Renderer's frame serials)
+  f12.pNext = &f13;
   VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-  f2.pNext = &f13;
+  f2.pNext = &f12;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   dci.pNext = &f2;
   dci.queueCreateInfoCount = 1;
@@ -260,6 +267,25 @@ std::vector<ValidationMessage> Context::validationMessages() const {
 }
 vk::Device& Context::device() {
   return *device_;
+}
+
+DeviceLimits Context::limits() const {
+  const VkPhysicalDeviceLimits& l = device_->properties().limits;
+  DeviceLimits d;
+  d.maxImageDimension2D = l.maxImageDimension2D;
+  d.maxStorageBufferRange = l.maxStorageBufferRange;
+  d.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[0];
+  d.maxComputeWorkGroupCount[1] = l.maxComputeWorkGroupCount[1];
+  d.maxColorAttachments = l.maxColorAttachments;
+  return d;
+}
+
+std::string Context::loadPipelineCache(const std::vector<uint8_t>& data) {
+  return device_->loadPipelineCache(data);
+}
+
+std::vector<uint8_t> Context::pipelineCacheData() const {
+  return device_->pipelineCacheData();
 }
 
 }  // namespace gloam

@@ -1,5 +1,7 @@
 #include "vk/device.h"
 
+#include <cstring>
+
 #include "gloam/error.hpp"
 #include "vk/check.h"
 
@@ -81,6 +83,68 @@ Device::Device(VkInstance instance, VkPhysicalDevice physical, VkDevice device, 
   VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   check(vkCreateFence(device_, &fenceInfo, nullptr, &fence_), "vkCreateFence", "gloam.submit");
   name(fence_, VK_OBJECT_TYPE_FENCE, "gloam.submit");
+  loadPipelineCache({});
+}
+
+std::string Device::loadPipelineCache(const std::vector<uint8_t>& data) {
+  std::string why;
+  std::vector<uint8_t> seed;
+  if (!data.empty()) {
+    // VkPipelineCacheHeaderVersionOne: length, version, vendor, device, UUID.
+    VkPipelineCacheHeaderVersionOne h{};
+    if (data.size() < sizeof h) {
+      why = "the file is shorter than a pipeline cache header";
+    } else {
+      std::memcpy(&h, data.data(), sizeof h);
+      if (h.headerVersion != VK_PIPELINE_CACHE_HEADER_VERSION_ONE || h.headerSize < sizeof h)
+        why = "unknown pipeline cache header version";
+      else if (h.vendorID != props_.vendorID || h.deviceID != props_.deviceID ||
+               std::memcmp(h.pipelineCacheUUID, props_.pipelineCacheUUID, VK_UUID_SIZE) != 0)
+        why = "the cache was written by another device or driver";
+      else
+        seed = data;
+    }
+  }
+  VkPipelineCacheCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
+  info.initialDataSize = seed.size();
+  info.pInitialData = seed.empty() ? nullptr : seed.data();
+  VkPipelineCache cache = VK_NULL_HANDLE;
+  check(vkCreatePipelineCache(device_, &info, nullptr, &cache), "vkCreatePipelineCache",
+        "gloam.pipeline_cache");
+  name(cache, VK_OBJECT_TYPE_PIPELINE_CACHE, "gloam.pipeline_cache");
+  if (pipelineCache_) vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
+  pipelineCache_ = cache;
+  return why;
+}
+
+std::vector<uint8_t> Device::pipelineCacheData() const {
+  size_t size = 0;
+  check(vkGetPipelineCacheData(device_, pipelineCache_, &size, nullptr), "vkGetPipelineCacheData",
+        "gloam.pipeline_cache");
+  std::vector<uint8_t> data(size);
+  if (size)
+    check(vkGetPipelineCacheData(device_, pipelineCache_, &size, data.data()),
+          "vkGetPipelineCacheData", "gloam.pipeline_cache");
+  data.resize(size);
+  return data;
+}
+
+VkCommandBuffer Device::allocateCommandBuffer(const std::string& n) {
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = pool_;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  check(vkAllocateCommandBuffers(device_, &alloc, &cmd), "vkAllocateCommandBuffers", n);
+  objectCreated();
+  name(cmd, VK_OBJECT_TYPE_COMMAND_BUFFER, n);
+  return cmd;
+}
+
+void Device::freeCommandBuffer(VkCommandBuffer cmd) {
+  if (!cmd) return;
+  vkFreeCommandBuffers(device_, pool_, 1, &cmd);
+  objectDestroyed();
 }
 
 void Device::createMessenger(const ContextOptions&) {
@@ -97,7 +161,10 @@ void Device::createMessenger(const ContextOptions&) {
 
 Device::~Device() {
   // A destructor cannot report failure; a lost device is torn down all the same.
-  if (device_) (void)vkDeviceWaitIdle(device_);
+  // Only a device Gloam owns is waited for as a whole; on a borrowed one every Renderer has
+  // already waited for its own frames and submitAndWait for its own fence.
+  if (device_ && owned_.device) (void)vkDeviceWaitIdle(device_);
+  if (pipelineCache_) vkDestroyPipelineCache(device_, pipelineCache_, nullptr);
   if (fence_) vkDestroyFence(device_, fence_, nullptr);
   if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
   allocator_.reset();

@@ -39,6 +39,7 @@ class Device {
   bool ownsDevice() const { return owned_.device; }
   bool validation() const { return validation_; }
   bool timestampsSupported() const { return timestampValidBits_ > 0; }
+  uint32_t timestampValidBits() const { return timestampValidBits_; }
   double timestampPeriodNs() const { return props_.limits.timestampPeriod; }
   Allocator& allocator() { return *allocator_; }
 
@@ -51,8 +52,19 @@ class Device {
   void beginLabel(VkCommandBuffer cmd, const char* label) const;
   void endLabel(VkCommandBuffer cmd) const;
 
-  // One-shot command buffer: record with `fn`, submit, wait. For uploads and headless frames.
+  // One-shot command buffer: record with `fn`, submit, wait. For uploads and tests.
   void submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& name);
+  // A primary command buffer from the device's pool (resettable), named; freeCommandBuffer
+  // returns it.
+  VkCommandBuffer allocateCommandBuffer(const std::string& name);
+  void freeCommandBuffer(VkCommandBuffer cmd);
+
+  // The VkPipelineCache every pipeline is created through. load() replaces it with one
+  // seeded from `data` when the header matches this device (vendor, device, cache UUID);
+  // returns why not otherwise (empty: loaded). data() serializes it.
+  VkPipelineCache pipelineCache() const { return pipelineCache_; }
+  std::string loadPipelineCache(const std::vector<uint8_t>& data);
+  std::vector<uint8_t> pipelineCacheData() const;
 
   // Validation messages (warnings and errors) seen since creation.
   void report(const ValidationMessage& message);
@@ -60,9 +72,19 @@ class Device {
 
   // Live Vulkan objects made through the RAII layer (images, views, buffers, pipelines and
   // their layouts, descriptor pools, samplers, query pools): a leak check for long runs.
-  void objectCreated(int64_t n = 1) { liveObjects_ += n; }
+  void objectCreated(int64_t n = 1) {
+    liveObjects_ += n;
+    createdObjects_ += n;
+  }
   void objectDestroyed(int64_t n = 1) { liveObjects_ -= n; }
   int64_t liveObjects() const { return liveObjects_; }
+  // Monotonic counters of the steady-state checks: objects created through the RAII layer
+  // (descriptor sets included), pipelines created, descriptors written.
+  int64_t objectsCreated() const { return createdObjects_; }
+  void pipelineCreated() { ++pipelinesCreated_; }
+  int64_t pipelinesCreated() const { return pipelinesCreated_; }
+  void descriptorsWritten(size_t n) { descriptorWrites_ += int64_t(n); }
+  int64_t descriptorWrites() const { return descriptorWrites_; }
   std::vector<ValidationMessage> messages() const;
 
  private:
@@ -81,6 +103,7 @@ class Device {
   std::unique_ptr<Allocator> allocator_;
   VkCommandPool pool_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
+  VkPipelineCache pipelineCache_ = VK_NULL_HANDLE;
 
   PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
   PFN_vkCmdBeginDebugUtilsLabelEXT beginLabel_ = nullptr;
@@ -89,6 +112,9 @@ class Device {
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
 
   std::atomic<int64_t> liveObjects_{0};
+  std::atomic<int64_t> createdObjects_{0};
+  std::atomic<int64_t> pipelinesCreated_{0};
+  std::atomic<int64_t> descriptorWrites_{0};
   mutable std::mutex messagesMutex_;
   std::vector<ValidationMessage> messages_;
   std::function<void(const ValidationMessage&)> onMessage_;

@@ -13,8 +13,45 @@ VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) {
 }
 }  // namespace
 
+int32_t chooseMemoryType(const VkPhysicalDeviceMemoryProperties& props, uint32_t typeBits,
+                         MemoryUsage usage) {
+  int32_t best = -1;
+  int bestScore = 0;
+  for (uint32_t i = 0; i < props.memoryTypeCount; ++i) {
+    if (!(typeBits & (1u << i))) continue;
+    const VkMemoryPropertyFlags f = props.memoryTypes[i].propertyFlags;
+    if (f & (VK_MEMORY_PROPERTY_LAZILY_ALLOCATED_BIT | VK_MEMORY_PROPERTY_PROTECTED_BIT)) continue;
+    const bool local = f & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+    const bool visible = f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
+    const bool coherent = f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    const bool cached = f & VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
+    int score = 1;
+    switch (usage) {
+      case MemoryUsage::GpuOnly:
+        score += (local ? 100 : 0) + (visible ? 0 : 10);
+        break;
+      case MemoryUsage::Upload:
+        if (!visible) continue;
+        score += (local ? 100 : 0) + (coherent ? 20 : 0) + (cached ? 0 : 5);
+        break;
+      case MemoryUsage::Readback:
+        if (!visible) continue;
+        score += (cached ? 100 : 0) + (coherent ? 20 : 0) + (local ? 0 : 5);
+        break;
+    }
+    if (score > bestScore) {
+      best = int32_t(i);
+      bestScore = score;
+    }
+  }
+  return best;
+}
+
 Allocator::Allocator(VkDevice device, VkPhysicalDevice physicalDevice) : device_(device) {
   vkGetPhysicalDeviceMemoryProperties(physicalDevice, &props_);
+  VkPhysicalDeviceProperties p;
+  vkGetPhysicalDeviceProperties(physicalDevice, &p);
+  atom_ = std::max<VkDeviceSize>(1, p.limits.nonCoherentAtomSize);
 }
 
 Allocator::~Allocator() {
@@ -28,13 +65,34 @@ uint32_t Allocator::deviceMemoryCount() const {
                                 [](const Block& b) { return b.memory != VK_NULL_HANDLE; }));
 }
 
-uint32_t Allocator::findType(uint32_t typeBits, VkMemoryPropertyFlags required) const {
-  for (uint32_t i = 0; i < props_.memoryTypeCount; ++i) {
-    if ((typeBits & (1u << i)) && (props_.memoryTypes[i].propertyFlags & required) == required)
-      return i;
-  }
-  throw Error("no Vulkan memory type with properties 0x" + std::to_string(required) +
-              " for type bits 0x" + std::to_string(typeBits));
+uint32_t Allocator::findType(uint32_t typeBits, MemoryUsage usage) const {
+  const int32_t t = chooseMemoryType(props_, typeBits, usage);
+  if (t < 0)
+    throw Error("no host-visible Vulkan memory type among type bits 0x" + std::to_string(typeBits));
+  return uint32_t(t);
+}
+
+VkMappedMemoryRange Allocator::atomRange(const Allocation& a) const {
+  const Block& b = blocks_[size_t(a.block)];
+  VkMappedMemoryRange r{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE};
+  r.memory = a.memory;
+  r.offset = a.offset / atom_ * atom_;
+  const VkDeviceSize end = std::min(b.size, alignUp(a.offset + a.size, atom_));
+  r.size = end - r.offset;
+  return r;
+}
+
+void Allocator::flush(const Allocation& a) const {
+  if (!a.valid() || a.coherent || !a.mapped) return;
+  const VkMappedMemoryRange r = atomRange(a);
+  check(vkFlushMappedMemoryRanges(device_, 1, &r), "vkFlushMappedMemoryRanges", "allocator");
+}
+
+void Allocator::invalidate(const Allocation& a) const {
+  if (!a.valid() || a.coherent || !a.mapped) return;
+  const VkMappedMemoryRange r = atomRange(a);
+  check(vkInvalidateMappedMemoryRanges(device_, 1, &r), "vkInvalidateMappedMemoryRanges",
+        "allocator");
 }
 
 int32_t Allocator::newBlock(uint32_t typeIndex, VkDeviceSize size, bool dedicated,
@@ -65,10 +123,13 @@ int32_t Allocator::newBlock(uint32_t typeIndex, VkDeviceSize size, bool dedicate
   return int32_t(blocks_.size() - 1);
 }
 
-Allocation Allocator::allocate(const VkMemoryRequirements& req, VkMemoryPropertyFlags required,
+Allocation Allocator::allocate(const VkMemoryRequirements& req, MemoryUsage usage,
                                const std::string& name) {
   if (req.size == 0) throw Error("zero-sized allocation for '" + name + "'");
-  uint32_t type = findType(req.memoryTypeBits, required);
+  const uint32_t type = findType(req.memoryTypeBits, usage);
+  const VkMemoryPropertyFlags flags = props_.memoryTypes[type].propertyFlags;
+  const bool coherent = !(flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) ||
+                        (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   VkDeviceSize align = std::max<VkDeviceSize>(req.alignment, 256);
   auto take = [&](int32_t bi) -> Allocation {
     Block& b = blocks_[size_t(bi)];
@@ -89,6 +150,7 @@ Allocation Allocator::allocate(const VkMemoryRequirements& req, VkMemoryProperty
       a.size = end - start;
       a.block = bi;
       a.mapped = b.mapped ? static_cast<char*>(b.mapped) + start : nullptr;
+      a.coherent = coherent;
       return a;
     }
     return {};

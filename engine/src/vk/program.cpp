@@ -45,21 +45,38 @@ struct ModuleGuard {
 };
 }  // namespace
 
-void Program::createLayouts(const std::vector<SetLayout>& sets, uint32_t pushBytes,
-                            VkShaderStageFlags pushStages) {
-  for (size_t s = 0; s < sets.size(); ++s) {
-    std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (const Binding& b : sets[s]) bindings.push_back({b.binding, b.type, 1, b.stages, nullptr});
-    VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    info.bindingCount = uint32_t(bindings.size());
-    info.pBindings = bindings.data();
-    VkDescriptorSetLayout l = VK_NULL_HANDLE;
-    check(vkCreateDescriptorSetLayout(device_->handle(), &info, nullptr, &l),
-          "vkCreateDescriptorSetLayout", name_);
-    device_->name(l, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, name_ + ".set" + std::to_string(s));
-    setLayouts_.push_back(l);
-    device_->objectCreated();
+bool operator==(const Binding& a, const Binding& b) {
+  return a.binding == b.binding && a.type == b.type && a.stages == b.stages;
+}
+
+SetLayoutCache::~SetLayoutCache() {
+  for (auto& [layout, handle] : layouts_) {
+    vkDestroyDescriptorSetLayout(device_->handle(), handle, nullptr);
+    device_->objectDestroyed();
   }
+}
+
+VkDescriptorSetLayout SetLayoutCache::get(const SetLayout& layout, const std::string& name) {
+  for (const auto& [l, handle] : layouts_)
+    if (l == layout) return handle;
+  std::vector<VkDescriptorSetLayoutBinding> bindings;
+  for (const Binding& b : layout) bindings.push_back({b.binding, b.type, 1, b.stages, nullptr});
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = uint32_t(bindings.size());
+  info.pBindings = bindings.data();
+  VkDescriptorSetLayout handle = VK_NULL_HANDLE;
+  check(vkCreateDescriptorSetLayout(device_->handle(), &info, nullptr, &handle),
+        "vkCreateDescriptorSetLayout", name);
+  device_->objectCreated();
+  device_->name(handle, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, name);
+  layouts_.emplace_back(layout, handle);
+  return handle;
+}
+
+void Program::createLayout(const std::vector<SetLayout>& sets, SetLayoutCache& layouts,
+                           uint32_t pushBytes, VkShaderStageFlags pushStages) {
+  for (size_t s = 0; s < sets.size(); ++s)
+    setLayouts_.push_back(layouts.get(sets[s], name_ + ".set" + std::to_string(s)));
   VkPushConstantRange range{pushStages, 0, pushBytes};
   VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   info.setLayoutCount = uint32_t(setLayouts_.size());
@@ -73,10 +90,10 @@ void Program::createLayouts(const std::vector<SetLayout>& sets, uint32_t pushByt
   pushStages_ = pushStages;
 }
 
-Program::Program(Device& device, const ComputeProgramDesc& desc)
+Program::Program(Device& device, const ComputeProgramDesc& desc, SetLayoutCache& layouts)
     : device_(&device), name_(desc.name) {
   try {
-    createLayouts(desc.sets, desc.pushBytes, VK_SHADER_STAGE_COMPUTE_BIT);
+    createLayout(desc.sets, layouts, desc.pushBytes, VK_SHADER_STAGE_COMPUTE_BIT);
     ModuleGuard module{device.handle(), createShaderModule(device, desc.shader, desc.name)};
     SpecData spec(desc.spec);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
@@ -86,9 +103,11 @@ Program::Program(Device& device, const ComputeProgramDesc& desc)
     info.stage.pName = "main";
     info.stage.pSpecializationInfo = spec.get();
     info.layout = layout_;
-    check(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
+    check(vkCreateComputePipelines(device.handle(), device.pipelineCache(), 1, &info, nullptr,
+                                   &pipeline_),
           "vkCreateComputePipelines", desc.name);
     device.objectCreated();
+    device.pipelineCreated();
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
   } catch (...) {
@@ -97,10 +116,10 @@ Program::Program(Device& device, const ComputeProgramDesc& desc)
   }
 }
 
-Program::Program(Device& device, const GraphicsProgramDesc& desc)
+Program::Program(Device& device, const GraphicsProgramDesc& desc, SetLayoutCache& layouts)
     : device_(&device), name_(desc.name) {
   try {
-    createLayouts(desc.sets, desc.pushBytes, desc.pushStages);
+    createLayout(desc.sets, layouts, desc.pushBytes, desc.pushStages);
     ModuleGuard vs{device.handle(), createShaderModule(device, desc.vertex, desc.name + ".vert")};
     ModuleGuard fs{device.handle(), createShaderModule(device, desc.fragment, desc.name + ".frag")};
     SpecData spec(desc.fragmentSpec);
@@ -176,9 +195,11 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc)
     info.pColorBlendState = &cb;
     info.pDynamicState = &dy;
     info.layout = layout_;
-    check(vkCreateGraphicsPipelines(device.handle(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
+    check(vkCreateGraphicsPipelines(device.handle(), device.pipelineCache(), 1, &info, nullptr,
+                                    &pipeline_),
           "vkCreateGraphicsPipelines", desc.name);
     device.objectCreated();
+    device.pipelineCreated();
     device.name(pipeline_, VK_OBJECT_TYPE_PIPELINE, desc.name);
     bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
   } catch (...) {
@@ -217,8 +238,6 @@ void Program::destroy() {
     vkDestroyPipelineLayout(d, layout_, nullptr);
     device_->objectDestroyed();
   }
-  for (VkDescriptorSetLayout l : setLayouts_) vkDestroyDescriptorSetLayout(d, l, nullptr);
-  device_->objectDestroyed(int64_t(setLayouts_.size()));
   setLayouts_.clear();
   pipeline_ = VK_NULL_HANDLE;
   layout_ = VK_NULL_HANDLE;
@@ -233,16 +252,18 @@ void Program::bindSet(VkCommandBuffer cmd, uint32_t index, VkDescriptorSet set) 
   vkCmdBindDescriptorSets(cmd, bindPoint_, layout_, index, 1, &set, 0, nullptr);
 }
 
-DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t maxSets)
+DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t maxSets,
+                               bool freeSets)
     : device_(&device) {
   VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, maxSets * 2},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, maxSets * 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 4},
-      {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, maxSets * 4},
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 5},
+      {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, maxSets * 8},
       {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
   };
   VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  info.flags = freeSets ? VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT : 0;
   info.maxSets = maxSets;
   info.poolSizeCount = uint32_t(std::size(sizes));
   info.pPoolSizes = sizes;
@@ -271,15 +292,30 @@ DescriptorPool& DescriptorPool::operator=(DescriptorPool&& o) noexcept {
   return *this;
 }
 
-VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, const std::string& name) {
+VkDescriptorSet DescriptorPool::tryAllocate(VkDescriptorSetLayout layout, const std::string& name) {
   VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   info.descriptorPool = pool_;
   info.descriptorSetCount = 1;
   info.pSetLayouts = &layout;
   VkDescriptorSet set = VK_NULL_HANDLE;
-  check(vkAllocateDescriptorSets(device_->handle(), &info, &set), "vkAllocateDescriptorSets", name);
+  const VkResult r = vkAllocateDescriptorSets(device_->handle(), &info, &set);
+  if (r == VK_ERROR_OUT_OF_POOL_MEMORY || r == VK_ERROR_FRAGMENTED_POOL) return VK_NULL_HANDLE;
+  check(r, "vkAllocateDescriptorSets", name);
+  device_->objectCreated();
   device_->name(set, VK_OBJECT_TYPE_DESCRIPTOR_SET, name);
   return set;
+}
+
+VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, const std::string& name) {
+  VkDescriptorSet set = tryAllocate(layout, name);
+  if (!set) throw Error("descriptor pool exhausted allocating '" + name + "'");
+  return set;
+}
+
+void DescriptorPool::free(VkDescriptorSet set) {
+  check(vkFreeDescriptorSets(device_->handle(), pool_, 1, &set), "vkFreeDescriptorSets",
+        "descriptor pool");
+  device_->objectDestroyed();
 }
 
 DescriptorWriter& DescriptorWriter::image(uint32_t binding, VkDescriptorType type, VkImageView view,
@@ -296,7 +332,7 @@ DescriptorWriter& DescriptorWriter::buffer(uint32_t binding, VkDescriptorType ty
   return *this;
 }
 
-void DescriptorWriter::commit(VkDevice device) {
+void DescriptorWriter::commit(Device& device) {
   std::vector<VkWriteDescriptorSet> writes;
   for (const Pending& p : pending_) {
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -310,7 +346,59 @@ void DescriptorWriter::commit(VkDevice device) {
       w.pBufferInfo = &buffers_[p.index];
     writes.push_back(w);
   }
-  vkUpdateDescriptorSets(device, uint32_t(writes.size()), writes.data(), 0, nullptr);
+  vkUpdateDescriptorSets(device.handle(), uint32_t(writes.size()), writes.data(), 0, nullptr);
+  device.descriptorsWritten(writes.size());
+}
+
+namespace {
+template <class T>
+void appendBytes(std::string& key, const T& v) {
+  key.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void appendSets(std::string& key, const std::vector<SetLayout>& sets, uint32_t push) {
+  appendBytes(key, push);
+  for (const SetLayout& set : sets) {
+    appendBytes(key, uint32_t(set.size()));
+    for (const Binding& b : set) {
+      appendBytes(key, b.binding);
+      appendBytes(key, b.type);
+      appendBytes(key, b.stages);
+    }
+  }
+}
+void appendSpec(std::string& key, const std::vector<SpecConstant>& spec) {
+  appendBytes(key, uint32_t(spec.size()));
+  for (const SpecConstant& c : spec) {
+    appendBytes(key, c.id);
+    appendBytes(key, c.value);
+  }
+}
+}  // namespace
+
+std::string programKey(const ComputeProgramDesc& d) {
+  std::string key = "C" + d.name + '\0';
+  appendBytes(key, d.shader.words);
+  appendSets(key, d.sets, d.pushBytes);
+  appendSpec(key, d.spec);
+  return key;
+}
+
+std::string programKey(const GraphicsProgramDesc& d) {
+  std::string key = "G" + d.name + '\0';
+  appendBytes(key, d.vertex.words);
+  appendBytes(key, d.fragment.words);
+  appendSets(key, d.sets, d.pushBytes);
+  appendBytes(key, d.pushStages);
+  appendSpec(key, d.fragmentSpec);
+  for (const auto& b : d.vertexLayout.bindings) appendBytes(key, b);
+  for (const auto& a : d.vertexLayout.attributes) appendBytes(key, a);
+  appendBytes(key, uint32_t(d.colorFormats.size()));
+  for (VkFormat f : d.colorFormats) appendBytes(key, f);
+  appendBytes(key, d.depthFormat);
+  appendBytes(key, d.depthCompare);
+  appendBytes(key, d.depthWrite);
+  appendBytes(key, d.premultipliedBlend);
+  return key;
 }
 
 }  // namespace gloam::vk

@@ -55,12 +55,29 @@ struct GraphicsProgramDesc {
   // double-sided materials.
 };
 
-// A pipeline with its layouts. Owns them; move-only.
+// Descriptor set layouts by content, created once and kept for the cache's lifetime:
+// a descriptor set may only be updated while the layout it was allocated with exists, so
+// layouts must outlive the pipelines that retire and the sets that stay cached.
+class SetLayoutCache {
+ public:
+  explicit SetLayoutCache(Device& device) : device_(&device) {}
+  ~SetLayoutCache();
+  SetLayoutCache(const SetLayoutCache&) = delete;
+  SetLayoutCache& operator=(const SetLayoutCache&) = delete;
+  VkDescriptorSetLayout get(const SetLayout& layout, const std::string& name);
+
+ private:
+  Device* device_;
+  std::vector<std::pair<SetLayout, VkDescriptorSetLayout>> layouts_;
+};
+bool operator==(const Binding& a, const Binding& b);
+
+// A pipeline with its pipeline layout (set layouts come from a SetLayoutCache). Move-only.
 class Program {
  public:
   Program() = default;
-  Program(Device& device, const ComputeProgramDesc& desc);
-  Program(Device& device, const GraphicsProgramDesc& desc);
+  Program(Device& device, const ComputeProgramDesc& desc, SetLayoutCache& layouts);
+  Program(Device& device, const GraphicsProgramDesc& desc, SetLayoutCache& layouts);
   ~Program();
   Program(Program&& o) noexcept { *this = std::move(o); }
   Program& operator=(Program&& o) noexcept;
@@ -77,35 +94,45 @@ class Program {
   void bindSet(VkCommandBuffer cmd, uint32_t index, VkDescriptorSet set) const;
 
  private:
-  void createLayouts(const std::vector<SetLayout>& sets, uint32_t pushBytes,
-                     VkShaderStageFlags pushStages);
+  void createLayout(const std::vector<SetLayout>& sets, SetLayoutCache& layouts, uint32_t pushBytes,
+                    VkShaderStageFlags pushStages);
   void destroy();
   Device* device_ = nullptr;
   std::string name_;
-  std::vector<VkDescriptorSetLayout> setLayouts_;
+  std::vector<VkDescriptorSetLayout> setLayouts_;  // not owned
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   VkPipelineBindPoint bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
   VkShaderStageFlags pushStages_ = 0;
 };
 
-// A descriptor pool that sets are allocated from for a renderer's lifetime (sets are
+// The identity of a pipeline: everything its creation reads, as bytes (the shader by the
+// address of its embedded words). Equal keys give equal pipelines.
+std::string programKey(const ComputeProgramDesc& desc);
+std::string programKey(const GraphicsProgramDesc& desc);
+
+// A descriptor pool that sets are allocated from for its owner's lifetime (sets are
 // rewritten when images are reallocated, never freed one by one).
 class DescriptorPool {
  public:
   DescriptorPool() = default;
-  DescriptorPool(Device& device, const std::string& name, uint32_t maxSets);
+  DescriptorPool(Device& device, const std::string& name, uint32_t maxSets, bool freeSets = false);
   ~DescriptorPool();
   DescriptorPool(DescriptorPool&& o) noexcept { *this = std::move(o); }
   DescriptorPool& operator=(DescriptorPool&& o) noexcept;
+  // VK_NULL_HANDLE when the pool is full (the caller grows), throws on any other error.
+  VkDescriptorSet tryAllocate(VkDescriptorSetLayout layout, const std::string& name);
   VkDescriptorSet allocate(VkDescriptorSetLayout layout, const std::string& name);
+  void free(VkDescriptorSet set);
+  VkDescriptorPool handle() const { return pool_; }
 
  private:
   Device* device_ = nullptr;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
 };
 
-// Batches descriptor writes for one set.
+// Batches descriptor writes for one set; commit() counts them on the device
+// (Device::descriptorWrites, the steady-state test's counter).
 class DescriptorWriter {
  public:
   explicit DescriptorWriter(VkDescriptorSet set) : set_(set) {}
@@ -113,7 +140,7 @@ class DescriptorWriter {
                           VkImageLayout layout, VkSampler sampler = VK_NULL_HANDLE);
   DescriptorWriter& buffer(uint32_t binding, VkDescriptorType type, VkBuffer buffer,
                            VkDeviceSize range = VK_WHOLE_SIZE);
-  void commit(VkDevice device);
+  void commit(Device& device);
 
  private:
   VkDescriptorSet set_;

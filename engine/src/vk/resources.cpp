@@ -22,6 +22,8 @@ uint32_t formatBytes(VkFormat f) {
       return 2;
     case VK_FORMAT_R8G8B8A8_UNORM:
     case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_UNORM:
+    case VK_FORMAT_B8G8R8A8_SRGB:
     case VK_FORMAT_R16G16_SNORM:
     case VK_FORMAT_R16G16_SFLOAT:
     case VK_FORMAT_R32_SFLOAT:
@@ -31,6 +33,7 @@ uint32_t formatBytes(VkFormat f) {
     case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
       return 4;
     case VK_FORMAT_R16G16B16A16_SFLOAT:
+    case VK_FORMAT_R16G16B16A16_UNORM:
     case VK_FORMAT_R32G32_SFLOAT:
       return 8;
     case VK_FORMAT_R32G32B32A32_SFLOAT:
@@ -40,7 +43,40 @@ uint32_t formatBytes(VkFormat f) {
   }
 }
 
-Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(desc) {
+namespace {
+VkImageCreateInfo imageInfo(const ImageDesc& desc) {
+  VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  info.imageType = VK_IMAGE_TYPE_2D;
+  info.format = desc.format;
+  info.extent = {desc.width, desc.height, 1};
+  info.mipLevels = desc.mipLevels;
+  info.arrayLayers = desc.layers;
+  info.samples = VK_SAMPLE_COUNT_1_BIT;
+  info.tiling = VK_IMAGE_TILING_OPTIMAL;
+  info.usage = desc.usage;
+  info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  return info;
+}
+
+VkBufferCreateInfo bufferInfo(VkDeviceSize size, VkBufferUsageFlags usage) {
+  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  info.size = size;
+  info.usage = usage;
+  info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  return info;
+}
+}  // namespace
+
+VkMemoryRequirements Image::requirements(Device& device, const ImageDesc& desc) {
+  const VkImageCreateInfo info = imageInfo(desc);
+  VkDeviceImageMemoryRequirements q{VK_STRUCTURE_TYPE_DEVICE_IMAGE_MEMORY_REQUIREMENTS};
+  q.pCreateInfo = &info;
+  VkMemoryRequirements2 r{VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+  vkGetDeviceImageMemoryRequirements(device.handle(), &q, &r);
+  return r.memoryRequirements;
+}
+
+void Image::create(Device& device, const ImageDesc& desc) {
   if (desc.width == 0 || desc.height == 0)
     throw Error("image '" + desc.name + "': zero size " + std::to_string(desc.width) + "x" +
                 std::to_string(desc.height));
@@ -49,49 +85,67 @@ Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(de
     throw Error("image '" + desc.name + "': " + std::to_string(desc.width) + "x" +
                 std::to_string(desc.height) + " exceeds the device limit " +
                 std::to_string(maxDim));
-  VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  info.imageType = VK_IMAGE_TYPE_2D;
-  info.format = desc.format;
-  info.extent = {desc.width, desc.height, 1};
-  info.mipLevels = desc.mipLevels;
-  info.arrayLayers = 1;
-  info.samples = VK_SAMPLE_COUNT_1_BIT;
-  info.tiling = VK_IMAGE_TILING_OPTIMAL;
-  info.usage = desc.usage;
-  info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkDevice d = device.handle();
-  check(vkCreateImage(d, &info, nullptr, &image_), "vkCreateImage", desc.name);
+  const VkImageCreateInfo info = imageInfo(desc);
+  check(vkCreateImage(device.handle(), &info, nullptr, &image_), "vkCreateImage", desc.name);
   device.objectCreated();
   device.name(image_, VK_OBJECT_TYPE_IMAGE, desc.name);
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(d, image_, &req);
+  sync_ = SyncState(desc.mipLevels, desc.layers);
+}
+
+Image::Image(Device& device, const ImageDesc& desc) : device_(&device), desc_(desc) {
+  create(device, desc);
   try {
-    alloc_ = device.allocator().allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, desc.name);
-    check(vkBindImageMemory(d, image_, alloc_.memory, alloc_.offset), "vkBindImageMemory",
-          desc.name);
-    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    vi.image = image_;
-    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-    vi.format = desc.format;
-    vi.subresourceRange = {aspect(), 0, desc.mipLevels, 0, 1};
-    check(vkCreateImageView(d, &vi, nullptr, &view_), "vkCreateImageView", desc.name);
-    device.objectCreated();
-    device.name(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".view");
-    if (desc.mipLevels > 1) {
-      for (uint32_t m = 0; m < desc.mipLevels; ++m) {
-        vi.subresourceRange = {aspect(), m, 1, 0, 1};
-        VkImageView v = VK_NULL_HANDLE;
-        check(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView", desc.name);
-        device.objectCreated();
-        mipViews_.push_back(v);
-        device.name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc.name + ".mip" + std::to_string(m));
-      }
-    } else {
-      mipViews_.push_back(view_);
-    }
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(device.handle(), image_, &req);
+    alloc_ = device.allocator().allocate(req, MemoryUsage::GpuOnly, desc.name);
+    check(vkBindImageMemory(device.handle(), image_, alloc_.memory, alloc_.offset),
+          "vkBindImageMemory", desc.name);
+    createViews();
   } catch (...) {
     destroy();
     throw;
+  }
+}
+
+Image::Image(Device& device, const ImageDesc& desc, const Placement& placement)
+    : device_(&device), desc_(desc), ownsMemory_(false) {
+  create(device, desc);
+  try {
+    check(vkBindImageMemory(device.handle(), image_, placement.memory, placement.offset),
+          "vkBindImageMemory", desc.name);
+    createViews();
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+void Image::createViews() {
+  // An image only copied to and from (a frame graph's read-back copy) has no views.
+  const VkImageUsageFlags viewUsage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  if (!(desc_.usage & viewUsage)) return;
+  VkDevice d = device_->handle();
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = image_;
+  vi.viewType = desc_.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = desc_.format;
+  vi.subresourceRange = {aspect(), 0, desc_.mipLevels, 0, desc_.layers};
+  check(vkCreateImageView(d, &vi, nullptr, &view_), "vkCreateImageView", desc_.name);
+  device_->objectCreated();
+  device_->name(view_, VK_OBJECT_TYPE_IMAGE_VIEW, desc_.name + ".view");
+  if (desc_.mipLevels > 1) {
+    for (uint32_t m = 0; m < desc_.mipLevels; ++m) {
+      vi.subresourceRange = {aspect(), m, 1, 0, desc_.layers};
+      VkImageView v = VK_NULL_HANDLE;
+      check(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView", desc_.name);
+      device_->objectCreated();
+      mipViews_.push_back(v);
+      device_->name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc_.name + ".mip" + std::to_string(m));
+    }
+  } else {
+    mipViews_.push_back(view_);
   }
 }
 
@@ -109,6 +163,7 @@ Image& Image::operator=(Image&& o) noexcept {
     mipViews_ = std::move(o.mipViews_);
     o.mipViews_.clear();
     alloc_ = std::exchange(o.alloc_, {});
+    ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;
   }
   return *this;
@@ -130,7 +185,7 @@ void Image::destroy() {
     vkDestroyImage(device_->handle(), image_, nullptr);
     device_->objectDestroyed();
   }
-  device_->allocator().free(alloc_);
+  if (ownsMemory_) device_->allocator().free(alloc_);
   view_ = VK_NULL_HANDLE;
   image_ = VK_NULL_HANDLE;
   device_ = nullptr;
@@ -141,38 +196,56 @@ VkImageAspectFlags Image::aspect() const {
 }
 
 void Image::assume(Use u) {
-  const UseInfo info = useInfo(u);
-  sync_ = ImageSyncState{};
-  sync_.layout = info.layout;
-  sync_.writeStages = info.stage;
-  sync_.readStages = info.stage;
-  sync_.visibleAccess = info.access;
-  sync_.visibleStages = info.stage;
+  sync_.assume(u);
 }
 
-void Image::use(BarrierBatch& batch, Use next) {
-  if (auto m = transition(sync_, next)) batch.add(image_, aspect(), *m);
+void Image::use(BarrierBatch& batch, Use next, SubRange range) {
+  std::vector<RangeBarrier> barriers;
+  sync_.use(next, range, barriers);
+  for (const RangeBarrier& b : barriers) batch.add(image_, aspect(), b);
 }
 
-Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
-               bool hostVisible)
-    : device_(&device), size_(size) {
+VkMemoryRequirements Buffer::requirements(Device& device, VkDeviceSize size,
+                                          VkBufferUsageFlags usage) {
+  const VkBufferCreateInfo info = bufferInfo(size, usage);
+  VkDeviceBufferMemoryRequirements q{VK_STRUCTURE_TYPE_DEVICE_BUFFER_MEMORY_REQUIREMENTS};
+  q.pCreateInfo = &info;
+  VkMemoryRequirements2 r{VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+  vkGetDeviceBufferMemoryRequirements(device.handle(), &q, &r);
+  return r.memoryRequirements;
+}
+
+void Buffer::create(Device& device, const std::string& name, VkDeviceSize size,
+                    VkBufferUsageFlags usage) {
   if (size == 0) throw Error("buffer '" + name + "': zero size");
-  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  info.size = size;
-  info.usage = usage;
-  info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  const VkBufferCreateInfo info = bufferInfo(size, usage);
   check(vkCreateBuffer(device.handle(), &info, nullptr, &buffer_), "vkCreateBuffer", name);
   device.objectCreated();
   device.name(buffer_, VK_OBJECT_TYPE_BUFFER, name);
+}
+
+Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
+               MemoryUsage memory)
+    : device_(&device), size_(size) {
+  create(device, name, size, usage);
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device.handle(), buffer_, &req);
   try {
-    VkMemoryPropertyFlags props =
-        hostVisible ? (VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
-                    : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-    alloc_ = device.allocator().allocate(req, props, name);
+    alloc_ = device.allocator().allocate(req, memory, name);
     check(vkBindBufferMemory(device.handle(), buffer_, alloc_.memory, alloc_.offset),
+          "vkBindBufferMemory", name);
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+Buffer::Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
+               const Placement& placement)
+    : device_(&device), size_(size), ownsMemory_(false) {
+  create(device, name, size, usage);
+  try {
+    check(vkBindBufferMemory(device.handle(), buffer_, placement.memory, placement.offset),
           "vkBindBufferMemory", name);
   } catch (...) {
     destroy();
@@ -191,6 +264,8 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
     size_ = o.size_;
     alloc_ = std::exchange(o.alloc_, {});
+    ownsMemory_ = o.ownsMemory_;
+    sync_ = o.sync_;
   }
   return *this;
 }
@@ -201,22 +276,35 @@ void Buffer::destroy() {
     vkDestroyBuffer(device_->handle(), buffer_, nullptr);
     device_->objectDestroyed();
   }
-  device_->allocator().free(alloc_);
+  if (ownsMemory_) device_->allocator().free(alloc_);
   buffer_ = VK_NULL_HANDLE;
   device_ = nullptr;
 }
 
+void Buffer::flush() const {
+  if (device_) device_->allocator().flush(alloc_);
+}
+
+void Buffer::invalidate() const {
+  if (device_) device_->allocator().invalidate(alloc_);
+}
+
 Buffer uploadBuffer(Device& device, const std::string& name, const void* data, size_t bytes,
                     VkBufferUsageFlags usage) {
-  Buffer staging(device, name + ".staging", bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  Buffer staging(device, name + ".staging", bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                 MemoryUsage::Upload);
   std::memcpy(staging.mapped(), data, bytes);
-  Buffer dst(device, name, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+  staging.flush();
+  Buffer dst(device, name, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::GpuOnly);
   device.submitAndWait(
       [&](VkCommandBuffer cmd) {
         VkBufferCopy region{0, 0, bytes};
         vkCmdCopyBuffer(cmd, staging.handle(), dst.handle(), 1, &region);
       },
       "upload " + name);
+  // The copy is the buffer's last write: a frame graph's first read waits for it.
+  std::vector<RangeBarrier> none;
+  dst.syncState().use(Use::TransferDst, {}, none);
   return dst;
 }
 

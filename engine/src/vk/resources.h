@@ -16,37 +16,54 @@ struct ImageDesc {
   VkFormat format = VK_FORMAT_UNDEFINED;
   uint32_t width = 1, height = 1, mipLevels = 1;
   VkImageUsageFlags usage = 0;
+  uint32_t layers = 1;
 };
 
-// A 2D image with its view and memory, and the synchronization state of its last use.
+// Where a resource lives when it does not own its memory: a frame graph places transient
+// resources whose lifetimes do not overlap at overlapping offsets of one arena (aliasing).
+struct Placement {
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize offset = 0;
+};
+
+// A 2D image (or 2D array) with its views and memory, and the synchronization state of
+// every subresource.
 class Image {
  public:
   Image() = default;
-  Image(Device& device, const ImageDesc& desc);
+  Image(Device& device, const ImageDesc& desc);                              // owns its memory
+  Image(Device& device, const ImageDesc& desc, const Placement& placement);  // aliased memory
   ~Image();
   Image(Image&& o) noexcept { *this = std::move(o); }
   Image& operator=(Image&& o) noexcept;
 
+  // The memory an image of this description needs (no image is created).
+  static VkMemoryRequirements requirements(Device& device, const ImageDesc& desc);
+
   VkImage handle() const { return image_; }
-  VkImageView view() const { return view_; }  // all mips
+  VkImageView view() const { return view_; }  // all mips and layers
   VkImageView mipView(uint32_t level) const { return mipViews_.at(level); }
   uint32_t mipLevels() const { return desc_.mipLevels; }
+  uint32_t layers() const { return desc_.layers; }
   VkFormat format() const { return desc_.format; }
   uint32_t width() const { return desc_.width; }
   uint32_t height() const { return desc_.height; }
+  VkImageUsageFlags usage() const { return desc_.usage; }
   const std::string& name() const { return desc_.name; }
   VkImageAspectFlags aspect() const;
-  uint64_t bytes() const { return alloc_.size; }
+  uint64_t bytes() const { return ownsMemory_ ? alloc_.size : 0; }  // memory this image owns
   explicit operator bool() const { return image_ != VK_NULL_HANDLE; }
 
-  // Adds the barrier needed before `next` (if any) to `batch` and records the use.
-  void use(BarrierBatch& batch, Use next);
-  // Records that barriers written by hand (a per-mip blit chain) left the whole image in
-  // `use`, so the next use() starts from there.
+  // Adds the barriers needed before `next` on `range` (if any) to `batch`, records the use.
+  void use(BarrierBatch& batch, Use next, SubRange range = {});
+  // Records that the whole image was left in `use` by work this layer did not track.
   void assume(Use use);
-  const ImageSyncState& syncState() const { return sync_; }
+  const SyncState& syncState() const { return sync_; }
+  void setSyncState(const SyncState& s) { sync_ = s; }
 
  private:
+  void create(Device& device, const ImageDesc& desc);
+  void createViews();
   void destroy();
   Device* device_ = nullptr;
   ImageDesc desc_;
@@ -54,7 +71,8 @@ class Image {
   VkImageView view_ = VK_NULL_HANDLE;
   std::vector<VkImageView> mipViews_;  // one per level, for storage writes of a mip chain
   Allocation alloc_;
-  ImageSyncState sync_;
+  bool ownsMemory_ = true;
+  SyncState sync_;
 };
 
 // A buffer in device-local or (persistently mapped) host-visible memory.
@@ -62,23 +80,38 @@ class Buffer {
  public:
   Buffer() = default;
   Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
-         bool hostVisible);
+         MemoryUsage memory);
+  Buffer(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage,
+         const Placement& placement);  // aliased memory
   ~Buffer();
   Buffer(Buffer&& o) noexcept { *this = std::move(o); }
   Buffer& operator=(Buffer&& o) noexcept;
 
+  static VkMemoryRequirements requirements(Device& device, VkDeviceSize size,
+                                           VkBufferUsageFlags usage);
+
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
   void* mapped() const { return alloc_.mapped; }
-  uint64_t bytes() const { return alloc_.size; }
+  uint64_t bytes() const { return ownsMemory_ ? alloc_.size : 0; }
   explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
+  // For memory without HOST_COHERENT: after host writes, before the GPU reads (flush), and
+  // after the GPU wrote, before the host reads (invalidate). No-ops on coherent memory.
+  void flush() const;
+  void invalidate() const;
+
+  SyncState& syncState() { return sync_; }
+  const SyncState& syncState() const { return sync_; }
 
  private:
+  void create(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage);
   void destroy();
   Device* device_ = nullptr;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
   Allocation alloc_;
+  bool ownsMemory_ = true;
+  SyncState sync_ = SyncState::forBuffer();
 };
 
 bool isDepthFormat(VkFormat f);

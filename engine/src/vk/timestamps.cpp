@@ -50,22 +50,14 @@ std::vector<PassTiming> Timestamps::read(double* frameMs) const {
                               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
         "vkGetQueryPoolResults", "gloam.timestamps");
   const double toMs = device_.timestampPeriodNs() * 1e-6;
-  for (size_t i = 0; i < names_.size(); ++i) {
-    out.push_back({names_[i], double(ticks[2 * i + 1] - ticks[2 * i]) * toMs});
-  }
-  if (frameMs) *frameMs = double(ticks.back() - ticks.front()) * toMs;
+  // Only timestampValidBits of a value are meaningful; differences wrap at that width.
+  const uint32_t bits = device_.timestampValidBits();
+  const uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
+  auto span = [&](uint64_t a, uint64_t b) { return double((b - a) & mask) * toMs; };
+  for (size_t i = 0; i < names_.size(); ++i)
+    out.push_back({names_[i], span(ticks[2 * i], ticks[2 * i + 1])});
+  if (frameMs) *frameMs = span(ticks.front(), ticks.back());
   return out;
-}
-
-PassScope::PassScope(Device& device, VkCommandBuffer cmd, Timestamps* ts, const char* name)
-    : device_(device), cmd_(cmd), ts_(ts) {
-  device_.beginLabel(cmd_, name);
-  if (ts_) index_ = ts_->begin(cmd_, name);
-}
-
-PassScope::~PassScope() {
-  if (ts_) ts_->end(cmd_, index_);
-  device_.endLabel(cmd_);
 }
 
 }  // namespace gloam::vk

@@ -10,8 +10,9 @@ namespace gloam::vk {
 
 class Device;
 
-// GPU timestamps around each pass. reset() is recorded at the start of the frame; read()
-// after the frame's fence resolves the durations in milliseconds.
+// GPU timestamps around each timing scope (graph/executor.h states the rule). reset() is
+// recorded at the start of the frame; read(), once the frame completed, resolves the
+// durations in milliseconds, masked to the queue's timestampValidBits.
 class Timestamps {
  public:
   Timestamps(Device& device, uint32_t maxPasses);
@@ -31,21 +32,6 @@ class Timestamps {
   VkQueryPool pool_ = VK_NULL_HANDLE;
   uint32_t max_;
   std::vector<std::string> names_;
-};
-
-// A labelled, timed pass scope: debug label + timestamps, closed at scope exit.
-class PassScope {
- public:
-  PassScope(Device& device, VkCommandBuffer cmd, Timestamps* ts, const char* name);
-  ~PassScope();
-  PassScope(const PassScope&) = delete;
-  PassScope& operator=(const PassScope&) = delete;
-
- private:
-  Device& device_;
-  VkCommandBuffer cmd_;
-  Timestamps* ts_;
-  uint32_t index_ = 0;
 };
 
 }  // namespace gloam::vk

@@ -1,0 +1,286 @@
+#include "frame/frame_builder.h"
+
+#include <algorithm>
+
+#include "graph/executor.h"
+#include "passes/debug_view_pass.h"
+#include "passes/depth_pyramid_pass.h"
+#include "passes/forward_pass.h"
+#include "passes/gbuffer_pass.h"
+#include "passes/light_culling_pass.h"
+#include "passes/shading_pass.h"
+#include "passes/ssao_pass.h"
+#include "passes/ssr_pass.h"
+#include "passes/tonemap_pass.h"
+#include "shared/gpu_types.h"
+#include "vk/resources.h"
+
+namespace gloam {
+
+namespace {
+
+// A whole-image copy into a new image of the same description (the emissive copy).
+graph::ImageRef addCopy(graph::FrameGraph& g, const std::string& pass, graph::ImageRef src,
+                        const std::string& dstName) {
+  graph::ImageRef dst;
+  g.addPass(pass, [&](graph::PassBuilder& b) {
+    graph::ImageInfo info = g.resource(src).image;
+    info.name = dstName;
+    dst = b.createImage(info);
+    b.use(src, vk::Use::TransferSrc);
+    b.use(dst, vk::Use::TransferDst);
+    b.execute([=](graph::PassContext& c) {
+      VkImageCopy copy{};
+      copy.srcSubresource = copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.extent = {info.width, info.height, 1};
+      vkCmdCopyImage(c.cmd(), c.imageHandle(src), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                     c.imageHandle(dst), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    });
+  });
+  return dst;
+}
+
+// The image a debug view reads (the plan guarantees it exists).
+graph::ImageRef viewSource(View v, const FrameOutputs& o) {
+  switch (v) {
+    case View::Albedo:
+      return o.gbuffer0;
+    case View::Normal:
+      return o.gbuffer1;
+    case View::Roughness:
+    case View::Metallic:
+      return o.gbuffer2;
+    case View::Ao:
+      return o.ao ? o.ao : o.aoRaw;
+    case View::AoRaw:
+      return o.aoRaw;
+    case View::Reflection:
+    case View::ReflectionWeight:
+      return o.reflection;
+    case View::Emissive:
+      return o.emissive;
+    default:
+      return o.depth;  // the depth and lights views read depth (or nothing)
+  }
+}
+
+glm::vec3 vec3Of(const float (&v)[3]) {
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Settings& s,
+                        const FrameImports& in, const FrameParams& p) {
+  FrameOutputs out;
+  const uint32_t w = s.width, h = s.height;
+  const VkFormat hdrFormat =
+      s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+
+  // Forward baseline: one raster pass lights every fragment with every light.
+  if (plan.has(PassId::Forward)) {
+    const ForwardPass::Outputs f =
+        ForwardPass::add(g, {in.camera, in.lights, in.scene},
+                         {w, h, hdrFormat, p.maskDraws, s.gbuffer == GBufferPrecision::Compact,
+                          vec3Of(s.ambientSky)});
+    out.depth = f.depth;
+    out.hdr = f.hdr;
+  }
+
+  // G-buffer: rasterize opaque and masked surfaces once; every later pass reads it
+  // instead of re-running geometry (the point of deferred shading).
+  if (plan.has(PassId::GBuffer)) {
+    const GBufferPass::Outputs gb =
+        GBufferPass::add(g, {in.camera, in.scene}, {w, h, hdrFormat, s.gbuffer, p.maskDraws});
+    out.depth = gb.depth, out.gbuffer0 = gb.gbuffer0, out.gbuffer1 = gb.gbuffer1;
+    out.gbuffer2 = gb.gbuffer2, out.hdr = gb.hdr;
+  }
+
+  // Emissive: the HDR target holds only emissive until shading adds light to it.
+  if (plan.has(PassId::EmissiveCopy))
+    out.emissive = addCopy(g, "emissive_copy", out.hdr, "frame.emissive");
+
+  // Depth pyramid: per-tile depth bounds for culling, without reading every pixel per tile,
+  // and the Hi-Z chain reflections march.
+  if (plan.has(PassId::DepthPyramid)) {
+    const DepthPyramidPass::Outputs pyr =
+        DepthPyramidPass::add(g, out.depth, w, h, plan.pyramidLevels);
+    out.pyramidClosest = pyr.closest;
+    out.pyramidFarthest = pyr.farthest;
+  }
+
+  // Light culling: each tile keeps only the lights that can reach its depth range, so
+  // shading cost follows lights per tile instead of lights in the scene.
+  if (plan.has(PassId::LightCulling))
+    out.tiles =
+        LightCullingPass::add(g, {in.camera, in.lights, out.pyramidClosest, out.pyramidFarthest},
+                              {w, h, s.tileSize, s.tileCapacity, p.directionalLights, p.lights});
+
+  // SSAO: how much ambient light reaches each pixel, from the depth buffer alone; the blur
+  // averages the 16 direction sets of the noise tile without crossing silhouettes.
+  const SsaoPass::Inputs ssaoIn{in.camera, out.depth,          out.gbuffer1,
+                                in.noise,  out.pyramidClosest, out.pyramidFarthest};
+  const SsaoPass::Settings ssaoSettings{w, h, s.ssao};
+  if (plan.has(PassId::Ssao)) out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
+  if (plan.has(PassId::SsaoBlur)) out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);
+
+  // Shading: every pixel loops over its tile's lights (or every light, untiled).
+  const bool reflections = plan.has(PassId::Reflections);
+  if (plan.has(PassId::Shading)) {
+    const graph::ImageRef ao = out.ao ? out.ao : out.aoRaw ? out.aoRaw : in.aoWhite;
+    out.diffuse =
+        ShadingPass::add(g,
+                         {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
+                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse},
+                         {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
+                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights});
+  }
+
+  // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces, then
+  // add them, weighted by Fresnel, to the lit image.
+  if (reflections) {
+    const SsrPass::Inputs ssrIn{
+        in.camera,    out.depth,          out.gbuffer0, out.gbuffer1,
+        out.gbuffer2, out.pyramidClosest, in.noise,     out.diffuse ? out.diffuse : out.hdr,
+        in.unusedHits};
+    const SsrPass::Settings ssrSettings{w, h, s.ssr};
+    const SsrPass::Outputs r = SsrPass::addTrace(g, ssrIn, ssrSettings);
+    out.reflection = r.reflection;
+    out.reflectionHits = r.hits;
+    if (plan.has(PassId::Composite))
+      SsrPass::addComposite(g, ssrIn, out.reflection, out.hdr, ssrSettings, s.hdr32);
+  }
+
+  // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the lit
+  // opaque image, depth-tested against it.
+  if (plan.has(PassId::Translucent))
+    TranslucentPass::add(
+        g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder});
+
+  // Tonemap: the display image (PNG, host target); the EXR keeps linear HDR. A debug view
+  // shows one AOV in its place.
+  if (plan.has(PassId::Tonemap)) out.ldr = TonemapPass::add(g, out.hdr, w, h, s.exposure);
+  if (plan.has(PassId::View)) {
+    DebugViewPass::Params vp;
+    vp.width = w, vp.height = h;
+    vp.view = s.view;
+    vp.exposure = s.exposure;
+    vp.zNear = p.zNear, vp.zFar = p.zFar;
+    vp.tiled = bool(out.tiles);
+    vp.tileSize = s.tileSize;
+    vp.tilesX = (w + s.tileSize - 1) / s.tileSize;
+    vp.capacity = s.tileCapacity;
+    const uint32_t local = p.lights - std::min(p.lights, p.directionalLights);
+    vp.fullScale = std::max(1u, std::min(s.tileCapacity, local));
+    out.ldr = DebugViewPass::add(
+        g, {viewSource(s.view, out), out.depth, out.tiles ? out.tiles : in.lights}, vp);
+  }
+  return out;
+}
+
+const ReadbackItem* ReadbackLayout::find(graph::ImageRef image) const {
+  for (const ReadbackItem& i : images)
+    if (i.image == image) return &i;
+  return nullptr;
+}
+
+ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
+                              const FrameOutputs& out, const Settings& s) {
+  const AovSet& a = plan.aovs;
+  ReadbackLayout l;
+  auto add = [&](graph::ImageRef ref, bool wanted) {
+    if (!ref || !wanted || l.find(ref)) return;
+    const graph::ImageInfo& info = g.resource(ref).image;
+    const uint64_t bytes = uint64_t(info.width) * info.height * vk::formatBytes(info.format);
+    l.images.push_back({ref, l.size, bytes});
+    l.size += (bytes + 255) / 256 * 256;
+  };
+  add(out.hdr, true);
+  add(out.ldr, true);
+  add(out.reflectionHits, true);  // planned only when asked for (SsrSettings::readHits)
+  add(out.depth, a.has(Aov::Depth) || a.has(Aov::Normal));  // normals are 0 where depth is sky
+  add(out.gbuffer0, a.has(Aov::Albedo));
+  add(out.gbuffer1, a.has(Aov::Normal));
+  add(out.gbuffer2, a.has(Aov::Roughness) || a.has(Aov::Metallic));
+  add(out.reflection, a.has(Aov::Reflection));
+  add(out.aoRaw, a.has(Aov::AoRaw) || (a.has(Aov::Ao) && !out.ao));
+  add(out.ao, a.has(Aov::Ao));
+  add(out.emissive, a.has(Aov::Emissive));
+  if (out.tiles) {
+    const uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) *
+                           ((s.height + s.tileSize - 1) / s.tileSize);
+    l.tilesOffset = l.size;
+    l.tilesBytes =
+        s.readTileLists ? plan.tileBufferBytes : 4ull * (GLOAM_TILE_HEADER_UINTS + tiles);
+    l.size += (l.tilesBytes + 255) / 256 * 256;
+  }
+  return l;
+}
+
+void addReadback(graph::FrameGraph& g, const ReadbackLayout& layout, const FrameOutputs& out,
+                 graph::BufferRef buffer) {
+  g.addPass("readback", [&](graph::PassBuilder& b) {
+    for (const ReadbackItem& i : layout.images) b.use(i.image, vk::Use::TransferSrc);
+    if (layout.tilesBytes) b.use(out.tiles, vk::Use::TransferSrc);
+    b.use(buffer, vk::Use::TransferDst, graph::Coverage::Partial);
+    b.sideEffect();
+    std::vector<std::pair<graph::ImageRef, ReadbackItem>> items;
+    for (const ReadbackItem& i : layout.images) items.push_back({i.image, i});
+    const graph::BufferRef tiles = out.tiles;
+    const uint64_t tilesOffset = layout.tilesOffset, tilesBytes = layout.tilesBytes;
+    b.execute([=](graph::PassContext& c) {
+      for (const auto& [ref, item] : items) {
+        const vk::Image& img = c.image(ref);
+        VkBufferImageCopy region{};
+        region.bufferOffset = item.offset;
+        region.imageSubresource = {img.aspect(), 0, 0, 1};
+        region.imageExtent = {img.width(), img.height(), 1};
+        vkCmdCopyImageToBuffer(c.cmd(), img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               c.buffer(buffer), 1, &region);
+      }
+      if (tilesBytes) {
+        VkBufferCopy region{0, tilesOffset, tilesBytes};
+        vkCmdCopyBuffer(c.cmd(), c.buffer(tiles), c.buffer(buffer), 1, &region);
+      }
+    });
+  });
+}
+
+const graph::Resource* PureFrame::image(std::string_view name) const {
+  const auto ref = graph.findImage(name);
+  return ref ? &graph.resource(*ref) : nullptr;
+}
+
+PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
+                        const DeviceLimits& limits, bool readback) {
+  PureFrame f;
+  f.plan = planFrame(features, settings, limits);
+  graph::FrameGraph& g = f.graph;
+  const vk::SyncState buffer = vk::SyncState::forBuffer();
+  FrameImports in;
+  in.camera = g.importBuffer({"camera", 256}, buffer);
+  in.lights = g.importBuffer({"lights", 64}, buffer);
+  in.drawLights = g.importBuffer({"draw_lights", 64}, buffer);
+  in.scene.vertices = g.importBuffer({"vertices", 64}, buffer);
+  in.scene.indices = g.importBuffer({"indices", 64}, buffer);
+  in.scene.materials = g.importBuffer({"materials", 64}, buffer);
+  in.noise = g.importImage({"noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4}, {});
+  in.aoWhite = g.importImage({"ao_white", VK_FORMAT_R8_UNORM, 1, 1}, {});
+  in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});
+  in.unusedHits = g.importImage({"unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1}, {});
+  FrameParams p;
+  p.lights = features.lights;
+  p.maskDraws = features.maskDraws > 0;
+  f.outputs = buildFrame(g, f.plan, settings, in, p);
+  if (readback) {
+    const ReadbackLayout l = readbackLayout(g, f.plan, f.outputs, settings);
+    addReadback(g, l, f.outputs,
+                g.importBuffer({"readback", std::max<uint64_t>(l.size, 1)}, buffer));
+  } else {
+    g.output(f.outputs.ldr);
+  }
+  f.compiled = graph::compile(g);
+  return f;
+}
+
+}  // namespace gloam

@@ -1,0 +1,74 @@
+#pragma once
+// The frame function: the planned passes declared into a frame graph, in pipeline order
+// (DESIGN.md §1). This is the one place where the order of the pipeline is written down;
+// docs/architecture.md shows the compiled graph and what adding a pass takes.
+#include <vector>
+
+#include "gloam/frame_plan.hpp"
+#include "graph/frame_graph.h"
+#include "passes/scene_raster.h"
+#include "passes/translucent_pass.h"
+
+namespace gloam {
+
+// Resources that live outside the frame graph, imported into it each frame.
+struct FrameImports {
+  graph::BufferRef camera, lights, drawLights;
+  SceneBuffers scene;
+  graph::ImageRef noise;          // the SSAO/SSR 4x4 noise tile
+  graph::ImageRef aoWhite;        // the AO input when SSAO is off: 1x1, value 1
+  graph::ImageRef unusedDiffuse;  // bound when shading writes no diffuse image (RGBA16F)
+  graph::ImageRef unusedHits;     // bound when SSR keeps no hits (RGBA32F)
+};
+
+// Per-frame values the passes bake into their push constants.
+struct FrameParams {
+  uint32_t directionalLights = 0, lights = 0;
+  float zNear = 0.05f, zFar = 0.0f;
+  bool maskDraws = false;
+  const std::vector<TranslucentPass::DrawOrder>* translucentOrder = nullptr;
+};
+
+// What the frame produced, for read-back, the host target and debug views.
+struct FrameOutputs {
+  graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr, ldr;
+  graph::ImageRef emissive, pyramidClosest, pyramidFarthest, aoRaw, ao, diffuse;
+  graph::ImageRef reflection, reflectionHits;
+  graph::BufferRef tiles;
+};
+
+FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Settings& s,
+                        const FrameImports& in, const FrameParams& p);
+
+// The images a frame's read-back copies for the AOVs the plan reads back: beauty and the
+// display image always, the rest only when an AOV needs them.
+struct ReadbackItem {
+  graph::ImageRef image;
+  uint64_t offset;
+  uint64_t bytes;
+};
+struct ReadbackLayout {
+  std::vector<ReadbackItem> images;
+  uint64_t tilesOffset = 0, tilesBytes = 0;  // the tile buffer's header and counts (or all)
+  uint64_t size = 0;
+  const ReadbackItem* find(graph::ImageRef image) const;
+};
+ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
+                              const FrameOutputs& out, const Settings& s);
+// "readback": copies the layout's images and tile lists into `buffer` (host-read after).
+void addReadback(graph::FrameGraph& g, const ReadbackLayout& layout, const FrameOutputs& out,
+                 graph::BufferRef buffer);
+
+// A pure frame for tests and tools: the plan, its graph with placeholder imports, compiled
+// with estimated sizes (no device).
+struct PureFrame {
+  FramePlan plan;
+  graph::FrameGraph graph;
+  FrameOutputs outputs;
+  graph::CompiledGraph compiled;
+  const graph::Resource* image(std::string_view name) const;  // "frame.hdr", ...
+};
+PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
+                        const DeviceLimits& limits, bool readback = true);
+
+}  // namespace gloam

@@ -1,0 +1,16 @@
+#pragma once
+// Device limits for pure planning tests: the values lavapipe (Mesa 22.3) reports, written
+// here in the tests rather than in the engine's public headers (planFrame takes the limits
+// of the device it plans for; Context::limits() gives the real ones).
+#include "gloam/frame_plan.hpp"
+
+namespace gloam::test {
+inline DeviceLimits lavapipeLimits() {
+  DeviceLimits l;
+  l.maxImageDimension2D = 16384;
+  l.maxStorageBufferRange = 128ull << 20;
+  l.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[1] = 65535;
+  l.maxColorAttachments = 8;
+  return l;
+}
+}  // namespace gloam::test

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libtinygltf-dev libopenexr-dev libpng-dev libgtest-dev libcli11-dev nlohmann-json3-dev
-  openimageio-tools libembree-dev clang-14 libclang-rt-14-dev
+  openimageio-tools libembree-dev clang-14 libclang-rt-14-dev libspirv-cross-c-shared-dev graphviz
   libglfw3-dev libimgui-dev xvfb xauth libx11-dev
   gnuplot-nox)  # gnuplot: scripts/atlas.sh's plots (docs/tradeoffs.md), no test needs it
 

@@ -30,7 +30,11 @@ void main() {
   const uint view = pc.extent.z;
   const float d = texelFetch(depth, p, 0).r;
   const bool sky = !(d > 0.0);
-  const vec4 s = texelFetch(source, p, 0);
+  // A source smaller than the view (the half-resolution raw AO) is read at half the pixel
+  // coordinates, nearest, as its read-back AOV is upsampled.
+  const ivec2 size = textureSize(source, 0);
+  const ivec2 sp = size.x < int(pc.extent.x) || size.y < int(pc.extent.y) ? min(p / 2, size - 1) : p;
+  const vec4 s = texelFetch(source, sp, 0);
   vec3 c = vec3(0.0);
   if (view == GLOAM_VIEW_ALBEDO) {
     c = s.rgb;  // stored sRGB-coded: already a display value

@@ -26,13 +26,18 @@ add_executable(gloam_unit_tests
   unit/reflection_reference_test.cpp
   unit/gltf_test.cpp
   unit/view_plan_test.cpp
-  unit/sweep_test.cpp)
+  unit/sweep_test.cpp
+  unit/graph_test.cpp
+  unit/memory_test.cpp
+  unit/shader_bindings_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/samples/gloam)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# SPIRV-Cross reflects the embedded shaders to check every pass's declared bindings.
+find_package(spirv_cross_c_shared REQUIRED)
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
-                      TinyGLTF::TinyGLTF gloam_warnings)
+                      TinyGLTF::TinyGLTF spirv-cross-c-shared gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
   ENVIRONMENT GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
   DISCOVERY_TIMEOUT 60)
@@ -51,7 +56,8 @@ add_executable(gloam_gpu_tests
   gpu/shared_scenes_test.cpp
   gpu/ssr_test.cpp
   gpu/view_test.cpp
-  gpu/precision_knobs_test.cpp)
+  gpu/precision_knobs_test.cpp
+  gpu/frame_graph_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

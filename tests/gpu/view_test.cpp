@@ -160,3 +160,26 @@ TEST_F(GpuTest, LastStatsAfterRenderReportsTheFramesPasses) {
   EXPECT_EQ(st.bytesAllocated, f.stats.bytesAllocated);
   EXPECT_GT(st.frameMs, 0.0);
 }
+
+TEST_F(GpuTest, RawAoViewAtHalfResolutionShowsEveryPixel) {
+  // The half-resolution raw AO is half size each way: the view must read it at half the
+  // pixel coordinates, as the read-back AOV does (nearest). Read at full-resolution
+  // coordinates it showed zeros (black) in its right and bottom halves.
+  Scene scene = Scene::demo("courtyard");
+  const Camera cam = scene.cameras.at(0);
+  Settings s;
+  s.width = 96;
+  s.height = 54;
+  s.aovs = AovSet::of({Aov::AoRaw, Aov::Depth});
+  s.ssao.resolution = SsaoResolution::Half;
+  s.view = View::AoRaw;
+  Renderer r(ctx, s);
+  const Frame f = r.render(scene, cam);
+  const Worst w = compare(View::AoRaw, f, s, cam, 0);
+  EXPECT_LE(w.diff, 1) << "at pixel (" << w.pixel % s.width << ", " << w.pixel / s.width << ")";
+  size_t blackRight = 0, right = 0;
+  for (uint32_t y = 0; y < s.height; ++y)
+    for (uint32_t x = s.width / 2 + 1; x < s.width; ++x, ++right)
+      blackRight += f.ldrRgba8[(size_t(y) * s.width + x) * 4] == 0;
+  EXPECT_LT(blackRight, right / 4) << "the right half of the view is black";
+}

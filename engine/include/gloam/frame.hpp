@@ -52,6 +52,9 @@ struct Stats {
   uint64_t transientBytesAliased = 0;
   uint64_t readbackBytes = 0;  // the host-visible read-back buffer (part of bytesAllocated)
   std::vector<ResourceBytes> resources;
+  // Pipelines built to prepare this frame (empty in steady state; a knob change builds only
+  // the pipelines it specialises, a resize none).
+  std::vector<std::string> pipelinesBuilt;
   uint64_t sceneBytes = 0;  // device memory held for the scene
   uint64_t triangles = 0;
   uint32_t drawsSkipped = 0;       // draws no planned pass can render yet

@@ -111,16 +111,19 @@ struct Renderer::Impl {
     return v;
   }
 
+  // Waits (at most `timeoutNs`) for the timeline to reach `value`.
+  void waitFor(uint64_t value, uint64_t timeoutNs) const {
+    VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
+    wi.semaphoreCount = 1;
+    wi.pSemaphores = &timeline;
+    wi.pValues = &value;
+    (void)vkWaitSemaphores(device.handle(), &wi, timeoutNs);
+  }
+
   // Waits for every frame this renderer recorded (bounded: a host that never signals a
   // frame's FrameSignal cannot hang its own teardown), then destroys what was retired.
   void waitIdle() {
-    if (serial > 0) {
-      VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
-      wi.semaphoreCount = 1;
-      wi.pSemaphores = &timeline;
-      wi.pValues = &serial;
-      (void)vkWaitSemaphores(device.handle(), &wi, 5'000'000'000ull);
-    }
+    if (serial > 0) waitFor(serial, 5'000'000'000ull);
     retire.clear();
   }
 
@@ -302,7 +305,7 @@ struct Renderer::Impl {
         bpp += vk::formatBytes(executor.graph().resource(r).image.format);
       st.counters["gbuffer_bytes_per_pixel"] = bpp;
     }
-    st.counters["pipelines_built_total"] = double(executor.counters().pipelinesBuilt);
+    st.pipelinesBuilt = executor.counters().builtThisFrame;
     return st;
   }
 
@@ -314,6 +317,10 @@ struct Renderer::Impl {
     const SceneFeatures features = sc.features();
     plan = planFrame(features, settings, limits);
     Slot& slot = slots[current];
+    // A host that waited for its own fence may still find the timeline a moment behind (the
+    // order of a submission's fence and semaphore signals is not defined): grant it a short
+    // grace, then refuse to overwrite what a frame in flight reads.
+    if (slot.serial > completedSerial()) waitFor(slot.serial, 100'000'000ull);
     const uint64_t done = completedSerial();
     if (slot.serial > done)
       throw Error("Renderer: frame slot " + std::to_string(current) + " is busy: frame " +

@@ -224,6 +224,7 @@ void Executor::realizeTransients(uint64_t serial) {
 
 void Executor::resolvePrograms(uint64_t serial) {
   passPrograms_.assign(compiled_.passes.size(), {});
+  counters_.builtThisFrame.clear();
   for (uint32_t i = 0; i < compiled_.passes.size(); ++i) {
     const Pass& p = graph_.passes()[compiled_.passes[i].pass];
     auto get = [&](const auto& desc) {
@@ -231,6 +232,7 @@ void Executor::resolvePrograms(uint64_t serial) {
       if (!e.program) {
         e.program = std::make_unique<vk::Program>(device_, desc, layouts_);
         ++counters_.pipelinesBuilt;
+        counters_.builtThisFrame.push_back(desc.name);
       }
       e.lastUsed = serial;
       passPrograms_[i].push_back(e.program.get());

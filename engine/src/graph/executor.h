@@ -98,6 +98,7 @@ struct ExecutorCounters {
   uint64_t pipelinesBuilt = 0;
   uint64_t setsAllocated = 0;
   uint64_t setsWritten = 0;
+  std::vector<std::string> builtThisFrame;  // pipelines the last prepare() created
 };
 
 class Executor {

@@ -193,7 +193,8 @@ void Device::endLabel(VkCommandBuffer cmd) const {
   if (endLabel_) endLabel_(cmd);
 }
 
-void Device::submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& n) {
+void Device::submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& n,
+                           const VkSemaphoreSubmitInfo* signal) {
   VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   alloc.commandPool = pool_;
   alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -217,6 +218,8 @@ void Device::submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &cmdInfo;
+  submit.signalSemaphoreInfoCount = signal && signal->semaphore ? 1 : 0;
+  submit.pSignalSemaphoreInfos = signal;
   check(vkResetFences(device_, 1, &fence_), "vkResetFences", "gloam.submit");
   check(vkQueueSubmit2(queue_, 1, &submit, fence_), "vkQueueSubmit2", n);
   check(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences", n);

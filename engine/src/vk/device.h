@@ -53,7 +53,10 @@ class Device {
   void endLabel(VkCommandBuffer cmd) const;
 
   // One-shot command buffer: record with `fn`, submit, wait. For uploads and tests.
-  void submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& name);
+  // `signal`, when set, is read after `fn` ran and signalled by the submission (a frame
+  // recorded with Renderer::record in a test).
+  void submitAndWait(const std::function<void(VkCommandBuffer)>& fn, const std::string& name,
+                     const VkSemaphoreSubmitInfo* signal = nullptr);
   // A primary command buffer from the device's pool (resettable), named; freeCommandBuffer
   // returns it.
   VkCommandBuffer allocateCommandBuffer(const std::string& name);

@@ -1,0 +1,243 @@
+// gloam_host_loop: a host application's frame loop around Renderer::record, measured.
+// Prints, for the demo scene at --width x --height (beauty only, balanced knobs):
+//   record_cpu_us      median CPU time of one Renderer::record call (warm, steady state)
+//   frame_ms           median wall time of record + submit + wait
+//   objects_per_frame  Vulkan objects created per steady-state frame (vkcount interposer)
+//   writes_per_frame   descriptors written per steady-state frame (vkcount interposer)
+//   bytes_allocated    Stats::bytesAllocated of the record() path (no read-back buffer)
+//   knob_change_ms     wall time of the first frame after ssr.maxIterations changed
+//   knob_pipelines     pipelines created by that frame
+//   resize_ms, resize_pipelines   the same after a resize to half size
+// Run under LD_PRELOAD=libvkcount.so for the counts (scripts/host_loop.sh does); without it
+// they print as -1. The program compiles against the current API and the one before the
+// frame graph (where record() returned nothing and signalled no timeline).
+#include <dlfcn.h>
+#include <vulkan/vulkan.h>
+#include <gloam/gloam.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+[[noreturn]] void die(const char* what) {
+  std::fprintf(stderr, "host_loop: %s\n", what);
+  std::exit(1);
+}
+#define CHECK(x) \
+  if ((x) != VK_SUCCESS) die(#x)
+
+struct Counts {
+  int64_t objects = -1, pipelines = -1, writes = -1;
+};
+Counts counts() {
+  using Read = void (*)(uint64_t*);
+  static Read read = reinterpret_cast<Read>(dlsym(RTLD_DEFAULT, "vkcount_read"));
+  Counts c;
+  if (!read) return c;
+  uint64_t v[4];
+  read(v);
+  c.objects = int64_t(v[0]), c.pipelines = int64_t(v[1]), c.writes = int64_t(v[2]);
+  return c;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+struct Host {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  uint32_t family = 0;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  VkImage target = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+
+  void create(uint32_t w, uint32_t h) {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.apiVersion = VK_API_VERSION_1_3;
+    VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ici.pApplicationInfo = &app;
+    CHECK(vkCreateInstance(&ici, nullptr, &instance));
+    uint32_t n = 1;
+    vkEnumeratePhysicalDevices(instance, &n, &physical);
+    if (n == 0) die("no Vulkan device");
+    vkGetPhysicalDeviceQueueFamilyProperties(physical, &n, nullptr);
+    std::vector<VkQueueFamilyProperties> fam(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(physical, &n, fam.data());
+    while (family < n && !(fam[family].queueFlags & VK_QUEUE_GRAPHICS_BIT)) ++family;
+    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    f13.dynamicRendering = f13.synchronization2 = f13.maintenance4 = VK_TRUE;
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    f12.timelineSemaphore = VK_TRUE;
+    f12.pNext = &f13;
+    float prio = 1.0f;
+    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qci.queueFamilyIndex = family;
+    qci.queueCount = 1;
+    qci.pQueuePriorities = &prio;
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    dci.pNext = &f12;
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qci;
+    CHECK(vkCreateDevice(physical, &dci, nullptr, &device));
+    vkGetDeviceQueue(device, family, 0, &queue);
+    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pci.queueFamilyIndex = family;
+    CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
+    VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cai.commandPool = pool;
+    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cai.commandBufferCount = 1;
+    CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    CHECK(vkCreateFence(device, &fci, nullptr, &fence));
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ii.imageType = VK_IMAGE_TYPE_2D;
+    ii.format = VK_FORMAT_R8G8B8A8_UNORM;
+    ii.extent = {w, h, 1};
+    ii.mipLevels = ii.arrayLayers = 1;
+    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    CHECK(vkCreateImage(device, &ii, nullptr, &target));
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(device, target, &req);
+    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    mai.allocationSize = req.size;
+    while (!(req.memoryTypeBits & (1u << mai.memoryTypeIndex))) ++mai.memoryTypeIndex;
+    CHECK(vkAllocateMemory(device, &mai, nullptr, &memory));
+    CHECK(vkBindImageMemory(device, target, memory, 0));
+  }
+  void destroy() {
+    vkDestroyImage(device, target, nullptr);
+    vkFreeMemory(device, memory, nullptr);
+    vkDestroyFence(device, fence, nullptr);
+    vkDestroyCommandPool(device, pool, nullptr);
+    vkDestroyDevice(device, nullptr);
+    vkDestroyInstance(instance, nullptr);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  uint32_t w = 1280, h = 720, frames = 100;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const uint32_t v = uint32_t(std::strtoul(argv[i + 1], nullptr, 10));
+    if (a == "--width")
+      w = v;
+    else if (a == "--height")
+      h = v;
+    else if (a == "--frames")
+      frames = v;
+    else
+      die("options: --width W --height H --frames N");
+  }
+  Host host;
+  host.create(w, h);
+  {
+    auto ctx = gloam::Context::borrow(
+        {host.instance, host.physical, host.device, host.queue, host.family, false});
+    gloam::Scene scene = gloam::Scene::demo("courtyard");
+    const gloam::Camera camera = scene.cameras.at(0);
+    gloam::Settings s;
+    s.width = w;
+    s.height = h;
+    s.aovs = gloam::AovSet::of({gloam::Aov::Beauty});
+    gloam::Renderer renderer(ctx, s);
+    bool first = true;
+    uint32_t tw = w, th = h;
+
+    // One frame: record (timed on the CPU), submit, wait. Returns {record us, frame ms}.
+    auto frame = [&]() -> std::pair<double, double> {
+      const auto t0 = Clock::now();
+      CHECK(vkResetCommandBuffer(host.cmd, 0));
+      VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+      CHECK(vkBeginCommandBuffer(host.cmd, &bi));
+      gloam::HostTarget t;
+      t.image = host.target;
+      t.format = VK_FORMAT_R8G8B8A8_UNORM;
+      t.width = tw, t.height = th;
+      t.layoutBefore = first ? VK_IMAGE_LAYOUT_UNDEFINED : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      t.layoutAfter = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      first = false;
+      VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+      const auto r0 = Clock::now();
+      using Result = decltype(renderer.record(host.cmd, scene, camera, t));
+      if constexpr (std::is_void_v<Result>) {
+        renderer.record(host.cmd, scene, camera, t);
+      } else {
+        const auto done = renderer.record(host.cmd, scene, camera, t);
+        signal.semaphore = done.semaphore;
+        signal.value = done.value;
+        signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      }
+      const auto r1 = Clock::now();
+      CHECK(vkEndCommandBuffer(host.cmd));
+      VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+      cbi.commandBuffer = host.cmd;
+      VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+      si.commandBufferInfoCount = 1;
+      si.pCommandBufferInfos = &cbi;
+      si.signalSemaphoreInfoCount = signal.semaphore ? 1 : 0;
+      si.pSignalSemaphoreInfos = &signal;
+      CHECK(vkResetFences(host.device, 1, &host.fence));
+      CHECK(vkQueueSubmit2(host.queue, 1, &si, host.fence));
+      CHECK(vkWaitForFences(host.device, 1, &host.fence, VK_TRUE, UINT64_MAX));
+      const auto t1 = Clock::now();
+      return {std::chrono::duration<double, std::micro>(r1 - r0).count(),
+              std::chrono::duration<double, std::milli>(t1 - t0).count()};
+    };
+
+    for (int i = 0; i < 5; ++i) frame();  // warm-up: upload, pipelines, first touch
+    const Counts c0 = counts();
+    std::vector<double> recordUs, frameMs;
+    for (uint32_t i = 0; i < frames; ++i) {
+      auto [r, f] = frame();
+      recordUs.push_back(r);
+      frameMs.push_back(f);
+    }
+    const Counts c1 = counts();
+    const uint64_t bytes = renderer.lastStats().bytesAllocated;
+
+    s.ssr.maxIterations = 32;  // a knob one pass specialises
+    renderer.setSettings(s);
+    const Counts k0 = counts();
+    const double knobMs = frame().second;
+    const Counts k1 = counts();
+    s.width = w / 2, s.height = h / 2;  // a resize (the host target is blitted)
+    renderer.setSettings(s);
+    const Counts z0 = counts();
+    const double resizeMs = frame().second;
+    const Counts z1 = counts();
+
+    auto per = [&](int64_t a, int64_t b) { return a < 0 ? -1.0 : double(b - a) / frames; };
+    std::printf("{\"width\": %u, \"height\": %u, \"frames\": %u,\n", w, h, frames);
+    std::printf(" \"record_cpu_us\": %.1f, \"frame_ms\": %.2f,\n", median(recordUs),
+                median(frameMs));
+    std::printf(" \"objects_per_frame\": %.2f, \"writes_per_frame\": %.2f,\n",
+                per(c0.objects, c1.objects), per(c0.writes, c1.writes));
+    std::printf(" \"bytes_allocated\": %llu,\n", (unsigned long long)bytes);
+    std::printf(" \"knob_change_ms\": %.2f, \"knob_pipelines\": %lld,\n", knobMs,
+                (long long)(k0.pipelines < 0 ? -1 : k1.pipelines - k0.pipelines));
+    std::printf(" \"resize_ms\": %.2f, \"resize_pipelines\": %lld}\n", resizeMs,
+                (long long)(z0.pipelines < 0 ? -1 : z1.pipelines - z0.pipelines));
+  }
+  host.destroy();
+  return 0;
+}

@@ -1,0 +1,125 @@
+// One declaration per binding, checked against the shaders: every pass's set-0 layout (from
+// its resource declarations in the frame graph) must be exactly the bindings its SPIR-V
+// declares, read back by SPIRV-Cross reflection. A binding added to a shader but not to the
+// pass, a type changed on one side, or a stale declaration fails here without a GPU.
+#include <gtest/gtest.h>
+#include <spirv_cross/spirv_cross_c.h>
+
+#include <map>
+#include <set>
+
+#include "frame/frame_builder.h"
+#include "test_limits.h"
+
+using namespace gloam;
+
+namespace {
+
+using Bindings = std::map<std::pair<uint32_t, uint32_t>, VkDescriptorType>;  // (set, binding)
+
+Bindings reflect(spv::Blob blob) {
+  spvc_context ctx = nullptr;
+  EXPECT_EQ(spvc_context_create(&ctx), SPVC_SUCCESS);
+  spvc_parsed_ir ir = nullptr;
+  EXPECT_EQ(spvc_context_parse_spirv(ctx, reinterpret_cast<const SpvId*>(blob.words),
+                                     blob.bytes / sizeof(SpvId), &ir),
+            SPVC_SUCCESS);
+  spvc_compiler compiler = nullptr;
+  spvc_context_create_compiler(ctx, SPVC_BACKEND_NONE, ir, SPVC_CAPTURE_MODE_TAKE_OWNERSHIP,
+                               &compiler);
+  spvc_resources resources = nullptr;
+  spvc_compiler_create_shader_resources(compiler, &resources);
+  const std::pair<spvc_resource_type, VkDescriptorType> kinds[] = {
+      {SPVC_RESOURCE_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER},
+      {SPVC_RESOURCE_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
+      {SPVC_RESOURCE_TYPE_SEPARATE_IMAGE, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE},
+      {SPVC_RESOURCE_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE},
+      {SPVC_RESOURCE_TYPE_SAMPLED_IMAGE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER},
+  };
+  Bindings out;
+  for (auto [kind, type] : kinds) {
+    const spvc_reflected_resource* list = nullptr;
+    size_t count = 0;
+    spvc_resources_get_resource_list_for_type(resources, kind, &list, &count);
+    for (size_t i = 0; i < count; ++i) {
+      const uint32_t set =
+          spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationDescriptorSet);
+      const uint32_t binding =
+          spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationBinding);
+      out[{set, binding}] = type;
+    }
+  }
+  spvc_context_destroy(ctx);
+  return out;
+}
+
+Bindings declared(const std::vector<vk::SetLayout>& sets) {
+  Bindings out;
+  for (uint32_t s = 0; s < sets.size(); ++s)
+    for (const vk::Binding& b : sets[s]) out[{s, b.binding}] = b.type;
+  return out;
+}
+
+std::string describe(const Bindings& b) {
+  std::string s;
+  for (const auto& [k, t] : b)
+    s += "(" + std::to_string(k.first) + "," + std::to_string(k.second) +
+         "):" + std::to_string(int(t)) + " ";
+  return s;
+}
+
+// Frames that together plan every pass and every shader variant.
+std::vector<Settings> everyVariant() {
+  std::vector<Settings> out;
+  auto add = [&](auto&& edit) {
+    Settings s;
+    s.width = 64, s.height = 36;
+    edit(s);
+    out.push_back(s);
+  };
+  add([](Settings&) {});
+  add([](Settings& s) { s.hdr32 = true; });
+  add([](Settings& s) { s.ssao.resolution = SsaoResolution::Half; });
+  add([](Settings& s) { s.ssr.diffuseOnly = true, s.ssr.readHits = true, s.ssr.hiz = false; });
+  add([](Settings& s) { s.mode = LightingMode::Deferred; });
+  add([](Settings& s) { s.mode = LightingMode::Forward; });
+  add([](Settings& s) { s.view = View::Emissive; });
+  add([](Settings& s) { s.gbuffer = GBufferPrecision::High; });
+  return out;
+}
+
+}  // namespace
+
+TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
+  SceneFeatures f;
+  f.opaqueDraws = 4, f.maskDraws = 1, f.blendDraws = 1, f.lights = f.localLights = 8;
+  f.minRoughness = 0.1f;
+  std::set<std::string> checked;
+  for (const Settings& s : everyVariant()) {
+    const PureFrame frame = describeFrame(f, s, test::lavapipeLimits());
+    for (const graph::Pass& p : frame.graph.passes()) {
+      for (const vk::ComputeProgramDesc& d : p.computePrograms) {
+        SCOPED_TRACE(p.name + " / " + d.name);
+        const Bindings shader = reflect(d.shader);
+        const Bindings pass = declared(d.sets);
+        EXPECT_EQ(shader, pass) << "shader " << describe(shader) << "\npass   " << describe(pass);
+        checked.insert(d.name);
+      }
+      for (const vk::GraphicsProgramDesc& d : p.graphicsPrograms) {
+        SCOPED_TRACE(p.name + " / " + d.name);
+        Bindings shader = reflect(d.vertex);
+        for (const auto& [k, t] : reflect(d.fragment)) shader[k] = t;
+        const Bindings pass = declared(d.sets);
+        EXPECT_EQ(shader, pass) << "shader " << describe(shader) << "\npass   " << describe(pass);
+        checked.insert(d.name);
+      }
+    }
+  }
+  // The variants above reach every pipeline the engine builds.
+  for (const char* name :
+       {"gbuffer.opaque", "gbuffer.mask", "gbuffer.opaque.high", "forward.opaque", "forward.mask",
+        "depth_pyramid", "light_culling.tile16", "ssao.4x3", "ssao.half.4x3", "ssao_blur",
+        "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
+        "ssr_composite", "translucent", "tonemap", "debug_view"})
+    EXPECT_TRUE(checked.count(name)) << name << " was not checked";
+}

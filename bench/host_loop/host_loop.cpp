@@ -13,6 +13,12 @@
 // frame graph (where record() returned nothing and signalled no timeline).
 #include <dlfcn.h>
 #include <vulkan/vulkan.h>
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>  // steady-state frames only, under valgrind --tool=callgrind
+#else
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 #include <gloam/gloam.hpp>
 
 #include <algorithm>
@@ -178,15 +184,18 @@ int main(int argc, char** argv) {
       first = false;
       VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
       const auto r0 = Clock::now();
-      using Result = decltype(renderer.record(host.cmd, scene, camera, t));
-      if constexpr (std::is_void_v<Result>) {
-        renderer.record(host.cmd, scene, camera, t);
-      } else {
-        const auto done = renderer.record(host.cmd, scene, camera, t);
-        signal.semaphore = done.semaphore;
-        signal.value = done.value;
-        signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      }
+      // A generic lambda, so the branch for the other API is discarded, not compiled.
+      [&](auto& rr) {
+        using Result = decltype(rr.record(host.cmd, scene, camera, t));
+        if constexpr (std::is_void_v<Result>) {
+          rr.record(host.cmd, scene, camera, t);
+        } else {
+          const auto done = rr.record(host.cmd, scene, camera, t);
+          signal.semaphore = done.semaphore;
+          signal.value = done.value;
+          signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+        }
+      }(renderer);
       const auto r1 = Clock::now();
       CHECK(vkEndCommandBuffer(host.cmd));
       VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
@@ -207,13 +216,16 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 5; ++i) frame();  // warm-up: upload, pipelines, first touch
     const Counts c0 = counts();
     std::vector<double> recordUs, frameMs;
+    CALLGRIND_START_INSTRUMENTATION;
     for (uint32_t i = 0; i < frames; ++i) {
       auto [r, f] = frame();
       recordUs.push_back(r);
       frameMs.push_back(f);
     }
+    CALLGRIND_STOP_INSTRUMENTATION;
     const Counts c1 = counts();
-    const uint64_t bytes = renderer.lastStats().bytesAllocated;
+    const gloam::Stats steady = renderer.lastStats();
+    const uint64_t bytes = steady.bytesAllocated;
 
     s.ssr.maxIterations = 32;  // a knob one pass specialises
     renderer.setSettings(s);
@@ -235,8 +247,24 @@ int main(int argc, char** argv) {
     std::printf(" \"bytes_allocated\": %llu,\n", (unsigned long long)bytes);
     std::printf(" \"knob_change_ms\": %.2f, \"knob_pipelines\": %lld,\n", knobMs,
                 (long long)(k0.pipelines < 0 ? -1 : k1.pipelines - k0.pipelines));
-    std::printf(" \"resize_ms\": %.2f, \"resize_pipelines\": %lld}\n", resizeMs,
+    std::printf(" \"resize_ms\": %.2f, \"resize_pipelines\": %lld", resizeMs,
                 (long long)(z0.pipelines < 0 ? -1 : z1.pipelines - z0.pipelines));
+    // The frame graph's view of the memory (versions that have it).
+    [&](const auto& st) {
+      if constexpr (requires { st.resources; }) {
+        std::printf(",\n \"transient_bytes_unaliased\": %llu, \"transient_bytes_aliased\": %llu",
+                    (unsigned long long)st.transientBytesUnaliased,
+                    (unsigned long long)st.transientBytesAliased);
+        std::printf(",\n \"resources\": {");
+        for (size_t i = 0; i < st.resources.size(); ++i)
+          std::printf("%s\n   \"%s\": {\"bytes\": %llu, \"arena\": %d, \"offset\": %llu}",
+                      i ? "," : "", st.resources[i].name.c_str(),
+                      (unsigned long long)st.resources[i].bytes, st.resources[i].arena,
+                      (unsigned long long)st.resources[i].offset);
+        std::printf("}");
+      }
+    }(steady);
+    std::printf("}\n");
   }
   host.destroy();
   return 0;

@@ -180,7 +180,7 @@ TEST_F(GpuTest, PersistentImageKeepsItsContentAcrossFrames) {
     } else {
       test::addDownload(g, h, 0, test::importReadback(g, readback), 0);
     }
-    exec.prepare(std::move(g), 0, frame);
+    exec.prepare(g, 0, frame);
     d.submitAndWait([&](VkCommandBuffer cmd) { exec.record(cmd, nullptr); }, "test.history");
     if (frame == 2) store.invalidate("test.history");
   }

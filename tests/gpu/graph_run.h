@@ -62,9 +62,10 @@ inline graph::BufferRef importReadback(graph::FrameGraph& g, vk::Buffer& buffer)
 
 // Compiles, realizes and records `g` with a private executor, submits and waits.
 inline void runGraph(vk::Device& device, graph::FrameGraph g, const std::string& name) {
+  // g lives until the frame is recorded and has completed.
   vk::RetireQueue retire;
   graph::Executor exec(device, retire);
-  exec.prepare(std::move(g), 0, 1);
+  exec.prepare(g, 0, 1);
   device.submitAndWait([&](VkCommandBuffer cmd) { exec.record(cmd, nullptr); }, name);
 }
 

@@ -52,12 +52,18 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
       "gbuffer", "emissive_copy", "depth_pyramid", "light_culling", "ssao",   "ssao_blur",
       "shading", "reflections",   "composite",     "translucent",   "tonemap"};
   EXPECT_EQ(f.stats.plannedPasses, expected);
-  // Every planned pass is timed, and so is the read-back; nothing was culled.
+  // Every planned pass is timed, in order, and so is the read-back, once (its copies run as
+  // soon as their images are final, between other passes); nothing was culled.
   std::vector<std::string> timed;
-  for (const PassTiming& t : f.stats.passes) timed.push_back(t.name);
-  std::vector<std::string> expectedTimed = expected;
-  expectedTimed.push_back("readback");
-  EXPECT_EQ(timed, expectedTimed);
+  size_t readbacks = 0;
+  for (const PassTiming& t : f.stats.passes) {
+    if (t.name == "readback")
+      ++readbacks;
+    else
+      timed.push_back(t.name);
+  }
+  EXPECT_EQ(timed, expected);
+  EXPECT_EQ(readbacks, 1u);
   EXPECT_TRUE(f.stats.culledPasses.empty());
   EXPECT_GT(f.stats.passes[0].ms, 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));

@@ -61,7 +61,7 @@ glm::vec3 centre(const Frame& f) {
 TEST_F(GpuTest, TranslucentPaneBlendsAnalytically) {
   Scene s;
   s.name = "pane";
-  addQuad(s, 20.0f, -6.0f, addMaterial(s, {1, 1, 1, 1}, AlphaMode::Opaque));  // white wall
+  addQuad(s, 20.0f, -6.0f, addMaterial(s, {1, 1, 1, 1}, AlphaMode::Opaque));   // white wall
   addQuad(s, 1.0f, -3.0f, addMaterial(s, {1, 0, 0, 0.5f}, AlphaMode::Blend));  // red, 50 %
   const glm::vec3 got = centre(render(ctx, s));
   const glm::vec3 want(1.0f, 0.5f, 0.5f);

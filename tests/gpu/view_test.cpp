@@ -153,9 +153,10 @@ TEST_F(GpuTest, LastStatsAfterRenderReportsTheFramesPasses) {
   const Stats st = r.lastStats();
   ASSERT_EQ(st.passes.size(), f.stats.passes.size());
   ASSERT_GE(st.passes.size(), 2u);
-  // The read-back of render() is a timed pass of its own, after the view.
-  EXPECT_EQ(st.passes.back().name, "readback");
-  EXPECT_EQ(st.passes[st.passes.size() - 2].name, "debug_view");
+  // The view is the last pass; render()'s read-back copies are timed too.
+  EXPECT_EQ(st.passes.back().name, "debug_view");
+  EXPECT_TRUE(std::any_of(st.passes.begin(), st.passes.end(),
+                          [](const PassTiming& t) { return t.name == "readback"; }));
   EXPECT_EQ(st.plannedPasses, f.stats.plannedPasses);
   EXPECT_EQ(st.bytesAllocated, f.stats.bytesAllocated);
   EXPECT_GT(st.frameMs, 0.0);

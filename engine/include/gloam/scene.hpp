@@ -121,6 +121,7 @@ struct SceneFeatures {
   uint32_t texturedMaterials = 0;
   float minRoughness = 1.0f;  // over drawn opaque/mask materials
   bool emissive = false;
+  bool operator==(const SceneFeatures&) const = default;
 };
 
 struct DemoOptions {

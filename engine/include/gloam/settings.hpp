@@ -68,6 +68,7 @@ struct AovSet {
   bool has(Aov a) const { return bits & (1u << static_cast<uint32_t>(a)); }
   void add(Aov a) { bits |= 1u << static_cast<uint32_t>(a); }
   std::vector<Aov> list() const;
+  bool operator==(const AovSet&) const = default;
 };
 // Parses "albedo,normal" or "all"; throws gloam::Error naming an unknown AOV.
 AovSet parseAovList(std::string_view list);
@@ -99,6 +100,7 @@ struct SsaoSettings {
   float range = 0.5f;       // world units: nearer occluders than this in front are ignored
   float bias = 0.02f;       // x radius: depth tolerance against self-occlusion
   SsaoResolution resolution = SsaoResolution::Full;
+  bool operator==(const SsaoSettings&) const = default;
 };
 
 // Screen-space reflections (docs/ssr.md). Mode, iterations and steps come from the preset.
@@ -116,6 +118,7 @@ struct SsrSettings {
   // the reflected ray's (docs/ssr.md). Costs one RGBA16F image written by shading.
   bool diffuseOnly = false;
   bool readHits = false;  // read back each ray's hit pixel and iterations (bench, tests)
+  bool operator==(const SsrSettings&) const = default;
 };
 
 struct Settings {
@@ -145,6 +148,7 @@ struct Settings {
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;
+  bool operator==(const Settings&) const = default;
 };
 
 // Sets the preset's knobs (SSAO rays, steps, noise, blur; SSR iterations and steps; lights per

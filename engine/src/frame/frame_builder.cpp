@@ -219,31 +219,44 @@ ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
 
 void addReadback(graph::FrameGraph& g, const ReadbackLayout& layout, const FrameOutputs& out,
                  graph::BufferRef buffer) {
-  g.addPass("readback", [&](graph::PassBuilder& b) {
-    for (const ReadbackItem& i : layout.images) b.use(i.image, vk::Use::TransferSrc);
-    if (layout.tilesBytes) b.use(out.tiles, vk::Use::TransferSrc);
-    b.use(buffer, vk::Use::TransferDst, graph::Coverage::Partial);
-    b.sideEffect();
-    std::vector<std::pair<graph::ImageRef, ReadbackItem>> items;
-    for (const ReadbackItem& i : layout.images) items.push_back({i.image, i});
-    const graph::BufferRef tiles = out.tiles;
-    const uint64_t tilesOffset = layout.tilesOffset, tilesBytes = layout.tilesBytes;
-    b.execute([=](graph::PassContext& c) {
-      for (const auto& [ref, item] : items) {
-        const vk::Image& img = c.image(ref);
+  // One copy per image, each hoisted to run as soon as its image is final: an image whose
+  // last use is its read-back (the tile lists, the emissive copy) then frees its memory for
+  // the rest of the frame. The tile lists go first, right after culling.
+  if (layout.tilesBytes) {
+    g.addPass("readback/tiles", [&](graph::PassBuilder& b) {
+      b.use(out.tiles, vk::Use::TransferSrc);
+      b.use(buffer, vk::Use::TransferDst, graph::Coverage::Partial);
+      b.sideEffect();
+      b.hoist();
+      const graph::BufferRef tiles = out.tiles;
+      const uint64_t offset = layout.tilesOffset, bytes = layout.tilesBytes;
+      b.execute([=](graph::PassContext& c) {
+        const VkBufferCopy region{0, offset, bytes};
+        vkCmdCopyBuffer(c.cmd(), c.buffer(tiles), c.buffer(buffer), 1, &region);
+      });
+    });
+  }
+  for (const ReadbackItem& item : layout.images) {
+    std::string name = g.resource(item.image).name();
+    if (name.rfind("frame.", 0) == 0) name = name.substr(6);
+    g.addPass("readback/" + name, [&](graph::PassBuilder& b) {
+      b.use(item.image, vk::Use::TransferSrc);
+      b.use(buffer, vk::Use::TransferDst, graph::Coverage::Partial);
+      b.sideEffect();
+      b.hoist();
+      const graph::ImageRef image = item.image;
+      const uint64_t offset = item.offset;
+      b.execute([=](graph::PassContext& c) {
+        const vk::Image& img = c.image(image);
         VkBufferImageCopy region{};
-        region.bufferOffset = item.offset;
+        region.bufferOffset = offset;
         region.imageSubresource = {img.aspect(), 0, 0, 1};
         region.imageExtent = {img.width(), img.height(), 1};
         vkCmdCopyImageToBuffer(c.cmd(), img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                c.buffer(buffer), 1, &region);
-      }
-      if (tilesBytes) {
-        VkBufferCopy region{0, tilesOffset, tilesBytes};
-        vkCmdCopyBuffer(c.cmd(), c.buffer(tiles), c.buffer(buffer), 1, &region);
-      }
+      });
     });
-  });
+  }
 }
 
 const graph::Resource* PureFrame::image(std::string_view name) const {

@@ -55,7 +55,8 @@ struct ReadbackLayout {
 };
 ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
                               const FrameOutputs& out, const Settings& s);
-// "readback": copies the layout's images and tile lists into `buffer` (host-read after).
+// "readback/<image>" passes: copy the layout's images and tile lists into `buffer` (host-read
+// after), each as soon as its image is final (hoisted).
 void addReadback(graph::FrameGraph& g, const ReadbackLayout& layout, const FrameOutputs& out,
                  graph::BufferRef buffer);
 

@@ -43,9 +43,39 @@ constexpr uint32_t kTimingScopes = 48;
 struct Renderer::Impl {
   // What the host writes for one frame and a frame in flight still reads. A slot is reused
   // only after the frame recorded into it has completed.
+  // What a frame's graph is built from: while it stays the same, a slot's graph is reused
+  // (the per-frame data the passes read, camera, lights and draw order, lives in buffers).
+  struct FrameKey {
+    Settings settings;
+    SceneFeatures features;
+    uint64_t geometry = 0;
+    uint32_t directionalLights = 0, lights = 0;
+    float zNear = 0, zFar = 0;
+    VkBuffer lightsBuffer = VK_NULL_HANDLE, drawLightsBuffer = VK_NULL_HANDLE;
+    bool hostTarget = false;
+    HostTarget target;
+    bool operator==(const FrameKey& o) const {
+      const HostTarget &a = target, &b = o.target;
+      return settings == o.settings && features == o.features && geometry == o.geometry &&
+             directionalLights == o.directionalLights && lights == o.lights && zNear == o.zNear &&
+             zFar == o.zFar && lightsBuffer == o.lightsBuffer &&
+             drawLightsBuffer == o.drawLightsBuffer && hostTarget == o.hostTarget &&
+             (!hostTarget || (a.image == b.image && a.format == b.format && a.width == b.width &&
+                              a.height == b.height && a.layoutBefore == b.layoutBefore &&
+                              a.layoutAfter == b.layoutAfter && a.stageBefore == b.stageBefore &&
+                              a.accessBefore == b.accessBefore && a.stageAfter == b.stageAfter &&
+                              a.accessAfter == b.accessAfter));
+    }
+  };
+
   struct Slot {
     VkCommandBuffer cmd = VK_NULL_HANDLE;  // render()'s own command buffer
     vk::Buffer camera, lights, drawLights, readback;
+    // The frame graph last built for this slot, what it was built from and produced.
+    std::unique_ptr<graph::FrameGraph> graph;
+    FrameKey key;
+    FrameOutputs outputs;
+    ReadbackLayout readbackLayout;
     std::unique_ptr<vk::Timestamps> timestamps;
     uint64_t serial = 0;    // the frame recorded into this slot (0: none yet)
     bool harvested = true;  // its timings were read into `completed`
@@ -70,8 +100,6 @@ struct Renderer::Impl {
   std::unique_ptr<GpuScene> scene;
   PackedLights packed;
   std::vector<TranslucentPass::DrawOrder> translucentOrder;
-  FrameOutputs outputs;
-  ReadbackLayout readback;
   float cameraNear = 0.05f, cameraFar = 0.0f;  // this frame's camera planes (debug views)
 
   Impl(std::shared_ptr<Context> ctx, const Settings& s)
@@ -231,7 +259,7 @@ struct Renderer::Impl {
 
   // The host's image receives the display image: a copy when the size matches and the
   // format is RGBA8 (UNORM or SRGB: the bytes are sRGB-encoded either way), a blit otherwise.
-  void addHostTarget(graph::FrameGraph& g, const HostTarget& t) {
+  void addHostTarget(graph::FrameGraph& g, const FrameOutputs& outputs, const HostTarget& t) {
     vk::SyncState before(1, 1);
     before.setAll({t.layoutBefore, t.stageBefore, t.accessBefore, 0, 0, 0});
     const graph::ImageRef host =
@@ -300,13 +328,41 @@ struct Renderer::Impl {
     st.counters["lights"] = double(packed.lights.size());
     if (plan.has(PassId::GBuffer)) {
       double bpp = 0;
-      for (graph::ImageRef r :
-           {outputs.depth, outputs.gbuffer0, outputs.gbuffer1, outputs.gbuffer2})
+      const FrameOutputs& o = slot.outputs;
+      for (graph::ImageRef r : {o.depth, o.gbuffer0, o.gbuffer1, o.gbuffer2})
         bpp += vk::formatBytes(executor.graph().resource(r).image.format);
       st.counters["gbuffer_bytes_per_pixel"] = bpp;
     }
     st.pipelinesBuilt = executor.counters().builtThisFrame;
     return st;
+  }
+
+  // The frame as a graph, in the slot: imports, the passes (frame/frame_builder.cpp), and the
+  // read-back (render) or the host target (record).
+  void buildGraph(Slot& slot, const SceneFeatures& features, const Camera& camera,
+                  const HostTarget* target) {
+    slot.graph = std::make_unique<graph::FrameGraph>();
+    graph::FrameGraph& g = *slot.graph;
+    const FrameImports in = imports(g, slot);
+    FrameParams p;
+    p.directionalLights = packed.directionalCount;
+    p.lights = uint32_t(packed.lights.size());
+    p.zNear = camera.zNear;
+    p.zFar = camera.zFar;
+    p.maskDraws = features.maskDraws > 0;
+    p.translucentOrder = &translucentOrder;
+    slot.outputs = buildFrame(g, plan, settings, in, p);
+    if (target) {
+      addHostTarget(g, slot.outputs, *target);
+      return;
+    }
+    slot.readbackLayout = readbackLayout(g, plan, slot.outputs, settings);
+    ensure(slot.readback, "frame.readback", std::max<uint64_t>(slot.readbackLayout.size, 256),
+           VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback);
+    addReadback(g, slot.readbackLayout, slot.outputs,
+                g.importBuffer(slot.readback, graph::FinalState{VK_IMAGE_LAYOUT_UNDEFINED,
+                                                                VK_PIPELINE_STAGE_2_HOST_BIT,
+                                                                VK_ACCESS_2_HOST_READ_BIT}));
   }
 
   // Everything before recording: plan, uploads, the frame graph, and what the executor makes
@@ -338,32 +394,29 @@ struct Renderer::Impl {
     updateCamera(slot, camera);
     planTranslucency(slot, camera);
 
-    graph::FrameGraph g;
-    const FrameImports in = imports(g, slot);
-    FrameParams p;
-    p.directionalLights = packed.directionalCount;
-    p.lights = uint32_t(packed.lights.size());
-    p.zNear = camera.zNear;
-    p.zFar = camera.zFar;
-    p.maskDraws = features.maskDraws > 0;
-    p.translucentOrder = &translucentOrder;
-    outputs = buildFrame(g, plan, settings, in, p);
-    if (target) {
-      addHostTarget(g, *target);
-    } else {
-      readback = readbackLayout(g, plan, outputs, settings);
-      ensure(slot.readback, "frame.readback", std::max<uint64_t>(readback.size, 256),
-             VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback);
-      addReadback(g, readback, outputs,
-                  g.importBuffer(slot.readback, graph::FinalState{VK_IMAGE_LAYOUT_UNDEFINED,
-                                                                  VK_PIPELINE_STAGE_2_HOST_BIT,
-                                                                  VK_ACCESS_2_HOST_READ_BIT}));
-    }
-    executor.prepare(std::move(g), current, frame);
+    FrameKey key{settings,
+                 features,
+                 sc.geometryId(),
+                 packed.directionalCount,
+                 uint32_t(packed.lights.size()),
+                 camera.zNear,
+                 camera.zFar,
+                 slot.lights.handle(),
+                 slot.drawLights.handle(),
+                 target != nullptr,
+                 target ? *target : HostTarget{}};
+    const bool rebuilt = !slot.graph || !(slot.key == key);
+    if (rebuilt) buildGraph(slot, features, camera, target);
+    slot.key = std::move(key);
+    executor.prepare(*slot.graph, current, frame);
     serial = frame;
     slot.serial = frame;
     slot.harvested = false;
-    slot.info = frameInfo(slot);
+    // What the frame planned and allocated changes only with its graph.
+    if (executor.structureChanged() || rebuilt || slot.info.plannedPasses.empty())
+      slot.info = frameInfo(slot);
+    else
+      slot.info.pipelinesBuilt.clear();
   }
 
   void recordInto(VkCommandBuffer cmd) {
@@ -443,8 +496,8 @@ Frame Renderer::render(const Scene& scene, const Camera& camera) {
   slot.readback.invalidate();
 
   DecodeInputs d{static_cast<const uint8_t*>(slot.readback.mapped()),
-                 r.readback,
-                 r.outputs,
+                 slot.readbackLayout,
+                 slot.outputs,
                  r.executor.graph(),
                  r.settings,
                  r.plan,

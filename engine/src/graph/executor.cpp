@@ -1,6 +1,8 @@
 #include "graph/executor.h"
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 
 #include "gloam/error.hpp"
 #include "vk/device.h"
@@ -135,9 +137,157 @@ VkAttachmentLoadOp loadOp(LoadOp l) {
 
 }  // namespace
 
-void Executor::prepare(FrameGraph graph, uint32_t slot, uint64_t serial) {
-  graph_ = std::move(graph);
+namespace {
+
+// A 64-bit hash of what a frame's compile depends on, mixed a word at a time.
+struct Hash {
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  void word(uint64_t v) {
+    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h *= 0xff51afd7ed558ccdull;
+  }
+  template <class T>
+  void operator()(const T& v) {
+    if constexpr (std::is_pointer_v<T>) {
+      word(reinterpret_cast<uint64_t>(v));
+    } else if constexpr (std::is_same_v<T, SubRange>) {
+      word(uint64_t(v.baseMip) | uint64_t(v.mipCount) << 32);
+      word(uint64_t(v.baseLayer) | uint64_t(v.layerCount) << 32);
+    } else {
+      word(uint64_t(v));
+    }
+  }
+  void str(const std::string& s) {
+    uint64_t w = s.size();
+    for (size_t i = 0; i < s.size(); i += 8) {
+      uint64_t chunk = 0;
+      std::memcpy(&chunk, s.data() + i, std::min<size_t>(8, s.size() - i));
+      word(w ^ chunk);
+      w = 0;
+    }
+  }
+};
+
+void hashSets(Hash& h, const std::vector<vk::SetLayout>& sets) {
+  for (const vk::SetLayout& set : sets)
+    for (const vk::Binding& b : set) h(b.binding), h(b.type), h(b.stages);
+}
+void hashSpec(Hash& h, const std::vector<vk::SpecConstant>& spec) {
+  for (const vk::SpecConstant& c : spec) h(c.id), h(c.value);
+}
+
+}  // namespace
+
+// Everything compile() and the realized objects depend on, without the imported objects'
+// handles (which change per frame slot and are hashed for the descriptor sets only).
+uint64_t Executor::structureHash(const FrameGraph& g) {
+  Hash h;
+  for (const Resource& r : g.resources()) {
+    h(r.isImage), h(r.lifetime), h(r.output), h(bool(r.final));
+    if (r.final) h(r.final->layout), h(r.final->stage), h(r.final->access);
+    if (r.isImage) {
+      h.str(r.image.name);
+      h(r.image.format), h(r.image.width), h(r.image.height), h(r.image.mips), h(r.image.layers);
+    } else {
+      h.str(r.buffer.name);
+      h(r.buffer.size);
+    }
+    if (r.lifetime != Lifetime::Transient)
+      for (uint32_t l = 0; l < r.initial.layers(); ++l)
+        for (uint32_t m = 0; m < r.initial.mips(); ++m) {
+          const vk::ImageSyncState& st = r.initial.at(m, l);
+          h(st.layout), h(st.writeStages), h(st.writeAccess), h(st.readStages);
+          h(st.visibleAccess), h(st.visibleStages);
+        }
+  }
+  for (const Pass& p : g.passes()) {
+    h.str(p.name);
+    h(p.graphics), h(p.sideEffect), h(p.hoist);
+    for (const Access& a : p.accesses)
+      h(a.resource), h(a.use), h(a.range), h(a.reads), h(a.fullWrite);
+    for (const BindingDecl& b : p.bindings) h(b.binding), h(b.type), h(b.resource), h(b.range);
+    for (const AttachmentDecl& a : p.colors) h(a.resource), h(a.load), h(a.write);
+    if (p.depth) h(p.depth->resource), h(p.depth->load), h(p.depth->write);
+    for (const vk::ComputeProgramDesc& d : p.computePrograms) {
+      h.str(d.name);
+      h(d.shader.words), h(d.pushBytes);
+      hashSets(h, d.sets);
+      hashSpec(h, d.spec);
+    }
+    for (const vk::GraphicsProgramDesc& d : p.graphicsPrograms) {
+      h.str(d.name);
+      h(d.vertex.words), h(d.fragment.words), h(d.pushBytes), h(d.pushStages);
+      hashSets(h, d.sets);
+      hashSpec(h, d.fragmentSpec);
+      for (VkFormat f : d.colorFormats) h(f);
+      h(d.depthFormat), h(d.depthCompare), h(d.depthWrite), h(d.premultipliedBlend);
+      h(d.vertexLayout.bindings.size()), h(d.vertexLayout.attributes.size());
+    }
+  }
+  return h.h;
+}
+
+void Executor::prepare(FrameGraph& graph, uint32_t slot, uint64_t serial) {
   serial_ = serial;
+  // Imports enter in the state their objects record now (they may have changed since the
+  // graph was declared, when a caller reuses a graph it built for an earlier frame).
+  bool importsChanged = false;
+  for (Resource& r : graph.mutableResources()) {
+    const vk::SyncState* now = r.externalImage    ? &r.externalImage->syncState()
+                               : r.externalBuffer ? &r.externalBuffer->syncState()
+                                                  : nullptr;
+    if (now && !(*now == r.initial)) {
+      r.initial = *now;
+      importsChanged = true;
+    }
+  }
+  const bool sameGraph = &graph == graph_ && graph.id() == graphId_ && !importsChanged;
+  graph_ = &graph;
+  graphId_ = graph.id();
+  if (!sameGraph) {
+    const size_t n = graph.resources().size();
+    images_.assign(n, nullptr);
+    rawImages_.assign(n, VK_NULL_HANDLE);
+    buffers_.assign(n, nullptr);
+    Hash bindings;
+    for (uint32_t r = 0; r < n; ++r) {
+      const Resource& res = graph.resources()[r];
+      images_[r] = res.externalImage;
+      rawImages_[r] = res.rawImage;
+      buffers_[r] = res.externalBuffer;
+      bindings(res.externalImage ? res.externalImage->view() : VkImageView(VK_NULL_HANDLE));
+      bindings(res.externalBuffer ? res.externalBuffer->handle() : VkBuffer(VK_NULL_HANDLE));
+      bindings(res.rawImage);
+    }
+    // The same structure as the last frame: its compile, memory, pipelines and (per slot)
+    // descriptor sets still hold; only the execute steps (push constants) are new.
+    const uint64_t structure = structureHash(graph);
+    changed_ = structure != structure_ || !physical_;
+    if (changed_) {
+      compileAndRealize(serial);
+      structure_ = structure;
+      slotSets_.clear();
+    } else {
+      bindTransients();
+    }
+    bindings(structure);
+    bindings_ = bindings.h;
+  } else {
+    changed_ = false;
+  }
+  physical_->lastUsed = serial;
+  for (ProgramEntry* e : usedPrograms_) e->lastUsed = serial;
+  SlotSets& cache = slotSets_[slot];
+  if (cache.bindings != bindings_ || cache.sets.size() != compiled_.passes.size()) {
+    resolveSets(slot, serial);
+    cache.bindings = bindings_;
+    cache.sets = passSets_;
+  } else if (cache.sets != passSets_) {
+    passSets_ = cache.sets;
+  }
+}
+
+void Executor::compileAndRealize(uint64_t serial) {
   const SizeFn sizes = [&](const Resource& r, uint32_t usage) {
     auto key = std::make_pair(needsKey(r), usage);
     if (auto it = needsCache_.find(key); it != needsCache_.end()) return it->second;
@@ -150,24 +300,13 @@ void Executor::prepare(FrameGraph graph, uint32_t slot, uint64_t serial) {
     needsCache_.emplace(key, n);
     return n;
   };
-  compiled_ = compile(graph_, sizes, device_.properties().limits.bufferImageGranularity);
-  const size_t n = graph_.resources().size();
-  images_.assign(n, nullptr);
-  rawImages_.assign(n, VK_NULL_HANDLE);
-  buffers_.assign(n, nullptr);
-  for (uint32_t r = 0; r < n; ++r) {
-    const Resource& res = graph_.resources()[r];
-    images_[r] = res.externalImage;
-    rawImages_[r] = res.rawImage;
-    buffers_[r] = res.externalBuffer;
-  }
+  compiled_ = compile(*graph_, sizes, device_.properties().limits.bufferImageGranularity);
   realizeTransients(serial);
   resolvePrograms(serial);
-  resolveSets(slot, serial);
 }
 
 void Executor::realizeTransients(uint64_t serial) {
-  const auto& res = graph_.resources();
+  const auto& res = graph_->resources();
   std::string sig;
   for (const Arena& a : compiled_.arenas) {
     appendBytes(sig, a.size);
@@ -213,6 +352,11 @@ void Executor::realizeTransients(uint64_t serial) {
     ++counters_.layoutsRealized;
   }
   physical_->lastUsed = serial;
+  bindTransients();
+}
+
+void Executor::bindTransients() {
+  const auto& res = graph_->resources();
   for (uint32_t r = 0; r < res.size(); ++r) {
     if (res[r].lifetime != Lifetime::Transient || compiled_.placements[r].arena == kAll) continue;
     if (res[r].isImage)
@@ -224,9 +368,10 @@ void Executor::realizeTransients(uint64_t serial) {
 
 void Executor::resolvePrograms(uint64_t serial) {
   passPrograms_.assign(compiled_.passes.size(), {});
+  usedPrograms_.clear();
   counters_.builtThisFrame.clear();
   for (uint32_t i = 0; i < compiled_.passes.size(); ++i) {
-    const Pass& p = graph_.passes()[compiled_.passes[i].pass];
+    const Pass& p = graph_->passes()[compiled_.passes[i].pass];
     auto get = [&](const auto& desc) {
       ProgramEntry& e = programs_[vk::programKey(desc)];
       if (!e.program) {
@@ -236,6 +381,7 @@ void Executor::resolvePrograms(uint64_t serial) {
       }
       e.lastUsed = serial;
       passPrograms_[i].push_back(e.program.get());
+      usedPrograms_.push_back(&e);
     };
     for (const vk::ComputeProgramDesc& d : p.computePrograms) get(d);
     for (const vk::GraphicsProgramDesc& d : p.graphicsPrograms) get(d);
@@ -276,7 +422,7 @@ VkDescriptorSet Executor::allocateSet(VkDescriptorSetLayout layout, const std::s
 void Executor::resolveSets(uint32_t slot, uint64_t serial) {
   passSets_.assign(compiled_.passes.size(), VK_NULL_HANDLE);
   for (uint32_t i = 0; i < compiled_.passes.size(); ++i) {
-    const Pass& p = graph_.passes()[compiled_.passes[i].pass];
+    const Pass& p = graph_->passes()[compiled_.passes[i].pass];
     if (p.bindings.empty()) continue;
     const VkDescriptorSetLayout layout = layouts_.get(p.setLayout(), p.name + ".set0");
     std::string key = p.name + '\0';
@@ -318,7 +464,7 @@ void Executor::resolveSets(uint32_t slot, uint64_t serial) {
 }
 
 void Executor::record(VkCommandBuffer cmd, vk::Timestamps* ts) {
-  const auto& res = graph_.resources();
+  const auto& res = graph_->resources();
   vk::BarrierBatch batch;
   auto addBarriers = [&](const std::vector<CompiledBarrier>& barriers) {
     for (const CompiledBarrier& b : barriers) {
@@ -344,7 +490,7 @@ void Executor::record(VkCommandBuffer cmd, vk::Timestamps* ts) {
   uint32_t scope = 0;
   for (uint32_t i = 0; i < compiled_.passes.size(); ++i) {
     const CompiledPass& cp = compiled_.passes[i];
-    const Pass& p = graph_.passes()[cp.pass];
+    const Pass& p = graph_->passes()[cp.pass];
     const std::string_view key = p.timingKey();
     if (!open || key != openKey) {
       if (open) {
@@ -416,7 +562,7 @@ void Executor::record(VkCommandBuffer cmd, vk::Timestamps* ts) {
 
 std::vector<Executor::ResourceStat> Executor::resourceStats() const {
   std::vector<ResourceStat> out;
-  const auto& res = graph_.resources();
+  const auto& res = graph_->resources();
   for (uint32_t r = 0; r < res.size(); ++r) {
     if (res[r].lifetime == Lifetime::Imported || !compiled_.lifetimes[r].used()) continue;
     const Placement& p = compiled_.placements[r];

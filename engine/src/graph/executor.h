@@ -110,12 +110,19 @@ class Executor {
 
   // Compiles `graph` with this device's memory requirements and makes what the frame needs.
   // `slot`: the frame slot (per-slot descriptor sets); `serial`: the frame's timeline value.
+  // The graph stays the caller's and must outlive the record() that follows. Preparing the
+  // same graph object again (a caller that rebuilds only when its frame changes) skips
+  // everything but the per-slot descriptor sets; a graph with the structure of the last one
+  // (same passes, uses, sizes, pipelines) reuses its compile, memory and pipelines.
   // Throws gloam::Error (nothing has been recorded then).
-  void prepare(FrameGraph graph, uint32_t slot, uint64_t serial);
+  void prepare(FrameGraph& graph, uint32_t slot, uint64_t serial);
   // Records the prepared frame into `cmd`; never throws.
   void record(VkCommandBuffer cmd, vk::Timestamps* timestamps);
 
-  const FrameGraph& graph() const { return graph_; }
+  const FrameGraph& graph() const { return *graph_; }
+  // Whether the last prepare() compiled (the frame's structure differed from the frame
+  // before); otherwise it reused that frame's compile, memory, pipelines and sets.
+  bool structureChanged() const { return changed_; }
   const CompiledGraph& compiled() const { return compiled_; }
   const ExecutorCounters& counters() const { return counters_; }
 
@@ -143,7 +150,10 @@ class Executor {
     uint64_t lastUsed = 0;
   };
 
+  static uint64_t structureHash(const FrameGraph& g);
+  void compileAndRealize(uint64_t serial);
   void realizeTransients(uint64_t serial);
+  void bindTransients();
   void resolvePrograms(uint64_t serial);
   void resolveSets(uint32_t slot, uint64_t serial);
   VkDescriptorSet allocateSet(VkDescriptorSetLayout layout, const std::string& name,
@@ -153,7 +163,9 @@ class Executor {
   vk::Device& device_;
   vk::RetireQueue& retire_;
   vk::SetLayoutCache layouts_;
-  FrameGraph graph_;
+  FrameGraph* graph_ = nullptr;
+  uint64_t graphId_ = 0;
+  uint64_t bindings_ = 0;
   CompiledGraph compiled_;
   std::unique_ptr<Physical> physical_;
   std::unordered_map<std::string, ProgramEntry> programs_;
@@ -162,6 +174,14 @@ class Executor {
   std::map<std::pair<std::string, uint32_t>, MemoryNeeds> needsCache_;
   ExecutorCounters counters_;
   uint64_t serial_ = 0;
+  uint64_t structure_ = 0;
+  bool changed_ = true;
+  std::vector<ProgramEntry*> usedPrograms_;
+  struct SlotSets {
+    uint64_t bindings = 0;
+    std::vector<VkDescriptorSet> sets;
+  };
+  std::map<uint32_t, SlotSets> slotSets_;
 
   // Per frame, by resource id / compiled pass.
   std::vector<vk::Image*> images_;

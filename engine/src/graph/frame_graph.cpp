@@ -1,6 +1,8 @@
 #include "graph/frame_graph.h"
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <numeric>
 
 #include "gloam/error.hpp"
@@ -183,6 +185,10 @@ void PassBuilder::sideEffect() {
   pass_.sideEffect = true;
 }
 
+void PassBuilder::hoist() {
+  pass_.hoist = true;
+}
+
 void PassBuilder::execute(ExecuteFn fn) {
   pass_.execute = std::move(fn);
 }
@@ -210,6 +216,23 @@ void FrameGraph::complete(Pass& p) {
     d.depthFormat = p.depth ? resources_[p.depth->resource].image.format : VK_FORMAT_UNDEFINED;
     d.depthWrite = p.depth && p.depth->write;
   }
+}
+
+namespace {
+std::atomic<uint64_t> nextGraphId{1};
+}
+
+FrameGraph::FrameGraph() : id_(nextGraphId++) {}
+FrameGraph::FrameGraph(FrameGraph&& o) noexcept
+    : passes_(std::move(o.passes_)), resources_(std::move(o.resources_)), id_(o.id_) {
+  o.id_ = nextGraphId++;
+}
+FrameGraph& FrameGraph::operator=(FrameGraph&& o) noexcept {
+  passes_ = std::move(o.passes_);
+  resources_ = std::move(o.resources_);
+  id_ = o.id_;
+  o.id_ = nextGraphId++;
+  return *this;
 }
 
 uint32_t FrameGraph::add(Resource r) {
@@ -389,45 +412,38 @@ bool timeOverlap(const Span& a, const Span& b) {
   return !(a.last < b.first || b.last < a.first);
 }
 
-// Greedy placement, largest first: each resource goes to the lowest offset of the first
-// memory-compatible arena where it meets no resource alive at the same time.
-void place(CompiledGraph& c, const FrameGraph& g, const SizeFn& sizes, uint64_t granularity) {
-  struct Item {
-    uint32_t r;
-    uint64_t size, align;
-    uint32_t typeBits;
-  };
-  std::vector<Item> items;
-  for (uint32_t r = 0; r < g.resources().size(); ++r) {
-    const Resource& res = g.resources()[r];
-    if (res.lifetime != Lifetime::Transient || !c.lifetimes[r].used()) continue;
-    const MemoryNeeds n = sizes(res, c.usage[r]);
-    const uint64_t align = std::max<uint64_t>({n.alignment, granularity, 1});
-    items.push_back({r, alignUp(std::max<uint64_t>(n.size, 1), granularity), align, n.typeBits});
-    c.transientBytes += items.back().size;
-  }
-  std::stable_sort(items.begin(), items.end(), [&](const Item& a, const Item& b) {
-    if (a.size != b.size) return a.size > b.size;
-    return c.lifetimes[a.r].first < c.lifetimes[b.r].first;
-  });
+struct PlaceItem {
+  uint32_t r;
+  uint64_t size, align;
+  uint32_t typeBits;
+};
+
+// One greedy placement in the given order: each resource goes to the lowest offset of the
+// first memory-compatible arena where it meets no resource alive at the same time. Returns
+// the total arena bytes; fills placements and arenas.
+uint64_t placeInOrder(const std::vector<PlaceItem>& items, const std::vector<Span>& lifetimes,
+                      std::vector<Placement>& placements, std::vector<Arena>& arenas) {
+  arenas.clear();
   std::vector<std::vector<uint32_t>> members;  // per arena, placed resources
-  for (const Item& it : items) {
+  std::vector<std::pair<uint64_t, uint64_t>> busy;
+  std::vector<uint64_t> candidates;
+  for (const PlaceItem& it : items) {
     uint32_t arena = kAll;
-    for (uint32_t a = 0; a < c.arenas.size(); ++a)
-      if (c.arenas[a].typeBits & it.typeBits) {
+    for (uint32_t a = 0; a < arenas.size(); ++a)
+      if (arenas[a].typeBits & it.typeBits) {
         arena = a;
         break;
       }
     if (arena == kAll) {
-      arena = uint32_t(c.arenas.size());
-      c.arenas.push_back({0, 1, it.typeBits});
+      arena = uint32_t(arenas.size());
+      arenas.push_back({0, 1, it.typeBits});
       members.emplace_back();
     }
-    std::vector<std::pair<uint64_t, uint64_t>> busy;  // [offset, end) of time-overlapping ones
+    busy.clear();  // [offset, end) of the resources alive at the same time
     for (uint32_t q : members[arena])
-      if (timeOverlap(c.lifetimes[q], c.lifetimes[it.r]))
-        busy.push_back({c.placements[q].offset, c.placements[q].offset + c.placements[q].size});
-    std::vector<uint64_t> candidates{0};
+      if (timeOverlap(lifetimes[q], lifetimes[it.r]))
+        busy.push_back({placements[q].offset, placements[q].offset + placements[q].size});
+    candidates.assign(1, 0);
     for (auto [b, e] : busy) candidates.push_back(alignUp(e, it.align));
     std::sort(candidates.begin(), candidates.end());
     uint64_t offset = candidates.back();
@@ -440,13 +456,73 @@ void place(CompiledGraph& c, const FrameGraph& g, const SizeFn& sizes, uint64_t 
         break;
       }
     }
-    c.placements[it.r] = {arena, offset, it.size};
-    c.arenas[arena].size = std::max(c.arenas[arena].size, offset + it.size);
-    c.arenas[arena].typeBits &= it.typeBits;
-    c.arenas[arena].alignment = std::max(c.arenas[arena].alignment, it.align);
+    placements[it.r] = {arena, offset, it.size};
+    arenas[arena].size = std::max(arenas[arena].size, offset + it.size);
+    arenas[arena].typeBits &= it.typeBits;
+    arenas[arena].alignment = std::max(arenas[arena].alignment, it.align);
     members[arena].push_back(it.r);
   }
-  for (const Arena& a : c.arenas) c.aliasedBytes += a.size;
+  uint64_t total = 0;
+  for (const Arena& a : arenas) total += a.size;
+  return total;
+}
+
+// Greedy placement is not optimal for any one order (interval packing is NP-hard), but the
+// best of a few orders is close: largest first, longest-lived first, and earliest first.
+// On the 1280x720 demo frame longest-lived first reaches the peak of the bytes alive at one
+// time, where largest first left a 14 KB gap that pushed a 1.8 MB image past the end.
+void place(CompiledGraph& c, const FrameGraph& g, const SizeFn& sizes, uint64_t granularity) {
+  std::vector<PlaceItem> items;
+  for (uint32_t r = 0; r < g.resources().size(); ++r) {
+    const Resource& res = g.resources()[r];
+    if (res.lifetime != Lifetime::Transient || !c.lifetimes[r].used()) continue;
+    const MemoryNeeds n = sizes(res, c.usage[r]);
+    const uint64_t align = std::max<uint64_t>({n.alignment, granularity, 1});
+    items.push_back({r, alignUp(std::max<uint64_t>(n.size, 1), granularity), align, n.typeBits});
+    c.transientBytes += items.back().size;
+  }
+  const auto& life = c.lifetimes;
+  auto duration = [&](const PlaceItem& i) { return life[i.r].last - life[i.r].first; };
+  using Less = std::function<bool(const PlaceItem&, const PlaceItem&)>;
+  const Less orders[] = {
+      [&](const PlaceItem& a, const PlaceItem& b) {
+        return a.size != b.size ? a.size > b.size : life[a.r].first < life[b.r].first;
+      },
+      [&](const PlaceItem& a, const PlaceItem& b) {
+        return duration(a) != duration(b) ? duration(a) > duration(b) : a.size > b.size;
+      },
+      [&](const PlaceItem& a, const PlaceItem& b) {
+        return life[a.r].first != life[b.r].first ? life[a.r].first < life[b.r].first
+                                                  : a.size > b.size;
+      },
+  };
+  uint64_t best = ~0ull;
+  std::vector<PlaceItem> bestOrder;
+  std::vector<Placement> placements = c.placements;
+  std::vector<Arena> arenas;
+  auto tryOrder = [&](const std::vector<PlaceItem>& order) {
+    const uint64_t total = placeInOrder(order, life, placements, arenas);
+    if (total >= best) return false;
+    best = total;
+    bestOrder = order;
+    c.placements = placements;
+    c.arenas = arenas;
+    return true;
+  };
+  for (const Less& less : orders) {
+    std::stable_sort(items.begin(), items.end(), less);
+    tryOrder(items);
+  }
+  // Then a short, deterministic local search: swapping two resources in the best order and
+  // keeping the swap when it saves memory (runs only when the frame's structure changes).
+  uint64_t seed = 0x2545f4914f6cdd1dull;
+  for (int i = 0; i < 200 && bestOrder.size() > 1; ++i) {
+    seed ^= seed << 13, seed ^= seed >> 7, seed ^= seed << 17;
+    std::vector<PlaceItem> order = bestOrder;
+    std::swap(order[seed % order.size()], order[(seed >> 32) % order.size()]);
+    tryOrder(order);
+  }
+  c.aliasedBytes = items.empty() ? 0 : best;
 }
 
 vk::SyncState fresh(const Resource& r) {
@@ -535,6 +611,33 @@ void deriveBarriers(CompiledGraph& c, const FrameGraph& g,
   c.finalStates = std::move(state);
 }
 
+// Order: declaration order, except that a pass marked hoist() moves up to just after the
+// last pass it depends on (one that writes what it reads, or touches what it writes): a
+// read-back copy then runs as soon as its image is final, and the image's memory is free
+// for what comes after.
+void hoist(CompiledGraph& c, const FrameGraph& g) {
+  auto dependsOn = [&](const Pass& q, const Pass& p) {  // q must run after p
+    for (const Access& a : q.accesses)
+      for (const Access& b : p.accesses)
+        if (a.resource == b.resource && (b.writes || a.writes)) return true;
+    return false;
+  };
+  for (size_t i = 0; i < c.passes.size(); ++i) {
+    const Pass& q = g.passes()[c.passes[i].pass];
+    if (!q.hoist) continue;
+    size_t after = 0;  // insert at this position (0: first)
+    for (size_t j = i; j-- > 0;)
+      if (dependsOn(q, g.passes()[c.passes[j].pass])) {
+        after = j + 1;
+        break;
+      }
+    if (after == i) continue;
+    const CompiledPass moved = c.passes[i];
+    c.passes.erase(c.passes.begin() + ptrdiff_t(i));
+    c.passes.insert(c.passes.begin() + ptrdiff_t(after), moved);
+  }
+}
+
 }  // namespace
 
 CompiledGraph compile(const FrameGraph& g, const SizeFn& sizes, uint64_t granularity) {
@@ -565,6 +668,7 @@ CompiledGraph compile(const FrameGraph& g, const SizeFn& sizes, uint64_t granula
     else
       c.culled.push_back(i);
   }
+  hoist(c, g);
 
   // Lifetimes, usage, and the checks a wrong declaration fails.
   c.lifetimes.assign(res.size(), {});

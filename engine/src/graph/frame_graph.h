@@ -144,6 +144,7 @@ struct Pass {
   std::string name;  // "ssao", or "group/step": steps of one group share a timing scope
   bool graphics = false;
   bool sideEffect = false;  // never culled (host read-back, host target)
+  bool hoist = false;       // runs as early as its dependencies allow (PassBuilder::hoist)
   std::vector<Access> accesses;
   std::vector<BindingDecl> bindings;
   std::vector<AttachmentDecl> colors;
@@ -184,6 +185,9 @@ class PassBuilder {
   ProgramRef program(const GraphicsProgram& p);
 
   void sideEffect();
+  // Run this pass as early as what it reads and writes allows, not where it is declared (a
+  // read-back copy: as soon as its image is final, so the image's memory is free sooner).
+  void hoist();
   void execute(ExecuteFn fn);
 
  private:
@@ -196,6 +200,14 @@ class PassBuilder {
 
 class FrameGraph {
  public:
+  FrameGraph();
+  FrameGraph(FrameGraph&& o) noexcept;
+  FrameGraph& operator=(FrameGraph&& o) noexcept;
+  FrameGraph(const FrameGraph&) = delete;
+  FrameGraph& operator=(const FrameGraph&) = delete;
+  // Unique per declared graph (moves keep it): the executor knows a graph it prepared.
+  uint64_t id() const { return id_; }
+
   // Imports start in the state the object records (vk::Image/Buffer::syncState) and, after
   // the executor records the frame, are left with their final state written back.
   ImageRef importImage(vk::Image& image, std::optional<FinalState> final = {});
@@ -228,6 +240,7 @@ class FrameGraph {
 
   const std::vector<Pass>& passes() const { return passes_; }
   const std::vector<Resource>& resources() const { return resources_; }
+  std::vector<Resource>& mutableResources() { return resources_; }
   const Resource& resource(ImageRef r) const { return resources_.at(r.id); }
   const Resource& resource(BufferRef r) const { return resources_.at(r.id); }
   std::optional<ImageRef> findImage(std::string_view name) const;
@@ -240,6 +253,7 @@ class FrameGraph {
   void complete(Pass& pass);
   std::vector<Pass> passes_;
   std::vector<Resource> resources_;
+  uint64_t id_;
 };
 
 // ---- compile -----------------------------------------------------------------------------
@@ -277,7 +291,8 @@ struct Arena {
 };
 
 struct CompiledGraph {
-  std::vector<CompiledPass> passes;  // alive passes, in declaration order
+  std::vector<CompiledPass> passes;  // alive passes, in recording order (declaration order,
+                                     // hoisted passes moved up to their dependencies)
   std::vector<uint32_t> culled;      // pass indices nobody needs
   std::vector<uint32_t> usage;       // per resource: VkImageUsageFlags or VkBufferUsageFlags
   std::vector<Span> lifetimes;       // per resource

@@ -1,5 +1,7 @@
 #include "vk/timestamps.h"
 
+#include <algorithm>
+
 #include "gloam/error.hpp"
 #include "vk/check.h"
 #include "vk/device.h"
@@ -54,8 +56,16 @@ std::vector<PassTiming> Timestamps::read(double* frameMs) const {
   const uint32_t bits = device_.timestampValidBits();
   const uint64_t mask = bits >= 64 ? ~0ull : (1ull << bits) - 1;
   auto span = [&](uint64_t a, uint64_t b) { return double((b - a) & mask) * toMs; };
-  for (size_t i = 0; i < names_.size(); ++i)
-    out.push_back({names_[i], span(ticks[2 * i], ticks[2 * i + 1])});
+  // A key timed in several runs (hoisted read-back copies) reports their sum, once.
+  for (size_t i = 0; i < names_.size(); ++i) {
+    const double ms = span(ticks[2 * i], ticks[2 * i + 1]);
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const PassTiming& t) { return t.name == names_[i]; });
+    if (it != out.end())
+      it->ms += ms;
+    else
+      out.push_back({names_[i], ms});
+  }
   if (frameMs) *frameMs = span(ticks.front(), ticks.back());
   return out;
 }

@@ -51,8 +51,12 @@ add_library(gloam STATIC
   src/scene/gpu_scene.cpp
   src/scene/gltf_loader.cpp
   src/scene/gltf_geometry.cpp
+  src/scene/gltf_materials.cpp
+  src/scene/gltf_guard.cpp
+  src/scene/gltf_files.cpp
   src/io/exr.cpp
   src/io/png.cpp
+  src/io/output.cpp
   src/io/frame.cpp)
 add_library(Gloam::gloam ALIAS gloam)
 target_include_directories(gloam

@@ -10,6 +10,9 @@ set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 add_executable(gltf_fuzz gltf_fuzz.cpp
   ${ROOT}/engine/src/scene/gltf_loader.cpp
   ${ROOT}/engine/src/scene/gltf_geometry.cpp
+  ${ROOT}/engine/src/scene/gltf_materials.cpp
+  ${ROOT}/engine/src/scene/gltf_guard.cpp
+  ${ROOT}/engine/src/scene/gltf_files.cpp
   ${ROOT}/engine/src/scene/scene.cpp
   ${ROOT}/engine/src/scene/mesh_builders.cpp
   ${ROOT}/engine/src/scene/demo_courtyard.cpp)

@@ -590,7 +590,7 @@ const BadCase kBadCases[] = {
      },
      "tinygltf: File not found : scene.bin"},
     {"missing_image", textured("nope.png", kPng), "image 0 'nope.png'"},
-    {"undecodable_image", textured("tex.png", "not a PNG at all"), "STB cannot decode"},
+    {"undecodable_image", textured("tex.png", "not a PNG at all"), "image 0: neither PNG nor JPEG"},
     {"accessor_past_view", replaced("accessors", 0, accessorJson(0, kFloat, 5, "VEC3")),
      "accessor 0 (mesh 0 'quad' primitive 0 POSITION): range [0, 60) exceeds buffer view 0 (48 "
      "bytes)"},
@@ -682,9 +682,9 @@ const BadCase kBadCases[] = {
             const std::string g = quadDoc().glb();
             return g.substr(0, g.size() - 40);
           }),
-     "tinygltf: Invalid glTF binary"},
+     "GLB: the header's length is 880 bytes but the file has 840"},
     {"bad_glb_magic", file("scene.glb", [] { return "gLTF" + quadDoc().glb().substr(4); }),
-     "tinygltf: Invalid magic"},
+     "GLB: bad magic"},
     {"no_such_file", [](const fs::path& dir) { return (dir / "absent.gltf").string(); },
      "cannot open the file"},
 };

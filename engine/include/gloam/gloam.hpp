@@ -5,6 +5,8 @@
 #include "exr.hpp"
 #include "frame.hpp"
 #include "frame_plan.hpp"
+#include "load_options.hpp"
+#include "output.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
 #include "settings.hpp"

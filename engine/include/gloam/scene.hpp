@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "load_options.hpp"
+
 namespace gloam {
 
 struct Vertex {
@@ -136,8 +138,9 @@ class Scene {
   // Loads a glTF 2.0 file (.gltf with external or embedded buffers and images, or .glb),
   // flattening its default scene into draws, lights and cameras. Throws gloam::Error naming
   // the file and the bad element; what was loaded but simplified or skipped is described in
-  // `warnings`.
-  static Scene loadGltf(const std::string& path);
+  // `warnings`. Reads only the model's folder (and `options.allowedRoots`) and stays within
+  // `options.budget` (docs/robustness.md).
+  static Scene loadGltf(const std::string& path, const LoadOptions& options = {});
 
   std::string name;
   std::vector<Mesh> meshes;

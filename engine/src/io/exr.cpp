@@ -6,6 +6,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
 #include <half.h>
 
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <string_view>
 
 #include "gloam/error.hpp"
+#include "gloam/output.hpp"
 
 namespace gloam {
 namespace {
@@ -112,9 +114,15 @@ void writeLayers(const std::string& path, const std::vector<LayerRef>& layers) {
       }
     }
 
-    Imf::OutputFile file(path.c_str(), header);
-    file.setFrameBuffer(frameBuffer);
-    file.writePixels(height);
+    // Encoded in memory, then written as a whole (gloam/output.hpp): OpenEXR writing the
+    // target itself left a truncated file in place of a good one when the disk filled up.
+    Imf::StdOSStream stream;
+    {
+      Imf::OutputFile file(stream, header);
+      file.setFrameBuffer(frameBuffer);
+      file.writePixels(height);
+    }  // the destructor writes the line offset table
+    writeFileAtomically(path, stream.str(), "EXR");
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

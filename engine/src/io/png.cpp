@@ -1,12 +1,12 @@
 #include <png.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "gloam/error.hpp"
 #include "gloam/exr.hpp"
+#include "gloam/output.hpp"
 
 namespace gloam {
 namespace {
@@ -27,9 +27,23 @@ void onPngError(png_structp png, png_const_charp message) {
 // stderr, which a library must not do behind the host's back.
 void onPngWarning(png_structp, png_const_charp) {}
 
+// libpng's output: appended to the std::string behind the io pointer. Nothing with a
+// destructor is alive when png_error() jumps out of here.
+void onPngWrite(png_structp png, png_bytep data, png_size_t size) {
+  bool ok = true;
+  try {
+    static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<char*>(data), size);
+  } catch (...) {
+    ok = false;
+  }
+  if (!ok) png_error(png, "out of memory");
+}
+void onPngFlush(png_structp) {}
+
 // All libpng calls live here, in a frame with only trivially destructible locals, so that a
 // longjmp out of libpng back to the setjmp below skips no destructor.
-bool encode(FILE* file, uint32_t width, uint32_t height, png_bytepp rows, PngErrorState* state) {
+bool encode(std::string* out, uint32_t width, uint32_t height, png_bytepp rows,
+            PngErrorState* state) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, state, onPngError, onPngWarning);
   if (png == nullptr) {
     std::snprintf(state->message, sizeof(state->message), "out of memory");
@@ -45,7 +59,7 @@ bool encode(FILE* file, uint32_t width, uint32_t height, png_bytepp rows, PngErr
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_init_io(png, file);
+  png_set_write_fn(png, out, onPngWrite, onPngFlush);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // The pixels are already sRGB-encoded; saying so stops viewers from guessing a gamma.
@@ -79,19 +93,12 @@ void writePng(const std::string& path, uint32_t width, uint32_t height,
     rows[y] = const_cast<png_bytep>(rgba8.data() + size_t(y) * width * 4);
   }
 
-  FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) throw Error(prefix + std::strerror(errno));
-
+  // Encoded in memory, then written as a whole (gloam/output.hpp): the old way wrote the
+  // target in place and removed it on failure, whatever it was.
+  std::string bytes;
   PngErrorState state;
-  const bool encoded = encode(file, width, height, rows.data(), &state);
-  // fclose flushes, so a full disk may only show up here.
-  const bool closed = std::fclose(file) == 0;
-  const int closeErrno = errno;
-  if (!encoded || !closed) {
-    // A truncated PNG left behind would look like output; remove it.
-    std::remove(path.c_str());
-    throw Error(prefix + (encoded ? std::string(std::strerror(closeErrno)) : state.message));
-  }
+  if (!encode(&bytes, width, height, rows.data(), &state)) throw Error(prefix + state.message);
+  writeFileAtomically(path, bytes, "PNG");
 }
 
 }  // namespace gloam

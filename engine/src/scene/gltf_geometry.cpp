@@ -20,7 +20,12 @@ void Context::fail(const std::string& message) const {
 }
 
 void Context::warn(const std::string& message) const {
-  if (warnings) warnings->push_back(message);
+  if (!warnings) return;
+  if (warnings->size() >= kMaxWarnings) {
+    ++suppressed;
+    return;
+  }
+  warnings->push_back(message);
 }
 
 void Context::warnOnce(const std::string& key, const std::string& message) {
@@ -36,10 +41,6 @@ std::string label(const char* kind, size_t index, const std::string& name) {
 namespace {
 
 using std::to_string;
-
-// An accessor without a buffer view is all zeros (plus any sparse values): nothing in the file
-// bounds its count, so this cap keeps a hostile count from exhausting memory.
-constexpr size_t kMaxZeroFilledElements = size_t{1} << 24;
 
 int componentSize(int componentType) {
   switch (componentType) {
@@ -241,9 +242,12 @@ std::vector<double> decode(const Context& ctx, const tinygltf::Model& model, int
   }
   const uint64_t elementSize = uint64_t(size) * components;
   if (a.count == 0) ctx.fail(who + ": count is 0");
-  if (a.bufferView < 0 && a.count > kMaxZeroFilledElements) {
-    ctx.fail(who + ": count " + to_string(a.count) + " without a buffer view exceeds " +
-             to_string(kMaxZeroFilledElements));
+  // An accessor without a buffer view is all zeros (plus any sparse values): nothing in the
+  // file backs its count, so all of them together are held to the budget's zero-filled (a
+  // 2 KB file once asked for 2^24 such vertices and took 110 s and 3.3 GB).
+  if (a.bufferView < 0) {
+    ctx.charge(ctx.used.zeroFilled, a.count, ctx.budget.zeroFilled, "zero-filled",
+               who + " (no bufferView)");
   }
   const unsigned char* base = nullptr;
   uint64_t stride = elementSize;
@@ -336,9 +340,17 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
   const auto found = [&](const char* semantic) { return p.attributes.find(semantic); };
   const auto position = found("POSITION");
   if (position == p.attributes.end()) ctx.fail(where + ": no POSITION attribute");
-  const std::vector<float> pos =
-      attribute(ctx, model, position->second, where + " POSITION", TINYGLTF_TYPE_VEC3,
-                {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, 0);
+  // Totals are charged before anything is decoded, so a budget stops the allocation too.
+  const std::string posUse = where + " POSITION";
+  const uint64_t vertexCount = accessorAt(ctx, model, position->second, posUse).count;
+  ctx.charge(ctx.used.vertices, vertexCount, ctx.budget.vertices, "vertices",
+             accessorName(position->second, posUse));
+  ctx.charge(
+      ctx.used.indices,
+      p.indices >= 0 ? accessorAt(ctx, model, p.indices, where + " indices").count : vertexCount,
+      ctx.budget.indices, "indices", where + " indices");
+  const std::vector<float> pos = attribute(ctx, model, position->second, posUse, TINYGLTF_TYPE_VEC3,
+                                           {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, 0);
   const size_t n = pos.size() / 3;
   if (n > std::numeric_limits<uint32_t>::max()) ctx.fail(where + ": too many vertices");
   mesh.vertices.resize(n);

@@ -1,6 +1,8 @@
 // Scene::loadGltf: glTF 2.0 through tinygltf (Debian's shared libtinygltf, which decodes PNG and
 // JPEG with stb_image into RGBA, 8 or 16 bits per channel), flattened into gloam's scene model.
-// Accessors and primitives are in gltf_geometry.cpp.
+// Accessors and primitives are in gltf_geometry.cpp, materials and images in
+// gltf_materials.cpp; what runs before tinygltf sees the file (JSON nesting and ids, the GLB
+// container, image headers) in gltf_guard.cpp, and URI confinement in gltf_files.cpp.
 //
 // Supported: .gltf with external, embedded (data URI) or GLB-chunk buffers and images; the
 // default scene's node tree; TRIANGLES primitives; the core metallic-roughness material with
@@ -21,97 +23,25 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <tuple>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "gloam/error.hpp"
 #include "gloam/scene.hpp"
+#include "scene/gltf_files.h"
+#include "scene/gltf_guard.h"
 #include "scene/gltf_internal.h"
 
 namespace gloam {
-
-namespace gltf {
-
-bool toRgba8(const std::vector<unsigned char>& pixels, int width, int height, int channels,
-             int bits, std::vector<uint8_t>& rgba, std::string& why) {
-  if (width < 1 || height < 1 || channels < 1 || channels > 4 || (bits != 8 && bits != 16)) {
-    why = std::to_string(width) + "x" + std::to_string(height) + ", " + std::to_string(channels) +
-          " channels of " + std::to_string(bits) + " bits is not a supported layout";
-    return false;
-  }
-  const size_t texels = size_t(width) * size_t(height);
-  const size_t bytes = bits / 8;
-  if (pixels.size() != texels * size_t(channels) * bytes) {
-    why = std::to_string(pixels.size()) + " bytes of pixels, expected " + std::to_string(width) +
-          "x" + std::to_string(height) + "x" + std::to_string(channels) + "x" +
-          std::to_string(bytes);
-    return false;
-  }
-  // 16-bit samples are native-endian uint16 (stb_image); their high byte is the 8-bit value
-  // rounded down, which is what an 8-bit upload can hold.
-  const auto sample = [&](size_t texel, int c) -> uint8_t {
-    const size_t at = (texel * size_t(channels) + size_t(c)) * bytes;
-    if (bytes == 1) return pixels[at];
-    uint16_t v;
-    std::memcpy(&v, &pixels[at], 2);
-    return static_cast<uint8_t>(v >> 8);
-  };
-  rgba.resize(texels * 4);
-  for (size_t t = 0; t < texels; ++t) {
-    uint8_t* o = &rgba[t * 4];
-    if (channels <= 2) {  // grey, or grey + alpha
-      o[0] = o[1] = o[2] = sample(t, 0);
-      o[3] = channels == 2 ? sample(t, 1) : 255;
-    } else {
-      for (int c = 0; c < 3; ++c) o[c] = sample(t, c);
-      o[3] = channels == 4 ? sample(t, 3) : 255;
-    }
-  }
-  return true;
-}
-
-}  // namespace gltf
 
 namespace {
 
 using gltf::Context;
 using gltf::label;
 using std::to_string;
-
-// Extensions whose absence would change the result: the loader implements these.
-bool supported(const std::string& extension) {
-  return extension == "KHR_lights_punctual" || extension == "KHR_materials_emissive_strength";
-}
-
-// tinygltf 2.7.0 passes an image's bytes as &buffer.data[view.byteOffset] with the view's
-// byteLength without checking that the view lies inside its buffer; the check is made here,
-// before stb_image reads them. `user` is the Model being filled, whose buffers and buffer views
-// are parsed before its images.
-bool loadImageChecked(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
-                      int width, int height, const unsigned char* bytes, int size, void* user) {
-  const auto* model = static_cast<const tinygltf::Model*>(user);
-  if (image->bufferView >= 0) {
-    const size_t v = static_cast<size_t>(image->bufferView);
-    const tinygltf::BufferView* view =
-        v < model->bufferViews.size() ? &model->bufferViews[v] : nullptr;
-    const bool inside =
-        view && view->buffer >= 0 && static_cast<size_t>(view->buffer) < model->buffers.size() &&
-        view->byteOffset <= model->buffers[size_t(view->buffer)].data.size() &&
-        view->byteLength <= model->buffers[size_t(view->buffer)].data.size() - view->byteOffset &&
-        view->byteLength <= size_t(std::numeric_limits<int>::max());
-    if (!inside) {
-      if (err) {
-        *err += "image[" + to_string(index) + "]: buffer view " + to_string(image->bufferView) +
-                " lies outside its buffer\n";
-      }
-      return false;
-    }
-  }
-  return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
-}
 
 // tinygltf's multi-line messages as one line.
 std::string oneLine(std::string s) {
@@ -120,15 +50,6 @@ std::string oneLine(std::string s) {
     if (c == '\n') c = ';';
   }
   return s;
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty()) out.push_back(l);
-  }
-  return out;
 }
 
 const char* modeName(int mode) {
@@ -153,12 +74,17 @@ const char* modeName(int mode) {
 class Loader {
  public:
   Loader(Context& ctx, const tinygltf::Model& model, const std::string& tinyWarnings, Scene& out)
-      : ctx_(ctx), model_(model), tinyWarnings_(tinyWarnings), scene_(out) {}
+      : ctx_(ctx), model_(model), scene_(out), materials_(ctx, model, tinyWarnings, out) {}
 
   void run() {
     checkExtensions();
+    if (model_.nodes.size() > ctx_.budget.nodes) {
+      ctx_.fail(to_string(model_.nodes.size()) + " nodes, past the load budget of " +
+                to_string(ctx_.budget.nodes) +
+                " (raise it with LoadOptions::budget, or gloam --budget nodes=N)");
+    }
     for (size_t i = 0; i < model_.materials.size(); ++i) {
-      scene_.materials.push_back(material(i));
+      scene_.materials.push_back(materials_.material(i));
     }
     size_t primitives = 0;
     for (const tinygltf::Mesh& m : model_.meshes) {
@@ -169,6 +95,7 @@ class Loader {
     if (!model_.animations.empty()) ctx_.warn("animations are ignored: nodes keep their pose");
     walkNodes();
     if (scene_.draws.empty()) ctx_.fail("the scene has nothing to draw");
+    checkWorldBounds();
   }
 
  private:
@@ -177,139 +104,34 @@ class Loader {
 
   void checkExtensions() {
     for (const std::string& e : model_.extensionsRequired) {
-      if (!supported(e)) ctx_.fail("required extension '" + e + "' is not supported");
+      if (!gltf::supportedExtension(e))
+        ctx_.fail("required extension '" + e + "' is not supported");
     }
-    for (const std::string& e : model_.extensionsUsed) noteExtension(e);
+    for (const std::string& e : model_.extensionsUsed) gltf::noteExtension(ctx_, e);
   }
 
-  void noteExtension(const std::string& e) {
-    if (!supported(e)) {
-      ctx_.warnOnce("extension " + e, "extension '" + e + "' is not supported; ignored");
+  // Every vertex of every draw in world space is finite when the corners of each mesh's
+  // bounding box are: node scales and translations may each be finite and still overflow
+  // float in their product with POSITION. (Corners, not vertices: draws x vertices could be
+  // large, draws x 8 is not.)
+  void checkWorldBounds() const {
+    std::vector<Bounds> local(scene_.meshes.size());
+    for (size_t m = 0; m < scene_.meshes.size(); ++m) {
+      for (const Vertex& v : scene_.meshes[m].vertices) local[m].extend(v.position);
     }
-  }
-
-  Material material(size_t index) {
-    const tinygltf::Material& g = model_.materials[index];
-    const std::string where = label("material", index, g.name);
-    Material m;
-    m.name = g.name;
-    const tinygltf::PbrMetallicRoughness& pbr = g.pbrMetallicRoughness;
-    if (pbr.baseColorFactor.size() == 4) {
-      m.baseColorFactor = glm::vec4(glm::make_vec4(pbr.baseColorFactor.data()));
-    }
-    m.metallic = float(pbr.metallicFactor);
-    m.roughness = float(pbr.roughnessFactor);
-    if (g.emissiveFactor.size() == 3) {
-      m.emissiveFactor = glm::vec3(glm::make_vec3(g.emissiveFactor.data()));
-    }
-    if (g.alphaMode == "MASK") {
-      m.alphaMode = AlphaMode::Mask;
-    } else if (g.alphaMode == "BLEND") {
-      m.alphaMode = AlphaMode::Blend;
-    } else if (g.alphaMode != "OPAQUE") {
-      ctx_.warn(where + ": alphaMode '" + g.alphaMode + "' is not OPAQUE, MASK or BLEND; OPAQUE");
-    }
-    m.alphaCutoff = float(g.alphaCutoff);
-    m.doubleSided = g.doubleSided;
-    for (const auto& [name, value] : g.extensions) {
-      if (name != "KHR_materials_emissive_strength") {
-        noteExtension(name);
-      } else if (value.Has("emissiveStrength") && value.Get("emissiveStrength").IsNumber()) {
-        m.emissiveStrength = float(value.Get("emissiveStrength").GetNumberAsDouble());
+    for (size_t d = 0; d < scene_.draws.size(); ++d) {
+      const Draw& draw = scene_.draws[d];
+      const Bounds& b = local[draw.mesh];
+      for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y,
+                          (corner & 4) ? b.max.z : b.min.z);
+        const glm::vec4 w = draw.transform * glm::vec4(p, 1.0f);
+        if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) {
+          ctx_.fail("draw " + to_string(d) + " (mesh '" + scene_.meshes[draw.mesh].name +
+                    "'): world-space positions overflow float (node transform x POSITION)");
+        }
       }
     }
-    m.baseColorTexture = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                 pbr.baseColorTexture.extensions, true, where, "baseColorTexture");
-    m.metallicRoughnessTexture =
-        texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                pbr.metallicRoughnessTexture.extensions, false, where, "metallicRoughnessTexture");
-    m.normalTexture = texture(g.normalTexture.index, g.normalTexture.texCoord,
-                              g.normalTexture.extensions, false, where, "normalTexture");
-    m.normalScale = float(g.normalTexture.scale);
-    m.occlusionTexture = texture(g.occlusionTexture.index, g.occlusionTexture.texCoord,
-                                 g.occlusionTexture.extensions, false, where, "occlusionTexture");
-    m.occlusionStrength = float(g.occlusionTexture.strength);
-    m.emissiveTexture = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
-                                g.emissiveTexture.extensions, true, where, "emissiveTexture");
-    return m;
-  }
-
-  // The Scene::textures entry for glTF texture `index` decoded as sRGB or linear (-1: none).
-  // One image can be both (an ORM map is linear, the same file reused as base colour is not),
-  // so entries are per (image, srgb) pair.
-  int32_t texture(int index, int texCoord, const tinygltf::ExtensionMap& extensions, bool srgb,
-                  const std::string& where, const char* slot) {
-    if (index < 0) return -1;
-    const std::string use = where + " " + slot;
-    if (static_cast<size_t>(index) >= model_.textures.size()) {
-      ctx_.fail(use + ": texture " + to_string(index) + " out of range (file has " +
-                to_string(model_.textures.size()) + " textures)");
-    }
-    for (const auto& extension : extensions) noteExtension(extension.first);
-    if (texCoord != 0) {
-      ctx_.warn(use + " uses TEXCOORD_" + to_string(texCoord) +
-                "; only TEXCOORD_0 is supported, so the texture is ignored");
-      return -1;
-    }
-    const tinygltf::Texture& t = model_.textures[size_t(index)];
-    const std::string textureName = label("texture", size_t(index), t.name);
-    for (const auto& extension : t.extensions) noteExtension(extension.first);
-    if (t.source < 0) {
-      ctx_.warn(use + ": " + textureName + " has no PNG/JPEG source; ignored");
-      return -1;
-    }
-    if (static_cast<size_t>(t.source) >= model_.images.size()) {
-      ctx_.fail(textureName + " (" + use + "): image " + to_string(t.source) +
-                " out of range (file has " + to_string(model_.images.size()) + " images)");
-    }
-    const auto key = std::make_tuple(t.source, srgb, t.sampler);
-    if (const auto it = textures_.find(key); it != textures_.end()) return it->second;
-
-    const tinygltf::Image& image = model_.images[size_t(t.source)];
-    const std::string imageName =
-        label("image", size_t(t.source), image.name.empty() ? image.uri : image.name);
-    if (image.image.empty()) {
-      // tinygltf only warns about an image file it cannot read; its note says why.
-      std::string why;
-      for (const std::string& l : lines(tinyWarnings_)) {
-        const bool about = l.find("image[" + to_string(t.source) + "]") != std::string::npos ||
-                           (!image.uri.empty() && l.find(image.uri) != std::string::npos);
-        if (about) why += (why.empty() ? "" : "; ") + l;
-      }
-      ctx_.fail(imageName + " (" + use + "): no pixel data" +
-                (why.empty() ? std::string() : " (tinygltf: " + why + ")"));
-    }
-    Texture out;
-    out.name = image.name.empty() ? image.uri : image.name;
-    out.srgb = srgb;
-    std::string why;
-    if (!gltf::toRgba8(image.image, image.width, image.height, image.component, image.bits,
-                       out.rgba, why)) {
-      ctx_.fail(imageName + " (" + use + "): " + why);
-    }
-    out.width = uint32_t(image.width);
-    out.height = uint32_t(image.height);
-    if (t.sampler >= 0) {
-      if (static_cast<size_t>(t.sampler) >= model_.samplers.size())
-        ctx_.fail(textureName + " (" + use + "): sampler " + to_string(t.sampler) +
-                  " out of range (file has " + to_string(model_.samplers.size()) + " samplers)");
-      const tinygltf::Sampler& smp = model_.samplers[size_t(t.sampler)];
-      // GL enums as glTF spells them: 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT, 9728
-      // NEAREST, 9984/9986 NEAREST_MIPMAP_*; anything else is the default (repeat, linear).
-      const auto wrap = [](int w) {
-        return w == 33071 ? TextureWrap::ClampToEdge
-               : w == 33648 ? TextureWrap::MirroredRepeat
-                            : TextureWrap::Repeat;
-      };
-      out.wrapU = wrap(smp.wrapS);
-      out.wrapV = wrap(smp.wrapT);
-      out.magNearest = smp.magFilter == 9728;
-      out.minNearest = smp.minFilter == 9728 || smp.minFilter == 9984 || smp.minFilter == 9986;
-    }
-    scene_.textures.push_back(std::move(out));
-    const int32_t created = int32_t(scene_.textures.size() - 1);
-    textures_.emplace(key, created);
-    return created;
   }
 
   glm::mat4 localTransform(size_t index) const {
@@ -363,6 +185,7 @@ class Loader {
         parent_[size_t(c)] = int(i);
       }
     }
+    failOnCycle();
     std::vector<int> roots;
     if (model_.defaultScene >= 0 || !model_.scenes.empty()) {
       const size_t s = model_.defaultScene >= 0 ? size_t(model_.defaultScene) : 0;
@@ -392,10 +215,9 @@ class Loader {
       const size_t i = size_t(index);
       const tinygltf::Node& node = model_.nodes[i];
       if (visited[i]) {
-        if (inCycle(i))
-          ctx_.fail("node cycle: " + label("node", i, node.name) + " is its own ancestor");
-        ctx_.warn(label("node", i, node.name) +
-                  " is reached twice from the scene's roots; drawn once");
+        // Once per file: a root list naming one node a million times is one note.
+        ctx_.warnOnce("reached twice", label("node", i, node.name) +
+                                           " is reached twice from the scene's roots; drawn once");
         continue;
       }
       visited[i] = true;
@@ -407,13 +229,27 @@ class Loader {
     }
   }
 
-  bool inCycle(size_t node) const {
-    int p = parent_[node];
-    for (size_t steps = 0; p >= 0 && steps <= parent_.size(); ++steps) {
-      if (size_t(p) == node) return true;
-      p = parent_[size_t(p)];
+  // With one parent per node the parent links form chains that either end at a root or
+  // loop; each node's chain is followed until it reaches a node already settled, so the whole
+  // check is linear in the node count (walking every node's ancestors could be quadratic).
+  void failOnCycle() const {
+    enum : uint8_t { kUnseen, kOnPath, kDone };
+    std::vector<uint8_t> state(parent_.size(), kUnseen);
+    std::vector<size_t> path;
+    for (size_t start = 0; start < parent_.size(); ++start) {
+      path.clear();
+      int64_t n = int64_t(start);
+      while (n >= 0 && state[size_t(n)] == kUnseen) {
+        state[size_t(n)] = kOnPath;
+        path.push_back(size_t(n));
+        n = parent_[size_t(n)];
+      }
+      if (n >= 0 && state[size_t(n)] == kOnPath) {
+        ctx_.fail("node cycle: " + label("node", size_t(n), model_.nodes[size_t(n)].name) +
+                  " is its own ancestor");
+      }
+      for (size_t p : path) state[p] = kDone;
     }
-    return false;
   }
 
   void addNode(size_t index, const glm::mat4& world) {
@@ -425,7 +261,7 @@ class Loader {
     if (node.camera >= 0) addCamera(where, node, world);
     for (const auto& [name, value] : node.extensions) {
       if (name != "KHR_lights_punctual") {
-        noteExtension(name);
+        gltf::noteExtension(ctx_, name);
         continue;
       }
       if (!value.Has("light") || !value.Get("light").IsInt()) {
@@ -466,6 +302,9 @@ class Loader {
         }
       }
       if (built == kSkipped) continue;
+      ctx_.charge(ctx_.used.draws, 1, ctx_.budget.draws, "draws", at + " drawn by " + where);
+      ctx_.charge(ctx_.used.drawnVertices, scene_.meshes[size_t(built)].vertices.size(),
+                  ctx_.budget.drawnVertices, "drawn-vertices", at + " drawn by " + where);
       scene_.draws.push_back(Draw{uint32_t(built), material, world});
     }
   }
@@ -536,8 +375,18 @@ class Loader {
                 "' is not point, spot or directional; skipped");
       return;
     }
-    if (g.color.size() == 3) l.color = glm::vec3(glm::make_vec3(g.color.data()));
-    l.intensity = float(g.intensity);
+    const std::string name = label("light", size_t(index), g.name) + " (" + where + ")";
+    ctx_.charge(ctx_.used.lights, 1, ctx_.budget.lights, "lights", name);
+    // KHR_lights_punctual: colour in [0, 1]; with that, a bounded intensity bounds their
+    // product (1e38 x 10 was Inf in the light buffer).
+    if (g.color.size() == 3) {
+      for (int c = 0; c < 3; ++c) {
+        l.color[c] = gltf::cappedNoted(ctx_, g.color[size_t(c)], 1.0,
+                                       name + ": color[" + to_string(c) + "]");
+      }
+    }
+    l.intensity =
+        gltf::cappedNoted(ctx_, g.intensity, gltf::kMaxLightIntensity, name + ": intensity");
     l.range = float(g.range);  // absent: 0, "none given"
     l.innerConeAngle = float(g.spot.innerConeAngle);
     l.outerConeAngle = float(g.spot.outerConeAngle);
@@ -550,9 +399,8 @@ class Loader {
 
   Context& ctx_;
   const tinygltf::Model& model_;
-  const std::string& tinyWarnings_;
   Scene& scene_;
-  std::map<std::tuple<int, bool, int>, int32_t> textures_;
+  gltf::MaterialReader materials_;
   std::vector<size_t> firstPrimitive_;  // per glTF mesh, its first entry in builtMesh_
   std::vector<int64_t> builtMesh_;      // per (mesh, primitive): Scene::meshes index
   std::vector<int> parent_;
@@ -561,43 +409,54 @@ class Loader {
 
 }  // namespace
 
-Scene Scene::loadGltf(const std::string& path) {
+Scene Scene::loadGltf(const std::string& path, const LoadOptions& options) {
   Scene scene;
   Context ctx;
   ctx.file = path;
   ctx.warnings = &scene.warnings;
+  ctx.budget = options.budget;
 
-  // GLB by its magic, or by its extension (so a truncated or mangled .glb gets tinygltf's
-  // binary diagnostics rather than a JSON parse error).
-  bool binary = false;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) ctx.fail("cannot open the file");
-    char magic[4] = {};
-    in.read(magic, 4);
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    binary = (in.gcount() == 4 && std::memcmp(magic, "glTF", 4) == 0) || ext == ".glb";
+  // The file is read here, not by tinygltf, so that it is a regular file within the budget
+  // and its JSON is checked (nesting, size, ids) before tinygltf parses it.
+  gltf::FileAccess files(ctx, path, options.allowedRoots);
+  const std::string bytes = files.readModel();
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  // GLB by its magic, or by its extension (so a mangled .glb gets the container's diagnostics
+  // rather than a JSON parse error).
+  const bool binary = bytes.rfind("glTF", 0) == 0 || ext == ".glb";
+  if (bytes.size() > std::numeric_limits<unsigned int>::max()) {
+    ctx.fail("larger than 4 GiB, which tinygltf cannot take");
   }
+  gltf::scanJson(ctx, binary ? gltf::checkGlb(ctx, bytes) : std::string_view(bytes));
 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(loadImageChecked, &model);
+  gltf::ImageGuard images{&model, &ctx, {}};
+  loader.SetImageLoader(gltf::loadImage, &images);
+  loader.SetFsCallbacks(files.callbacks());
   std::string err, warn;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const auto size = static_cast<unsigned int>(bytes.size());
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, size, files.baseDir())
+             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), size, files.baseDir());
+  // Our own refusals first: tinygltf's message for them would be a misleading "not found".
+  if (!files.error().empty()) ctx.fail(files.error());
+  if (!images.error.empty()) ctx.fail(images.error);
   if (!ok) {
     ctx.fail("tinygltf: " + oneLine(err.empty() ? "loading failed" : err) +
              (warn.empty() ? "" : " (warnings: " + oneLine(warn) + ")"));
   }
-  for (const std::string& l : lines(err + warn)) scene.warnings.push_back("tinygltf: " + l);
+  for (const std::string& l : gltf::lines(err + warn)) ctx.warn("tinygltf: " + l);
   if (model.asset.version.rfind("2.", 0) != 0) {
     ctx.fail("asset.version '" + model.asset.version + "' is not glTF 2.x");
   }
 
   scene.name = std::filesystem::path(path).stem().string();
   Loader(ctx, model, warn, scene).run();
+  ctx.finishWarnings();
   try {
     scene.validate();
   } catch (const Error& e) {

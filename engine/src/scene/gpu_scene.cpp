@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <map>
 #include <tuple>
-#include <cstring>
 
 #include "gloam/error.hpp"
 #include "shared/gpu_types.h"
@@ -135,7 +135,11 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   for (const Material& m : scene.materials) {
     shared::GpuMaterial g{};
     g.baseColorFactor = m.baseColorFactor;
-    g.emissive = glm::vec4(m.emissiveFactor * m.emissiveStrength, 0.0f);
+    // The product of two finite factors can overflow float (1e20 x 1e20); in double it
+    // cannot, and the HDR target holds no more than GLOAM_HDR_MAX anyway.
+    const glm::dvec3 e = glm::dvec3(m.emissiveFactor) * double(m.emissiveStrength);
+    g.emissive =
+        glm::vec4(glm::vec3(glm::clamp(e, glm::dvec3(0.0), glm::dvec3(GLOAM_HDR_MAX))), 0.0f);
     g.metallic = m.metallic;
     g.roughness = m.roughness;
     g.alphaCutoff = m.alphaCutoff;

@@ -11,6 +11,13 @@ set(GLOAM_GPU_ENV
   GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
   GLOAM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared)
 
+# The hostile-file corpus (tests/corpus/hostile.h): generated, never committed as files.
+add_library(gloam_hostile_corpus STATIC corpus/hostile.cpp)
+target_include_directories(gloam_hostile_corpus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gloam_hostile_corpus PRIVATE gloam_warnings)
+add_executable(gloam_make_corpus corpus/make_corpus.cpp)
+target_link_libraries(gloam_make_corpus PRIVATE gloam_hostile_corpus gloam_warnings)
+
 add_executable(gloam_unit_tests
   unit/octahedral_test.cpp
   unit/depth_test.cpp
@@ -25,6 +32,8 @@ add_executable(gloam_unit_tests
   unit/ao_reference_test.cpp
   unit/reflection_reference_test.cpp
   unit/gltf_test.cpp
+  unit/gltf_hostile_test.cpp
+  unit/output_test.cpp
   unit/view_plan_test.cpp
   unit/sweep_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
@@ -32,7 +41,7 @@ target_include_directories(gloam_unit_tests PRIVATE
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
-                      TinyGLTF::TinyGLTF gloam_warnings)
+                      TinyGLTF::TinyGLTF gloam_hostile_corpus gloam_warnings)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
   ENVIRONMENT GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
   DISCOVERY_TIMEOUT 60)
@@ -51,12 +60,13 @@ add_executable(gloam_gpu_tests
   gpu/shared_scenes_test.cpp
   gpu/ssr_test.cpp
   gpu/view_test.cpp
-  gpu/precision_knobs_test.cpp)
+  gpu/precision_knobs_test.cpp
+  gpu/hostile_render_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
-                      gloam_warnings)
+                      gloam_hostile_corpus gloam_warnings)
 gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT GLOAM_VALIDATION=1
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 
@@ -94,8 +104,8 @@ function(gloam_cli_fail name expect)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}")
 endfunction()
 set(small --width;32;--height;18)
-gloam_cli_fail(width_zero "width and height must be at least 1" render;--width;0)
-gloam_cli_fail(absurd_size "exceeds the maximum 16384" render;--width;100000;--height;100000)
+gloam_cli_fail(width_zero "--width 0 is outside 1..16384" render;--width;0)
+gloam_cli_fail(absurd_size "--width 100000 is outside 1..16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
 gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
@@ -104,8 +114,49 @@ gloam_cli_fail(unwritable_out "/nonexistent-dir/x.exr" render;--out;/nonexistent
 gloam_cli_fail(unwritable_png "/etc/passwd/x.png" render;--png;/etc/passwd/x.png)
 gloam_cli_fail(unknown_demo "unknown demo scene 'nowhere'" render;--demo;nowhere;${small})
 gloam_cli_fail(bad_camera "--camera 7 out of range" render;--camera;7;${small})
-gloam_cli_fail(bad_repeats "--repeats must be at least 1" bench;--repeats;0)
+gloam_cli_fail(bad_repeats "--repeats 0 is outside 1..1000" bench;--repeats;0)
 gloam_cli_fail(bad_number "--width" render;--width;abc)
+# Every bounded option rejects its bound + 1 (and the values that used to fall back to a
+# default: NaN, 0, negative), naming the option, before anything is built or rendered.
+gloam_cli_fail(bound_width "--width 16385 is outside 1..16384" render;--width;16385)
+gloam_cli_fail(bound_height "--height 16385 is outside 1..16384" render;--height;16385)
+gloam_cli_fail(bound_lights "--lights 65537 is outside 0..65536" render;--lights;65537)
+gloam_cli_fail(bound_lights_max "--lights 4294967295 is outside 0..65536"
+               render;--lights;4294967295)
+gloam_cli_fail(bound_bench_lights "--lights 65537 is outside 0..65536" bench;--lights;1,65537)
+gloam_cli_fail(bound_repeats "--repeats 1001 is outside 1..1000" bench;--repeats;1001)
+gloam_cli_fail(bound_reference_rays "--reference-rays 65537 is outside 1..65536"
+               bench;--reference-rays;65537)
+gloam_cli_fail(bound_rays "--rays 65537 is outside 1..65536" reference;--ao;--rays;65537)
+gloam_cli_fail(bound_rays_zero "--rays 0 is outside 1..65536" reference;--ao;--rays;0)
+gloam_cli_fail(bound_reference_width "--width 16385 is outside 1..16384"
+               reference;--ao;--width;16385)
+gloam_cli_fail(bound_tile_capacity "--tile-capacity 65537 is outside 1..65536"
+               render;--tile-capacity;65537)
+gloam_cli_fail(bound_tile_size "--tile-size 64 must be 8, 16 or 32" render;--tile-size;64)
+gloam_cli_fail(bound_ssao_rays "--ssao-rays 65 is outside 1..64" render;--ssao-rays;65)
+gloam_cli_fail(bound_ssao_rays_zero "--ssao-rays 0 is outside 1..64" render;--ssao-rays;0)
+gloam_cli_fail(bound_ssao_steps "--ssao-steps 33 is outside 1..32" render;--ssao-steps;33)
+gloam_cli_fail(bound_exposure "--exposure 1e+30 must be a finite number > 0" render;--exposure;1e30)
+gloam_cli_fail(bound_exposure_nan "--exposure nan must be a finite number > 0" render;--exposure;nan)
+foreach(v nan inf 0 -1 1e30)
+  gloam_cli_fail(bound_ao_radius_${v} "--ao-radius" render;--ao-radius;${v})
+  gloam_cli_fail(bound_reference_ao_radius_${v} "--ao-radius" reference;--ao;--ao-radius;${v})
+endforeach()
+gloam_cli_fail(demo_with_scene "--demo excludes --scene"
+               render;--demo;courtyard;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf)
+gloam_cli_fail(lights_with_scene "excludes --lights"
+               render;--lights;8;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf)
+gloam_cli_fail(bench_lights_with_scene "excludes --lights"
+               bench;--lights;8;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf)
+gloam_cli_fail(budget_unknown "unknown load budget 'bogus'"
+               render;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf;--budget;bogus=1)
+gloam_cli_fail(budget_zero "load budget 'vertices' must be at least 1"
+               render;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf;--budget;vertices=0)
+gloam_cli_fail(budget_not_a_count "--budget vertices: '12Q' is not a count"
+               render;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf;--budget;vertices=12Q)
+gloam_cli_fail(allow_path_missing "--allow-path '/nonexistent-dir' is not a directory"
+               render;--scene;${CMAKE_CURRENT_SOURCE_DIR}/x.gltf;--allow-path;/nonexistent-dir)
 # gloam bench --sweep on bad sweep files (tests/cli/sweeps/): each names the problem.
 set(sweeps ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweeps)
 gloam_cli_fail(sweep_missing_file "cannot open the file" bench;--sweep;${sweeps}/none.json)
@@ -126,6 +177,32 @@ gloam_cli_fail(sweep_bad_front_check "--front-check '10%'"
                bench;--sweep;${sweeps}/bad_range.json;--front-check;10%)
 gloam_cli_fail(sweep_with_list_option "excludes" bench;--sweep;${sweeps}/bad_range.json;--lights;4)
 
+# Outputs never destroy (tests/cli/outputs.cmake): a failed write keeps the previous files,
+# all outputs are checked before the frame, no two outputs are one file, non-regular targets
+# are refused and left as they were.
+find_program(GLOAM_PRLIMIT prlimit)
+foreach(mode failed_write checked_first same_file non_regular)
+  add_test(NAME cli.outputs_${mode}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DMODE=${mode}
+            -DDIR=${GLOAM_TEST_OUTPUT_DIR}/outputs_${mode} -DPRLIMIT=${GLOAM_PRLIMIT}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.cmake)
+  set_tests_properties(cli.outputs_${mode} PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+    TIMEOUT 300)
+endforeach()
+if(NOT GLOAM_PRLIMIT)
+  set_tests_properties(cli.outputs_failed_write PROPERTIES DISABLED TRUE)
+endif()
+
+# The hostile-file corpus through the CLI (tests/corpus/run_corpus.cmake): every class of
+# bad file gives its message, tiny files asking for gigabytes stop within one CPU second and
+# 100 MiB, no message describes a file outside the model's folder.
+add_test(NAME cli.hostile_corpus
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DMAKE=$<TARGET_FILE:gloam_make_corpus>
+          -DDIR=${GLOAM_TEST_OUTPUT_DIR}/hostile_corpus -DPRLIMIT=${GLOAM_PRLIMIT}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run_corpus.cmake)
+set_tests_properties(cli.hostile_corpus PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 600)
+
 # A successful CLI render with validation on: writes the EXR + PNG + stats, exit 0.
 add_test(NAME cli.render_small
   COMMAND gloam_cli render --width 160 --height 90 --lights 8
@@ -139,16 +216,9 @@ add_test(NAME cli.bench_small
 set_tests_properties(cli.bench_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
 
-# The presets against the Pareto front (docs/tradeoffs.md): a small sweep on the courtyard at
-# 320x180 (about 20-30 s); fails when another setting is more than 10 % cheaper (fastest of 7
-# interleaved repeats) and more than 2 % more accurate than a preset.
-add_test(NAME bench.presets_on_the_front
-  COMMAND gloam_cli bench --sweep ${PROJECT_SOURCE_DIR}/bench/presets_front.json
-          --json ${GLOAM_TEST_OUTPUT_DIR}/presets_front.json --front-check 0.1,0.02)
-# Its verdict compares GPU times, so it runs alone: under ctest -j another test's load made a
-# preset look slower than its neighbour and the check failed (seen once, locally).
-set_tests_properties(bench.presets_on_the_front PROPERTIES LABELS bench RUN_SERIAL TRUE
-  ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+# No test compares measured times: a busy machine made such checks fail through nobody's fault.
+# The presets-against-the-front check (it compares GPU times) is in scripts/bench_checks.sh,
+# which CI runs and reports without failing on it.
 
 # A host project: install Gloam into a temporary prefix, build tests/consumer against it
 # with find_package(Gloam), run it (it creates its own device and borrows it to Gloam).

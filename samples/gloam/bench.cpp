@@ -17,7 +17,9 @@ namespace gloam::cli {
 
 int runBench(const BenchArgs& a) {
   Settings base = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
-  if (a.repeats == 0) throw Error("--repeats must be at least 1");
+  checkRange("--repeats", a.repeats, 1, kMaxRepeats);
+  checkRange("--reference-rays", a.referenceRays, 1, kMaxRays);
+  for (uint32_t l : a.lights) checkRange("--lights", l, 0, kMaxLights);
   std::vector<Preset> presets;
   for (const std::string& p : a.presets.empty() ? std::vector<std::string>{a.preset} : a.presets) {
     auto parsed = parsePreset(p);
@@ -32,7 +34,7 @@ int runBench(const BenchArgs& a) {
   }
   std::vector<LightingMode> modes;
   for (const std::string& m : a.modes) modes.push_back(parseMode(m));
-  if (!a.json.empty()) checkWritable(a.json, "--json");
+  if (!a.json.empty()) checkOutputs({{a.json, "--json"}});
   auto ctx = makeContext();
   JsonWriter j;
   j.beginObject();

@@ -1,10 +1,7 @@
 #include "common.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 namespace gloam::cli {
 
@@ -25,9 +22,66 @@ int validationExitCode(const Context& ctx) {
   return 3;
 }
 
+namespace {
+
+// "64M" = 64 x 2^20; K, M, G and T are binary, as the budget's byte counts are.
+uint64_t parseCount(const std::string& option, const std::string& text) {
+  size_t used = 0;
+  uint64_t v = 0;
+  try {
+    if (!text.empty() && text[0] != '-') v = std::stoull(text, &used, 10);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string suffix = used ? text.substr(used) : std::string();
+  int shift = suffix == "K" ? 10 : suffix == "M" ? 20 : suffix == "G" ? 30 : suffix == "T" ? 40 : 0;
+  if (used == 0 || (!suffix.empty() && shift == 0) || (v << shift >> shift) != v) {
+    throw Error(option + ": '" + text + "' is not a count (digits, optionally K, M, G or T)");
+  }
+  return v << shift;
+}
+
+}  // namespace
+
+LoadOptions loadOptions(const SceneArgs& args) {
+  LoadOptions o;
+  for (const std::string& b : args.budget) {
+    const size_t eq = b.find('=');
+    if (eq == std::string::npos) throw Error("--budget '" + b + "': expected NAME=VALUE");
+    const std::string name = b.substr(0, eq);
+    try {
+      setBudget(o.budget, name, parseCount("--budget " + name, b.substr(eq + 1)));
+    } catch (const Error& e) {
+      throw Error(std::string("--budget: ") + e.what());
+    }
+  }
+  for (const std::string& p : args.allowPaths) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(p, ec))
+      throw Error("--allow-path '" + p + "' is not a directory");
+    o.allowedRoots.push_back(p);
+  }
+  return o;
+}
+
+void checkRange(const char* option, uint64_t value, uint64_t lo, uint64_t hi) {
+  if (value < lo || value > hi)
+    throw Error(std::string(option) + " " + std::to_string(value) + " is outside " +
+                std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+void checkPositive(const char* option, double value) {
+  if (!(value > 0.0 && value < 1e30)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", value);
+    throw Error(std::string(option) + " " + buf + " must be a finite number > 0 (and < 1e30)");
+  }
+}
+
 Scene loadScene(const SceneArgs& args) {
+  checkRange("--lights", args.lights, 0, kMaxLights);
   if (!args.scene.empty()) {
-    Scene scene = Scene::loadGltf(args.scene);
+    Scene scene = Scene::loadGltf(args.scene, loadOptions(args));
     for (const std::string& w : scene.warnings)
       std::fprintf(stderr, "gloam: warning: %s\n", w.c_str());
     if (scene.lights.empty()) {
@@ -62,22 +116,27 @@ Camera pickCamera(const Scene& scene, int index) {
 }
 
 void checkWritable(const std::string& path, const char* what) {
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw Error(std::string(what) + " '" + path + "': directory '" + dir.string() +
-                "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw Error(std::string(what) + " '" + path + "': directory '" + dir.string() +
-                "' is not writable");
+  try {
+    checkOutputPath(path);
+  } catch (const Error& e) {
+    throw Error(std::string(what) + ": " + e.what());
+  }
+}
+
+void checkOutputs(const std::vector<std::pair<std::string, const char*>>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    checkWritable(outputs[i].first, outputs[i].second);
+    for (size_t k = 0; k < i; ++k) {
+      if (sameOutputFile(outputs[i].first, outputs[k].first))
+        throw Error(std::string(outputs[i].second) + " '" + outputs[i].first +
+                    "' is the same file as " + outputs[k].second + " '" + outputs[k].first +
+                    "': one would overwrite the other");
+    }
+  }
 }
 
 void writeText(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text << '\n';
-  if (!f) throw Error("cannot write '" + path + "'");
+  writeFileAtomically(path, text + "\n", "text file");
 }
 
 }  // namespace gloam::cli

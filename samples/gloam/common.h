@@ -1,6 +1,8 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gloam/gloam.hpp"
 
@@ -16,13 +18,30 @@ struct SceneArgs {
   std::string scene;  // glTF path
   uint32_t lights = 64;
   int camera = 0;
+  std::vector<std::string> allowPaths;  // --allow-path: more folders URIs may read
+  std::vector<std::string> budget;      // --budget NAME=VALUE
 };
+// The LoadOptions that --allow-path and --budget ask for; throws gloam::Error naming the
+// option for a bad name, value or folder.
+LoadOptions loadOptions(const SceneArgs& args);
 Scene loadScene(const SceneArgs& args);
 Camera pickCamera(const Scene& scene, int index);
 
-// Throws gloam::Error naming the path when its directory does not exist or is not writable,
-// so a bad --out fails before the frame is rendered.
+// The upper bounds of the CLI's counts (docs/robustness.md); the README lists them.
+inline constexpr uint32_t kMaxLights = 65536;  // the extremes suite renders this many
+inline constexpr uint32_t kMaxRepeats = 1000;  // timed frames per bench run
+inline constexpr uint32_t kMaxRays = 65536;    // reference rays per pixel
+// Throws gloam::Error "OPTION VALUE is outside LO..HI" unless lo <= value <= hi.
+void checkRange(const char* option, uint64_t value, uint64_t lo, uint64_t hi);
+// Throws unless value is finite, > 0 and < 1e30 ("OPTION VALUE must be ...").
+void checkPositive(const char* option, double value);
+
+// Throws gloam::Error naming the option and the path when an output there would fail
+// (gloam::checkOutputPath), so a bad --out fails before the frame is rendered.
 void checkWritable(const std::string& path, const char* what);
+// Every (path, option) output checked as above, and no two of them the same file.
+void checkOutputs(const std::vector<std::pair<std::string, const char*>>& outputs);
+// Writes `text` and a newline through gloam::writeFileAtomically.
 void writeText(const std::string& path, const std::string& text);
 
 }  // namespace gloam::cli

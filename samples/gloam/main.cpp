@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <map>
 
@@ -43,8 +44,11 @@ struct ReferenceArgs {
 // The ray-traced AO of the surfaces the G-buffer sees, as an EXR layer next to them.
 int runReference(const ReferenceArgs& a) {
   if (!a.ao) throw Error("gloam reference: say which reference (--ao)");
-  if (a.rays == 0) throw Error("--rays must be at least 1");
-  checkWritable(a.out, "--out");
+  checkRange("--rays", a.rays, 1, kMaxRays);
+  checkPositive("--ao-radius", a.radius);
+  checkRange("--width", a.width, 1, kMaxImageDimension);
+  checkRange("--height", a.height, 1, kMaxImageDimension);
+  checkOutputs({{a.out, "--out"}});
   Settings s;
   s.width = a.width;
   s.height = a.height;
@@ -69,9 +73,12 @@ int runRender(const RenderArgs& a) {
   settings.mode = parseMode(a.mode);
   settings.aovs = parseAovList(a.aov);
   settings.view = parseViewName(a.view);
-  checkWritable(a.out, "--out");
-  if (!a.png.empty()) checkWritable(a.png, "--png");
-  if (!a.stats.empty()) checkWritable(a.stats, "--stats");
+  // Every output is checked before the frame, and no two may be one file: a bad --stats once
+  // failed only after the EXR and PNG were written, and --png equal to --out overwrote it.
+  std::vector<std::pair<std::string, const char*>> outputs{{a.out, "--out"}};
+  if (!a.png.empty()) outputs.push_back({a.png, "--png"});
+  if (!a.stats.empty()) outputs.push_back({a.stats, "--stats"});
+  checkOutputs(outputs);
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
   // Plan before touching the GPU, so a bad request fails fast.
@@ -162,6 +169,12 @@ int main(int argc, char** argv) {
   for (const char* other : {"--modes", "--presets", "--ssr", "--lights", "--preset", "--width",
                             "--height", "--repeats", "--reference", "--scene", "--demo"})
     so->excludes(bc->get_option(other));
+  // A glTF scene brings its own lights: a --lights list with it would be ignored silently.
+  bc->get_option("--lights")->excludes(bc->get_option("--scene"));
+
+  // A file-size limit (RLIMIT_FSIZE) then fails the write with EFBIG, which leaves the previous
+  // output in place and removes the temporary file, instead of killing the process midway.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -8,6 +8,16 @@ namespace gloam::cli {
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
                       const LightingArgs& l) {
+  // Every value is checked here, by option name, before a default could stand in for it.
+  checkRange("--width", w, 1, kMaxImageDimension);
+  checkRange("--height", h, 1, kMaxImageDimension);
+  if (l.tileSize != 8 && l.tileSize != 16 && l.tileSize != 32)
+    throw Error("--tile-size " + std::to_string(l.tileSize) + " must be 8, 16 or 32");
+  checkRange("--tile-capacity", l.tileCapacity, 1, 65536);
+  checkPositive("--exposure", l.exposure);
+  if (l.aoRadius) checkPositive("--ao-radius", *l.aoRadius);
+  if (l.ssaoRays) checkRange("--ssao-rays", *l.ssaoRays, 1, 64);
+  if (l.ssaoSteps) checkRange("--ssao-steps", *l.ssaoSteps, 1, 32);
   Settings s;
   s.width = w;
   s.height = h;
@@ -19,15 +29,15 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssao.enabled = !l.noSsao;
   s.ssr.enabled = !l.noSsr;
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
-  if (l.aoRadius >= 0.0f) s.ssao.radius = s.ssao.range = l.aoRadius;
+  if (l.aoRadius) s.ssao.radius = s.ssao.range = *l.aoRadius;
   auto res = parseSsaoResolution(l.ssaoResolution);
   if (!res) throw Error("unknown --ssao-resolution '" + l.ssaoResolution + "' (full, half)");
   s.ssao.resolution = *res;
   auto gb = parseGBufferPrecision(l.gbuffer);
   if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
   s.gbuffer = *gb;
-  if (l.ssaoRays) s.ssao.rays = l.ssaoRays;
-  if (l.ssaoSteps) s.ssao.steps = l.ssaoSteps;
+  if (l.ssaoRays) s.ssao.rays = *l.ssaoRays;
+  if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
   if (l.noSsaoNoise) s.ssao.noise = false;
   s.tileSize = l.tileSize;
@@ -59,11 +69,17 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_flag("--no-ssr", l.noSsr, "switch screen-space reflections off");
   cmd->add_flag("--ssr-diffuse-only", l.ssrDiffuseOnly,
                 "reflect only the diffuse (view-independent) part of the lit colour");
-  cmd->add_option("--ao-radius", l.aoRadius, "SSAO radius and range check in world units");
+  cmd->add_option_function<float>(
+      "--ao-radius", [&l](const float& v) { l.aoRadius = v; },
+      "SSAO radius and range check in world units (> 0)");
   cmd->add_option("--ssao-resolution", l.ssaoResolution,
                   "full, or half (SSAO on the half-size depth, depth-aware upsample)");
-  cmd->add_option("--ssao-rays", l.ssaoRays, "SSAO directions per pixel (default: the preset's)");
-  cmd->add_option("--ssao-steps", l.ssaoSteps, "SSAO steps per direction (default: the preset's)");
+  cmd->add_option_function<uint32_t>(
+      "--ssao-rays", [&l](const uint32_t& v) { l.ssaoRays = v; },
+      "SSAO directions per pixel, 1..64 (default: the preset's)");
+  cmd->add_option_function<uint32_t>(
+      "--ssao-steps", [&l](const uint32_t& v) { l.ssaoSteps = v; },
+      "SSAO steps per direction, 1..32 (default: the preset's)");
   cmd->add_flag("--no-ssao-blur", l.noSsaoBlur, "raw SSAO, no bilateral blur");
   cmd->add_flag("--no-ssao-noise", l.noSsaoNoise, "the same SSAO directions at every pixel");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
@@ -79,10 +95,24 @@ void reportOverflow(const Frame& f) {
 }
 
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
-  cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard)");
-  cmd->add_option("--scene", a.scene, "glTF 2.0 file (.gltf or .glb)");
-  if (lights) cmd->add_option("--lights", a.lights, "coloured point lights in the demo scene");
+  CLI::Option* demo = cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard)");
+  CLI::Option* scene = cmd->add_option("--scene", a.scene, "glTF 2.0 file (.gltf or .glb)");
+  demo->excludes(scene);
+  if (lights) {
+    cmd->add_option("--lights", a.lights, "coloured point lights in the demo scene (0..65536)")
+        ->excludes(scene);
+  }
   cmd->add_option("--camera", a.camera, "scene camera index");
+  cmd->add_option("--allow-path", a.allowPaths,
+                  "a folder besides the model's own that its URIs may read (repeatable)")
+      ->needs(scene);
+  std::string names;
+  for (std::string_view n : budgetNames()) names += (names.empty() ? "" : ", ") + std::string(n);
+  cmd->add_option("--budget", a.budget,
+                  "raise or lower one load limit, NAME=COUNT (K, M, G suffixes; repeatable); "
+                  "names: " +
+                      names + " (docs/robustness.md)")
+      ->needs(scene);
 }
 
 std::string statsJson(const Context& ctx, const Settings& s, const Frame& f) {

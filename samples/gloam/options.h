@@ -2,6 +2,7 @@
 // Options shared by the gloam subcommands.
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
 #include "common.h"
@@ -15,9 +16,9 @@ struct LightingArgs {
   bool noSsao = false;
   bool noSsr = false;
   bool ssrDiffuseOnly = false;
-  float aoRadius = -1.0f;  // < 0: the default
+  std::optional<float> aoRadius;  // absent: the default
   std::string ssaoResolution = "full";
-  uint32_t ssaoRays = 0, ssaoSteps = 0;  // 0: the preset's
+  std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
 };
@@ -29,6 +30,8 @@ LightingMode parseMode(const std::string& name);
 View parseViewName(const std::string& name);
 void addLightingOptions(CLI::App* cmd, LightingArgs& l);
 void reportOverflow(const Frame& f);
+// --demo, --scene (they exclude each other), --lights (demo only), --camera, --allow-path,
+// --budget.
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights);
 std::string statsJson(const Context& ctx, const Settings& s, const Frame& f);
 

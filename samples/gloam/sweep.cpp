@@ -4,7 +4,6 @@
 #include "sweep.h"
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -131,10 +130,15 @@ int runSweep(const SweepArgs& a) {
   std::string csvPath = a.csv;
   if (csvPath.empty() && !a.json.empty())
     csvPath = std::filesystem::path(a.json).replace_extension(".csv").string();
-  if (!a.json.empty()) checkWritable(a.json, "--json");
-  if (!csvPath.empty()) checkWritable(csvPath, "--csv");
-  if (!a.images.empty() && !std::filesystem::is_directory(a.images))
-    throw Error("--images '" + a.images + "': not a directory");
+  std::vector<std::pair<std::string, const char*>> outputs;
+  if (!a.json.empty()) outputs.push_back({a.json, "--json"});
+  if (!csvPath.empty()) outputs.push_back({csvPath, "--csv"});
+  if (!a.images.empty()) {
+    if (!std::filesystem::is_directory(a.images))
+      throw Error("--images '" + a.images + "': not a directory");
+    outputs.push_back({a.images + "/.gloam-write-check", "--images"});  // it must take files
+  }
+  checkOutputs(outputs);
 
   // Scenes first: which groups apply to a scene depends on what it contains.
   std::vector<SceneState> scenes(spec.scenes.size());
@@ -541,11 +545,7 @@ int runSweep(const SweepArgs& a) {
   j.endArray();
   j.endObject();
   if (!a.json.empty()) writeText(a.json, j.str());
-  if (!csvPath.empty()) {
-    std::ofstream f(csvPath);
-    f << csv;
-    if (!f) throw Error("cannot write '" + csvPath + "'");
-  }
+  if (!csvPath.empty()) writeFileAtomically(csvPath, csv, "CSV");
 
   // The summary: per scene and group, the presets and the front.
   std::printf("%-28s %-12s %-44s %10s %12s %6s %7s\n", "scene", "group", "run", "cost_ms", "error",

@@ -15,12 +15,14 @@ add_executable(gltf_fuzz gltf_fuzz.cpp
   ${ROOT}/engine/src/scene/gltf_files.cpp
   ${ROOT}/engine/src/scene/scene.cpp
   ${ROOT}/engine/src/scene/mesh_builders.cpp
-  ${ROOT}/engine/src/scene/demo_courtyard.cpp)
+  ${ROOT}/engine/src/scene/demo_courtyard.cpp
+  ${ROOT}/tests/corpus/hostile.cpp)
 target_include_directories(gltf_fuzz PRIVATE ${ROOT}/engine/include ${ROOT}/engine/src
-                           ${ROOT}/shaders)
+                           ${ROOT}/shaders ${ROOT}/tests)
 target_compile_options(gltf_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
                        -fno-sanitize-recover=undefined)
 target_link_options(gltf_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(gltf_fuzz PRIVATE glm::glm TinyGLTF::TinyGLTF)
-add_executable(make_seeds make_seeds.cpp)
+add_executable(make_seeds make_seeds.cpp ${ROOT}/tests/corpus/hostile.cpp)
+target_include_directories(make_seeds PRIVATE ${ROOT}/tests)
 target_link_libraries(make_seeds PRIVATE TinyGLTF::TinyGLTF)

@@ -1,13 +1,17 @@
 // Builds the fuzz seed corpus at test time: two small glTF files written here (a bare
-// triangle; materials, KHR_lights_punctual and a camera), plus the shared sample scenes
-// (never copied into the repository) re-written as self-contained .glb files with their
-// buffers and images embedded, so mutations reach the accessor and image code.
+// triangle; materials, KHR_lights_punctual and a camera), the hostile-file corpus
+// (tests/corpus/hostile.h: deep nesting, huge counts, path tricks, GLB container faults),
+// plus the shared sample scenes (never copied into the repository) re-written as
+// self-contained .glb files with their buffers and images embedded, so mutations reach the
+// accessor and image code.
 #include <tiny_gltf.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "corpus/hostile.h"
 
 namespace fs = std::filesystem;
 
@@ -41,6 +45,8 @@ int main(int argc, char** argv) {
   fs::create_directories(out);
   std::ofstream(out / "minimal.gltf") << kMinimal;
   std::ofstream(out / "materials_lights.gltf") << kMaterialsLights;
+  const int hostile = gloam_corpus::writeCorpus((out / "hostile").string(), true);
+  std::printf("make_seeds: %d hostile seeds\n", hostile);
   if (!fs::is_directory(root)) {
     std::printf("make_seeds: %s absent, only the repository's seeds are used\n", argv[1]);
     return 0;

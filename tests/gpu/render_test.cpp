@@ -54,7 +54,8 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
   ASSERT_EQ(f.stats.passes.size(), 10u);
   EXPECT_EQ(f.stats.plannedPasses[6], "reflections");
   EXPECT_EQ(f.stats.plannedPasses[8], "translucent");
-  EXPECT_GT(f.stats.passes[0].ms, 0.0);
+  // Timings are reported, never compared: no test asserts on measured time (README).
+  for (const PassTiming& t : f.stats.passes) EXPECT_TRUE(std::isfinite(t.ms) && t.ms >= 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 0u);  // the translucent panes are drawn
 

@@ -155,5 +155,5 @@ TEST_F(GpuTest, LastStatsAfterRenderReportsTheFramesPasses) {
   EXPECT_EQ(st.passes.back().name, "debug_view");
   EXPECT_EQ(st.plannedPasses, f.stats.plannedPasses);
   EXPECT_EQ(st.bytesAllocated, f.stats.bytesAllocated);
-  EXPECT_GT(st.frameMs, 0.0);
+  EXPECT_EQ(st.frameMs, f.stats.frameMs);  // the same frame's stats (times are never compared)
 }

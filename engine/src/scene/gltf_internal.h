@@ -1,7 +1,9 @@
 #pragma once
-// Internals of Scene::loadGltf (gltf_loader.cpp: file, materials, textures, nodes, lights,
-// cameras; gltf_geometry.cpp: accessors and primitives). Exposed in a header so the unit
-// tests can check the generators directly.
+// Internals of Scene::loadGltf (gltf_loader.cpp: the file, nodes, lights, cameras;
+// gltf_geometry.cpp: accessors and primitives; gltf_materials.cpp: materials, textures and
+// images; gltf_guard.cpp: the checks before tinygltf and the budget's bookkeeping;
+// gltf_files.cpp: URI confinement). Exposed in a header so the unit tests can check the
+// generators directly.
 #include <tiny_gltf.h>
 
 #include <cstdint>

@@ -15,14 +15,15 @@ add_executable(gltf_fuzz gltf_fuzz.cpp
   ${ROOT}/engine/src/scene/gltf_files.cpp
   ${ROOT}/engine/src/scene/scene.cpp
   ${ROOT}/engine/src/scene/mesh_builders.cpp
-  ${ROOT}/engine/src/scene/demo_courtyard.cpp
-  ${ROOT}/tests/corpus/hostile.cpp)
+  ${ROOT}/engine/src/scene/demo_courtyard.cpp)
 target_include_directories(gltf_fuzz PRIVATE ${ROOT}/engine/include ${ROOT}/engine/src
-                           ${ROOT}/shaders ${ROOT}/tests)
+                           ${ROOT}/shaders)
 target_compile_options(gltf_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
                        -fno-sanitize-recover=undefined)
 target_link_options(gltf_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(gltf_fuzz PRIVATE glm::glm TinyGLTF::TinyGLTF)
-add_executable(make_seeds make_seeds.cpp ${ROOT}/tests/corpus/hostile.cpp)
-target_include_directories(make_seeds PRIVATE ${ROOT}/tests)
-target_link_libraries(make_seeds PRIVATE TinyGLTF::TinyGLTF)
+# The hostile corpus (seeds, and the fuzz folder's buffer): compiled once, uninstrumented.
+add_library(hostile_corpus STATIC ${ROOT}/tests/corpus/hostile.cpp)
+target_include_directories(hostile_corpus PUBLIC ${ROOT}/tests)
+target_link_libraries(gltf_fuzz PRIVATE glm::glm TinyGLTF::TinyGLTF hostile_corpus)
+add_executable(make_seeds make_seeds.cpp)
+target_link_libraries(make_seeds PRIVATE TinyGLTF::TinyGLTF hostile_corpus)

@@ -1,6 +1,8 @@
 // Hostile values end-to-end: the corpus files whose factors overflow (emissiveFactor 1e20 x
 // emissiveStrength 1e20, a 1e38 light of colour 10) load with a warning and render with every
 // AOV finite (before the clamps, the emissive layer held Inf), under validation.
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -15,8 +17,8 @@ namespace {
 class HostileRender : public GpuTest {};
 
 TEST_F(HostileRender, OverflowingFactorsLeaveEveryAovFinite) {
-  const std::filesystem::path dir =
-      std::filesystem::path(::testing::TempDir()) / "gloam_hostile_render";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    ("gloam_hostile_render_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   gloam_corpus::writeCorpus(dir.string(), true);
   for (const char* name : {"emissive_overflow", "light_overflow"}) {
@@ -50,6 +52,7 @@ TEST_F(HostileRender, OverflowingFactorsLeaveEveryAovFinite) {
       EXPECT_GT(most, 1000.0f) << "the clamped emissive should still be bright";
     }
   }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // tangents, materials, cameras, lights), on a corpus of malformed files that must each end in
 // a gloam::Error naming the problem, and on every shared real-world scene.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <glm/glm.hpp>
 
@@ -48,10 +49,20 @@ const unsigned char kPngGrey16[] = {
     0xda, 0x63, 0x10, 0x32, 0x59, 0x7d, 0x16, 0x00, 0x03, 0x0c, 0x01, 0xbf, 0xb1, 0xe7,
     0xd4, 0x4d, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
 
+// Per process (ctest may run suites side by side), removed at exit.
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("gloam_gltf_" + name);
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("gloam_gltf_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  static std::vector<fs::path> made;
+  if (made.empty()) {
+    std::atexit([] {
+      std::error_code ec;
+      for (const fs::path& d : made) fs::remove_all(d, ec);
+    });
+  }
+  made.push_back(dir);
   return dir;
 }
 

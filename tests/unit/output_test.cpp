@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,10 +26,20 @@ using namespace gloam;
 
 namespace {
 
+// Per process (ctest runs tests, and maybe whole suites, side by side), removed at exit.
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("gloam_output_" + name);
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("gloam_output_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  static std::vector<fs::path> made;
+  if (made.empty()) {
+    std::atexit([] {
+      std::error_code ec;
+      for (const fs::path& d : made) fs::remove_all(d, ec);
+    });
+  }
+  made.push_back(dir);
   return dir;
 }
 

@@ -54,6 +54,9 @@ TEST(DemoScene, LightCountAndSeedAreHonoured) {
   EXPECT_TRUE(differs);
   o.lights = 0;
   EXPECT_NO_THROW(Scene::demo("courtyard", o));
+  // Bounded like a loaded file's lights, before any is built (2^32 of them were 3.6 GB).
+  o.lights = 4294967295u;
+  EXPECT_THROW(Scene::demo("courtyard", o), Error);
 }
 
 TEST(DemoScene, UnknownNameIsAClearError) {

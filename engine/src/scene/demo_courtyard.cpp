@@ -334,6 +334,11 @@ Scene courtyard(const DemoOptions& options) {
 }  // namespace
 
 Scene Scene::demo(std::string_view name, const DemoOptions& options) {
+  // The same bound as a loaded file's (LoadBudget::lights): 2^32 lights were 3.6 GB.
+  if (options.lights > LoadBudget{}.lights) {
+    throw Error("demo scene: " + std::to_string(options.lights) + " lights, more than " +
+                std::to_string(LoadBudget{}.lights));
+  }
   if (name == "courtyard") return courtyard(options);
   throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard)");
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common.h"
+#include "gloam/output.hpp"
 
 extern char** environ;
 
@@ -18,43 +19,19 @@ namespace gloam::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Temp file in the target's folder, renamed over the target once complete.
-void writeBytes(const std::string& path, const std::string& bytes) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(bytes.data(), std::streamsize(bytes.size()));
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error("cannot write '" + path + "'");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error("cannot write '" + path + "': " + ec.message());
-  }
-}
-
-}  // namespace
-
 void writeFrameGraph(const Renderer& renderer, const std::string& path) {
   const std::string dot = renderer.frameGraphDot();
   if (fs::path(path).extension() == ".dot") {
-    writeBytes(path, dot);
+    writeFileAtomically(path, dot, "frame graph");
     return;
   }
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const std::string base = (dir / ("." + target.filename().string())).string();
+  // Graphviz reads a DOT file and writes the SVG next to the target; the SVG is renamed over
+  // the target only once it is complete, and both temporary files are ours to remove.
   const std::string dotFile = base + ".dot.tmp", svgFile = base + ".svg.tmp";
-  writeBytes(dotFile, dot);
+  writeFileAtomically(dotFile, dot, "frame graph");
   std::vector<std::string> args{"dot", "-Tsvg", dotFile, "-o", svgFile};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -92,7 +69,8 @@ void loadCache(Context& ctx, const std::string& path) {
 
 void saveCache(const Context& ctx, const std::string& path) {
   const std::vector<uint8_t> data = ctx.pipelineCacheData();
-  writeBytes(path, std::string(data.begin(), data.end()));
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
+                      "pipeline cache");
 }
 
 }  // namespace gloam::cli

@@ -2,11 +2,16 @@
 // Options shared by the gloam subcommands.
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
 #include "common.h"
 
 namespace gloam::cli {
+
+// The CLI's bound on an image side (an option value, checked before anything is built); the
+// device's own limit is checked again when the frame is planned (Context::limits()).
+inline constexpr uint32_t kMaxImageSide = 16384;
 
 struct LightingArgs {
   uint32_t tileSize = 16;
@@ -15,9 +20,9 @@ struct LightingArgs {
   bool noSsao = false;
   bool noSsr = false;
   bool ssrDiffuseOnly = false;
-  float aoRadius = -1.0f;  // < 0: the default
+  std::optional<float> aoRadius;  // absent: the default
   std::string ssaoResolution = "full";
-  uint32_t ssaoRays = 0, ssaoSteps = 0;  // 0: the preset's
+  std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
 };
@@ -32,6 +37,8 @@ void reportOverflow(const Frame& f);
 // Limits for planning before a device exists (knobs, AOVs, views); the Renderer plans again
 // against its device's real limits.
 DeviceLimits anyDeviceLimits();
+// --demo, --scene (they exclude each other), --lights (demo only), --camera, --allow-path,
+// --budget.
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights);
 std::string statsJson(const Context& ctx, const Settings& s, const std::string& preset,
                       const Frame& f);

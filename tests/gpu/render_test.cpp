@@ -65,7 +65,8 @@ TEST_F(GpuTest, CourtyardFrameHasEveryPlannedAovAndWritesExr) {
   EXPECT_EQ(timed, expected);
   EXPECT_EQ(readbacks, 1u);
   EXPECT_TRUE(f.stats.culledPasses.empty());
-  EXPECT_GT(f.stats.passes[0].ms, 0.0);
+  // Timings are reported, never compared: no test asserts on measured time (README).
+  for (const PassTiming& t : f.stats.passes) EXPECT_TRUE(std::isfinite(t.ms) && t.ms >= 0.0);
   EXPECT_GT(f.stats.bytesAllocated, uint64_t(160 * 90 * 24));
   EXPECT_EQ(f.stats.drawsSkipped, 0u);  // the translucent panes are drawn
 

@@ -159,7 +159,7 @@ TEST_F(GpuTest, LastStatsAfterRenderReportsTheFramesPasses) {
                           [](const PassTiming& t) { return t.name == "readback"; }));
   EXPECT_EQ(st.plannedPasses, f.stats.plannedPasses);
   EXPECT_EQ(st.bytesAllocated, f.stats.bytesAllocated);
-  EXPECT_GT(st.frameMs, 0.0);
+  EXPECT_EQ(st.frameMs, f.stats.frameMs);  // the same frame's stats (times are never compared)
 }
 
 TEST_F(GpuTest, RawAoViewAtHalfResolutionShowsEveryPixel) {

@@ -217,6 +217,12 @@ add_test(NAME cli.render_small
           --stats ${GLOAM_TEST_OUTPUT_DIR}/cli_render.json)
 set_tests_properties(cli.render_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+# The frame graph's picture and the pipeline cache file (tests/cli/graph.cmake).
+add_test(NAME cli.graph_and_pipeline_cache
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/graph
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/graph.cmake)
+set_tests_properties(cli.graph_and_pipeline_cache PROPERTIES LABELS cli
+  ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 300)
 add_test(NAME cli.bench_small
   COMMAND gloam_cli bench --width 160 --height 90 --lights 1,16 --repeats 2
           --json ${GLOAM_TEST_OUTPUT_DIR}/cli_bench.json)

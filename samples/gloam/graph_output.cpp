@@ -69,7 +69,8 @@ void loadCache(Context& ctx, const std::string& path) {
 
 void saveCache(const Context& ctx, const std::string& path) {
   const std::vector<uint8_t> data = ctx.pipelineCacheData();
-  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
+  writeFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
                       "pipeline cache");
 }
 

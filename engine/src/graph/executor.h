@@ -92,6 +92,17 @@ class PassContext {
   uint32_t pass_;
 };
 
+// The execute step of a compute pass with one pipeline: bind it and set 0, push `push`,
+// dispatch 8x8 groups over w x h (every compute shader here has 8x8 work groups).
+template <class T>
+void dispatch8x8(PassBuilder& b, ProgramRef program, const T& push, uint32_t w, uint32_t h) {
+  b.execute([=](PassContext& c) {
+    c.bind(program);
+    c.push(program, push);
+    c.dispatch((w + 7) / 8, (h + 7) / 8);
+  });
+}
+
 // Counters of what prepare() made, for the steady-state tests and Stats.
 struct ExecutorCounters {
   uint64_t layoutsRealized = 0;  // times the transient layout changed (new images, arena)

@@ -245,68 +245,53 @@ ImageInfo infoOf(const vk::Image& image) {
   return {image.name(),   image.format(),    image.width(),
           image.height(), image.mipLevels(), image.layers()};
 }
+
+// An imported (or persistent) image or buffer resource entering in `initial`.
+Resource foreign(Lifetime lifetime, const ImageInfo* image, const BufferInfo* buffer,
+                 const vk::SyncState& initial, std::optional<FinalState> final = {}) {
+  Resource r;
+  r.isImage = image != nullptr;
+  r.lifetime = lifetime;
+  if (image) r.image = *image;
+  if (buffer) r.buffer = *buffer;
+  r.initial = initial;
+  r.final = final;
+  r.output = lifetime == Lifetime::Persistent;  // its content is for the next frame
+  return r;
+}
 }  // namespace
 
 ImageRef FrameGraph::importImage(vk::Image& image, std::optional<FinalState> final) {
-  Resource r;
-  r.isImage = true;
-  r.lifetime = Lifetime::Imported;
-  r.image = infoOf(image);
-  r.initial = image.syncState();
-  r.final = final;
+  const ImageInfo info = infoOf(image);
+  Resource r = foreign(Lifetime::Imported, &info, nullptr, image.syncState(), final);
   r.externalImage = &image;
   return ImageRef{add(std::move(r))};
 }
 
 BufferRef FrameGraph::importBuffer(vk::Buffer& buffer, std::optional<FinalState> final) {
-  Resource r;
-  r.isImage = false;
-  r.lifetime = Lifetime::Imported;
-  r.buffer = {"imported", buffer.size()};
-  r.initial = buffer.syncState();
-  r.final = final;
+  const BufferInfo info{buffer.name(), buffer.size()};
+  Resource r = foreign(Lifetime::Imported, nullptr, &info, buffer.syncState(), final);
   r.externalBuffer = &buffer;
   return BufferRef{add(std::move(r))};
 }
 
 ImageRef FrameGraph::importRawImage(VkImage image, const ImageInfo& info,
                                     const vk::SyncState& initial, const FinalState& final) {
-  Resource r;
-  r.isImage = true;
-  r.lifetime = Lifetime::Imported;
-  r.image = info;
-  r.initial = initial;
-  r.final = final;
+  Resource r = foreign(Lifetime::Imported, &info, nullptr, initial, final);
   r.rawImage = image;
   return ImageRef{add(std::move(r))};
 }
 
 ImageRef FrameGraph::importImage(const ImageInfo& info, const vk::SyncState& initial) {
-  Resource r;
-  r.isImage = true;
-  r.lifetime = Lifetime::Imported;
-  r.image = info;
-  r.initial = initial;
-  return ImageRef{add(std::move(r))};
+  return ImageRef{add(foreign(Lifetime::Imported, &info, nullptr, initial))};
 }
 
 BufferRef FrameGraph::importBuffer(const BufferInfo& info, const vk::SyncState& initial) {
-  Resource r;
-  r.isImage = false;
-  r.lifetime = Lifetime::Imported;
-  r.buffer = info;
-  r.initial = initial;
-  return BufferRef{add(std::move(r))};
+  return BufferRef{add(foreign(Lifetime::Imported, nullptr, &info, initial))};
 }
 
 ImageRef FrameGraph::persistentImage(const ImageInfo& info, const vk::SyncState& initial) {
-  Resource r;
-  r.isImage = true;
-  r.lifetime = Lifetime::Persistent;
-  r.image = info;
-  r.initial = initial;
-  r.output = true;  // its content is for the next frame
-  return ImageRef{add(std::move(r))};
+  return ImageRef{add(foreign(Lifetime::Persistent, &info, nullptr, initial))};
 }
 
 void FrameGraph::output(ImageRef image) {

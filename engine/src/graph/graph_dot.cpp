@@ -1,4 +1,7 @@
-// The compiled frame graph as Graphviz DOT (gloam render --graph, docs/architecture.md).
+// The compiled frame graph as Graphviz DOT (gloam render --graph, docs/architecture.md): a
+// chart with one column per pass in recording order (culled passes greyed, at the end) and
+// one row per resource, its lifetime drawn across the passes that keep it alive and coloured
+// by the arena it shares (W: written, R: read), with its bytes and its offset in the arena.
 #include <cstdio>
 #include <sstream>
 
@@ -8,11 +11,17 @@ namespace gloam::graph {
 
 namespace {
 
-std::string escape(const std::string& s) {
+std::string html(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else
+      out += c;
   }
   return out;
 }
@@ -23,92 +32,95 @@ std::string mib(uint64_t bytes) {
   return buf;
 }
 
-// One fill colour per arena, so resources that share memory read as a family.
-const char* arenaColor(uint32_t arena) {
-  static const char* colors[] = {"#fde2c8", "#d8ecd0", "#dcd6f0", "#f6d5dc"};
-  return colors[arena % 4];
+// Distinct pale fills for transient resources: rows of one colour share nothing, and the
+// offsets say who shares memory with whom.
+const char* rowColor(uint32_t i) {
+  static const char* colors[] = {"#fde2c8", "#d8ecd0", "#dcd6f0", "#f6d5dc",
+                                 "#d3e9f5", "#f3efc2", "#e4d8cc", "#cfe8e2"};
+  return colors[i % 8];
 }
 
 }  // namespace
 
 std::string toDot(const FrameGraph& g, const CompiledGraph& c) {
+  const auto& passes = g.passes();
+  const auto& res = g.resources();
+  // Columns: the alive passes in recording order, then the culled ones.
+  std::vector<uint32_t> columns;
+  for (const CompiledPass& p : c.passes) columns.push_back(p.pass);
+  for (uint32_t p : c.culled) columns.push_back(p);
+  const size_t alive = c.passes.size();
+
   std::ostringstream o;
-  o << "digraph frame {\n"
-    << "  rankdir=LR; nodesep=0.15; ranksep=0.35;\n"
-    << "  node [fontname=\"Helvetica\", fontsize=9];\n"
-    << "  edge [arrowsize=0.5, color=\"#555555\"];\n";
-  // Passes, in recording order, kept in a row by invisible edges.
-  std::vector<int> order(g.passes().size(), -1);
-  for (uint32_t i = 0; i < c.passes.size(); ++i) order[c.passes[i].pass] = int(i);
-  std::string previous;
-  for (uint32_t p = 0; p < g.passes().size(); ++p) {
-    const Pass& pass = g.passes()[p];
-    const std::string id = "p" + std::to_string(p);
-    if (order[p] >= 0) {
-      size_t barriers = c.passes[size_t(order[p])].barriers.size();
-      o << "  " << id << " [shape=box, style=\"filled,rounded\", fillcolor=\"#cfe2f3\", label=\""
-        << order[p] << ": " << escape(pass.name) << "\\n"
-        << barriers << " barrier" << (barriers == 1 ? "" : "s") << "\"];\n";
-    } else {
-      o << "  " << id << " [shape=box, style=\"dashed,rounded\", color=\"#aaaaaa\", "
-        << "fontcolor=\"#999999\", label=\"" << escape(pass.name) << "\\nculled\"];\n";
+  o << "digraph frame {\n  node [shape=plaintext, fontname=\"Helvetica\", fontsize=10];\n"
+    << "  chart [label=<<TABLE BORDER=\"0\" CELLBORDER=\"1\" CELLSPACING=\"0\" "
+       "CELLPADDING=\"3\">\n";
+  // Header: pass numbers (names are in the legend below, to keep the columns narrow).
+  o << "<TR><TD ALIGN=\"LEFT\"><B>resource</B></TD><TD><B>bytes</B></TD>"
+    << "<TD><B>arena @ offset</B></TD>";
+  for (size_t i = 0; i < columns.size(); ++i)
+    o << "<TD" << (i >= alive ? " BGCOLOR=\"#dddddd\"" : "") << "><B>"
+      << (i >= alive ? "x" : std::to_string(i)) << "</B></TD>";
+  o << "</TR>\n";
+  uint32_t row = 0;
+  for (uint32_t r = 0; r < res.size(); ++r) {
+    const Resource& rr = res[r];
+    const Span& span = c.lifetimes[r];
+    if (!span.used() && rr.lifetime == Lifetime::Imported) continue;  // imports nobody used
+    const bool transient = rr.lifetime == Lifetime::Transient;
+    const char* fill = !span.used()                          ? "#eeeeee"
+                       : transient                           ? rowColor(row++)
+                       : rr.lifetime == Lifetime::Persistent ? "#c9d7ee"
+                                                             : "#e8e8e8";
+    std::string what =
+        rr.isImage ? std::to_string(rr.image.width) + "x" + std::to_string(rr.image.height) +
+                         (rr.image.mips > 1 ? ", " + std::to_string(rr.image.mips) + " mips" : "")
+                   : std::string("buffer");
+    o << "<TR><TD ALIGN=\"LEFT\">" << html(rr.name()) << " <FONT COLOR=\"#777777\">" << what
+      << "</FONT></TD>";
+    const Placement& pl = c.placements[r];
+    o << "<TD ALIGN=\"RIGHT\">" << (pl.arena != kAll ? mib(pl.size) : std::string("")) << "</TD>";
+    if (pl.arena != kAll)
+      o << "<TD ALIGN=\"RIGHT\">" << pl.arena << " @ " << mib(pl.offset) << "</TD>";
+    else
+      o << "<TD>"
+        << (transient                             ? "unused"
+            : rr.lifetime == Lifetime::Persistent ? "persistent"
+                                                  : "imported")
+        << "</TD>";
+    for (size_t i = 0; i < columns.size(); ++i) {
+      const Pass& p = passes[columns[i]];
+      bool reads = false, writes = false;
+      for (const Access& a : p.accesses)
+        if (a.resource == r) reads |= a.reads, writes |= a.writes;
+      const std::string mark = writes && reads ? "RW" : writes ? "W" : reads ? "R" : "";
+      const bool live = i < alive && span.used() && i >= span.first && i <= span.last;
+      const char* bg = i >= alive ? "#f2f2f2" : live ? fill : "#ffffff";
+      o << "<TD BGCOLOR=\"" << bg << "\">"
+        << (i >= alive && !mark.empty() ? "<FONT COLOR=\"#999999\">" + mark + "</FONT>" : mark)
+        << "</TD>";
     }
-    if (!previous.empty()) o << "  " << previous << " -> " << id << " [style=invis, weight=20];\n";
-    previous = id;
+    o << "</TR>\n";
   }
-  // Resources: transient ones with lifetime and place in their arena.
-  for (uint32_t r = 0; r < g.resources().size(); ++r) {
-    const Resource& res = g.resources()[r];
-    const Span& s = c.lifetimes[r];
-    const std::string id = "r" + std::to_string(r);
-    std::string label = escape(res.name());
-    if (res.isImage) {
-      label += "\\n" + std::to_string(res.image.width) + "x" + std::to_string(res.image.height);
-      if (res.image.mips > 1) label += ", " + std::to_string(res.image.mips) + " mips";
-    } else {
-      label += "\\nbuffer";
+  o << "</TABLE>>];\n";
+  // Legend: the passes by number, culled ones greyed.
+  o << "  legend [label=<<TABLE BORDER=\"0\" CELLBORDER=\"0\" CELLSPACING=\"0\" CELLPADDING=\"1\">";
+  for (size_t i = 0; i < columns.size(); ++i) {
+    const Pass& p = passes[columns[i]];
+    o << "<TR><TD ALIGN=\"RIGHT\">" << (i >= alive ? "x" : std::to_string(i))
+      << "</TD><TD ALIGN=\"LEFT\">"
+      << (i >= alive ? "<FONT COLOR=\"#999999\">" + html(p.name) + " (culled)</FONT>"
+                     : html(p.name));
+    if (i < alive) {
+      const size_t b = c.passes[i].barriers.size();
+      o << " <FONT COLOR=\"#777777\">" << b << " barrier" << (b == 1 ? "" : "s") << "</FONT>";
     }
-    std::string style;
-    if (!s.used()) {
-      o << "  " << id << " [shape=ellipse, style=dashed, color=\"#aaaaaa\", fontcolor=\"#999999\", "
-        << "label=\"" << label << "\\nunused\"];\n";
-      continue;
-    }
-    const std::string span =
-        "passes " + std::to_string(s.first) + "-" +
-        (s.last >= c.passes.size() ? std::string("end") : std::to_string(s.last));
-    if (res.lifetime == Lifetime::Transient) {
-      const Placement& pl = c.placements[r];
-      label += "\\n" + span + "\\narena " + std::to_string(pl.arena) + " @ " + mib(pl.offset) +
-               ", " + mib(pl.size);
-      o << "  " << id << " [shape=ellipse, style=filled, fillcolor=\"" << arenaColor(pl.arena)
-        << "\", label=\"" << label << "\"];\n";
-    } else {
-      const char* kind = res.lifetime == Lifetime::Persistent ? "persistent" : "imported";
-      o << "  " << id << " [shape=note, style=filled, fillcolor=\"#eeeeee\", label=\"" << label
-        << "\\n"
-        << kind << "\"];\n";
-    }
+    o << "</TD></TR>";
   }
-  // Reads point into a pass, writes out of it (red).
-  for (uint32_t p = 0; p < g.passes().size(); ++p) {
-    const Pass& pass = g.passes()[p];
-    std::vector<std::pair<uint32_t, bool>> seen;
-    for (const Access& a : pass.accesses) {
-      const std::pair<uint32_t, bool> key{a.resource, a.writes};
-      if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
-      seen.push_back(key);
-      const std::string rid = "r" + std::to_string(a.resource), pid = "p" + std::to_string(p);
-      const char* dim = order[p] < 0 ? ", style=dashed, color=\"#bbbbbb\"" : "";
-      if (a.writes)
-        o << "  " << pid << " -> " << rid << " [color=\"#c0392b\"" << dim << "];\n";
-      else
-        o << "  " << rid << " -> " << pid << " [" << (dim[0] ? dim + 2 : "") << "];\n";
-    }
-  }
+  o << "</TABLE>>];\n  chart -> legend [style=invis];\n";
   o << "  label=\"transient memory: " << mib(c.aliasedBytes) << " in " << c.arenas.size()
-    << " arena(s), " << mib(c.transientBytes) << " without aliasing\"; fontsize=10;\n";
-  o << "}\n";
+    << " arena(s); " << mib(c.transientBytes) << " if each resource had its own\";\n"
+    << "  labelloc=t; fontname=\"Helvetica\"; fontsize=11;\n}\n";
   return o.str();
 }
 

@@ -37,11 +37,7 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
     push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
     push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
     const uint32_t w = p.width, h = p.height;
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, push);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, push, w, h);
   });
   return ldr;
 }

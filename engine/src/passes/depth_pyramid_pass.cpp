@@ -51,11 +51,7 @@ DepthPyramidPass::Outputs DepthPyramidPass::add(graph::FrameGraph& g, graph::Ima
       // Every source is a single-mip view, so the shader reads its level 0.
       push.src = glm::uvec4(srcW, srcH, 0, l == 0 ? 1 : 0);
       push.dst = glm::uvec4(dstW, dstH, 0, 0);
-      b.execute([=](graph::PassContext& c) {
-        c.bind(prog);
-        c.push(prog, push);
-        c.dispatch((dstW + 7) / 8, (dstH + 7) / 8);
-      });
+      graph::dispatch8x8(b, prog, push, dstW, dstH);
       srcW = dstW;
       srcH = dstH;
     });

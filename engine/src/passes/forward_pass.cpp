@@ -18,21 +18,9 @@ ForwardPass::Outputs ForwardPass::add(graph::FrameGraph& g, const Inputs& in, co
     b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
     b.storage(2, in.lights, vk::Use::StorageBufferReadCompute);
     useSceneGeometry(b, in.scene);
-    const uint32_t match = s.matchCompactGBuffer ? 1u : 0u;
     graph::GraphicsProgram p = sceneRasterProgram("forward.opaque", spv::forward_frag);
-    p.fragmentSpec = {{0, 0}, {1, match}};
-    const graph::ProgramRef opaque = b.program(p);
-    graph::ProgramRef mask;
-    if (s.maskVariant) {
-      p.name = "forward.mask";
-      p.fragmentSpec = {{0, 1}, {1, match}};
-      mask = b.program(p);
-    }
-    const GpuScene* scene = in.scene.scene;
-    b.execute([=](graph::PassContext& c) {
-      drawScene(c.cmd(), *scene, c.program(opaque),
-                mask.index != graph::kAll ? &c.program(mask) : nullptr, c.set(), w, h);
-    });
+    p.fragmentSpec = {{0, 0}, {1, s.matchCompactGBuffer ? 1u : 0u}};
+    declareSceneDraws(b, p, "forward.mask", s.maskVariant, in.scene.scene, w, h);
   });
   return out;
 }

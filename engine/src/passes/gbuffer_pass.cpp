@@ -28,20 +28,9 @@ GBufferPass::Outputs GBufferPass::add(graph::FrameGraph& g, const Inputs& in, co
     b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
     useSceneGeometry(b, in.scene);
     const bool high = s.precision == GBufferPrecision::High;
-    graph::GraphicsProgram p =
-        sceneRasterProgram(high ? "gbuffer.opaque.high" : "gbuffer.opaque", spv::gbuffer_frag);
-    const graph::ProgramRef opaque = b.program(p);
-    graph::ProgramRef mask;
-    if (s.maskVariant) {
-      p.name = high ? "gbuffer.mask.high" : "gbuffer.mask";
-      p.fragmentSpec = {{0, 1}, {1, 1}};
-      mask = b.program(p);
-    }
-    const GpuScene* scene = in.scene.scene;
-    b.execute([=](graph::PassContext& c) {
-      drawScene(c.cmd(), *scene, c.program(opaque),
-                mask.index != graph::kAll ? &c.program(mask) : nullptr, c.set(), w, h);
-    });
+    declareSceneDraws(
+        b, sceneRasterProgram(high ? "gbuffer.opaque.high" : "gbuffer.opaque", spv::gbuffer_frag),
+        high ? "gbuffer.mask.high" : "gbuffer.mask", s.maskVariant, in.scene.scene, w, h);
   });
   return out;
 }

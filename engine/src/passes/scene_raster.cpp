@@ -1,6 +1,7 @@
 #include "passes/scene_raster.h"
 
 #include "gloam_spv.h"
+#include "graph/executor.h"
 #include "shared/gpu_types.h"
 
 namespace gloam {
@@ -26,6 +27,21 @@ graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fra
       {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)}};
   p.fragmentSpec = {{0, 0}, {1, 1}};
   return p;
+}
+
+void declareSceneDraws(graph::PassBuilder& b, graph::GraphicsProgram p, const std::string& maskName,
+                       bool maskVariant, const GpuScene* scene, uint32_t w, uint32_t h) {
+  const graph::ProgramRef opaque = b.program(p);
+  graph::ProgramRef mask;
+  if (maskVariant) {
+    p.name = maskName;
+    p.fragmentSpec[0].value = 1;
+    mask = b.program(p);
+  }
+  b.execute([=](graph::PassContext& c) {
+    drawScene(c.cmd(), *scene, c.program(opaque),
+              mask.index != graph::kAll ? &c.program(mask) : nullptr, c.set(), w, h);
+  });
 }
 
 void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s) {

@@ -34,6 +34,12 @@ void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t widt
 void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::DrawRange& d,
                const shared::GpuDrawPush& push);
 
+// The opaque pipeline `p` and, with `maskVariant`, its alpha-tested twin named `maskName`
+// (specialization constant 0 = 1 turns the discard on); the pass's execute step draws the
+// scene with them (drawScene).
+void declareSceneDraws(graph::PassBuilder& b, graph::GraphicsProgram p, const std::string& maskName,
+                       bool maskVariant, const GpuScene* scene, uint32_t width, uint32_t height);
+
 // Draws every opaque and masked draw (blended draws belong to the translucent pass), binding
 // `mask` for masked materials; a variant that was not built (null) skips its draws.
 void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const vk::Program& opaque,

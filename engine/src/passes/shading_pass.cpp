@@ -31,11 +31,7 @@ graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const S
                              (s.height + s.tileSize - 1) / s.tileSize);
     push.lights = glm::uvec4(s.directionalCount, s.lightCount, s.capacity, 0);
     const uint32_t w = s.width, h = s.height;
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, push);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, push, w, h);
   });
   return diffuse;
 }

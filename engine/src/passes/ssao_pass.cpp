@@ -64,11 +64,7 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
                    sizeof(shared::GpuSsaoPush)});
     // Half resolution: extent = (AO size, full size); one invocation per half-size texel.
     const shared::GpuSsaoPush p = push(aw, ah, half ? st.width : 0, half ? st.height : 0, s);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      c.dispatch((aw + 7) / 8, (ah + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, p, aw, ah);
   });
   return aoRaw;
 }
@@ -90,11 +86,7 @@ graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph:
                    sizeof(shared::GpuSsaoPush)});
     const shared::GpuSsaoPush p =
         push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, p, w, h);
   });
   return ao;
 }

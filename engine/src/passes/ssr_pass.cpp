@@ -59,11 +59,7 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
                                                {4, s.readHits ? 1u : 0u}},
                                               sizeof(shared::GpuSsrPush)});
     const shared::GpuSsrPush p = push(w, h, g.resource(in.pyramidClosest).image.mips, s);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, p, w, h);
   });
   return out;
 }
@@ -85,11 +81,7 @@ void SsrPass::addComposite(graph::FrameGraph& g, const Inputs& in, graph::ImageR
                    sizeof(shared::GpuSsrPush)});
     const uint32_t w = st.width, h = st.height;
     const shared::GpuSsrPush p = push(w, h, 0, st.ssr);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, p, w, h);
   });
 }
 

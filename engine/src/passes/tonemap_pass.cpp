@@ -18,11 +18,7 @@ graph::ImageRef TonemapPass::add(graph::FrameGraph& g, graph::ImageRef hdr, uint
     shared::GpuTonemapPush push{};
     push.params = glm::vec4(exposure, 0, 0, 0);
     push.extent = glm::uvec4(w, h, 0, 0);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, push);
-      c.dispatch((w + 7) / 8, (h + 7) / 8);
-    });
+    graph::dispatch8x8(b, prog, push, w, h);
   });
   return ldr;
 }

@@ -218,6 +218,7 @@ VkMemoryRequirements Buffer::requirements(Device& device, VkDeviceSize size,
 void Buffer::create(Device& device, const std::string& name, VkDeviceSize size,
                     VkBufferUsageFlags usage) {
   if (size == 0) throw Error("buffer '" + name + "': zero size");
+  name_ = name;
   const VkBufferCreateInfo info = bufferInfo(size, usage);
   check(vkCreateBuffer(device.handle(), &info, nullptr, &buffer_), "vkCreateBuffer", name);
   device.objectCreated();
@@ -263,6 +264,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     device_ = std::exchange(o.device_, nullptr);
     buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
     size_ = o.size_;
+    name_ = std::move(o.name_);
     alloc_ = std::exchange(o.alloc_, {});
     ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;

@@ -92,6 +92,7 @@ class Buffer {
 
   VkBuffer handle() const { return buffer_; }
   VkDeviceSize size() const { return size_; }
+  const std::string& name() const { return name_; }
   void* mapped() const { return alloc_.mapped; }
   uint64_t bytes() const { return ownsMemory_ ? alloc_.size : 0; }
   explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
@@ -109,6 +110,7 @@ class Buffer {
   Device* device_ = nullptr;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceSize size_ = 0;
+  std::string name_;
   Allocation alloc_;
   bool ownsMemory_ = true;
   SyncState sync_ = SyncState::forBuffer();

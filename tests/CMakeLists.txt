@@ -48,6 +48,9 @@ find_package(spirv_cross_c_shared REQUIRED)
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       TinyGLTF::TinyGLTF spirv-cross-c-shared gloam_hostile_corpus
                       gloam_warnings)
+# GoogleTest's header is most of each test file's compile time; CI builds from scratch.
+target_precompile_headers(gloam_unit_tests PRIVATE <gtest/gtest.h> <vulkan/vulkan.h>
+                          <glm/glm.hpp> <string> <vector> <map>)
 gtest_discover_tests(gloam_unit_tests PROPERTIES LABELS unit
   ENVIRONMENT GLOAM_TEST_OUTPUT_DIR=${GLOAM_TEST_OUTPUT_DIR}
   DISCOVERY_TIMEOUT 60)
@@ -74,6 +77,8 @@ target_include_directories(gloam_gpu_tests PRIVATE
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gloam_gpu_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
                       gloam_hostile_corpus gloam_warnings)
+target_precompile_headers(gloam_gpu_tests PRIVATE <gtest/gtest.h> <vulkan/vulkan.h> <glm/glm.hpp>
+                          <string> <vector> <map>)
 gtest_discover_tests(gloam_gpu_tests PROPERTIES LABELS gpu ENVIRONMENT GLOAM_VALIDATION=1
   TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 

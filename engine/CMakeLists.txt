@@ -9,6 +9,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
+    ${PROJECT_SOURCE_DIR}/shaders/present.vert
+    ${PROJECT_SOURCE_DIR}/shaders/present.frag
     ${PROJECT_SOURCE_DIR}/shaders/debug_view.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp
@@ -39,6 +41,7 @@ add_library(gloam STATIC
   src/passes/light_culling_pass.cpp
   src/passes/shading_pass.cpp
   src/passes/tonemap_pass.cpp
+  src/passes/present_pass.cpp
   src/passes/debug_view_pass.cpp
   src/passes/ssao_pass.cpp
   src/passes/translucent_pass.cpp
@@ -46,6 +49,7 @@ add_library(gloam STATIC
   src/frame/frame_plan.cpp
   src/frame/frame_builder.cpp
   src/frame/frame_decode.cpp
+  src/frame/host_target.cpp
   src/frame/lights.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp

@@ -22,6 +22,12 @@ using namespace gloam::cli;
 
 namespace {
 
+// Where the first write into an acquired swapchain image can happen: Gloam's copy, or the
+// colour attachment of its present pass.
+constexpr VkPipelineStageFlags2 kAcquireStages = VK_PIPELINE_STAGE_2_COPY_BIT |
+                                                 VK_PIPELINE_STAGE_2_BLIT_BIT |
+                                                 VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+
 void check(VkResult r, const char* call) {
   if (r < 0) throw Error(std::string(call) + " failed (VkResult " + std::to_string(int(r)) + ")");
 }
@@ -335,15 +341,18 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {w, h, 1};
 
-  // Gloam's frame, written into the swapchain image. The acquire semaphore is waited for at
-  // the copy/blit stage, so that is where Gloam's layout transition starts.
+  // Gloam's frame, written into the swapchain image (copied, or drawn for BGRA order). The
+  // acquire semaphore is waited for at those stages, so that is where Gloam's layout
+  // transition starts.
   HostTarget t;
   t.image = image;
   t.format = host_.format;
   t.width = w;
   t.height = h;
+  t.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+            VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // the swapchain's (vulkan_host.cpp)
   t.layoutBefore = VK_IMAGE_LAYOUT_UNDEFINED;
-  t.stageBefore = VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;
+  t.stageBefore = kAcquireStages;
   t.accessBefore = VK_ACCESS_2_NONE;
   if (shot) {
     t.layoutAfter = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
@@ -415,7 +424,7 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
 
   VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
   wait.semaphore = host_.acquired;
-  wait.stageMask = VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;
+  wait.stageMask = kAcquireStages;
   // The swapchain's semaphore, and Gloam's timeline: the frame it recorded is complete.
   VkSemaphoreSubmitInfo signal[2] = {{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO},
                                      {VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}};

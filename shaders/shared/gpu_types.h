@@ -76,6 +76,13 @@ GLOAM_ASSERT_SIZE(GpuPreviewPush, 64)
 #define GLOAM_PREVIEW_GROUP 8
 #define GLOAM_HDR_MAX 65000.0
 
+// PresentPass (push constants): the display image into a host's target.
+GLOAM_STRUCT(GpuPresentPush) {
+  uvec4 size;   // xy source size, zw target size
+  uvec4 flags;  // x = 1: the target is UNORM (write sRGB-encoded values), 0: _SRGB (linear)
+};
+GLOAM_ASSERT_SIZE(GpuPresentPush, 32)
+
 // ShadingPass (push constants); ambient and light counts come from GpuCamera.
 GLOAM_STRUCT(GpuShadingPush) {
   uvec4 extent;        // xy image size, zw tile grid size

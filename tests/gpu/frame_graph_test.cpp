@@ -85,10 +85,13 @@ TEST_F(GpuTest, HostRecordedFramesCreateNothingAndABusySlotIsAnError) {
   EXPECT_EQ(after.writes - before.writes, 0);
   EXPECT_FALSE(r.lastStats().passes.empty());  // the newest completed frame, no waiting
 
-  // Recording again before the last recorded frame was signalled: an error, not corruption.
+  // Two frames may be in flight (the default): a third recorded before the first was
+  // signalled would reuse the first one's slot, and is an error, not corruption.
   VkCommandBuffer cmd = d.allocateCommandBuffer("test.unsubmitted");
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   vkBeginCommandBuffer(cmd, &bi);
+  r.record(cmd, scene, scene.cameras.at(0), t);
+  t.layoutBefore = t.layoutAfter;
   const FrameSignal pending = r.record(cmd, scene, scene.cameras.at(0), t);
   try {
     r.record(cmd, scene, scene.cameras.at(0), t);

@@ -12,14 +12,19 @@
 namespace gloam {
 
 // A host application's image that Renderer::record() writes the tonemapped frame into
-// (docs/embedding.md). Gloam transitions it from layoutBefore to TRANSFER_DST, copies
-// (same size, RGBA8 UNORM or SRGB: the bytes are already sRGB-encoded) or blits (other
-// sizes; UNORM targets) the frame in, and leaves it in layoutAfter. The stage/access
-// pairs say what the host did before and does after, so the barriers wait for exactly that.
+// (docs/embedding.md). Formats: R8G8B8A8 or B8G8R8A8, UNORM or SRGB; every target receives
+// the frame correctly encoded (an _SRGB target holds the same sRGB bytes the PNG does, a
+// UNORM target holds them as its values). A same-size R8G8B8A8 target with TRANSFER_DST
+// usage is a copy; any other (BGRA order, another size: filtered in linear light) is drawn
+// by a small fragment pass and needs COLOR_ATTACHMENT usage. Anything else is a
+// gloam::Error naming the format or usage. Gloam transitions the image from layoutBefore,
+// writes it, and leaves it in layoutAfter; the stage/access pairs say what the host did
+// before and does after, so the barriers wait for exactly that.
 struct HostTarget {
   VkImage image = VK_NULL_HANDLE;
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
   uint32_t width = 0, height = 0;
+  VkImageUsageFlags usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;  // as the host created the image
   VkImageLayout layoutBefore = VK_IMAGE_LAYOUT_UNDEFINED;
   VkImageLayout layoutAfter = VK_IMAGE_LAYOUT_GENERAL;
   VkPipelineStageFlags2 stageBefore = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
@@ -37,11 +42,20 @@ struct FrameSignal {
   uint64_t value = 0;
 };
 
+// How a Renderer runs alongside its host.
+struct RendererOptions {
+  // Frames that may be in flight (1..8): the host records frame k+1 into the next slot while
+  // the GPU runs frame k. Each slot has its own per-frame buffers, descriptor sets and
+  // timestamp queries; the frame's images are shared (the GPU runs the frames in order).
+  uint32_t framesInFlight = 2;
+};
+
 // Renders scenes with one Context. Owns the frame's images (allocated for the current
 // plan only) and the uploaded scene (cached by Scene::geometryId()).
 class Renderer {
  public:
-  Renderer(std::shared_ptr<Context> context, const Settings& settings);
+  Renderer(std::shared_ptr<Context> context, const Settings& settings,
+           const RendererOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

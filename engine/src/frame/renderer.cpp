@@ -9,6 +9,7 @@
 
 #include "frame/frame_builder.h"
 #include "frame/frame_decode.h"
+#include "frame/host_target.h"
 #include "frame/lights.h"
 #include "gloam/error.hpp"
 #include "graph/executor.h"
@@ -54,14 +55,17 @@ struct Renderer::Impl {
     VkBuffer lightsBuffer = VK_NULL_HANDLE, drawLightsBuffer = VK_NULL_HANDLE;
     bool hostTarget = false;
     HostTarget target;
+    HostWrite how = HostWrite::Copy;
+    VkImageView view = VK_NULL_HANDLE;
     bool operator==(const FrameKey& o) const {
       const HostTarget &a = target, &b = o.target;
       return settings == o.settings && features == o.features && geometry == o.geometry &&
              directionalLights == o.directionalLights && lights == o.lights && zNear == o.zNear &&
              zFar == o.zFar && lightsBuffer == o.lightsBuffer &&
              drawLightsBuffer == o.drawLightsBuffer && hostTarget == o.hostTarget &&
+             how == o.how && view == o.view &&
              (!hostTarget || (a.image == b.image && a.format == b.format && a.width == b.width &&
-                              a.height == b.height && a.layoutBefore == b.layoutBefore &&
+                              a.height == b.height && a.usage == b.usage && a.layoutBefore == b.layoutBefore &&
                               a.layoutAfter == b.layoutAfter && a.stageBefore == b.stageBefore &&
                               a.accessBefore == b.accessBefore && a.stageAfter == b.stageAfter &&
                               a.accessAfter == b.accessAfter));
@@ -90,11 +94,13 @@ struct Renderer::Impl {
   vk::RetireQueue retire;
   graph::PersistentStore store;
   graph::Executor executor;
+  HostViews hostViews;
   VkSemaphore timeline = VK_NULL_HANDLE;
   uint64_t serial = 0;  // the newest recorded frame
   std::vector<Slot> slots;
   uint32_t current = 0;
   Stats completed;  // the newest completed frame's stats (lastStats)
+  uint64_t completedFrame = 0;
 
   vk::Image aoWhite, noise, unusedDiffuse, unusedHits;
   std::unique_ptr<GpuScene> scene;
@@ -102,14 +108,18 @@ struct Renderer::Impl {
   std::vector<TranslucentPass::DrawOrder> translucentOrder;
   float cameraNear = 0.05f, cameraFar = 0.0f;  // this frame's camera planes (debug views)
 
-  Impl(std::shared_ptr<Context> ctx, const Settings& s)
+  Impl(std::shared_ptr<Context> ctx, const Settings& s, const RendererOptions& options)
       : context(std::move(ctx)),
         device(context->device()),
         settings(s),
         limits(context->limits()),
         store(device, retire),
-        executor(device, retire) {
+        executor(device, retire),
+        hostViews(device) {
     validate(settings, limits.maxImageDimension2D);
+    if (options.framesInFlight < 1 || options.framesInFlight > 8)
+      throw Error("RendererOptions::framesInFlight " + std::to_string(options.framesInFlight) +
+                  " is out of range (1..8)");
     VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
     type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
@@ -117,7 +127,7 @@ struct Renderer::Impl {
     vk::check(vkCreateSemaphore(device.handle(), &si, nullptr, &timeline), "vkCreateSemaphore",
               "renderer.timeline");
     device.name(timeline, VK_OBJECT_TYPE_SEMAPHORE, "renderer.timeline");
-    slots.resize(1);
+    slots.resize(options.framesInFlight);
     for (uint32_t i = 0; i < slots.size(); ++i) {
       const std::string n = "frame.slot" + std::to_string(i);
       slots[i].camera = vk::Buffer(device, n + ".camera", sizeof(shared::GpuCamera),
@@ -257,49 +267,15 @@ struct Renderer::Impl {
     return in;
   }
 
-  // The host's image receives the display image: a copy when the size matches and the
-  // format is RGBA8 (UNORM or SRGB: the bytes are sRGB-encoded either way), a blit otherwise.
-  void addHostTarget(graph::FrameGraph& g, const FrameOutputs& outputs, const HostTarget& t) {
-    vk::SyncState before(1, 1);
-    before.setAll({t.layoutBefore, t.stageBefore, t.accessBefore, 0, 0, 0});
-    const graph::ImageRef host =
-        g.importRawImage(t.image, {"host.target", t.format, t.width, t.height}, before,
-                         {t.layoutAfter, t.stageAfter, t.accessAfter});
-    const graph::ImageRef ldr = outputs.ldr;
-    const bool sameSize = t.width == settings.width && t.height == settings.height;
-    const bool rgba8 = t.format == VK_FORMAT_R8G8B8A8_UNORM || t.format == VK_FORMAT_R8G8B8A8_SRGB;
-    const bool copy = sameSize && rgba8;
-    const uint32_t w = settings.width, h = settings.height, tw = t.width, th = t.height;
-    g.addPass("host_target", [&](graph::PassBuilder& b) {
-      b.use(ldr, vk::Use::TransferSrc);
-      b.use(host, vk::Use::TransferDst);
-      b.execute([=](graph::PassContext& c) {
-        if (copy) {
-          VkImageCopy region{};
-          region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-          region.extent = {w, h, 1};
-          vkCmdCopyImage(c.cmd(), c.imageHandle(ldr), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                         c.imageHandle(host), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        } else {
-          VkImageBlit blit{};
-          blit.srcSubresource = blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-          blit.srcOffsets[1] = {int32_t(w), int32_t(h), 1};
-          blit.dstOffsets[1] = {int32_t(tw), int32_t(th), 1};
-          vkCmdBlitImage(c.cmd(), c.imageHandle(ldr), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                         c.imageHandle(host), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
-                         VK_FILTER_LINEAR);
-        }
-      });
-    });
-  }
-
   // Timings of a slot's frame, once the GPU has finished it.
   void harvest(Slot& slot) {
     if (slot.harvested || slot.serial == 0 || slot.serial > completedSerial()) return;
+    slot.harvested = true;
+    if (slot.serial < completedFrame) return;  // a newer frame's figures are already kept
     Stats st = slot.info;
     st.passes = slot.timestamps->read(&st.frameMs);
     completed = std::move(st);
-    slot.harvested = true;
+    completedFrame = slot.serial;
   }
 
   // Everything prepare() knows about the frame: plan, graph, memory. Timings come later.
@@ -340,7 +316,7 @@ struct Renderer::Impl {
   // The frame as a graph, in the slot: imports, the passes (frame/frame_builder.cpp), and the
   // read-back (render) or the host target (record).
   void buildGraph(Slot& slot, const SceneFeatures& features, const Camera& camera,
-                  const HostTarget* target) {
+                  const HostTarget* target, HostWrite how, VkImageView view) {
     slot.graph = std::make_unique<graph::FrameGraph>();
     graph::FrameGraph& g = *slot.graph;
     const FrameImports in = imports(g, slot);
@@ -353,7 +329,7 @@ struct Renderer::Impl {
     p.translucentOrder = &translucentOrder;
     slot.outputs = buildFrame(g, plan, settings, in, p);
     if (target) {
-      addHostTarget(g, slot.outputs, *target);
+      addHostTarget(g, slot.outputs.ldr, *target, how, view);
       return;
     }
     slot.readbackLayout = readbackLayout(g, plan, slot.outputs, settings);
@@ -367,7 +343,8 @@ struct Renderer::Impl {
 
   // Everything before recording: plan, uploads, the frame graph, and what the executor makes
   // for it. Throws gloam::Error; nothing has been recorded then.
-  void prepare(const Scene& sc, const Camera& camera, const HostTarget* target) {
+  void prepare(const Scene& sc, const Camera& camera, const HostTarget* target,
+               HostWrite how = HostWrite::Copy) {
     validate(settings, limits.maxImageDimension2D);
     checkCamera(camera);
     const SceneFeatures features = sc.features();
@@ -394,6 +371,9 @@ struct Renderer::Impl {
     updateCamera(slot, camera);
     planTranslucency(slot, camera);
 
+    const VkImageView view = target && how == HostWrite::Draw
+                                 ? hostViews.get(target->image, target->format, retire, frame)
+                                 : VK_NULL_HANDLE;
     FrameKey key{settings,
                  features,
                  sc.geometryId(),
@@ -404,9 +384,11 @@ struct Renderer::Impl {
                  slot.lights.handle(),
                  slot.drawLights.handle(),
                  target != nullptr,
-                 target ? *target : HostTarget{}};
+                 target ? *target : HostTarget{},
+                 how,
+                 view};
     const bool rebuilt = !slot.graph || !(slot.key == key);
-    if (rebuilt) buildGraph(slot, features, camera, target);
+    if (rebuilt) buildGraph(slot, features, camera, target, how, view);
     slot.key = std::move(key);
     executor.prepare(*slot.graph, current, frame);
     serial = frame;
@@ -427,8 +409,9 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(std::shared_ptr<Context> context, const Settings& settings)
-    : impl_(std::make_unique<Impl>(std::move(context), settings)) {}
+Renderer::Renderer(std::shared_ptr<Context> context, const Settings& settings,
+                   const RendererOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(context), settings, options)) {}
 
 Renderer::~Renderer() {
   // A destructor cannot report failure; the resources are released all the same.
@@ -450,15 +433,8 @@ const FramePlan& Renderer::plan() const {
 FrameSignal Renderer::record(VkCommandBuffer cmd, const Scene& scene, const Camera& camera,
                              const HostTarget& target) {
   Impl& r = *impl_;
-  if (!target.image || target.width == 0 || target.height == 0)
-    throw Error("Renderer::record: the host target needs an image and a size");
-  const bool sameSize = target.width == r.settings.width && target.height == r.settings.height;
-  if (!sameSize && target.format != VK_FORMAT_R8G8B8A8_UNORM &&
-      target.format != VK_FORMAT_B8G8R8A8_UNORM)
-    throw Error(
-        "Renderer::record: a host target of another size must be a UNORM format "
-        "(the frame is blitted; an _SRGB target would be encoded twice)");
-  r.prepare(scene, camera, &target);
+  const HostWrite how = checkHostTarget(r.device, target, r.settings.width, r.settings.height);
+  r.prepare(scene, camera, &target, how);
   r.recordInto(cmd);
   return {r.timeline, r.serial};
 }

@@ -258,6 +258,7 @@ void Executor::prepare(FrameGraph& graph, uint32_t slot, uint64_t serial) {
       bindings(res.externalImage ? res.externalImage->view() : VkImageView(VK_NULL_HANDLE));
       bindings(res.externalBuffer ? res.externalBuffer->handle() : VkBuffer(VK_NULL_HANDLE));
       bindings(res.rawImage);
+    bindings(res.rawView);
     }
     // The same structure as the last frame: its compile, memory, pipelines and (per slot)
     // descriptor sets still hold; only the execute steps (push constants) are new.
@@ -516,7 +517,8 @@ void Executor::record(VkCommandBuffer cmd, vk::Timestamps* ts) {
         const AttachmentDecl& a = p.colors[c];
         VkRenderingAttachmentInfo& info = colors[c];
         info.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-        info.imageView = images_[a.resource]->view();
+        const VkImageView raw = res[a.resource].rawView;
+        info.imageView = raw ? raw : images_[a.resource]->view();
         info.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         info.loadOp = loadOp(a.load);
         info.storeOp = VK_ATTACHMENT_STORE_OP_STORE;

@@ -275,10 +275,11 @@ BufferRef FrameGraph::importBuffer(vk::Buffer& buffer, std::optional<FinalState>
   return BufferRef{add(std::move(r))};
 }
 
-ImageRef FrameGraph::importRawImage(VkImage image, const ImageInfo& info,
+ImageRef FrameGraph::importRawImage(VkImage image, VkImageView view, const ImageInfo& info,
                                     const vk::SyncState& initial, const FinalState& final) {
   Resource r = foreign(Lifetime::Imported, &info, nullptr, initial, final);
   r.rawImage = image;
+  r.rawView = view;
   return ImageRef{add(std::move(r))};
 }
 

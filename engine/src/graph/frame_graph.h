@@ -82,6 +82,7 @@ struct Resource {
   vk::Image* externalImage = nullptr;
   vk::Buffer* externalBuffer = nullptr;
   VkImage rawImage = VK_NULL_HANDLE;
+  VkImageView rawView = VK_NULL_HANDLE;  // a raw image's view, when a pass attaches it
   const std::string& name() const { return isImage ? image.name : buffer.name; }
   uint32_t subresources() const { return isImage ? image.mips * image.layers : 1; }
 };
@@ -212,9 +213,10 @@ class FrameGraph {
   // the executor records the frame, are left with their final state written back.
   ImageRef importImage(vk::Image& image, std::optional<FinalState> final = {});
   BufferRef importBuffer(vk::Buffer& buffer, std::optional<FinalState> final = {});
-  // A raw host image (Renderer::record's target): initial state from the host's masks.
-  ImageRef importRawImage(VkImage image, const ImageInfo& info, const vk::SyncState& initial,
-                          const FinalState& final);
+  // A raw host image (Renderer::record's target): initial state from the host's masks;
+  // `view` (may be null) for passes that attach it.
+  ImageRef importRawImage(VkImage image, VkImageView view, const ImageInfo& info,
+                          const vk::SyncState& initial, const FinalState& final);
   // Pure imports for tests and tools without a device.
   ImageRef importImage(const ImageInfo& info, const vk::SyncState& initial);
   BufferRef importBuffer(const BufferInfo& info, const vk::SyncState& initial);

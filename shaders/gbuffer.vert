@@ -1,9 +1,12 @@
 #version 460
-// GBufferPass and ForwardPass vertex stage: world-space position, normal and tangent for the fragment stage.
+// GBufferPass, ForwardPass and TranslucentPass vertex stage: world-space position, normal and tangent for the fragment stage.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/gpu_types.h"
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(set = 0, binding = GLOAM_BINDING_INSTANCES, std430) readonly buffer Instances {
+  GpuInstance instances[];
+};
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
 
 layout(location = 0) in vec4 inPositionU;
@@ -16,12 +19,13 @@ layout(location = 2) out vec3 outWorld;  // read by the forward pass only
 layout(location = 3) out vec4 outTangent;  // world-space tangent, w = handedness
 
 void main() {
-  vec4 world = draw.model * vec4(inPositionU.xyz, 1.0);
-  mat3 normalMatrix = transpose(mat3(draw.normalMatrix[0].xyz, draw.normalMatrix[1].xyz,
-                                     draw.normalMatrix[2].xyz));
+  GpuInstance inst = instances[draw.instance];
+  vec4 world = inst.model * vec4(inPositionU.xyz, 1.0);
+  mat3 normalMatrix = transpose(mat3(inst.normalMatrix[0].xyz, inst.normalMatrix[1].xyz,
+                                     inst.normalMatrix[2].xyz));
   outNormal = normalMatrix * inNormalV.xyz;
   outUv = vec2(inPositionU.w, inNormalV.w);
   outWorld = world.xyz;
-  outTangent = vec4(mat3(draw.model) * inTangent.xyz, inTangent.w);
+  outTangent = vec4(mat3(inst.model) * inTangent.xyz, inTangent.w);
   gl_Position = camera.viewProj * world;
 }

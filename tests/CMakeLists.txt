@@ -72,6 +72,7 @@ add_executable(gloam_gpu_tests
   gpu/precision_knobs_test.cpp
   gpu/frame_graph_test.cpp
   gpu/host_target_test.cpp
+  gpu/moving_scene_test.cpp
   gpu/hostile_render_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)

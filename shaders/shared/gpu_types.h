@@ -53,16 +53,25 @@ GLOAM_STRUCT(GpuMaterial) {
 #define GLOAM_MATERIAL_EMISSIVE_TEXTURE 16u
 GLOAM_ASSERT_SIZE(GpuMaterial, 64)
 
-// Per-draw push constants for the G-buffer pass: 128 bytes, lavapipe's limit.
-GLOAM_STRUCT(GpuDrawPush) {
+// One draw's placement (std430, set 0 binding GLOAM_BINDING_INSTANCES of the raster passes),
+// indexed by the draw's position in Scene::draws. prevModel is the transform of the previous
+// world step (the frame before the draw last moved), for motion vectors.
+#define GLOAM_BINDING_INSTANCES 7
+GLOAM_STRUCT(GpuInstance) {
   mat4 model;
+  mat4 prevModel;
   vec4 normalMatrix[3];  // rows of the inverse-transpose of model's upper 3x3
+};
+GLOAM_ASSERT_SIZE(GpuInstance, 176)
+
+// Per-draw push constants of the raster passes.
+GLOAM_STRUCT(GpuDrawPush) {
+  uint instance;         // index into the instances buffer
   uint materialIndex;
   uint lightListOffset;  // TranslucentPass: first index of this draw's lights in its list
   uint lightCount;       // TranslucentPass: how many (the restricted light set)
-  uint pad0;
 };
-GLOAM_ASSERT_SIZE(GpuDrawPush, 128)
+GLOAM_ASSERT_SIZE(GpuDrawPush, 16)
 
 // Placeholder shading (until the Lighting issue lands): albedo x one directional light.
 GLOAM_STRUCT(GpuPreviewPush) {

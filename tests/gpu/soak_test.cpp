@@ -4,12 +4,15 @@
 // SSAO, reflections, translucency, with AOV read-back.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "gpu_fixture.h"
+#include "shared/gpu_types.h"
 #include "vk/device.h"
 
 using namespace gloam;
@@ -86,4 +89,88 @@ TEST_F(GpuTest, ValidatedFramesKeepTheObjectCountFlat) {
   std::printf("400 validated frames: live Vulkan objects %lld -> %lld\n",
               static_cast<long long>(r.objects0), static_cast<long long>(r.objects1));
   EXPECT_EQ(r.objects1, r.objects0);
+}
+
+// 1000 draws moving every frame (the crowd, every box turned a little each frame): after a
+// warm-up no growth in resident memory, live Vulkan objects or descriptor writes, no pipeline
+// built, and each frame writes only the moved draws' records (the camera stays).
+namespace {
+struct MovingResult {
+  size_t rss0 = 0, rss1 = 0;
+  int64_t objects0 = 0, objects1 = 0, writes = 0;
+  uint64_t maxBytes = 0, minBytes = ~0ull;
+  int pipelineFrames = 0;
+};
+
+MovingResult moving(const std::shared_ptr<Context>& context, int frames, int warmup) {
+  Scene s = Scene::demo("crowd", DemoOptions{16, 1, 1000});
+  Settings st;
+  st.width = 64;
+  st.height = 36;
+  st.aovs = AovSet::of({Aov::Beauty});
+  Renderer r(context, st);
+  const Camera cam = s.cameras.at(0);
+  const std::vector<Draw> base = s.draws;
+  auto step = [&](int frame) {
+    for (size_t i = 1; i < s.draws.size(); ++i) {
+      const float a = 0.01f * float(frame) + 0.001f * float(i);
+      glm::mat4 turn(1.0f);
+      turn[0][0] = std::cos(a), turn[0][2] = -std::sin(a);
+      turn[2][0] = std::sin(a), turn[2][2] = std::cos(a);
+      s.draws[i].transform = base[i].transform * turn;
+    }
+    return r.render(s, cam);
+  };
+  for (int i = 0; i < warmup; ++i) step(i);
+  MovingResult out;
+  out.rss0 = residentBytes();
+  out.objects0 = context->device().liveObjects();
+  const int64_t writes0 = context->device().descriptorWrites();
+  for (int i = warmup; i < frames; ++i) {
+    const Frame f = step(i);
+    out.maxBytes = std::max<uint64_t>(out.maxBytes, f.stats.bytesUploaded);
+    out.minBytes = std::min<uint64_t>(out.minBytes, f.stats.bytesUploaded);
+    if (!f.stats.pipelinesBuilt.empty()) ++out.pipelineFrames;
+    if (std::getenv("GLOAM_SOAK_TRACE") && i % 50 == 0)
+      std::printf("frame %d: resident %.1f MiB\n", i, residentBytes() / 1048576.0);
+  }
+  out.rss1 = residentBytes();
+  out.objects1 = context->device().liveObjects();
+  out.writes = context->device().descriptorWrites() - writes0;
+  return out;
+}
+
+void expectFlat(const MovingResult& m, const char* what) {
+  std::printf("%s: resident %.1f -> %.1f MiB, objects %lld -> %lld, descriptor writes +%lld, "
+              "%llu..%llu bytes uploaded per frame\n",
+              what, m.rss0 / 1048576.0, m.rss1 / 1048576.0, static_cast<long long>(m.objects0),
+              static_cast<long long>(m.objects1), static_cast<long long>(m.writes),
+              static_cast<unsigned long long>(m.minBytes),
+              static_cast<unsigned long long>(m.maxBytes));
+  EXPECT_EQ(m.objects1, m.objects0);
+  EXPECT_EQ(m.writes, 0);
+  EXPECT_EQ(m.pipelineFrames, 0);
+  // Every frame: the 1000 boxes' instance records, nothing else.
+  EXPECT_EQ(m.minBytes, 1000 * sizeof(shared::GpuInstance));
+  EXPECT_EQ(m.maxBytes, 1000 * sizeof(shared::GpuInstance));
+}
+}  // namespace
+
+TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
+  // Without the validation layer, as above (its bookkeeping grows per frame).
+  const char* env = std::getenv("GLOAM_VALIDATION");
+  const std::string saved = env ? env : "";
+  unsetenv("GLOAM_VALIDATION");
+  auto plain = Context::createHeadless(ContextOptions{});
+  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  // Measured over the last 250 frames: llvmpipe's own working memory may still step up in
+  // the first few hundred (see soak() above; seen once at +10 MiB by frame 300 in a busy ctest).
+  const MovingResult m = moving(plain, 500, 250);
+  expectFlat(m, "500 frames of 1000 moving draws (growth after 250)");
+  // A leak of one staged step (176 KB) per frame would add 43 MiB.
+  EXPECT_LT(double(m.rss1) - double(m.rss0), 4.0 * 1048576.0);
+}
+
+TEST_F(GpuTest, AThousandDrawsMovingUnderValidationKeepObjectsAndWritesFlat) {
+  expectFlat(moving(ctx, 120, 20), "120 validated frames of 1000 moving draws");
 }

@@ -16,8 +16,10 @@ TEST(Layouts, OffsetsMatchGlsl) {
   EXPECT_EQ(offsetof(GpuMaterial, emissive), 16u);
   EXPECT_EQ(offsetof(GpuMaterial, metallic), 32u);
   EXPECT_EQ(offsetof(GpuMaterial, alphaMode), 44u);
-  EXPECT_EQ(offsetof(GpuDrawPush, normalMatrix), 64u);
-  EXPECT_EQ(offsetof(GpuDrawPush, materialIndex), 112u);
+  EXPECT_EQ(offsetof(GpuInstance, prevModel), 64u);
+  EXPECT_EQ(offsetof(GpuInstance, normalMatrix), 128u);
+  EXPECT_EQ(offsetof(GpuDrawPush, materialIndex), 4u);
+  EXPECT_EQ(offsetof(GpuDrawPush, lightCount), 12u);
   EXPECT_LE(sizeof(GpuDrawPush), 128u);  // lavapipe's push-constant limit
   EXPECT_LE(sizeof(GpuPreviewPush), 128u);
 }

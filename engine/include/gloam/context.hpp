@@ -9,6 +9,9 @@
 
 namespace gloam {
 
+struct GpuScene;
+class Scene;
+
 enum class MessageSeverity { Info, Warning, Error };
 
 struct ValidationMessage {
@@ -74,6 +77,13 @@ class Context {
   std::vector<uint8_t> pipelineCacheData() const;
 
   vk::Device& device();  // the thin Vulkan layer, for engine code
+
+  // The GPU copy of `scene` that every Renderer (view) of this context draws, for engine
+  // code: uploaded when a scene is first drawn or its structure changed (GpuScene::matches),
+  // freed with the last view that holds it. `uploaded`: whether this call uploaded it. Views
+  // of one scene record on one thread and submit in recording order to one queue
+  // (docs/embedding.md).
+  std::shared_ptr<GpuScene> gpuScene(const Scene& scene, bool* uploaded = nullptr);
 
  private:
   Context();

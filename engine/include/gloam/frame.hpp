@@ -56,6 +56,10 @@ struct Stats {
   // the pipelines it specialises, a resize none).
   std::vector<std::string> pipelinesBuilt;
   uint64_t sceneBytes = 0;  // device memory held for the scene
+  // Host bytes written for this frame: the scene's upload when it was first drawn (or its
+  // structure changed), then only what changed since the last frame: moved draws, edited
+  // materials, camera, lights and translucent light lists (a camera-only change: 416 bytes).
+  uint64_t bytesUploaded = 0;
   uint64_t triangles = 0;
   uint32_t drawsSkipped = 0;       // draws no planned pass can render yet
   std::vector<std::string> notes;  // human-readable planning decisions

@@ -129,6 +129,7 @@ struct SceneFeatures {
 struct DemoOptions {
   uint32_t lights = 64;  // coloured point lights placed by a seeded generator
   uint32_t seed = 1;
+  uint32_t objects = 1000;  // "crowd": boxes, one draw each (at most 1,000,000)
 };
 
 class Scene {
@@ -154,7 +155,10 @@ class Scene {
   std::vector<std::string> warnings;
 
   // Identifies this scene's geometry for the renderer's upload cache; fresh per Scene
-  // object. Call touchGeometry() after editing meshes, materials, textures or draws.
+  // object. Draw transforms, material factors, lights and cameras may change every frame:
+  // Renderers upload only what changed (docs/embedding.md, "Moving scenes"). Adding or
+  // removing draws, meshes or textures is detected and uploads the scene again; call
+  // touchGeometry() after editing vertices or texels in place.
   uint64_t geometryId() const { return geometryId_; }
   void touchGeometry();
 

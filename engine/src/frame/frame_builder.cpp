@@ -68,6 +68,29 @@ glm::vec3 vec3Of(const float (&v)[3]) {
   return {v[0], v[1], v[2]};
 }
 
+// The world step's changed instance and material records, from the upload ring into the
+// scene's buffers. Never culled: the scene's buffers outlive the frame (other views and later
+// frames read them). A frame whose step changed nothing records no copy.
+void addSceneUpdate(graph::FrameGraph& g, const FrameImports& in) {
+  g.addPass("scene_update", [&](graph::PassBuilder& b) {
+    b.use(in.upload, vk::Use::TransferSrc);
+    b.use(in.scene.instances, vk::Use::TransferDst, graph::Coverage::Partial);
+    b.use(in.scene.materials, vk::Use::TransferDst, graph::Coverage::Partial);
+    b.sideEffect();
+    const graph::BufferRef upload = in.upload, instances = in.scene.instances,
+                           materials = in.scene.materials;
+    const GpuScene::Updates* updates = in.updates;
+    b.execute([=](graph::PassContext& c) {
+      if (!updates->instanceCopies.empty())
+        vkCmdCopyBuffer(c.cmd(), c.buffer(upload), c.buffer(instances),
+                        uint32_t(updates->instanceCopies.size()), updates->instanceCopies.data());
+      if (!updates->materialCopies.empty())
+        vkCmdCopyBuffer(c.cmd(), c.buffer(upload), c.buffer(materials),
+                        uint32_t(updates->materialCopies.size()), updates->materialCopies.data());
+    });
+  });
+}
+
 }  // namespace
 
 FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Settings& s,
@@ -76,6 +99,8 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   const uint32_t w = s.width, h = s.height;
   const VkFormat hdrFormat =
       s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+
+  if (in.updates) addSceneUpdate(g, in);
 
   // Forward baseline: one raster pass lights every fragment with every light.
   if (plan.has(PassId::Forward)) {
@@ -277,6 +302,7 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   in.scene.vertices = g.importBuffer({"vertices", 64}, buffer);
   in.scene.indices = g.importBuffer({"indices", 64}, buffer);
   in.scene.materials = g.importBuffer({"materials", 64}, buffer);
+  in.scene.instances = g.importBuffer({"instances", 176}, buffer);
   in.noise = g.importImage({"noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4}, {});
   in.aoWhite = g.importImage({"ao_white", VK_FORMAT_R8_UNORM, 1, 1}, {});
   in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});

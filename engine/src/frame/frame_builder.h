@@ -19,6 +19,11 @@ struct FrameImports {
   graph::ImageRef aoWhite;        // the AO input when SSAO is off: 1x1, value 1
   graph::ImageRef unusedDiffuse;  // bound when shading writes no diffuse image (RGBA16F)
   graph::ImageRef unusedHits;     // bound when SSR keeps no hits (RGBA32F)
+  // A moving scene's world step (GpuScene::step): its staged records in the slot's upload
+  // ring, copied into the scene's instances and materials by the scene-update pass. Null
+  // while the scene has never changed (no pass). Read when the frame is recorded.
+  graph::BufferRef upload;
+  const GpuScene::Updates* updates = nullptr;
 };
 
 // Per-frame values the passes bake into their push constants.

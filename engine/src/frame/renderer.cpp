@@ -53,6 +53,9 @@ struct Renderer::Impl {
     uint32_t directionalLights = 0, lights = 0;
     float zNear = 0, zFar = 0;
     VkBuffer lightsBuffer = VK_NULL_HANDLE, drawLightsBuffer = VK_NULL_HANDLE;
+    uint64_t sceneUpload = 0;  // GpuScene::uploadId: which upload the imports name
+    bool dynamic = false;      // the scene-update pass is declared
+    VkBuffer uploadBuffer = VK_NULL_HANDLE;
     bool hostTarget = false;
     HostTarget target;
     HostWrite how = HostWrite::Copy;
@@ -61,7 +64,8 @@ struct Renderer::Impl {
       const HostTarget &a = target, &b = o.target;
       return settings == o.settings && features == o.features && geometry == o.geometry &&
              directionalLights == o.directionalLights && lights == o.lights && zNear == o.zNear &&
-             zFar == o.zFar && lightsBuffer == o.lightsBuffer &&
+             zFar == o.zFar && lightsBuffer == o.lightsBuffer && sceneUpload == o.sceneUpload &&
+             dynamic == o.dynamic && uploadBuffer == o.uploadBuffer &&
              drawLightsBuffer == o.drawLightsBuffer && hostTarget == o.hostTarget &&
              how == o.how && view == o.view &&
              (!hostTarget || (a.image == b.image && a.format == b.format && a.width == b.width &&
@@ -72,9 +76,20 @@ struct Renderer::Impl {
     }
   };
 
+  // What a host-visible slot buffer holds, so that unchanged data is not written again.
+  struct Shadow {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    std::vector<uint8_t> bytes;
+  };
+
   struct Slot {
     VkCommandBuffer cmd = VK_NULL_HANDLE;  // render()'s own command buffer
     vk::Buffer camera, lights, drawLights, readback;
+    Shadow cameraShadow, lightsShadow, drawLightsShadow;
+    // The world step's staged scene changes and the ring they are copied from.
+    GpuScene::Updates updates;
+    vk::Buffer upload;
+    uint64_t bytesUploaded = 0;  // host bytes written for the frame being prepared
     // The frame graph last built for this slot, what it was built from and produced.
     std::unique_ptr<graph::FrameGraph> graph;
     FrameKey key;
@@ -103,7 +118,9 @@ struct Renderer::Impl {
   uint64_t completedFrame = 0;
 
   vk::Image aoWhite, noise, unusedDiffuse, unusedHits;
-  std::unique_ptr<GpuScene> scene;
+  std::shared_ptr<GpuScene> scene;  // shared with the context's other views (Context::gpuScene)
+  // This view's identity for the scene's world steps (GpuScene::step).
+  std::shared_ptr<const void> viewToken = std::make_shared<int>(0);
   PackedLights packed;
   std::vector<TranslucentPass::DrawOrder> translucentOrder;
   float cameraNear = 0.05f, cameraFar = 0.0f;  // this frame's camera planes (debug views)
@@ -207,15 +224,51 @@ struct Renderer::Impl {
     if (!buffer || buffer.size() < bytes) buffer = vk::Buffer(device, name, bytes, usage, memory);
   }
 
+  // Writes `bytes` into a slot's mapped buffer unless it already holds them (what it was
+  // last written with, while it is the same buffer); counts what it wrote.
+  void write(Slot& slot, vk::Buffer& buffer, Shadow& shadow, const void* data, size_t bytes) {
+    const uint8_t* p = static_cast<const uint8_t*>(data);
+    if (shadow.buffer == buffer.handle() && shadow.bytes.size() == bytes &&
+        (bytes == 0 || std::memcmp(shadow.bytes.data(), p, bytes) == 0))
+      return;
+    if (bytes) std::memcpy(buffer.mapped(), p, bytes);
+    buffer.flush();
+    shadow.buffer = buffer.handle();
+    shadow.bytes.assign(p, p + bytes);
+    slot.bytesUploaded += bytes;
+  }
+
   void uploadLights(Slot& slot, const Scene& sc) {
     packed = packLights(sc.lights, settings.lightCutoff);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
     ensure(slot.lights, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
            vk::MemoryUsage::Upload);
-    if (!packed.lights.empty())
-      std::memcpy(slot.lights.mapped(), packed.lights.data(),
-                  packed.lights.size() * sizeof(shared::GpuLight));
-    slot.lights.flush();
+    write(slot, slot.lights, slot.lightsShadow, packed.lights.data(),
+          packed.lights.size() * sizeof(shared::GpuLight));
+  }
+
+  // The scene on the GPU, shared with the context's other views: uploaded when first seen or
+  // when its structure changed, then one world step (GpuScene::step) staged into the slot's
+  // upload ring.
+  void updateScene(Slot& slot, const Scene& sc) {
+    if (!scene || !scene->matches(sc)) {
+      bool uploaded = false;
+      std::shared_ptr<GpuScene> next = context->gpuScene(sc, &uploaded);
+      if (scene) retire.retireShared(serial, std::move(scene));
+      scene = std::move(next);
+      if (uploaded) slot.bytesUploaded += scene->uploadBytes();
+    }
+    slot.updates.clear();
+    scene->step(sc, slot.updates, viewToken);
+    if (!scene->dynamic()) return;
+    const size_t bytes = slot.updates.data.size();
+    ensure(slot.upload, "frame.scene_upload", std::max<size_t>(bytes, 256),
+           VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
+    if (bytes) {
+      std::memcpy(slot.upload.mapped(), slot.updates.data.data(), bytes);
+      slot.upload.flush();
+      slot.bytesUploaded += bytes;
+    }
   }
 
   // The translucent draws' order and light lists, from this frame's camera and lights.
@@ -228,8 +281,7 @@ struct Renderer::Impl {
     const size_t bytes = std::max<size_t>(1, list.size()) * sizeof(uint32_t);
     ensure(slot.drawLights, "translucent.draw_lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
            vk::MemoryUsage::Upload);
-    if (!list.empty()) std::memcpy(slot.drawLights.mapped(), list.data(), list.size() * 4);
-    slot.drawLights.flush();
+    write(slot, slot.drawLights, slot.drawLightsShadow, list.data(), list.size() * 4);
   }
 
   void updateCamera(Slot& slot, const Camera& camera) {
@@ -249,8 +301,7 @@ struct Renderer::Impl {
     c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
     c.ambientGround = glm::vec4(vec3Of(settings.ambientGround), 0.0f);
     c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
-    std::memcpy(slot.camera.mapped(), &c, sizeof(c));
-    slot.camera.flush();
+    write(slot, slot.camera, slot.cameraShadow, &c, sizeof(c));
   }
 
   FrameImports imports(graph::FrameGraph& g, Slot& slot) {
@@ -259,7 +310,11 @@ struct Renderer::Impl {
     in.lights = g.importBuffer(slot.lights);
     in.drawLights = g.importBuffer(slot.drawLights);
     in.scene = {g.importBuffer(scene->vertices), g.importBuffer(scene->indices),
-                g.importBuffer(scene->materials), scene.get()};
+                g.importBuffer(scene->materials), g.importBuffer(scene->instances), scene.get()};
+    if (scene->dynamic()) {
+      in.upload = g.importBuffer(slot.upload);
+      in.updates = &slot.updates;
+    }
     in.noise = g.importImage(noise);
     in.aoWhite = g.importImage(aoWhite);
     in.unusedDiffuse = g.importImage(unusedDiffuse);
@@ -293,8 +348,8 @@ struct Renderer::Impl {
     st.bytesAllocated = executor.arenaBytes() + store.bytes() + aoWhite.bytes() + noise.bytes() +
                         unusedDiffuse.bytes() + unusedHits.bytes();
     for (const Slot& s : slots)
-      st.bytesAllocated +=
-          s.camera.bytes() + s.lights.bytes() + s.drawLights.bytes() + s.readback.bytes();
+      st.bytesAllocated += s.camera.bytes() + s.lights.bytes() + s.drawLights.bytes() +
+                           s.readback.bytes() + s.upload.bytes();
     st.sceneBytes = scene->bytes();
     st.triangles = scene->triangles;
     st.drawsSkipped = plan.skippedDraws;
@@ -363,10 +418,20 @@ struct Renderer::Impl {
     harvest(slot);
     retire.collect(done);
     const uint64_t frame = serial + 1;
-    if (!scene || scene->geometryId != sc.geometryId()) {
-      if (scene) retire.retire(serial, std::move(scene));
-      scene = GpuScene::upload(device, sc);
+    slot.bytesUploaded = 0;
+    updateScene(slot, sc);
+    // From here the scene's mirror expects this frame's copies to run: a frame that fails
+    // before it is recorded leaves the GPU copy stale, so the scene is uploaded afresh.
+    try {
+      prepareGraph(slot, sc, camera, target, how, features, frame);
+    } catch (...) {
+      scene->invalidate();
+      throw;
     }
+  }
+
+  void prepareGraph(Slot& slot, const Scene& sc, const Camera& camera, const HostTarget* target,
+                    HostWrite how, const SceneFeatures& features, uint64_t frame) {
     uploadLights(slot, sc);
     updateCamera(slot, camera);
     planTranslucency(slot, camera);
@@ -383,6 +448,9 @@ struct Renderer::Impl {
                  camera.zFar,
                  slot.lights.handle(),
                  slot.drawLights.handle(),
+                 scene->uploadId(),
+                 scene->dynamic(),
+                 scene->dynamic() ? slot.upload.handle() : VK_NULL_HANDLE,
                  target != nullptr,
                  target ? *target : HostTarget{},
                  how,
@@ -399,6 +467,7 @@ struct Renderer::Impl {
       slot.info = frameInfo(slot);
     else
       slot.info.pipelinesBuilt.clear();
+    slot.info.bytesUploaded = slot.bytesUploaded;
   }
 
   void recordInto(VkCommandBuffer cmd) {

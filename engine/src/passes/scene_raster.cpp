@@ -47,14 +47,12 @@ void declareSceneDraws(graph::PassBuilder& b, graph::GraphicsProgram p, const st
 void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s) {
   b.use(s.vertices, vk::Use::VertexInput);
   b.use(s.indices, vk::Use::VertexInput);
+  b.storage(GLOAM_BINDING_INSTANCES, s.instances, vk::Use::StorageBufferReadCompute);  // its graphics twin in a raster pass
 }
 
 shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
   shared::GpuDrawPush push{};
-  push.model = d.model;
-  const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(d.model)));
-  // Rows of the normal matrix (the shader transposes them back).
-  for (int r = 0; r < 3; ++r) push.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
+  push.instance = d.instance;
   push.materialIndex = d.material;
   return push;
 }

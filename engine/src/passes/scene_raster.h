@@ -11,7 +11,7 @@ namespace gloam {
 
 // The scene buffers a raster pass reads, imported into the frame graph.
 struct SceneBuffers {
-  graph::BufferRef vertices, indices, materials;
+  graph::BufferRef vertices, indices, materials, instances;
   const GpuScene* scene = nullptr;  // the execute step's draws (null in pure graph tests)
 };
 
@@ -20,10 +20,11 @@ graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fra
 // Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
 vk::SetLayout materialSetLayout();
 
-// Declares the vertex and index buffers' use by a raster pass.
+// Declares the vertex, index and instance buffers' use by a raster pass (the instances at set 0
+// binding GLOAM_BINDING_INSTANCES).
 void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s);
 
-// The per-draw push constants: model and normal matrix, material.
+// The per-draw push constants: instance (placement) and material.
 shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
 
 // The state every scene draw loop starts from: full viewport and scissor, counter-clockwise

@@ -29,6 +29,7 @@ using scene::addUvSphere;
 using scene::transformVertices;
 
 constexpr float kPi = 3.14159265358979f;
+constexpr uint32_t kMaxCrowd = 1'000'000;
 
 // PCG32 (O'Neill): a few lines, and unlike std:: distributions its output is the same on
 // every standard library, so a seed names the same scene everywhere.
@@ -331,6 +332,65 @@ Scene courtyard(const DemoOptions& options) {
   return s;
 }
 
+// "crowd": `objects` boxes of one shared mesh, each its own draw, on a square grid over a
+// ground plane, lit by a sun and `lights` point lights: the scene for moving many draws
+// (hosts move the boxes; docs/embedding.md), where a frame's cost is its draw count.
+Scene crowd(const DemoOptions& options) {
+  Scene s;
+  s.name = "crowd";
+  Mesh ground;
+  ground.name = "ground";
+  const uint32_t side = uint32_t(std::ceil(std::sqrt(double(std::max(options.objects, 1u)))));
+  const float half = float(side) + 1.0f;
+  scene::addPlane(ground, {-half, 0.0f, half}, {2 * half, 0, 0}, {0, 0, -2 * half}, 1, 1);
+  Mesh box;
+  box.name = "box";
+  scene::addBox(box, {0.0f, 0.4f, 0.0f}, {0.4f, 0.4f, 0.4f});
+  s.meshes = {ground, box};
+  Material floor;
+  floor.name = "floor";
+  floor.baseColorFactor = {0.55f, 0.55f, 0.5f, 1.0f};
+  floor.roughness = 0.3f;
+  s.materials.push_back(floor);
+  const glm::vec3 tints[] = {{0.8f, 0.2f, 0.15f}, {0.2f, 0.6f, 0.8f}, {0.9f, 0.75f, 0.2f}};
+  for (int i = 0; i < 3; ++i) {
+    Material m;
+    m.name = "box" + std::to_string(i);
+    m.baseColorFactor = glm::vec4(tints[i], 1.0f);
+    m.roughness = 0.35f + 0.2f * float(i);
+    m.metallic = i == 2 ? 1.0f : 0.0f;
+    s.materials.push_back(m);
+  }
+  s.draws.push_back({0, 0, glm::mat4(1.0f)});
+  for (uint32_t i = 0; i < options.objects; ++i) {
+    const float x = 2.0f * float(i % side) - float(side - 1);
+    const float z = 2.0f * float(i / side) - float(side - 1);
+    glm::mat4 t(1.0f);
+    t[3] = glm::vec4(x, 0.0f, z, 1.0f);
+    s.draws.push_back({1, 1 + i % 3, t});
+  }
+  Light sun;
+  sun.type = LightType::Directional;
+  sun.direction = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
+  sun.intensity = 2.0f;
+  s.lights.push_back(sun);
+  Pcg32 rng(options.seed);
+  for (uint32_t i = 0; i < options.lights; ++i) {
+    Light l;
+    l.position = {rng.uniform(-half, half), rng.uniform(0.5f, 2.0f), rng.uniform(-half, half)};
+    l.color = hsvToRgb(rng.uniform(0.0f, 1.0f), 0.8f, 1.0f);
+    l.intensity = rng.uniform(2.0f, 6.0f);
+    l.range = 4.0f;
+    s.lights.push_back(l);
+  }
+  Camera c = Camera::lookAt({0.0f, 0.6f * half + 2.0f, 1.1f * half + 2.0f}, {0.0f, 0.0f, 0.0f},
+                            {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+  c.name = "overview";
+  s.cameras.push_back(c);
+  s.validate();
+  return s;
+}
+
 }  // namespace
 
 Scene Scene::demo(std::string_view name, const DemoOptions& options) {
@@ -339,12 +399,16 @@ Scene Scene::demo(std::string_view name, const DemoOptions& options) {
     throw Error("demo scene: " + std::to_string(options.lights) + " lights, more than " +
                 std::to_string(LoadBudget{}.lights));
   }
+  if (options.objects > kMaxCrowd)
+    throw Error("demo scene: " + std::to_string(options.objects) + " objects, more than " +
+                std::to_string(kMaxCrowd));
   if (name == "courtyard") return courtyard(options);
-  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard)");
+  if (name == "crowd") return crowd(options);
+  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard, crowd)");
 }
 
 std::vector<std::string> Scene::demoNames() {
-  return {"courtyard"};
+  return {"courtyard", "crowd"};
 }
 
 }  // namespace gloam

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cmath>
 #include <cstring>
+#include <string>
 #include <map>
 #include <tuple>
 
@@ -72,11 +75,130 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
 
 }  // namespace
 
+shared::GpuMaterial packMaterial(const Material& m) {
+  shared::GpuMaterial g{};
+  g.baseColorFactor = m.baseColorFactor;
+  // The product of two finite factors can overflow float (1e20 x 1e20); in double it
+  // cannot, and the HDR target holds no more than GLOAM_HDR_MAX anyway.
+  const glm::dvec3 e = glm::dvec3(m.emissiveFactor) * double(m.emissiveStrength);
+  g.emissive =
+      glm::vec4(glm::vec3(glm::clamp(e, glm::dvec3(0.0), glm::dvec3(GLOAM_HDR_MAX))), 0.0f);
+  g.metallic = m.metallic;
+  g.roughness = m.roughness;
+  g.alphaCutoff = m.alphaCutoff;
+  g.alphaMode = m.alphaMode == AlphaMode::Opaque ? GLOAM_ALPHA_OPAQUE
+                : m.alphaMode == AlphaMode::Mask ? GLOAM_ALPHA_MASK
+                                                 : GLOAM_ALPHA_BLEND;
+  g.flags = (m.baseColorTexture >= 0 ? GLOAM_MATERIAL_BASE_COLOR_TEXTURE : 0u) |
+            (m.metallicRoughnessTexture >= 0 ? GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE : 0u) |
+            (m.normalTexture >= 0 ? GLOAM_MATERIAL_NORMAL_TEXTURE : 0u) |
+            (m.occlusionTexture >= 0 ? GLOAM_MATERIAL_OCCLUSION_TEXTURE : 0u) |
+            (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
+  g.normalScale = m.normalScale;
+  g.occlusionStrength = m.occlusionStrength;
+  return g;
+}
+
+shared::GpuInstance packInstance(const glm::mat4& model, const glm::mat4& prev) {
+  shared::GpuInstance g{};
+  g.model = model;
+  g.prevModel = prev;
+  const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(model)));
+  // Rows of the normal matrix (the shader transposes them back).
+  for (int r = 0; r < 3; ++r) g.normalMatrix[r] = glm::vec4(nm[0][r], nm[1][r], nm[2][r], 0);
+  return g;
+}
+
+void GpuScene::place(DrawRange& r, const glm::mat4& model) const {
+  r.model = model;
+  r.mirrored = glm::determinant(glm::mat3(model)) < 0.0f;
+  // The 8 corners of the mesh's box: cheap enough for every moving draw, every frame.
+  const glm::vec3 lo = meshMin_[r.mesh], hi = meshMax_[r.mesh];
+  Bounds b;
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    b.extend(glm::vec3(model * glm::vec4(p, 1.0f)));
+  }
+  r.boundsMin = b.min;
+  r.boundsMax = b.max;
+}
+
+GpuScene::Shape GpuScene::shapeOf(const Scene& scene) {
+  Shape s;
+  for (const Mesh& m : scene.meshes)
+    s.meshes.push_back(uint64_t(m.vertices.size()) << 32 | uint64_t(m.indices.size()));
+  for (const Draw& d : scene.draws) s.draws.push_back(uint64_t(d.mesh) << 32 | d.material);
+  for (const Material& m : scene.materials)
+    s.materials.push_back({int32_t(m.alphaMode), int32_t(m.doubleSided), m.baseColorTexture,
+                           m.metallicRoughnessTexture, m.normalTexture, m.occlusionTexture,
+                           m.emissiveTexture, 0});
+  s.textures = scene.textures.size();
+  return s;
+}
+
+bool GpuScene::matches(const Scene& scene) const {
+  return !stale_ && scene.geometryId() == geometryId && shapeOf(scene) == shape_;
+}
+
+void GpuScene::step(const Scene& scene, Updates& out, const std::shared_ptr<const void>& view) {
+  const size_t n = scene.draws.size();
+  // Copies of consecutive records merge into one region.
+  auto stage = [&](std::vector<VkBufferCopy>& copies, const void* record, size_t bytes,
+                   size_t index) {
+    const VkDeviceSize src = out.data.size(), dst = VkDeviceSize(index * bytes);
+    out.data.resize(src + bytes);
+    std::memcpy(out.data.data() + src, record, bytes);
+    if (!copies.empty() && copies.back().dstOffset + copies.back().size == dst &&
+        copies.back().srcOffset + copies.back().size == src) {
+      copies.back().size += bytes;
+    } else {
+      copies.push_back({src, dst, bytes});
+    }
+  };
+  bool moved = false;
+  for (size_t i = 0; i < n && !moved; ++i) moved = scene.draws[i].transform != instanceMirror_[i].model;
+  const std::shared_ptr<const void> driver = driver_.lock();
+  if (moved || !driver || driver == view) {
+    for (size_t i = 0; i < n; ++i) {
+      const glm::mat4& t = scene.draws[i].transform;
+      if (t == instanceMirror_[i].model) continue;
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+          if (!std::isfinite(t[c][r]))
+            throw Error("scene '" + scene.name + "': draw " + std::to_string(i) +
+                        " has a transform that is not finite");
+    }
+    driver_ = view;
+    for (size_t i = 0; i < n; ++i) {
+      shared::GpuInstance& g = instanceMirror_[i];
+      const glm::mat4& t = scene.draws[i].transform;
+      if (t != g.model) {
+        g = packInstance(t, g.model);
+        place(draws[drawIndex_[i]], t);
+      } else if (g.prevModel != g.model) {
+        g.prevModel = g.model;  // it stopped: no motion since the last step
+      } else {
+        continue;
+      }
+      stage(out.instanceCopies, &g, sizeof(g), i);
+    }
+  }
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    const shared::GpuMaterial g = packMaterial(scene.materials[m]);
+    if (std::memcmp(&g, &materialMirror_[m], sizeof(g)) == 0) continue;
+    materialMirror_[m] = g;
+    stage(out.materialCopies, &g, sizeof(g), m);
+  }
+  if (!out.empty()) dynamic_ = true;
+}
+
 std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scene) {
   scene.validate();
   auto gs = std::make_unique<GpuScene>();
   gs->device_ = &device;
   gs->geometryId = scene.geometryId();
+  static std::atomic<uint64_t> uploads{0};
+  gs->uploadId_ = ++uploads;
 
   // One vertex and one index buffer for the whole scene; draws address ranges in them.
   std::vector<shared::GpuVertex> vertices;
@@ -100,33 +222,13 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                        indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
 
   std::vector<shared::GpuMaterial> materials;
-  for (const Material& m : scene.materials) {
-    shared::GpuMaterial g{};
-    g.baseColorFactor = m.baseColorFactor;
-    // The product of two finite factors can overflow float (1e20 x 1e20); in double it
-    // cannot, and the HDR target holds no more than GLOAM_HDR_MAX anyway.
-    const glm::dvec3 e = glm::dvec3(m.emissiveFactor) * double(m.emissiveStrength);
-    g.emissive =
-        glm::vec4(glm::vec3(glm::clamp(e, glm::dvec3(0.0), glm::dvec3(GLOAM_HDR_MAX))), 0.0f);
-    g.metallic = m.metallic;
-    g.roughness = m.roughness;
-    g.alphaCutoff = m.alphaCutoff;
-    g.alphaMode = m.alphaMode == AlphaMode::Opaque ? GLOAM_ALPHA_OPAQUE
-                  : m.alphaMode == AlphaMode::Mask ? GLOAM_ALPHA_MASK
-                                                   : GLOAM_ALPHA_BLEND;
-    g.flags = (m.baseColorTexture >= 0 ? GLOAM_MATERIAL_BASE_COLOR_TEXTURE : 0u) |
-              (m.metallicRoughnessTexture >= 0 ? GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE : 0u) |
-              (m.normalTexture >= 0 ? GLOAM_MATERIAL_NORMAL_TEXTURE : 0u) |
-              (m.occlusionTexture >= 0 ? GLOAM_MATERIAL_OCCLUSION_TEXTURE : 0u) |
-              (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
-    g.normalScale = m.normalScale;
-    g.occlusionStrength = m.occlusionStrength;
-    materials.push_back(g);
-  }
+  for (const Material& m : scene.materials) materials.push_back(packMaterial(m));
   if (materials.empty()) materials.push_back(shared::GpuMaterial{});
+  // Written again by world steps (the scene-update pass copies changed records in).
   gs->materials = vk::uploadBuffer(device, scene.name + ".materials", materials.data(),
                                    materials.size() * sizeof(shared::GpuMaterial),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  gs->materialMirror_ = materials;
 
   // Only textures some material uses are uploaded (with their mip chains).
   std::vector<int32_t> textureSlot(scene.textures.size(), -1);
@@ -213,7 +315,14 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     gs->materialSets.push_back(set);
   }
 
-  for (const Draw& d : scene.draws) {
+  for (const Mesh& m : scene.meshes) {
+    Bounds b;
+    for (const Vertex& v : m.vertices) b.extend(v.position);
+    gs->meshMin_.push_back(b.min);
+    gs->meshMax_.push_back(b.max);
+  }
+  for (uint32_t i = 0; i < scene.draws.size(); ++i) {
+    const Draw& d = scene.draws[i];
     const Mesh& mesh = scene.meshes[d.mesh];
     const Material& mat = scene.materials[d.material];
     DrawRange r;
@@ -221,21 +330,30 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     r.indexCount = uint32_t(mesh.indices.size());
     r.vertexOffset = int32_t(meshVertexOffset[d.mesh]);
     r.material = d.material;
-    r.model = d.transform;
+    r.instance = i;
+    r.mesh = d.mesh;
     r.alphaMode = mat.alphaMode;
     r.doubleSided = mat.doubleSided;
-    r.mirrored = glm::determinant(glm::mat3(d.transform)) < 0.0f;
-    Bounds b;
-    for (const Vertex& v : mesh.vertices)
-      b.extend(glm::vec3(d.transform * glm::vec4(v.position, 1)));
-    r.boundsMin = b.min;
-    r.boundsMax = b.max;
+    gs->place(r, d.transform);
     gs->draws.push_back(r);
     gs->triangles += r.indexCount / 3;
+    gs->instanceMirror_.push_back(packInstance(d.transform, d.transform));
   }
   std::stable_sort(gs->draws.begin(), gs->draws.end(), [](const DrawRange& x, const DrawRange& y) {
     return int(x.alphaMode) < int(y.alphaMode);
   });
+  gs->drawIndex_.resize(gs->draws.size());
+  for (uint32_t k = 0; k < gs->draws.size(); ++k) gs->drawIndex_[gs->draws[k].instance] = k;
+  if (gs->instanceMirror_.empty()) gs->instanceMirror_.push_back(packInstance({}, {}));
+  gs->instances = vk::uploadBuffer(
+      device, scene.name + ".instances", gs->instanceMirror_.data(),
+      gs->instanceMirror_.size() * sizeof(shared::GpuInstance),
+      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  gs->shape_ = shapeOf(scene);
+  gs->uploadBytes_ = vertices.size() * sizeof(shared::GpuVertex) + indices.size() * 4 +
+                     materials.size() * sizeof(shared::GpuMaterial) +
+                     gs->instanceMirror_.size() * sizeof(shared::GpuInstance);
+  for (const Texture* t : uploadedTextures) gs->uploadBytes_ += t->rgba.size();
   return gs;
 }
 
@@ -247,7 +365,7 @@ GpuScene::~GpuScene() {
 }
 
 uint64_t GpuScene::bytes() const {
-  uint64_t b = vertices.bytes() + indices.bytes() + materials.bytes();
+  uint64_t b = vertices.bytes() + indices.bytes() + materials.bytes() + instances.bytes();
   for (const vk::Image& t : textures) b += t.bytes();
   return b;
 }

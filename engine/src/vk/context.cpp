@@ -6,14 +6,19 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 
 #include "gloam/error.hpp"
+#include "scene/gpu_scene.h"
 #include "vk/check.h"
 #include "vk/device.h"
 
 namespace gloam {
 
-struct Context::State {};
+struct Context::State {
+  // Uploaded scenes by geometry id; a view holds its scene, the context only finds it.
+  std::map<uint64_t, std::weak_ptr<GpuScene>> scenes;
+};
 
 namespace {
 
@@ -267,6 +272,21 @@ std::vector<ValidationMessage> Context::validationMessages() const {
 }
 vk::Device& Context::device() {
   return *device_;
+}
+
+std::shared_ptr<GpuScene> Context::gpuScene(const Scene& scene, bool* uploaded) {
+  auto& scenes = state_->scenes;
+  for (auto it = scenes.begin(); it != scenes.end();)
+    it = it->second.expired() ? scenes.erase(it) : std::next(it);
+  if (uploaded) *uploaded = false;
+  if (auto it = scenes.find(scene.geometryId()); it != scenes.end()) {
+    std::shared_ptr<GpuScene> held = it->second.lock();
+    if (held && held->matches(scene)) return held;
+  }
+  std::shared_ptr<GpuScene> fresh = GpuScene::upload(*device_, scene);
+  scenes[scene.geometryId()] = fresh;
+  if (uploaded) *uploaded = true;
+  return fresh;
 }
 
 DeviceLimits Context::limits() const {

@@ -56,6 +56,7 @@ add_library(gloam STATIC
   src/frame/settings.cpp
   src/scene/scene.cpp
   src/scene/mesh_builders.cpp
+  src/scene/animation.cpp
   src/scene/demo_courtyard.cpp
   src/scene/gpu_scene.cpp
   src/scene/gltf_loader.cpp

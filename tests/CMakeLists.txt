@@ -33,6 +33,7 @@ add_executable(gloam_unit_tests
   unit/reflection_reference_test.cpp
   unit/gltf_test.cpp
   unit/gltf_hostile_test.cpp
+  unit/animation_test.cpp
   unit/output_test.cpp
   unit/view_plan_test.cpp
   unit/sweep_test.cpp
@@ -119,6 +120,8 @@ function(gloam_cli_fail name expect)
 endfunction()
 set(small --width;32;--height;18)
 gloam_cli_fail(width_zero "--width 0 is outside 1..16384" render;--width;0)
+gloam_cli_fail(time_without_animation "has no animations" render;--time;1)
+gloam_cli_fail(time_not_finite "--time nan must be a finite number" render;--time;nan)
 gloam_cli_fail(absurd_size "--width 100000 is outside 1..16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
@@ -230,6 +233,22 @@ add_test(NAME cli.graph_and_pipeline_cache
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/graph.cmake)
 set_tests_properties(cli.graph_and_pipeline_cache PROPERTIES LABELS cli
   ENVIRONMENT "${GLOAM_GPU_ENV}" TIMEOUT 300)
+# glTF animation through the CLI: the generated animated file posed with --time.
+add_test(NAME cli.animated_file_setup
+  COMMAND gloam_make_corpus --animated ${GLOAM_TEST_OUTPUT_DIR}/animated.gltf)
+set_tests_properties(cli.animated_file_setup PROPERTIES LABELS cli FIXTURES_SETUP animated_file)
+add_test(NAME cli.render_animated
+  COMMAND gloam_cli render --scene ${GLOAM_TEST_OUTPUT_DIR}/animated.gltf --time 1.25
+          --width 160 --height 90 --out ${GLOAM_TEST_OUTPUT_DIR}/cli_animated.exr
+          --png ${GLOAM_TEST_OUTPUT_DIR}/cli_animated.png)
+set_tests_properties(cli.render_animated PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  FIXTURES_REQUIRED animated_file FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+add_test(NAME cli.animation_out_of_range
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> "-DEXPECT=has 1 animations"
+          "-DARGS=render;--scene;${GLOAM_TEST_OUTPUT_DIR}/animated.gltf;--time;1;--animation;3"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_fail.cmake)
+set_tests_properties(cli.animation_out_of_range PROPERTIES LABELS cli
+  ENVIRONMENT "${GLOAM_GPU_ENV}" FIXTURES_REQUIRED animated_file)
 add_test(NAME cli.bench_small
   COMMAND gloam_cli bench --width 160 --height 90 --lights 1,16 --repeats 2
           --json ${GLOAM_TEST_OUTPUT_DIR}/cli_bench.json)

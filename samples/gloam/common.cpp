@@ -1,6 +1,8 @@
 #include "common.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace gloam::cli {
@@ -78,10 +80,29 @@ void checkPositive(const char* option, double value) {
   }
 }
 
+// --time / --animation: the scene posed at that time of that animation.
+void poseScene(Scene& scene, const SceneArgs& args) {
+  if (args.time.empty()) {
+    if (args.animation != 0) throw Error("--animation needs --time");
+    return;
+  }
+  char* end = nullptr;
+  const double t = std::strtod(args.time.c_str(), &end);
+  if (end == args.time.c_str() || *end != '\0' || !std::isfinite(t) || std::abs(t) > 1e9)
+    throw Error("--time " + args.time + " must be a finite number of seconds");
+  if (scene.animations.empty())
+    throw Error("--time: scene '" + scene.name + "' has no animations");
+  if (args.animation >= scene.animations.size())
+    throw Error("--animation " + std::to_string(args.animation) + ": scene '" + scene.name +
+                "' has " + std::to_string(scene.animations.size()) + " animations");
+  scene.animate(float(t), args.animation);
+}
+
 Scene loadScene(const SceneArgs& args) {
   checkRange("--lights", args.lights, 0, kMaxLights);
   if (!args.scene.empty()) {
     Scene scene = Scene::loadGltf(args.scene, loadOptions(args));
+    poseScene(scene, args);
     for (const std::string& w : scene.warnings)
       std::fprintf(stderr, "gloam: warning: %s\n", w.c_str());
     if (scene.lights.empty()) {
@@ -99,7 +120,9 @@ Scene loadScene(const SceneArgs& args) {
   }
   DemoOptions o;
   o.lights = args.lights;
-  return Scene::demo(args.demo, o);
+  Scene demo = Scene::demo(args.demo, o);
+  poseScene(demo, args);
+  return demo;
 }
 
 Camera pickCamera(const Scene& scene, int index) {

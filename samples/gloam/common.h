@@ -20,6 +20,8 @@ struct SceneArgs {
   int camera = 0;
   std::vector<std::string> allowPaths;  // --allow-path: more folders URIs may read
   std::vector<std::string> budget;      // --budget NAME=VALUE
+  std::string time;                     // --time SECONDS: pose the scene's animation (empty: none)
+  uint32_t animation = 0;               // --animation INDEX
 };
 // The LoadOptions that --allow-path and --budget ask for; throws gloam::Error naming the
 // option for a bad name, value or folder.

@@ -112,6 +112,10 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
         ->excludes(scene);
   }
   cmd->add_option("--camera", a.camera, "scene camera index");
+  cmd->add_option("--time", a.time,
+                  "pose the scene's glTF animation at this time, seconds (held before the first "
+                  "and after the last key)");
+  cmd->add_option("--animation", a.animation, "which glTF animation --time poses (default 0)");
   cmd->add_option("--allow-path", a.allowPaths,
                   "a folder besides the model's own that its URIs may read (repeatable)")
       ->needs(scene);

@@ -263,6 +263,65 @@ std::string triangleBuffer() {
   return triangleBytes();
 }
 
+std::string animatedGltf() {
+  std::string bin;
+  auto floats = [&](std::initializer_list<float> v) {
+    for (float f : v) bin.append(reinterpret_cast<const char*>(&f), 4);
+  };
+  // 0: cube positions (8 x vec3), 96 bytes.
+  for (int i = 0; i < 8; ++i)
+    floats({i & 1 ? 0.5f : -0.5f, i & 2 ? 0.5f : -0.5f, i & 4 ? 0.5f : -0.5f});
+  // 96: 36 uint16 indices, counter-clockwise from outside.
+  const uint16_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces)
+    for (uint16_t i : {f[0], f[1], f[2], f[0], f[2], f[3]})
+      bin.append(reinterpret_cast<const char*>(&i), 2);
+  // 168: key times; 180: rotations; 228: bob's spline; 336: pulse's scales. 372 in all.
+  floats({kAnimatedTimes[0], kAnimatedTimes[1], kAnimatedTimes[2]});
+  const float h = 0.70710678f;
+  floats({0, 0, 0, 1, 0, h, 0, h, 0, 1, 0, 0});
+  for (const auto& key : kAnimatedBob)
+    for (const auto& v : key) floats({v[0], v[1], v[2]});
+  for (float sc : kAnimatedPulse) floats({sc, sc, sc});
+  auto view = [](int offset, int length) {
+    return R"({"buffer":0,"byteOffset":)" + std::to_string(offset) + R"(,"byteLength":)" +
+           std::to_string(length) + "}";
+  };
+  return R"({"asset":{"version":"2.0"},"extensionsUsed":["KHR_lights_punctual"],)"
+         R"("extensions":{"KHR_lights_punctual":{"lights":[{"type":"directional","intensity":3}]}},)"
+         R"("scene":0,"scenes":[{"nodes":[0,3,4]}],)"
+         R"("nodes":[{"name":"spinner","children":[1,2]},)"
+         R"({"name":"bob","mesh":0,"translation":[1.5,0,0]},)"
+         R"({"name":"pulse","mesh":0,"translation":[-1.5,0,0]},)"
+         R"({"name":"sun","rotation":[-0.3826834,0,0,0.9238795],)"
+         R"("extensions":{"KHR_lights_punctual":{"light":0}}},)"
+         R"({"name":"eye","camera":0,"translation":[0,0.5,8]}],)"
+         R"("cameras":[{"type":"perspective","perspective":{"yfov":0.7,"znear":0.1}}],)"
+         R"("materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.3,0.2,1],)"
+         R"("metallicFactor":0,"roughnessFactor":0.5}}],)"
+         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],)"
+         R"("animations":[{"name":"spin","channels":[)"
+         R"({"sampler":0,"target":{"node":0,"path":"rotation"}},)"
+         R"({"sampler":1,"target":{"node":1,"path":"translation"}},)"
+         R"({"sampler":2,"target":{"node":2,"path":"scale"}}],)"
+         R"("samplers":[{"input":2,"output":3,"interpolation":"LINEAR"},)"
+         R"({"input":2,"output":4,"interpolation":"CUBICSPLINE"},)"
+         R"({"input":2,"output":5,"interpolation":"STEP"}]}],)"
+         R"("accessors":[)"
+         R"({"bufferView":0,"componentType":5126,"count":8,"type":"VEC3",)"
+         R"("min":[-0.5,-0.5,-0.5],"max":[0.5,0.5,0.5]},)"
+         R"({"bufferView":1,"componentType":5123,"count":36,"type":"SCALAR"},)"
+         R"({"bufferView":2,"componentType":5126,"count":3,"type":"SCALAR","min":[0],"max":[2]},)"
+         R"({"bufferView":3,"componentType":5126,"count":3,"type":"VEC4"},)"
+         R"({"bufferView":4,"componentType":5126,"count":9,"type":"VEC3"},)"
+         R"({"bufferView":5,"componentType":5126,"count":3,"type":"VEC3"}],)"
+         R"("bufferViews":[)" +
+         view(0, 96) + "," + view(96, 72) + "," + view(168, 12) + "," + view(180, 48) + "," +
+         view(228, 108) + "," + view(336, 36) + R"(],"buffers":[{"byteLength":)" +
+         std::to_string(bin.size()) + R"(,"uri":")" + dataUri(bin) + R"("}]})";
+}
+
 int writeCorpus(const std::string& dirName, bool plainFilesOnly) {
   const fs::path dir(dirName);
   fs::create_directories(dir);

@@ -41,4 +41,17 @@ std::string triangleGltf(const std::string& top = "", const std::string& primiti
 // The triangle's 44-byte buffer (positions, indices, padding).
 std::string triangleBuffer();
 
+// A valid animated file (not hostile): two boxes under a root node "spinner" whose rotation
+// turns about +Y (LINEAR: 0, 90, 180 degrees at t = 0, 1, 2); box "bob" moves along a
+// CUBICSPLINE translation, box "pulse" steps its scale (STEP: 1, 2, 0.5); a directional light
+// and a camera at (0, 0.5, 8) looking down -Z. Keys and values: kAnimated* below.
+std::string animatedGltf();
+inline constexpr float kAnimatedTimes[3] = {0.0f, 1.0f, 2.0f};
+// CUBICSPLINE translation of "bob": per key in-tangent, value, out-tangent.
+inline constexpr float kAnimatedBob[3][3][3] = {
+    {{0, 0, 0}, {1.5f, 0, 0}, {1, 0, 0}},
+    {{0, 0, 1}, {1.5f, 1, 0}, {0, 0, -1}},
+    {{0, 2, 0}, {1.5f, 0, 0}, {0, 0, 0}}};
+inline constexpr float kAnimatedPulse[3] = {1.0f, 2.0f, 0.5f};
+
 }  // namespace gloam_corpus

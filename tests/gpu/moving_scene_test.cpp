@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 
+#include "corpus/hostile.h"
 #include "gpu_fixture.h"
 #include "scene/gpu_scene.h"
 #include "shared/gpu_types.h"
@@ -275,4 +277,25 @@ TEST_F(GpuTest, FramesInFlightEachShowTheStateTheyWereRecordedWith) {
   // The states are distinguishable: a frame showing another frame's state would fail above.
   EXPECT_NE(got[0], got[1]);
   EXPECT_NE(got[1], got[2]);
+}
+
+TEST_F(GpuTest, AnAnimatedFileRendersEachPoseAsAFreshUploadDoes) {
+  const std::string file = gloam::test::outputPath("animated_gpu.gltf");
+  std::ofstream(file) << gloam_corpus::animatedGltf();
+  Scene s = Scene::loadGltf(file);
+  ASSERT_FALSE(s.animations.empty());
+  Settings st = smallSettings();
+  Renderer r(ctx, st);
+  const Camera cam = s.cameras.at(0);
+  std::vector<std::vector<uint8_t>> seen;
+  for (float t : {0.0f, 0.5f, 1.25f, 2.0f}) {
+    SCOPED_TRACE("t = " + std::to_string(t));
+    s.animate(t);
+    const Frame f = r.render(s, cam);
+    expectSameFrame(f, freshRender(ctx, s, cam, st));
+    writePng(gloam::test::outputPath("animated_t" + std::to_string(int(t * 100)) + ".png"),
+             f.width, f.height, f.ldrRgba8);
+    for (const std::vector<uint8_t>& other : seen) EXPECT_NE(f.ldrRgba8, other);
+    seen.push_back(f.ldrRgba8);
+  }
 }

@@ -126,6 +126,44 @@ struct SceneFeatures {
   bool operator==(const SceneFeatures&) const = default;
 };
 
+// A node of a loaded glTF scene graph: its local transform (TRS, or a fixed matrix) and
+// what it places. Scene::animate poses nodes and moves what they place.
+struct Node {
+  std::string name;
+  int32_t parent = -1;  // index into Scene::nodes, -1 for a root
+  glm::vec3 translation{0.0f};
+  glm::vec4 rotation{0.0f, 0.0f, 0.0f, 1.0f};  // quaternion x, y, z, w (glTF order)
+  glm::vec3 scale{1.0f};
+  bool hasMatrix = false;  // glTF `matrix`: fixed, not animatable (glTF 5.25)
+  glm::mat4 matrix{1.0f};
+  // Scene::draws, lights and cameras this node places (at its world transform).
+  std::vector<uint32_t> draws, lights, cameras;
+  glm::mat4 local() const;  // T x R x S, or the matrix
+};
+
+enum class AnimationPath { Translation, Rotation, Scale };
+enum class Interpolation { Step, Linear, CubicSpline };
+
+// One glTF animation channel with its sampler: key times (seconds, increasing) and values
+// (vec3 in xyz, or a quaternion x, y, z, w). CUBICSPLINE keys hold three values each: in-
+// tangent, value, out-tangent (glTF Appendix C).
+struct AnimationChannel {
+  uint32_t node = 0;
+  AnimationPath path = AnimationPath::Translation;
+  Interpolation interpolation = Interpolation::Linear;
+  std::vector<float> times;
+  std::vector<glm::vec4> values;
+  // The value at time t: held at the first and last key outside [first, last] key time;
+  // LINEAR rotations are slerped, every rotation result is normalized.
+  glm::vec4 sample(float t) const;
+};
+
+struct Animation {
+  std::string name;
+  std::vector<AnimationChannel> channels;
+  float duration() const;  // the last key time of any channel
+};
+
 struct DemoOptions {
   uint32_t lights = 64;  // coloured point lights placed by a seeded generator
   uint32_t seed = 1;
@@ -151,6 +189,9 @@ class Scene {
   std::vector<Draw> draws;
   std::vector<Light> lights;
   std::vector<Camera> cameras;
+  // The glTF node tree (empty for procedural scenes) and its animations.
+  std::vector<Node> nodes;
+  std::vector<Animation> animations;
   // Load-time notes that are not errors: skipped primitives or cameras, ignored extensions.
   std::vector<std::string> warnings;
 
@@ -161,6 +202,12 @@ class Scene {
   // touchGeometry() after editing vertices or texels in place.
   uint64_t geometryId() const { return geometryId_; }
   void touchGeometry();
+
+  // Poses every node animation `index` moves at time `t` (seconds; held before the first and
+  // after the last key) and moves what the nodes place: draw transforms, light positions and
+  // directions, camera placements. Renderers then upload only the moved draws. Throws
+  // gloam::Error for an animation index out of range or a non-finite t.
+  void animate(float t, size_t index = 0);
 
   Bounds bounds() const;
   SceneFeatures features() const;

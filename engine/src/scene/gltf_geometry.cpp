@@ -496,4 +496,21 @@ void generateTangents(Mesh& mesh) {
   }
 }
 
+std::vector<float> animationKeys(const Context& ctx, const tinygltf::Model& model, int accessor,
+                                 const std::string& use, int components) {
+  const int type = components == 1   ? TINYGLTF_TYPE_SCALAR
+                   : components == 3 ? TINYGLTF_TYPE_VEC3
+                                     : TINYGLTF_TYPE_VEC4;
+  if (components == 4) {
+    return attribute(ctx, model, accessor, use, type,
+                     {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
+                      {TINYGLTF_COMPONENT_TYPE_BYTE, true},
+                      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true},
+                      {TINYGLTF_COMPONENT_TYPE_SHORT, true},
+                      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true}},
+                     0);
+  }
+  return attribute(ctx, model, accessor, use, type, {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, 0);
+}
+
 }  // namespace gloam::gltf

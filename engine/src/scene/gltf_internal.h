@@ -61,6 +61,11 @@ std::string label(const char* kind, size_t index, const std::string& name);
 Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t mesh, size_t primitive,
                     bool needTangents);
 
+// An animation sampler's input (`components` 1: float key times) or output (3: vec3 float;
+// 4: rotations as float or normalized 8/16-bit integers, glTF §3.11.2) as floats.
+std::vector<float> animationKeys(const Context& ctx, const tinygltf::Model& model, int accessor,
+                                 const std::string& use, int components);
+
 // Area-weighted vertex normals; see gltf_geometry.cpp for the method.
 void generateNormals(Mesh& mesh);
 // Lengyel's per-vertex tangents from UV derivatives; see gltf_geometry.cpp.

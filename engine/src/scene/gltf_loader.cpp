@@ -23,6 +23,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -34,6 +35,7 @@
 #include "scene/gltf_files.h"
 #include "scene/gltf_guard.h"
 #include "scene/gltf_internal.h"
+#include "scene/scene_graph.h"
 
 namespace gloam {
 
@@ -92,8 +94,8 @@ class Loader {
       primitives += m.primitives.size();
     }
     builtMesh_.assign(primitives, kNotBuilt);
-    if (!model_.animations.empty()) ctx_.warn("animations are ignored: nodes keep their pose");
     walkNodes();
+    readAnimations();
     if (scene_.draws.empty()) ctx_.fail("the scene has nothing to draw");
     checkWorldBounds();
   }
@@ -206,11 +208,18 @@ class Loader {
       }
     }
     // Iterative, so a hostile million-deep chain cannot overflow the stack.
-    std::vector<std::pair<int, glm::mat4>> stack;
-    for (auto r = roots.rbegin(); r != roots.rend(); ++r) stack.emplace_back(*r, glm::mat4(1.0f));
+    // Each entry: the glTF node, its parent's world matrix and Scene::nodes index.
+    struct Visit {
+      int index;
+      glm::mat4 parentWorld;
+      int32_t parent;
+    };
+    std::vector<Visit> stack;
+    for (auto r = roots.rbegin(); r != roots.rend(); ++r) stack.push_back({*r, glm::mat4(1.0f), -1});
     std::vector<bool> visited(count, false);
+    sceneNode_.assign(count, -1);
     while (!stack.empty()) {
-      const auto [index, parentWorld] = stack.back();
+      const auto [index, parentWorld, parent] = stack.back();
       stack.pop_back();
       const size_t i = size_t(index);
       const tinygltf::Node& node = model_.nodes[i];
@@ -222,10 +231,117 @@ class Loader {
       }
       visited[i] = true;
       const glm::mat4 world = parentWorld * localTransform(i);
+      // Scene::nodes in visit order: a parent precedes its children (Scene::animate).
+      const int32_t self = int32_t(scene_.nodes.size());
+      sceneNode_[i] = self;
+      scene_.nodes.push_back(sceneNode(i, parent));
+      const size_t draws = scene_.draws.size(), lights = scene_.lights.size(),
+                   cameras = scene_.cameras.size();
       addNode(i, world);
+      Node& placed = scene_.nodes.back();
+      for (size_t d = draws; d < scene_.draws.size(); ++d) placed.draws.push_back(uint32_t(d));
+      for (size_t l = lights; l < scene_.lights.size(); ++l) placed.lights.push_back(uint32_t(l));
+      for (size_t c = cameras; c < scene_.cameras.size(); ++c)
+        placed.cameras.push_back(uint32_t(c));
       for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) {
-        stack.emplace_back(*c, world);
+        stack.push_back({*c, world, self});
       }
+    }
+  }
+
+  // The node's local transform as Scene::Node (already checked by localTransform).
+  Node sceneNode(size_t index, int32_t parent) const {
+    const tinygltf::Node& n = model_.nodes[index];
+    Node out;
+    out.name = n.name;
+    out.parent = parent;
+    if (n.matrix.size() == 16) {
+      out.hasMatrix = true;
+      out.matrix = glm::mat4(glm::make_mat4(n.matrix.data()));
+    }
+    if (n.translation.size() == 3) out.translation = glm::vec3(glm::make_vec3(n.translation.data()));
+    if (n.rotation.size() == 4) {
+      const glm::dvec4 q(n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]);
+      out.rotation = glm::vec4(q / glm::length(q));
+    }
+    if (n.scale.size() == 3) out.scale = glm::vec3(glm::make_vec3(n.scale.data()));
+    return out;
+  }
+
+  // glTF animations (§3.11): each channel with its sampler's keys. Channels of nodes outside
+  // the drawn scene, of a node with a fixed matrix, or of morph weights are noted and left out.
+  void readAnimations() {
+    for (size_t a = 0; a < model_.animations.size(); ++a) {
+      const tinygltf::Animation& ga = model_.animations[a];
+      const std::string where = label("animation", a, ga.name);
+      Animation out;
+      out.name = ga.name.empty() ? "animation" + to_string(a) : ga.name;
+      for (size_t c = 0; c < ga.channels.size(); ++c) {
+        const tinygltf::AnimationChannel& gc = ga.channels[c];
+        const std::string at = where + " channel " + to_string(c);
+        if (gc.target_path == "weights") {
+          ctx_.warnOnce("morph weights", "morph target weights are not animated (morph targets "
+                                         "are ignored): meshes keep their base shape");
+          continue;
+        }
+        AnimationChannel ch;
+        if (gc.target_path == "translation") {
+          ch.path = AnimationPath::Translation;
+        } else if (gc.target_path == "rotation") {
+          ch.path = AnimationPath::Rotation;
+        } else if (gc.target_path == "scale") {
+          ch.path = AnimationPath::Scale;
+        } else {
+          ctx_.warn(at + ": target path '" + gc.target_path + "' is not animated; skipped");
+          continue;
+        }
+        if (gc.target_node < 0 || size_t(gc.target_node) >= model_.nodes.size())
+          ctx_.fail(at + ": target node " + to_string(gc.target_node) + " out of range (file has " +
+                    to_string(model_.nodes.size()) + " nodes)");
+        if (gc.sampler < 0 || size_t(gc.sampler) >= ga.samplers.size())
+          ctx_.fail(at + ": sampler " + to_string(gc.sampler) + " out of range (animation has " +
+                    to_string(ga.samplers.size()) + " samplers)");
+        const int32_t node = sceneNode_[size_t(gc.target_node)];
+        if (node < 0) continue;  // not in the drawn scene: moves nothing
+        if (scene_.nodes[size_t(node)].hasMatrix) {
+          ctx_.warn(at + ": " + label("node", size_t(gc.target_node), "") +
+                    " has a matrix, which glTF does not animate; channel skipped");
+          continue;
+        }
+        ch.node = uint32_t(node);
+        const tinygltf::AnimationSampler& gs = ga.samplers[size_t(gc.sampler)];
+        if (gs.interpolation == "STEP") {
+          ch.interpolation = Interpolation::Step;
+        } else if (gs.interpolation == "CUBICSPLINE") {
+          ch.interpolation = Interpolation::CubicSpline;
+        } else if (gs.interpolation.empty() || gs.interpolation == "LINEAR") {
+          ch.interpolation = Interpolation::Linear;
+        } else {
+          ctx_.fail(at + ": interpolation '" + gs.interpolation + "' is not LINEAR, STEP or CUBICSPLINE");
+        }
+        const int components = ch.path == AnimationPath::Rotation ? 4 : 3;
+        const std::vector<float> times = gltf::animationKeys(ctx_, model_, gs.input, at + " input", 1);
+        const std::vector<float> values =
+            gltf::animationKeys(ctx_, model_, gs.output, at + " output", components);
+        for (size_t k = 0; k < times.size(); ++k) {
+          if (!std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
+            ctx_.fail(at + ": key times must be finite and strictly increasing (key " + to_string(k) + ")");
+        }
+        const size_t perKey = ch.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        if (values.size() != times.size() * perKey * size_t(components))
+          ctx_.fail(at + ": " + to_string(values.size() / size_t(components)) + " output values for " +
+                    to_string(times.size()) + " keys, expected " + to_string(times.size() * perKey));
+        for (float v : values)
+          if (!std::isfinite(v)) ctx_.fail(at + ": an output value is not finite");
+        ch.times = times;
+        for (size_t v = 0; v < values.size() / size_t(components); ++v) {
+          glm::vec4 e(0.0f);
+          for (int k = 0; k < components; ++k) e[k] = values[v * size_t(components) + size_t(k)];
+          ch.values.push_back(e);
+        }
+        out.channels.push_back(std::move(ch));
+      }
+      scene_.animations.push_back(std::move(out));
     }
   }
 
@@ -333,24 +449,14 @@ class Loader {
                 " cameras are not supported; skipped");
       return;
     }
-    // Camera::world is a rigid transform: keep the view direction (-Z) and up (+Y), drop
-    // scale and shear. A mirroring node cannot be represented, so +X follows from Y x Z.
-    const glm::vec3 z(world[2]);
-    if (!(glm::length(z) > 0.0f)) {
+    const std::optional<glm::mat4> placed = cameraPlacement(world);
+    if (!placed) {
       ctx_.warn(name + ": the node's world matrix is degenerate; skipped");
       return;
     }
-    const glm::vec3 zn = glm::normalize(z);
-    const glm::vec3 y = glm::vec3(world[1]) - zn * glm::dot(zn, glm::vec3(world[1]));
-    if (!(glm::length(y) > 1e-6f * glm::length(glm::vec3(world[1])))) {
-      ctx_.warn(name + ": the node's world matrix is degenerate; skipped");
-      return;
-    }
-    const glm::vec3 yn = glm::normalize(y);
     Camera c;
     c.name = node.name.empty() ? g.name : node.name;
-    c.world = glm::mat4(glm::vec4(glm::cross(yn, zn), 0.0f), glm::vec4(yn, 0.0f),
-                        glm::vec4(zn, 0.0f), glm::vec4(glm::vec3(world[3]), 1.0f));
+    c.world = *placed;
     c.yfov = float(g.perspective.yfov);
     c.zNear = float(g.perspective.znear);
     c.zFar = float(g.perspective.zfar);  // absent: 0, an infinite far plane
@@ -404,6 +510,7 @@ class Loader {
   std::vector<size_t> firstPrimitive_;  // per glTF mesh, its first entry in builtMesh_
   std::vector<int64_t> builtMesh_;      // per (mesh, primitive): Scene::meshes index
   std::vector<int> parent_;
+  std::vector<int32_t> sceneNode_;  // per glTF node: its Scene::nodes index (-1: not drawn)
   int64_t defaultMaterial_ = -1;
 };
 

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resize-test", a.resizeTest,
                "scripted: resize the window, iconify and restore it during the run");
   app.add_flag("--cycle-views", a.cycleViews, "show the next debug view every frame");
+  app.add_flag("--orbit-lights", a.orbitLights, "start with the point and spot lights orbiting");
+  app.add_flag("!--pause", a.play, "start with the glTF animation paused (space toggles)");
   app.add_option("--save-prefix", a.savePrefix,
                  "F12/P saves PREFIX-NNNN.exr (all AOVs) and PREFIX-NNNN.png");
   app.add_option("--save-last", a.saveLast,

@@ -117,7 +117,10 @@ void camerasSection(PanelState& st, const PanelInfo& info) {
 
 void statsSection(const PanelInfo& info) {
   const gloam::Stats& s = info.stats;
-  ImGui::Text("GPU %.2f ms  CPU %.1f ms", s.frameMs, info.cpuFrameMs);
+  ImGui::Text("GPU %.2f ms  frame %.1f ms  record %.2f ms", s.frameMs, info.cpuFrameMs,
+              info.recordMs);
+  ImGui::TextDisabled("2 frames in flight; uploaded %llu bytes",
+                      static_cast<unsigned long long>(s.bytesUploaded));
   if (ImGui::BeginTable("passes", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
     for (const gloam::PassTiming& t : s.passes) {
       ImGui::TableNextRow();
@@ -153,6 +156,18 @@ void drawPanel(PanelState& st, const PanelInfo& info) {
   settingsSection(st, info);
   if (!st.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", st.error.c_str());
   if (ImGui::CollapsingHeader("Cameras", ImGuiTreeNodeFlags_DefaultOpen)) camerasSection(st, info);
+  if (ImGui::CollapsingHeader("Motion", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Checkbox("orbit lights", &st.orbitLights);
+    if (!info.scene.animations.empty()) {
+      const gloam::Animation& a = info.scene.animations[0];
+      ImGui::Checkbox("play", &st.playing);
+      ImGui::SameLine();
+      ImGui::TextUnformatted(a.name.c_str());
+      ImGui::SliderFloat("time", &st.animationTime, 0.0f, std::max(a.duration(), 1e-3f), "%.2f s");
+    } else {
+      ImGui::TextDisabled("no glTF animation");
+    }
+  }
   if (ImGui::Button("save EXR + PNG (F12 / P)")) st.saveRequested = true;
   if (!st.lastSaved.empty()) ImGui::TextWrapped("saved %s", st.lastSaved.c_str());
   ImGui::End();

@@ -17,6 +17,9 @@ struct PanelState {
   bool saveRequested = false;
   std::string error;      // why the last change was refused
   std::string lastSaved;  // the files the last save wrote
+  bool orbitLights = false;   // the demo's point and spot lights orbit the scene
+  bool playing = true;        // the glTF animation plays
+  float animationTime = 0.0f;  // seconds into animation 0 (the slider scrubs it)
 };
 
 struct PanelInfo {
@@ -25,7 +28,8 @@ struct PanelInfo {
   const gloam::Stats& stats;
   const std::string& device;
   uint32_t width, height;
-  double cpuFrameMs;
+  double cpuFrameMs;   // wall time between frames
+  double recordMs;     // CPU time of Renderer::record
   float flySpeed;
 };
 

@@ -7,6 +7,7 @@
 #include <imgui_impl_vulkan.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -146,6 +147,11 @@ class Viewer {
     goodSettings_ = settings;
     firstView_ = firstView;
     fly_.reset(pickCamera(scene_, args.scene.camera), sceneSize(scene_));
+    panel_.orbitLights = args.orbitLights;
+    panel_.playing = args.play;
+    baseLights_ = scene_.lights;
+    const Bounds b = scene_.bounds();
+    orbitCentre_ = b.empty() ? glm::vec3(0.0f) : 0.5f * (b.min + b.max);
   }
 
   int loop();
@@ -167,6 +173,7 @@ class Viewer {
   bool tryApply(const Settings& candidate);
   std::string save(const std::string& prefix);
   bool recordAndPresent(bool shot, bool shotUi);
+  void moveScene(float dt);
   void writeShots();
 
   const Args& args_;
@@ -186,7 +193,12 @@ class Viewer {
   bool hideUi_ = false;
   uint32_t recreations_ = 1;  // swapchains created (the first by run())
   uint32_t saves_ = 0;
-  double lastTime_ = 0.0, cpuMs_ = 0.0;
+  double lastTime_ = 0.0, cpuMs_ = 0.0, recordMs_ = 0.0;
+  uint32_t slot_ = 0;  // host_.frames entry of the frame being recorded
+  // Moving content: the demo's lights orbit the scene's centre; glTF animations play.
+  std::vector<Light> baseLights_;
+  glm::vec3 orbitCentre_{0.0f};
+  float orbitAngle_ = 0.0f;
   double iconifiedAt_ = -1.0;
   bool keyDown_[GLFW_KEY_LAST + 1] = {};
 };
@@ -252,6 +264,7 @@ void Viewer::handleKeys() {
   };
   if (pressed(GLFW_KEY_F12) | pressed(GLFW_KEY_P)) panel_.saveRequested = true;
   if (pressed(GLFW_KEY_H)) hideUi_ = !hideUi_;
+  if (pressed(GLFW_KEY_SPACE)) panel_.playing = !panel_.playing;
   if (pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window_, GLFW_TRUE);
   if (pressed(GLFW_KEY_V)) {
     panel_.settings.view = View((uint32_t(panel_.settings.view) + 1) % uint32_t(View::Count));
@@ -313,12 +326,39 @@ std::string Viewer::save(const std::string& prefix) {
   return prefix + ".exr + .png";
 }
 
+// The scene's motion for this frame: orbiting lights (the demo's point and spot lights turn
+// about the vertical through the scene's centre, 20 degrees a second) and the glTF animation
+// (played, paused or scrubbed in the panel). Gloam uploads only what moved.
+void Viewer::moveScene(float dt) {
+  if (baseLights_.size() != scene_.lights.size()) baseLights_ = scene_.lights;  // new scene
+  if (panel_.orbitLights) {
+    orbitAngle_ += dt * 0.349066f;
+    const float c = std::cos(orbitAngle_), sn = std::sin(orbitAngle_);
+    for (size_t i = 0; i < scene_.lights.size(); ++i) {
+      const Light& base = baseLights_[i];
+      if (base.type == LightType::Directional) continue;
+      const glm::vec3 p = base.position - orbitCentre_;
+      scene_.lights[i].position = orbitCentre_ + glm::vec3(c * p.x + sn * p.z, p.y, -sn * p.x + c * p.z);
+      const glm::vec3 d = base.direction;
+      scene_.lights[i].direction = glm::vec3(c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z);
+    }
+  }
+  if (scene_.animations.empty()) return;
+  const float duration = scene_.animations[0].duration();
+  if (panel_.playing) {
+    panel_.animationTime += dt;
+    if (duration > 0.0f) panel_.animationTime = std::fmod(panel_.animationTime, duration);
+  }
+  scene_.animate(panel_.animationTime, 0);
+}
+
 // One frame: Gloam's frame into the acquired image, optionally copied out before the panel
 // (`shot`) and after it (`shotUi`), the panel, present. False when the swapchain must be
 // recreated first.
 bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   uint32_t index = 0;
-  VkResult r = vkAcquireNextImageKHR(host_.device, host_.swapchain(), UINT64_MAX, host_.acquired,
+  VulkanHost::FrameSync& sync = host_.frames[slot_];
+  VkResult r = vkAcquireNextImageKHR(host_.device, host_.swapchain(), UINT64_MAX, sync.acquired,
                                      VK_NULL_HANDLE, &index);
   if (r == VK_ERROR_OUT_OF_DATE_KHR) {
     needRecreate_ = true;
@@ -326,8 +366,8 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   }
   check(r, "vkAcquireNextImageKHR");
   if (r == VK_SUBOPTIMAL_KHR) needRecreate_ = true;
-  check(vkResetFences(host_.device, 1, &host_.frameFence), "vkResetFences");
-  VkCommandBuffer cmd = host_.cmd;
+  check(vkResetFences(host_.device, 1, &sync.fence), "vkResetFences");
+  VkCommandBuffer cmd = sync.cmd;
   check(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -363,7 +403,9 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
     t.stageAfter = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     t.accessAfter = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
   }
+  const double recordStart = glfwGetTime();
   const FrameSignal done = renderer_.record(cmd, scene_, fly_.camera(), t);
+  recordMs_ = (glfwGetTime() - recordStart) * 1000.0;
   recorded_ = true;
   if (shot) {  // Gloam's image alone, before the panel
     host_.beginLabel(cmd, "viewer.screenshot");
@@ -423,7 +465,7 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
 
   VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-  wait.semaphore = host_.acquired;
+  wait.semaphore = sync.acquired;
   wait.stageMask = kAcquireStages;
   // The swapchain's semaphore, and Gloam's timeline: the frame it recorded is complete.
   VkSemaphoreSubmitInfo signal[2] = {{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO},
@@ -442,7 +484,8 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
   submit.pCommandBufferInfos = &cbi;
   submit.signalSemaphoreInfoCount = 2;
   submit.pSignalSemaphoreInfos = signal;
-  check(vkQueueSubmit2(host_.queue, 1, &submit, host_.frameFence), "vkQueueSubmit2");
+  check(vkQueueSubmit2(host_.queue, 1, &submit, sync.fence), "vkQueueSubmit2");
+  slot_ = (slot_ + 1) % VulkanHost::kFramesInFlight;
 
   VkSwapchainKHR swapchain = host_.swapchain();
   VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
@@ -461,8 +504,7 @@ bool Viewer::recordAndPresent(bool shot, bool shotUi) {
 
 // The screenshots of the frame just submitted: BGRA swapchain bytes to RGBA PNGs.
 void Viewer::writeShots() {
-  check(vkWaitForFences(host_.device, 1, &host_.frameFence, VK_TRUE, UINT64_MAX),
-        "vkWaitForFences");
+  host_.waitFrames();
   const uint32_t w = host_.extent.width, h = host_.extent.height;
   const size_t bytes = size_t(w) * h * 4;
   const bool bgra = host_.format == VK_FORMAT_B8G8R8A8_UNORM;
@@ -501,12 +543,14 @@ int Viewer::loop() {
       std::printf("gloam-viewer: swapchain recreated at %ux%u\n", host_.extent.width,
                   host_.extent.height);
     }
-    // One frame in flight: the previous frame is done before Gloam records the next, and its
-    // timestamps can be read.
-    check(vkWaitForFences(host_.device, 1, &host_.frameFence, VK_TRUE, UINT64_MAX),
-          "vkWaitForFences");
+    // Two frames in flight: only the frame that used this slot two frames ago must be done
+    // (it is, or this waits); the previous one may still run while this one is recorded.
+    // lastStats() is the newest completed frame's, without waiting.
+    const VkFence fence = host_.frames[slot_].fence;
+    check(vkWaitForFences(host_.device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
     if (recorded_) stats_ = renderer_.lastStats();
     if (panel_.saveRequested) {
+      host_.waitFrames();  // render() uses a frame slot too
       char name[32];
       std::snprintf(name, sizeof name, "-%04u", ++saves_);
       panel_.lastSaved = save(args_.savePrefix + name);
@@ -527,9 +571,11 @@ int Viewer::loop() {
     handleKeys();
     const ImGuiIO& io = ImGui::GetIO();
     fly_.update(window_, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
+    moveScene(dt);
     if (!hideUi_)
       drawPanel(panel_, {scene_, args_.scene.scene.empty(), stats_, context_->deviceName(),
-                         host_.extent.width, host_.extent.height, cpuMs_, fly_.speed()});
+                         host_.extent.width, host_.extent.height, cpuMs_, recordMs_,
+                         fly_.speed()});
     ImGui::Render();
     applyPanel();
     if (args_.cycleViews) {
@@ -550,10 +596,15 @@ int Viewer::loop() {
     if (shot || shotUi) writeShots();
     ++frame;
   }
-  check(vkWaitForFences(host_.device, 1, &host_.frameFence, VK_TRUE, UINT64_MAX),
-        "vkWaitForFences");
+  host_.waitFrames();
   if (recorded_) {
     stats_ = renderer_.lastStats();
+    if (panel_.orbitLights)
+      std::printf("gloam-viewer: lights orbited %.1f degrees\n", orbitAngle_ * 57.29578f);
+    if (!scene_.animations.empty())
+      std::printf("gloam-viewer: animation '%s' at t = %.2f s of %.2f (%s)\n",
+                  scene_.animations[0].name.c_str(), panel_.animationTime,
+                  scene_.animations[0].duration(), panel_.playing ? "playing" : "paused");
     std::printf("gloam-viewer: %u frames, last %ux%u: %.2f ms GPU (", frame, host_.extent.width,
                 host_.extent.height, stats_.frameMs);
     for (size_t i = 0; i < stats_.passes.size(); ++i)

@@ -162,19 +162,23 @@ VulkanHost::VulkanHost(GLFWwindow* window, bool validation)
   check(vkCreateCommandPool(device, &pci, nullptr, &pool), "vkCreateCommandPool",
         "viewer.commands");
   name(pool, VK_OBJECT_TYPE_COMMAND_POOL, "viewer.commands");
-  VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cai.commandPool = pool;
-  cai.commandBufferCount = 1;
-  check(vkAllocateCommandBuffers(device, &cai, &cmd), "vkAllocateCommandBuffers", "viewer.frame");
-  name(cmd, VK_OBJECT_TYPE_COMMAND_BUFFER, "viewer.frame");
-  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;  // the first frame has nothing to wait for
-  check(vkCreateFence(device, &fci, nullptr, &frameFence), "vkCreateFence", "viewer.frame");
-  name(frameFence, VK_OBJECT_TYPE_FENCE, "viewer.frame");
-  VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  check(vkCreateSemaphore(device, &sci, nullptr, &acquired), "vkCreateSemaphore",
-        "viewer.acquired");
-  name(acquired, VK_OBJECT_TYPE_SEMAPHORE, "viewer.acquired");
+  for (uint32_t f = 0; f < kFramesInFlight; ++f) {
+    const std::string n = "viewer.frame" + std::to_string(f);
+    VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cai.commandPool = pool;
+    cai.commandBufferCount = 1;
+    check(vkAllocateCommandBuffers(device, &cai, &frames[f].cmd), "vkAllocateCommandBuffers",
+          n.c_str());
+    name(frames[f].cmd, VK_OBJECT_TYPE_COMMAND_BUFFER, n);
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;  // the first frames have nothing to wait for
+    check(vkCreateFence(device, &fci, nullptr, &frames[f].fence), "vkCreateFence", n.c_str());
+    name(frames[f].fence, VK_OBJECT_TYPE_FENCE, n);
+    VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    check(vkCreateSemaphore(device, &sci, nullptr, &frames[f].acquired), "vkCreateSemaphore",
+          (n + ".acquired").c_str());
+    name(frames[f].acquired, VK_OBJECT_TYPE_SEMAPHORE, n + ".acquired");
+  }
 
   VkDescriptorPoolSize sizes{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
   VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -193,8 +197,10 @@ VulkanHost::~VulkanHost() {
   if (swapchain_) vkDestroySwapchainKHR(device, swapchain_, nullptr);
   if (uiPass) vkDestroyRenderPass(device, uiPass, nullptr);
   if (uiDescriptors) vkDestroyDescriptorPool(device, uiDescriptors, nullptr);
-  if (acquired) vkDestroySemaphore(device, acquired, nullptr);
-  if (frameFence) vkDestroyFence(device, frameFence, nullptr);
+  for (const FrameSync& f : frames) {
+    if (f.acquired) vkDestroySemaphore(device, f.acquired, nullptr);
+    if (f.fence) vkDestroyFence(device, f.fence, nullptr);
+  }
   if (pool) vkDestroyCommandPool(device, pool, nullptr);
   if (device) vkDestroyDevice(device, nullptr);
   if (surface) vkDestroySurfaceKHR(instance, surface, nullptr);
@@ -242,8 +248,15 @@ uint32_t VulkanHost::memoryType(uint32_t bits, VkMemoryPropertyFlags want) const
   throw gloam::Error("no Vulkan memory type with the properties the viewer needs");
 }
 
+void VulkanHost::waitFrames() const {
+  for (const FrameSync& f : frames)
+    check(vkWaitForFences(device, 1, &f.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences",
+          "viewer.frames");
+}
+
 void VulkanHost::submitOnce(const char* what, void (*fn)(VkCommandBuffer, void*), void* user) {
-  check(vkWaitForFences(device, 1, &frameFence, VK_TRUE, UINT64_MAX), "vkWaitForFences", what);
+  waitFrames();
+  VkCommandBuffer cmd = frames[0].cmd;
   check(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer", what);
   VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;

@@ -62,12 +62,18 @@ class VulkanHost {
   VkRenderPass uiPass = VK_NULL_HANDLE;
   VkSwapchainKHR swapchain() const { return swapchain_; }
 
-  // One frame in flight: Gloam's Renderer needs its previous frame finished before the next
-  // record() (docs/embedding.md), and lavapipe gains nothing from more.
+  // Two frames in flight, as Gloam's Renderer has two frame slots (RendererOptions): the host
+  // records frame k+1 while the GPU runs frame k, and waits only for frame k-1's fence.
+  static constexpr uint32_t kFramesInFlight = 2;
+  struct FrameSync {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;        // signalled when the frame's submission completed
+    VkSemaphore acquired = VK_NULL_HANDLE;  // its swapchain image is ready to be written
+  };
+  FrameSync frames[kFramesInFlight];
   VkCommandPool pool = VK_NULL_HANDLE;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  VkFence frameFence = VK_NULL_HANDLE;
-  VkSemaphore acquired = VK_NULL_HANDLE;
+  // Waits for every frame in flight (before a resize, a save or teardown).
+  void waitFrames() const;
   VkDescriptorPool uiDescriptors = VK_NULL_HANDLE;
 
  private:

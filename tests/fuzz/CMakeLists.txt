@@ -14,6 +14,7 @@ add_executable(gltf_fuzz gltf_fuzz.cpp
   ${ROOT}/engine/src/scene/gltf_guard.cpp
   ${ROOT}/engine/src/scene/gltf_files.cpp
   ${ROOT}/engine/src/scene/scene.cpp
+  ${ROOT}/engine/src/scene/animation.cpp
   ${ROOT}/engine/src/scene/mesh_builders.cpp
   ${ROOT}/engine/src/scene/demo_courtyard.cpp)
 target_include_directories(gltf_fuzz PRIVATE ${ROOT}/engine/include ${ROOT}/engine/src

@@ -90,6 +90,16 @@ foreach(model AlphaBlendModeTest BoxTextured Cameras DamagedHelmet LightsPunctua
   math(EXPR i "${i} + 1")
 endforeach()
 
+# (e) Moving content with two frames in flight: the demo's lights orbit, and the generated
+# animated file (tests/corpus/hostile.h, animatedGltf) plays; no validation message.
+gloam_viewer_test(orbit_lights
+  ARGS --width;160;--height;90;--orbit-lights;--frames;8
+  EXPECT "8 frames;lights orbited [0-9.]+ degrees")
+gloam_viewer_test(animation_plays
+  ARGS --scene;${GLOAM_TEST_OUTPUT_DIR}/animated.gltf;--width;160;--height;90;--frames;8
+  EXPECT "8 frames;animation 'spin' at t = [0-9.]+ s of 2.00 \\(playing\\)")
+set_tests_properties(viewer.animation_plays PROPERTIES FIXTURES_REQUIRED animated_file)
+
 # Bad input: a message naming the problem, a non-zero exit, no window needed.
 function(gloam_viewer_fail name expect)
   add_test(NAME viewer.${name}

@@ -14,7 +14,7 @@ trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 cmake -S bench/host_loop -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
-cmake --build "$work/build" | grep -v '^\[' || true
+cmake --build "$work/build" --target gloam_host_loop vkcount | grep -v '^\[' || true
 [[ -x "$work/build/gloam_host_loop" ]] || { echo "host_loop.sh: build failed" >&2; exit 1; }
 export LP_NUM_THREADS="${LP_NUM_THREADS:-2}"
 LD_PRELOAD="$work/build/libvkcount.so" "$work/build/gloam_host_loop" "$@"

@@ -11,3 +11,6 @@ add_executable(gloam_host_loop host_loop.cpp)
 target_link_libraries(gloam_host_loop PRIVATE Gloam::gloam)
 add_library(vkcount SHARED vkcount.cpp)
 target_link_libraries(vkcount PRIVATE ${CMAKE_DL_LIBS})
+# Frames in flight and moving scenes (scripts/frame_loop.sh): the current API only.
+add_executable(gloam_frame_loop frame_loop.cpp)
+target_link_libraries(gloam_frame_loop PRIVATE Gloam::gloam)

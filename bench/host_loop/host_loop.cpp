@@ -21,6 +21,8 @@
 #endif
 #include <gloam/gloam.hpp>
 
+#include "host.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -32,14 +34,9 @@
 
 namespace {
 
+using bench::die;
+using bench::Host;
 using Clock = std::chrono::steady_clock;
-
-[[noreturn]] void die(const char* what) {
-  std::fprintf(stderr, "host_loop: %s\n", what);
-  std::exit(1);
-}
-#define CHECK(x) \
-  if ((x) != VK_SUCCESS) die(#x)
 
 struct Counts {
   int64_t objects = -1, pipelines = -1, writes = -1;
@@ -59,84 +56,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
-
-struct Host {
-  VkInstance instance = VK_NULL_HANDLE;
-  VkPhysicalDevice physical = VK_NULL_HANDLE;
-  VkDevice device = VK_NULL_HANDLE;
-  VkQueue queue = VK_NULL_HANDLE;
-  uint32_t family = 0;
-  VkCommandPool pool = VK_NULL_HANDLE;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  VkFence fence = VK_NULL_HANDLE;
-  VkImage target = VK_NULL_HANDLE;
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-
-  void create(uint32_t w, uint32_t h) {
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-    app.apiVersion = VK_API_VERSION_1_3;
-    VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-    ici.pApplicationInfo = &app;
-    CHECK(vkCreateInstance(&ici, nullptr, &instance));
-    uint32_t n = 1;
-    vkEnumeratePhysicalDevices(instance, &n, &physical);
-    if (n == 0) die("no Vulkan device");
-    vkGetPhysicalDeviceQueueFamilyProperties(physical, &n, nullptr);
-    std::vector<VkQueueFamilyProperties> fam(n);
-    vkGetPhysicalDeviceQueueFamilyProperties(physical, &n, fam.data());
-    while (family < n && !(fam[family].queueFlags & VK_QUEUE_GRAPHICS_BIT)) ++family;
-    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    f13.dynamicRendering = f13.synchronization2 = f13.maintenance4 = VK_TRUE;
-    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
-    f12.timelineSemaphore = VK_TRUE;
-    f12.pNext = &f13;
-    float prio = 1.0f;
-    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    qci.queueFamilyIndex = family;
-    qci.queueCount = 1;
-    qci.pQueuePriorities = &prio;
-    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    dci.pNext = &f12;
-    dci.queueCreateInfoCount = 1;
-    dci.pQueueCreateInfos = &qci;
-    CHECK(vkCreateDevice(physical, &dci, nullptr, &device));
-    vkGetDeviceQueue(device, family, 0, &queue);
-    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pci.queueFamilyIndex = family;
-    CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
-    VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    cai.commandPool = pool;
-    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cai.commandBufferCount = 1;
-    CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
-    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    CHECK(vkCreateFence(device, &fci, nullptr, &fence));
-    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-    ii.imageType = VK_IMAGE_TYPE_2D;
-    ii.format = VK_FORMAT_R8G8B8A8_UNORM;
-    ii.extent = {w, h, 1};
-    ii.mipLevels = ii.arrayLayers = 1;
-    ii.samples = VK_SAMPLE_COUNT_1_BIT;
-    ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    CHECK(vkCreateImage(device, &ii, nullptr, &target));
-    VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(device, target, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    while (!(req.memoryTypeBits & (1u << mai.memoryTypeIndex))) ++mai.memoryTypeIndex;
-    CHECK(vkAllocateMemory(device, &mai, nullptr, &memory));
-    CHECK(vkBindImageMemory(device, target, memory, 0));
-  }
-  void destroy() {
-    vkDestroyImage(device, target, nullptr);
-    vkFreeMemory(device, memory, nullptr);
-    vkDestroyFence(device, fence, nullptr);
-    vkDestroyCommandPool(device, pool, nullptr);
-    vkDestroyDevice(device, nullptr);
-    vkDestroyInstance(instance, nullptr);
-  }
-};
 
 }  // namespace
 

@@ -299,3 +299,21 @@ TEST_F(GpuTest, AnAnimatedFileRendersEachPoseAsAFreshUploadDoes) {
     seen.push_back(f.ldrRgba8);
   }
 }
+
+// A scene uploaded again every frame (touchGeometry) with different colours: the new upload's
+// buffers may get the handles of the upload destroyed before it, so cached descriptor sets
+// must follow the objects, not the handles (graph/executor.cpp); each frame shows its colour.
+TEST_F(GpuTest, ASceneUploadedEveryFrameShowsEachFramesData) {
+  Scene s = crowd();
+  const Settings st = smallSettings();
+  Renderer r(ctx, st);
+  const Camera cam = s.cameras.at(0);
+  for (int k = 0; k < 8; ++k) {
+    SCOPED_TRACE("frame " + std::to_string(k));
+    s.materials[1].baseColorFactor =
+        k % 2 ? glm::vec4(0.9f, 0.1f, 0.1f, 1.0f) : glm::vec4(0.1f, 0.2f, 0.9f, 1.0f);
+    s.lights[0].intensity = 1.0f + 0.25f * float(k);
+    s.touchGeometry();
+    expectSameFrame(r.render(s, cam), freshRender(ctx, s, cam, st));
+  }
+}

@@ -255,8 +255,10 @@ void Executor::prepare(FrameGraph& graph, uint32_t slot, uint64_t serial) {
       images_[r] = res.externalImage;
       rawImages_[r] = res.rawImage;
       buffers_[r] = res.externalBuffer;
-      bindings(res.externalImage ? res.externalImage->view() : VkImageView(VK_NULL_HANDLE));
-      bindings(res.externalBuffer ? res.externalBuffer->handle() : VkBuffer(VK_NULL_HANDLE));
+      // Object ids, not handles: a destroyed object's handle may come back for a new one
+      // (a scene uploaded again), and a set cached by handle would keep the old memory.
+      bindings(res.externalImage ? res.externalImage->uid() : uint64_t(0));
+      bindings(res.externalBuffer ? res.externalBuffer->uid() : uint64_t(0));
       bindings(res.rawImage);
     bindings(res.rawView);
     }
@@ -444,12 +446,14 @@ void Executor::resolveSets(uint32_t slot, uint64_t serial) {
       if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ||
           b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
         const VkBuffer buf = buffers_.at(b.resource)->handle();
-        sig.push_back(reinterpret_cast<uint64_t>(buf));
+        sig.push_back(buffers_.at(b.resource)->uid());  // ids: handles are reused (above)
         w.buffer(b.binding, b.type, buf);
       } else {
         const VkImageView view = viewFor(b);
         const VkImageLayout imageLayout = vk::useInfo(b.use).layout;
-        sig.push_back(reinterpret_cast<uint64_t>(view));
+        const vk::Image* img = images_.at(b.resource);
+        sig.push_back(img ? img->uid() : reinterpret_cast<uint64_t>(view));
+        sig.push_back(b.range.baseMip);
         sig.push_back(uint64_t(imageLayout));
         w.image(b.binding, b.type, view, imageLayout);
       }

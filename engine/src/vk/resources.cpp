@@ -1,5 +1,6 @@
 #include "vk/resources.h"
 
+#include <atomic>
 #include <cstring>
 #include <utility>
 
@@ -76,7 +77,13 @@ VkMemoryRequirements Image::requirements(Device& device, const ImageDesc& desc) 
   return r.memoryRequirements;
 }
 
+uint64_t nextResourceUid() {
+  static std::atomic<uint64_t> next{0};
+  return ++next;
+}
+
 void Image::create(Device& device, const ImageDesc& desc) {
+  uid_ = nextResourceUid();
   if (desc.width == 0 || desc.height == 0)
     throw Error("image '" + desc.name + "': zero size " + std::to_string(desc.width) + "x" +
                 std::to_string(desc.height));
@@ -165,6 +172,7 @@ Image& Image::operator=(Image&& o) noexcept {
     alloc_ = std::exchange(o.alloc_, {});
     ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;
+    uid_ = std::exchange(o.uid_, 0);
   }
   return *this;
 }
@@ -218,6 +226,7 @@ VkMemoryRequirements Buffer::requirements(Device& device, VkDeviceSize size,
 void Buffer::create(Device& device, const std::string& name, VkDeviceSize size,
                     VkBufferUsageFlags usage) {
   if (size == 0) throw Error("buffer '" + name + "': zero size");
+  uid_ = nextResourceUid();
   name_ = name;
   const VkBufferCreateInfo info = bufferInfo(size, usage);
   check(vkCreateBuffer(device.handle(), &info, nullptr, &buffer_), "vkCreateBuffer", name);
@@ -268,6 +277,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     alloc_ = std::exchange(o.alloc_, {});
     ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;
+    uid_ = std::exchange(o.uid_, 0);
   }
   return *this;
 }

@@ -41,6 +41,9 @@ class Image {
   static VkMemoryRequirements requirements(Device& device, const ImageDesc& desc);
 
   VkImage handle() const { return image_; }
+  // Unique per created image in the process: Vulkan handles of destroyed objects are reused
+  // by new ones, so caches keyed by what a descriptor holds use this (graph/executor.cpp).
+  uint64_t uid() const { return uid_; }
   VkImageView view() const { return view_; }  // all mips and layers
   VkImageView mipView(uint32_t level) const { return mipViews_.at(level); }
   uint32_t mipLevels() const { return desc_.mipLevels; }
@@ -73,6 +76,7 @@ class Image {
   Allocation alloc_;
   bool ownsMemory_ = true;
   SyncState sync_;
+  uint64_t uid_ = 0;
 };
 
 // A buffer in device-local or (persistently mapped) host-visible memory.
@@ -91,6 +95,7 @@ class Buffer {
                                            VkBufferUsageFlags usage);
 
   VkBuffer handle() const { return buffer_; }
+  uint64_t uid() const { return uid_; }  // unique per created buffer (as Image::uid)
   VkDeviceSize size() const { return size_; }
   const std::string& name() const { return name_; }
   void* mapped() const { return alloc_.mapped; }
@@ -114,7 +119,11 @@ class Buffer {
   Allocation alloc_;
   bool ownsMemory_ = true;
   SyncState sync_ = SyncState::forBuffer();
+  uint64_t uid_ = 0;
 };
+
+// A fresh process-wide id for a created image or buffer.
+uint64_t nextResourceUid();
 
 bool isDepthFormat(VkFormat f);
 uint32_t formatBytes(VkFormat f);

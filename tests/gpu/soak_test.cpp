@@ -2,10 +2,12 @@
 // grow (bound: 4 MiB) and the number of live
 // Vulkan objects made by the RAII layer must not change. Exercises every pass: culling,
 // SSAO, reflections, translucency, with AOV read-back.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -95,8 +97,15 @@ TEST_F(GpuTest, ValidatedFramesKeepTheObjectCountFlat) {
 // warm-up no growth in resident memory, live Vulkan objects or descriptor writes, no pipeline
 // built, and each frame writes only the moved draws' records (the camera stays).
 namespace {
+// Bytes the C heap has handed out and not taken back (glibc): what a leak of Gloam's (or of
+// the driver's) adds to, without the arenas' fragmentation that resident memory also counts.
+size_t heapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
 struct MovingResult {
-  size_t rss0 = 0, rss1 = 0;
+  size_t rss0 = 0, rss1 = 0, heap0 = 0, heap1 = 0;
   int64_t objects0 = 0, objects1 = 0, writes = 0;
   uint64_t maxBytes = 0, minBytes = ~0ull;
   int pipelineFrames = 0;
@@ -123,27 +132,40 @@ MovingResult moving(const std::shared_ptr<Context>& context, int frames, int war
   };
   for (int i = 0; i < warmup; ++i) step(i);
   MovingResult out;
-  out.rss0 = residentBytes();
   out.objects0 = context->device().liveObjects();
   const int64_t writes0 = context->device().descriptorWrites();
+  // The smallest value over the first and the last 20 frames: llvmpipe's working memory comes
+  // and goes within frames (single samples were seen 36 MiB above their neighbours); a leak
+  // raises the smallest value too.
+  out.rss0 = out.heap0 = SIZE_MAX;
+  out.rss1 = out.heap1 = SIZE_MAX;
   for (int i = warmup; i < frames; ++i) {
     const Frame f = step(i);
+    if (i < warmup + 20) {
+      out.rss0 = std::min(out.rss0, residentBytes());
+      out.heap0 = std::min(out.heap0, heapInUse());
+    }
+    if (i >= frames - 20) {
+      out.rss1 = std::min(out.rss1, residentBytes());
+      out.heap1 = std::min(out.heap1, heapInUse());
+    }
     out.maxBytes = std::max<uint64_t>(out.maxBytes, f.stats.bytesUploaded);
     out.minBytes = std::min<uint64_t>(out.minBytes, f.stats.bytesUploaded);
     if (!f.stats.pipelinesBuilt.empty()) ++out.pipelineFrames;
     if (std::getenv("GLOAM_SOAK_TRACE") && i % 50 == 0)
-      std::printf("frame %d: resident %.1f MiB\n", i, residentBytes() / 1048576.0);
+      std::printf("frame %d: resident %.1f MiB, heap in use %.1f MiB\n", i,
+                  residentBytes() / 1048576.0, heapInUse() / 1048576.0);
   }
-  out.rss1 = residentBytes();
   out.objects1 = context->device().liveObjects();
   out.writes = context->device().descriptorWrites() - writes0;
   return out;
 }
 
 void expectFlat(const MovingResult& m, const char* what) {
-  std::printf("%s: resident %.1f -> %.1f MiB, objects %lld -> %lld, descriptor writes +%lld, "
-              "%llu..%llu bytes uploaded per frame\n",
-              what, m.rss0 / 1048576.0, m.rss1 / 1048576.0, static_cast<long long>(m.objects0),
+  std::printf("%s: resident %.1f -> %.1f MiB, heap in use %.1f -> %.1f MiB, objects %lld -> "
+              "%lld, descriptor writes +%lld, %llu..%llu bytes uploaded per frame\n",
+              what, m.rss0 / 1048576.0, m.rss1 / 1048576.0, m.heap0 / 1048576.0,
+              m.heap1 / 1048576.0, static_cast<long long>(m.objects0),
               static_cast<long long>(m.objects1), static_cast<long long>(m.writes),
               static_cast<unsigned long long>(m.minBytes),
               static_cast<unsigned long long>(m.maxBytes));
@@ -163,12 +185,15 @@ TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
   unsetenv("GLOAM_VALIDATION");
   auto plain = Context::createHeadless(ContextOptions{});
   if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
-  // Measured over the last 250 frames: llvmpipe's own working memory may still step up in
-  // the first few hundred (see soak() above; seen once at +10 MiB by frame 300 in a busy ctest).
+  // Measured over the last 250 frames. Resident memory is printed, and held to a loose bound:
+  // on a loaded machine it grew by up to 30 MiB over these frames (from a start 50 MiB above
+  // a quiet run's, llvmpipe's thread arenas), while a quiet run stays flat to 0.1 MiB and the
+  // heap in use stays flat in both; the heap is what a leak of Gloam's would grow.
   const MovingResult m = moving(plain, 500, 250);
   expectFlat(m, "500 frames of 1000 moving draws (growth after 250)");
-  // A leak of one staged step (176 KB) per frame would add 43 MiB.
-  EXPECT_LT(double(m.rss1) - double(m.rss0), 4.0 * 1048576.0);
+  // A leak of one staged step (176 KB) per frame would add 43 MiB to both.
+  EXPECT_LT(double(m.heap1) - double(m.heap0), 2.0 * 1048576.0);
+  EXPECT_LT(double(m.rss1) - double(m.rss0), 40.0 * 1048576.0);
 }
 
 TEST_F(GpuTest, AThousandDrawsMovingUnderValidationKeepObjectsAndWritesFlat) {

@@ -68,13 +68,20 @@ struct Host {
     pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pci.queueFamilyIndex = family;
     CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    makeFrame(cmd, fence, target, memory, w, h, fci.flags);
+  }
+  // One frame's command buffer, fence (with `fenceFlags`) and RGBA8 target with its memory.
+  void makeFrame(VkCommandBuffer& c, VkFence& f, VkImage& image, VkDeviceMemory& mem, uint32_t w,
+                 uint32_t h, VkFenceCreateFlags fenceFlags) {
     VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     cai.commandPool = pool;
     cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     cai.commandBufferCount = 1;
-    CHECK(vkAllocateCommandBuffers(device, &cai, &cmd));
+    CHECK(vkAllocateCommandBuffers(device, &cai, &c));
     VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    CHECK(vkCreateFence(device, &fci, nullptr, &fence));
+    fci.flags = fenceFlags;
+    CHECK(vkCreateFence(device, &fci, nullptr, &f));
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_2D;
     ii.format = VK_FORMAT_R8G8B8A8_UNORM;
@@ -82,14 +89,14 @@ struct Host {
     ii.mipLevels = ii.arrayLayers = 1;
     ii.samples = VK_SAMPLE_COUNT_1_BIT;
     ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    CHECK(vkCreateImage(device, &ii, nullptr, &target));
+    CHECK(vkCreateImage(device, &ii, nullptr, &image));
     VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(device, target, &req);
+    vkGetImageMemoryRequirements(device, image, &req);
     VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     mai.allocationSize = req.size;
     while (!(req.memoryTypeBits & (1u << mai.memoryTypeIndex))) ++mai.memoryTypeIndex;
-    CHECK(vkAllocateMemory(device, &mai, nullptr, &memory));
-    CHECK(vkBindImageMemory(device, target, memory, 0));
+    CHECK(vkAllocateMemory(device, &mai, nullptr, &mem));
+    CHECK(vkBindImageMemory(device, image, mem, 0));
   }
   // Frames in flight: per frame a command buffer, a fence (signalled) and a target image.
   struct Slot {
@@ -101,31 +108,8 @@ struct Host {
   std::vector<Slot> slots;
   void createSlots(uint32_t n, uint32_t w, uint32_t h) {
     slots.resize(n);
-    for (Slot& sl : slots) {
-      VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-      cai.commandPool = pool;
-      cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-      cai.commandBufferCount = 1;
-      CHECK(vkAllocateCommandBuffers(device, &cai, &sl.cmd));
-      VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-      CHECK(vkCreateFence(device, &fci, nullptr, &sl.fence));
-      VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-      ii.imageType = VK_IMAGE_TYPE_2D;
-      ii.format = VK_FORMAT_R8G8B8A8_UNORM;
-      ii.extent = {w, h, 1};
-      ii.mipLevels = ii.arrayLayers = 1;
-      ii.samples = VK_SAMPLE_COUNT_1_BIT;
-      ii.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-      CHECK(vkCreateImage(device, &ii, nullptr, &sl.target));
-      VkMemoryRequirements req;
-      vkGetImageMemoryRequirements(device, sl.target, &req);
-      VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-      mai.allocationSize = req.size;
-      while (!(req.memoryTypeBits & (1u << mai.memoryTypeIndex))) ++mai.memoryTypeIndex;
-      CHECK(vkAllocateMemory(device, &mai, nullptr, &sl.memory));
-      CHECK(vkBindImageMemory(device, sl.target, sl.memory, 0));
-    }
+    for (Slot& sl : slots)
+      makeFrame(sl.cmd, sl.fence, sl.target, sl.memory, w, h, VK_FENCE_CREATE_SIGNALED_BIT);
   }
   void destroy() {
     for (Slot& sl : slots) {

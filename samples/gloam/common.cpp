@@ -78,8 +78,27 @@ void checkPositive(const char* option, double value) {
   }
 }
 
-Scene loadScene(const SceneArgs& args) {
-  checkRange("--lights", args.lights, 0, kMaxLights);
+void scaleScene(Scene& scene, float factor) {
+  const glm::mat4 s = glm::mat4(glm::mat3(factor));
+  for (Draw& d : scene.draws) d.transform = s * d.transform;
+  for (Light& l : scene.lights) {
+    l.position *= factor;
+    l.range *= factor;
+    if (l.type != LightType::Directional) l.intensity *= factor * factor;
+  }
+  for (Camera& c : scene.cameras) c = scaleCamera(c, factor);
+  scene.touchGeometry();
+}
+
+Camera scaleCamera(Camera c, float factor) {
+  c.world[3] = glm::vec4(glm::vec3(c.world[3]) * factor, 1.0f);
+  c.zNear *= factor;
+  c.zFar *= factor;
+  return c;
+}
+
+namespace {
+Scene loadUnscaled(const SceneArgs& args) {
   if (!args.scene.empty()) {
     Scene scene = Scene::loadGltf(args.scene, loadOptions(args));
     for (const std::string& w : scene.warnings)
@@ -100,6 +119,20 @@ Scene loadScene(const SceneArgs& args) {
   DemoOptions o;
   o.lights = args.lights;
   return Scene::demo(args.demo, o);
+}
+
+}  // namespace
+
+Scene loadScene(const SceneArgs& args) {
+  checkRange("--lights", args.lights, 0, kMaxLights);
+  if (!(args.scale >= 1e-6f && args.scale <= 1e6f)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", double(args.scale));
+    throw Error(std::string("--scene-scale ") + buf + " is outside 1e-6..1e6");
+  }
+  Scene scene = loadUnscaled(args);
+  if (args.scale != 1.0f) scaleScene(scene, args.scale);
+  return scene;
 }
 
 Camera pickCamera(const Scene& scene, int index) {

@@ -20,12 +20,22 @@ struct SceneArgs {
   int camera = 0;
   std::vector<std::string> allowPaths;  // --allow-path: more folders URIs may read
   std::vector<std::string> budget;      // --budget NAME=VALUE
+  float scale = 1.0f;                   // --scene-scale: the scene and its cameras scaled
 };
 // The LoadOptions that --allow-path and --budget ask for; throws gloam::Error naming the
 // option for a bad name, value or folder.
 LoadOptions loadOptions(const SceneArgs& args);
+// The scene of `args`, scaled by args.scale (scaleScene) when that is not 1.
 Scene loadScene(const SceneArgs& args);
 Camera pickCamera(const Scene& scene, int index);
+
+// The same picture at another size: every draw, light and camera scaled about the origin by
+// `factor`, point and spot intensities by factor^2 (so the illuminance a scaled surface
+// receives, I / d^2, is unchanged), light ranges and camera planes by factor. What changes
+// is only what depends on absolute units: the screen-space effects' world-unit defaults
+// (docs/ssao.md, docs/ssr.md measure a scene at 0.01, 1 and 100 with it).
+void scaleScene(Scene& scene, float factor);
+Camera scaleCamera(Camera camera, float factor);
 
 // The upper bounds of the CLI's counts (docs/robustness.md); the README lists them.
 inline constexpr uint32_t kMaxLights = 65536;  // the extremes suite renders this many

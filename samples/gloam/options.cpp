@@ -112,6 +112,9 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
         ->excludes(scene);
   }
   cmd->add_option("--camera", a.camera, "scene camera index");
+  cmd->add_option("--scene-scale", a.scale,
+                  "scale the scene, its lights and cameras by this factor (1e-6..1e6): the same "
+                  "picture in other units");
   cmd->add_option("--allow-path", a.allowPaths,
                   "a folder besides the model's own that its URIs may read (repeatable)")
       ->needs(scene);

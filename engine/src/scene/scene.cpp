@@ -168,8 +168,10 @@ void Scene::validate() const {
     const Material& m = materials[i];
     const std::string at = label("material", i, m.name);
     const std::pair<const char*, int32_t> slots[] = {
-        {"baseColorTexture", m.baseColorTexture}, {"metallicRoughnessTexture", m.metallicRoughnessTexture},
-        {"normalTexture", m.normalTexture},       {"occlusionTexture", m.occlusionTexture},
+        {"baseColorTexture", m.baseColorTexture},
+        {"metallicRoughnessTexture", m.metallicRoughnessTexture},
+        {"normalTexture", m.normalTexture},
+        {"occlusionTexture", m.occlusionTexture},
         {"emissiveTexture", m.emissiveTexture}};
     for (const auto& [slot, t] : slots) {
       if (t < -1 || t >= static_cast<int64_t>(textures.size()))
@@ -266,15 +268,16 @@ Camera Scene::defaultCamera() const {
   float radius = 1.0f;
   if (!b.empty()) {
     centre = (b.min + b.max) * 0.5f;
-    radius = std::max(glm::length(b.max - b.min) * 0.5f, 1e-3f);
+    // Relative to the bounds alone, so a scene and its scaled copy get the same picture (a
+    // floor in absolute units put a 0.1 mm model behind the near plane).
+    radius = std::max(glm::length(b.max - b.min) * 0.5f, 1e-20f);
   }
   const float yfov = 0.8f;
   // The bounding sphere just fits the vertical field of view at radius / sin(fov / 2);
   // 10% more leaves a margin.
   const float distance = radius / std::sin(yfov * 0.5f) * 1.1f;
   const glm::vec3 dir = glm::normalize(glm::vec3(0.6f, 0.45f, 1.0f));
-  Camera c = Camera::lookAt(centre + dir * distance, centre, {0, 1, 0}, yfov,
-                            std::max(radius * 1e-3f, 1e-3f), 0.0f);
+  Camera c = Camera::lookAt(centre + dir * distance, centre, {0, 1, 0}, yfov, radius * 1e-3f, 0.0f);
   c.name = "default";
   return c;
 }

@@ -20,15 +20,16 @@ layout(set = 0, binding = 2, std430) readonly buffer Lights { GpuLight lights[];
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
 
 layout(location = 0) in vec3 inNormal;
-layout(location = 1) in vec2 inUv;
+layout(location = 1) in vec4 inUv;  // xy TEXCOORD_0, zw TEXCOORD_1
 layout(location = 2) in vec3 inWorld;
 layout(location = 3) in vec4 inTangent;
+layout(location = 4) in vec4 inColor;
 
 layout(location = 0) out vec4 outHdr;
 
 void main() {
   GpuMaterial m = materials[draw.materialIndex];
-  SurfaceSample sf = sampleMaterial(m, inUv, inNormal, inTangent, gl_FrontFacing);
+  SurfaceSample sf = sampleMaterial(m, inUv.xy, inUv.zw, inColor, inNormal, inTangent, gl_FrontFacing);
   if (kAlphaMask && sf.baseColor.a < m.alphaCutoff) discard;
   vec3 n = sf.normal;
   vec3 baseColor = clamp(sf.baseColor.rgb, 0.0, 1.0);

@@ -12,8 +12,9 @@ layout(set = 0, binding = 1, std430) readonly buffer Materials { GpuMaterial mat
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
 
 layout(location = 0) in vec3 inNormal;
-layout(location = 1) in vec2 inUv;
+layout(location = 1) in vec4 inUv;  // xy TEXCOORD_0, zw TEXCOORD_1
 layout(location = 3) in vec4 inTangent;
+layout(location = 4) in vec4 inColor;
 
 // Formats of the compact layout; the high-precision one (Settings::gbuffer) holds the same
 // values in RGBA16_UNORM / RG32F / RGBA16_UNORM (docs/gbuffer.md), with this same shader.
@@ -24,7 +25,7 @@ layout(location = 3) out vec4 outHdr;       // RGBA16F/32F: emissive
 
 void main() {
   GpuMaterial m = materials[draw.materialIndex];
-  SurfaceSample s = sampleMaterial(m, inUv, inNormal, inTangent, gl_FrontFacing);
+  SurfaceSample s = sampleMaterial(m, inUv.xy, inUv.zw, inColor, inNormal, inTangent, gl_FrontFacing);
   if (kAlphaMask && s.baseColor.a < m.alphaCutoff) discard;
   outGBuffer0 = vec4(srgbEncode(s.baseColor.rgb), clamp(s.occlusion, 0.0, 1.0));
   outGBuffer1 = octEncode(s.normal);

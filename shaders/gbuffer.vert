@@ -1,5 +1,6 @@
 #version 460
-// GBufferPass and ForwardPass vertex stage: world-space position, normal and tangent for the fragment stage.
+// GBufferPass, ForwardPass and TranslucentPass vertex stage: world-space position, normal and
+// tangent, both UV sets and the vertex colour for the fragment stage.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/gpu_types.h"
 
@@ -9,19 +10,23 @@ layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
 layout(location = 0) in vec4 inPositionU;
 layout(location = 1) in vec4 inNormalV;
 layout(location = 2) in vec4 inTangent;
+layout(location = 3) in vec2 inUv1;
+layout(location = 4) in vec4 inColor;  // RGBA16 unorm
 
 layout(location = 0) out vec3 outNormal;
-layout(location = 1) out vec2 outUv;
-layout(location = 2) out vec3 outWorld;  // read by the forward pass only
+layout(location = 1) out vec4 outUv;     // xy TEXCOORD_0, zw TEXCOORD_1
+layout(location = 2) out vec3 outWorld;  // read by the forward and translucent passes
 layout(location = 3) out vec4 outTangent;  // world-space tangent, w = handedness
+layout(location = 4) out vec4 outColor;
 
 void main() {
   vec4 world = draw.model * vec4(inPositionU.xyz, 1.0);
   mat3 normalMatrix = transpose(mat3(draw.normalMatrix[0].xyz, draw.normalMatrix[1].xyz,
                                      draw.normalMatrix[2].xyz));
   outNormal = normalMatrix * inNormalV.xyz;
-  outUv = vec2(inPositionU.w, inNormalV.w);
+  outUv = vec4(inPositionU.w, inNormalV.w, inUv1);
   outWorld = world.xyz;
   outTangent = vec4(mat3(draw.model) * inTangent.xyz, inTangent.w);
+  outColor = inColor;
   gl_Position = camera.viewProj * world;
 }

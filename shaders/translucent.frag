@@ -14,15 +14,16 @@ layout(set = 0, binding = 3, std430) readonly buffer DrawLights { uint drawLight
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
 
 layout(location = 0) in vec3 inNormal;
-layout(location = 1) in vec2 inUv;
+layout(location = 1) in vec4 inUv;  // xy TEXCOORD_0, zw TEXCOORD_1
 layout(location = 2) in vec3 inWorld;
 layout(location = 3) in vec4 inTangent;
+layout(location = 4) in vec4 inColor;
 
 layout(location = 0) out vec4 outHdr;
 
 void main() {
   GpuMaterial m = materials[draw.materialIndex];
-  SurfaceSample s = sampleMaterial(m, inUv, inNormal, inTangent, gl_FrontFacing);
+  SurfaceSample s = sampleMaterial(m, inUv.xy, inUv.zw, inColor, inNormal, inTangent, gl_FrontFacing);
   vec3 baseColor = clamp(s.baseColor.rgb, 0.0, 1.0);
   float alpha = clamp(s.baseColor.a, 0.0, 1.0);
   float metallic = clamp(s.metallic, 0.0, 1.0);

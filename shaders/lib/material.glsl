@@ -1,6 +1,6 @@
 // GLSL-only: a glTF metallic-roughness material as the raster passes sample it (set 1:
-// base colour, metallic-roughness, normal, occlusion, emissive; TEXCOORD_0). Shared by
-// GBufferPass and ForwardPass so both see the same surface.
+// base colour, metallic-roughness, normal, occlusion, emissive; each on TEXCOORD_0 or _1 through its KHR_texture_transform). Shared by
+// GBufferPass, ForwardPass and TranslucentPass so all see the same surface.
 #ifndef GLOAM_LIB_MATERIAL_GLSL
 #define GLOAM_LIB_MATERIAL_GLSL
 #include "shared/gpu_types.h"
@@ -11,8 +11,15 @@ layout(set = 1, binding = 2) uniform sampler2D normalTexture;
 layout(set = 1, binding = 3) uniform sampler2D occlusionTexture;
 layout(set = 1, binding = 4) uniform sampler2D emissiveTexture;
 
+// gloam::TextureSlot
+const uint kSlotBaseColor = 0u;
+const uint kSlotMetallicRoughness = 1u;
+const uint kSlotNormal = 2u;
+const uint kSlotOcclusion = 3u;
+const uint kSlotEmissive = 4u;
+
 struct SurfaceSample {
-  vec4 baseColor;  // linear, alpha in a
+  vec4 baseColor;  // linear, alpha in a (vertex colour included)
   float metallic;
   float roughness;
   vec3 normal;     // world space, unit, facing the viewer for double-sided back faces
@@ -20,34 +27,76 @@ struct SurfaceSample {
   vec3 emissive;
 };
 
-SurfaceSample sampleMaterial(GpuMaterial m, vec2 uv, vec3 normal, vec4 tangent, bool frontFacing) {
+// Both UV sets and their screen-space derivatives, taken once at the top of sampleMaterial
+// (uniform control flow) so every slot can be sampled with explicit gradients.
+struct UvSets {
+  vec2 uv[2];
+  vec2 dx[2];
+  vec2 dy[2];
+};
+
+// A texture slot sampled at its UV set through its KHR_texture_transform (rows 2s, 2s + 1 of
+// GpuMaterial::uvTransform). The gradients go through the same 2x2 matrix (the offset drops
+// out): llvmpipe's implicit derivatives of the transformed coordinate picked wrong mip levels
+// (WaterBottle aliased into a dot grid even with an identity transform), explicit ones do not.
+vec4 sampleSlot(sampler2D tex, GpuMaterial m, uint slot, UvSets u) {
+  vec4 r0 = m.uvTransform[2u * slot], r1 = m.uvTransform[2u * slot + 1u];
+  int set = r0.w > 0.5 ? 1 : 0;
+  mat2 a = mat2(r0.x, r1.x, r0.y, r1.y);  // columns: the matrix applied as a * uv
+  return textureGrad(tex, a * u.uv[set] + vec2(r0.z, r1.z), a * u.dx[set], a * u.dy[set]);
+}
+
+SurfaceSample sampleMaterial(GpuMaterial m, vec2 uv0, vec2 uv1, vec4 color, vec3 normal,
+                             vec4 tangent, bool frontFacing) {
+  UvSets u;
+  u.uv[0] = uv0;
+  u.uv[1] = uv1;
+  u.dx[0] = dFdx(uv0);
+  u.dy[0] = dFdy(uv0);
+  u.dx[1] = dFdx(uv1);
+  u.dy[1] = dFdy(uv1);
   SurfaceSample s;
-  s.baseColor = m.baseColorFactor;
-  if ((m.flags & GLOAM_MATERIAL_BASE_COLOR_TEXTURE) != 0u) s.baseColor *= texture(baseColorTexture, uv);
+  s.baseColor = m.baseColorFactor * color;
+  if ((m.flags & GLOAM_MATERIAL_BASE_COLOR_TEXTURE) != 0u)
+    s.baseColor *= sampleSlot(baseColorTexture, m, kSlotBaseColor, u);
   s.metallic = m.metallic;
   s.roughness = m.roughness;
   if ((m.flags & GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE) != 0u) {
-    vec4 mr = texture(metallicRoughnessTexture, uv);
+    vec4 mr = sampleSlot(metallicRoughnessTexture, m, kSlotMetallicRoughness, u);
     s.roughness *= mr.g;
     s.metallic *= mr.b;
   }
   vec3 n = normalize(normal);
   if ((m.flags & GLOAM_MATERIAL_NORMAL_TEXTURE) != 0u && dot(tangent.xyz, tangent.xyz) > 0.0) {
-    // Tangent space: T along +U, B = sign * cross(N, T) (glTF's convention).
+    // Tangent space: T along +U, B = sign * cross(N, T) towards decreasing V (glTF's
+    // convention). A transformed normal texture's own axes are M^-1 applied to the texture's
+    // +u and -v (M: the slot's 2x2 UV matrix), mapped onto T and B; identity gives T and B.
     vec3 t = normalize(tangent.xyz - n * dot(n, tangent.xyz));
     vec3 b = cross(n, t) * (tangent.w < 0.0 ? -1.0 : 1.0);
-    vec3 tn = texture(normalTexture, uv).xyz * 2.0 - 1.0;
+    vec2 ra = m.uvTransform[2u * kSlotNormal].xy, rb = m.uvTransform[2u * kSlotNormal + 1u].xy;
+    float det = ra.x * rb.y - ra.y * rb.x;
+    vec3 tx = t, bx = b;
+    bool identity = ra == vec2(1.0, 0.0) && rb == vec2(0.0, 1.0);
+    if (!identity && abs(det) > 1e-12) {
+      tx = (rb.y * t + rb.x * b) / det;
+      bx = (ra.y * t + ra.x * b) / det;
+      tx = dot(tx, tx) > 0.0 ? normalize(tx) : t;
+      bx = dot(bx, bx) > 0.0 ? normalize(bx) : b;
+    }
+    vec3 tn = sampleSlot(normalTexture, m, kSlotNormal, u).xyz * 2.0 - 1.0;
     tn.xy *= m.normalScale;
-    vec3 mapped = t * tn.x + b * tn.y + n * tn.z;
+    vec3 mapped = tx * tn.x + bx * tn.y + n * tn.z;
     if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
   }
   if (!frontFacing) n = -n;
   s.normal = n;
   s.occlusion = 1.0;
   if ((m.flags & GLOAM_MATERIAL_OCCLUSION_TEXTURE) != 0u)
-    s.occlusion = mix(1.0, texture(occlusionTexture, uv).r, m.occlusionStrength);
+    s.occlusion = mix(1.0, sampleSlot(occlusionTexture, m, kSlotOcclusion, u).r,
+                      m.occlusionStrength);
   s.emissive = m.emissive.rgb;
-  if ((m.flags & GLOAM_MATERIAL_EMISSIVE_TEXTURE) != 0u) s.emissive *= texture(emissiveTexture, uv).rgb;
+  if ((m.flags & GLOAM_MATERIAL_EMISSIVE_TEXTURE) != 0u)
+    s.emissive *= sampleSlot(emissiveTexture, m, kSlotEmissive, u).rgb;
   return s;
 }
 #endif

@@ -7,13 +7,16 @@
 #include "compat.h"
 GLOAM_NAMESPACE_BEGIN
 
-// Interleaved vertex, 48 bytes: position.xyz + u, normal.xyz + v, tangent (xyz, w = sign).
+// Interleaved vertex, 64 bytes: position.xyz + u, normal.xyz + v, tangent (xyz, w = sign),
+// TEXCOORD_1, and COLOR_0 as four 16-bit unorms (R | G << 16, B | A << 16).
 GLOAM_STRUCT(GpuVertex) {
   vec4 positionU;
   vec4 normalV;
   vec4 tangent;
+  vec2 uv1;
+  uvec2 color;
 };
-GLOAM_ASSERT_SIZE(GpuVertex, 48)
+GLOAM_ASSERT_SIZE(GpuVertex, 64)
 
 // Per-frame camera block (std140 UBO, set 0 binding 0).
 GLOAM_STRUCT(GpuCamera) {
@@ -34,6 +37,7 @@ GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 6 * 16)
 #define GLOAM_ALPHA_OPAQUE 0u
 #define GLOAM_ALPHA_MASK 1u
 #define GLOAM_ALPHA_BLEND 2u
+#define GLOAM_TEXTURE_SLOTS 5
 GLOAM_STRUCT(GpuMaterial) {
   vec4 baseColorFactor;
   vec4 emissive;        // rgb = emissive factor * strength, a unused
@@ -45,13 +49,16 @@ GLOAM_STRUCT(GpuMaterial) {
   float normalScale;       // glTF normalTexture.scale
   float occlusionStrength; // glTF occlusionTexture.strength
   uint pad0;
+  // Per texture slot s (gloam::TextureSlot order): rows 2s and 2s + 1 of its 2x3 UV matrix
+  // (KHR_texture_transform: offset + rotation x scale); [2s].w = the UV set (0 or 1).
+  vec4 uvTransform[2 * GLOAM_TEXTURE_SLOTS];
 };
 #define GLOAM_MATERIAL_BASE_COLOR_TEXTURE 1u
 #define GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE 2u
 #define GLOAM_MATERIAL_NORMAL_TEXTURE 4u
 #define GLOAM_MATERIAL_OCCLUSION_TEXTURE 8u
 #define GLOAM_MATERIAL_EMISSIVE_TEXTURE 16u
-GLOAM_ASSERT_SIZE(GpuMaterial, 64)
+GLOAM_ASSERT_SIZE(GpuMaterial, 64 + 32 * GLOAM_TEXTURE_SLOTS)
 
 // Per-draw push constants for the G-buffer pass: 128 bytes, lavapipe's limit.
 GLOAM_STRUCT(GpuDrawPush) {

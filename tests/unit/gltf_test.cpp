@@ -372,7 +372,7 @@ TEST(GltfLoader, ReadsMaterialsAndMakesOneTexturePerImageAndColourSpace) {
   d.add("materials", "{'alphaMode': 'MASK', 'alphaCutoff': 0.3}");
   d.add("materials", "{'alphaMode': 'MASK', 'doubleSided': true}");
   d.add("materials", "{'alphaMode': 'BLEND'}");
-  d.add("materials", "{'pbrMetallicRoughness': {'baseColorTexture': {'index': 0, 'texCoord': 1}}}");
+  d.add("materials", "{'pbrMetallicRoughness': {'baseColorTexture': {'index': 0, 'texCoord': 2}}}");
   d.add("nodes", "{'mesh': 0}");
   d.add("scenes", "{'nodes': [0]}");
   const Scene s = Scene::loadGltf(d.write(dir));
@@ -408,8 +408,8 @@ TEST(GltfLoader, ReadsMaterialsAndMakesOneTexturePerImageAndColourSpace) {
   EXPECT_FLOAT_EQ(s.materials[2].alphaCutoff, 0.5f);  // the glTF default
   EXPECT_TRUE(s.materials[2].doubleSided);
   EXPECT_EQ(s.materials[3].alphaMode, gloam::AlphaMode::Blend);
-  EXPECT_EQ(s.materials[4].baseColorTexture, -1);  // TEXCOORD_1: ignored, with a warning
-  EXPECT_TRUE(hasWarning(s, "TEXCOORD_1"));
+  EXPECT_EQ(s.materials[4].baseColorTexture, -1);  // TEXCOORD_2: ignored, with a warning
+  EXPECT_TRUE(hasWarning(s, "TEXCOORD_2"));
   EXPECT_TRUE(hasWarning(s, "KHR_materials_sheen"));
   EXPECT_FALSE(hasWarning(s, "emissive_strength"));
 }
@@ -617,10 +617,10 @@ const BadCase kBadCases[] = {
     {"required_extension",
      withMember("'extensionsUsed': ['EXT_foo'], 'extensionsRequired': ['EXT_foo']"),
      "required extension 'EXT_foo' is not supported"},
-    {"texture_transform_required",
-     withMember("'extensionsUsed': ['KHR_texture_transform'], 'extensionsRequired': "
-                "['KHR_texture_transform']"),
-     "required extension 'KHR_texture_transform' is not supported"},
+    {"clearcoat_required",
+     withMember("'extensionsUsed': ['KHR_materials_clearcoat'], 'extensionsRequired': "
+                "['KHR_materials_clearcoat']"),
+     "required extension 'KHR_materials_clearcoat' is not supported"},
     {"empty_scene", replaced("nodes", 0, "{'name': 'empty'}"), "the scene has nothing to draw"},
     {"only_lines",
      replaced("meshes", 0, meshOf(primitive("{'POSITION': 0}", -1, -1, ", 'mode': 1"))),

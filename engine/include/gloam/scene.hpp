@@ -1,6 +1,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -15,6 +16,8 @@ struct Vertex {
   glm::vec3 normal{0.0f, 0.0f, 1.0f};
   glm::vec2 uv{0.0f};
   glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec2 uv1{0.0f};    // TEXCOORD_1 (a texture's KHR_texture_transform may pick it)
+  glm::vec4 color{1.0f};  // COLOR_0, linear RGBA in [0, 1]; multiplies the base colour
 };
 
 // One triangle list with one material (a glTF primitive).
@@ -22,9 +25,35 @@ struct Mesh {
   std::string name;
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
+  // The vertices carry a COLOR_0 (else every colour is 1): its alpha can lower the base
+  // colour's, so a MASK material keeps its alpha test on this mesh (Scene::alphaTested).
+  bool vertexColors = false;
 };
 
 enum class AlphaMode { Opaque, Mask, Blend };
+
+// The texture slots of a material, in the order of its descriptor set (shaders/lib/material.glsl;
+// GLOAM_TEXTURE_SLOTS of them reach the GPU). Transmission is read by the loader only.
+enum class TextureSlot : uint32_t {
+  BaseColor,
+  MetallicRoughness,
+  Normal,
+  Occlusion,
+  Emissive,
+  Transmission,
+  Count
+};
+
+// KHR_texture_transform of one texture slot: the UV the texture is sampled at is
+// offset + R(rotation) x scale x uv, with uv from TEXCOORD_<texCoord> (0 or 1), R rotating
+// counter-clockwise in UV space (the extension's matrix: translation x rotation x scale).
+struct TextureTransform {
+  glm::vec2 offset{0.0f};
+  float rotation = 0.0f;  // radians
+  glm::vec2 scale{1.0f};
+  uint32_t texCoord = 0;
+  bool operator==(const TextureTransform&) const = default;
+};
 
 // glTF 2.0 metallic-roughness material.
 struct Material {
@@ -46,10 +75,34 @@ struct Material {
   int32_t occlusionTexture = -1;          // occlusion in R
   float occlusionStrength = 1.0f;         // lerp(1, occlusion, strength)
   int32_t emissiveTexture = -1;           // multiplies emissiveFactor * emissiveStrength
+  // Per slot: which UV set and transform it is sampled with (identity on TEXCOORD_0).
+  std::array<TextureTransform, size_t(TextureSlot::Count)> uvTransforms{};
+  // KHR_materials_transmission: the share of light that passes through the (dielectric)
+  // surface, x the transmission texture's R. Read and validated, not drawn yet: the surface
+  // renders as its base layer (the loader warns; docs/gltf.md).
+  float transmission = 0.0f;
+  int32_t transmissionTexture = -1;
+  float ior = 1.5f;  // KHR_materials_ior
+  // KHR_materials_volume: the thickness (mesh units, scaled with the draw) a refracted ray
+  // travels inside; 0 is thin-walled (no bending). Light inside is attenuated to
+  // attenuationColor after attenuationDistance (0: infinite, no attenuation).
+  float thickness = 0.0f;
+  glm::vec3 attenuationColor{1.0f};
+  float attenuationDistance = 0.0f;
 };
 
 // 8-bit RGBA texture, row-major, top row first.
 enum class TextureWrap { Repeat, ClampToEdge, MirroredRepeat };
+
+// The smallest and largest value of each RGBA channel a texture holds. Filtering and mip maps
+// only average texels, so no sample of the texture leaves [min, max]: what the frame planner
+// needs to know of a texture (Scene::features). The default, 0..255, means "unknown" and
+// plans as if the texture could hold anything; measureRange() gives the real range.
+struct TextureRange {
+  std::array<uint8_t, 4> min{0, 0, 0, 0};
+  std::array<uint8_t, 4> max{255, 255, 255, 255};
+  bool operator==(const TextureRange&) const = default;
+};
 
 struct Texture {
   std::string name;

@@ -8,7 +8,7 @@ namespace gloam {
 
 vk::SetLayout materialSetLayout() {
   vk::SetLayout set;
-  for (uint32_t b = 0; b < 5; ++b)
+  for (uint32_t b = 0; b < GLOAM_TEXTURE_SLOTS; ++b)
     set.push_back({b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
   return set;
 }
@@ -24,7 +24,9 @@ graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fra
   p.vertexLayout.attributes = {
       {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, positionU)},
       {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, normalV)},
-      {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)}};
+      {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(shared::GpuVertex, tangent)},
+      {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(shared::GpuVertex, uv1)},
+      {4, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(shared::GpuVertex, color)}};
   p.fragmentSpec = {{0, 0}, {1, 1}};
   return p;
 }

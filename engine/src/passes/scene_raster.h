@@ -17,7 +17,7 @@ struct SceneBuffers {
 
 // A pipeline for scene geometry with shaders/gbuffer.vert; set 1 is the material's textures.
 graph::GraphicsProgram sceneRasterProgram(const std::string& name, spv::Blob fragment);
-// Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
+// Set 1 of the raster passes: the glTF texture slots (shaders/lib/material.glsl).
 vk::SetLayout materialSetLayout();
 
 // Declares the vertex and index buffers' use by a raster pass.

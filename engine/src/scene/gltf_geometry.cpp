@@ -3,6 +3,7 @@
 // an out-of-bounds read.
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <initializer_list>
@@ -345,12 +346,29 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
   const uint64_t vertexCount = accessorAt(ctx, model, position->second, posUse).count;
   ctx.charge(ctx.used.vertices, vertexCount, ctx.budget.vertices, "vertices",
              accessorName(position->second, posUse));
-  ctx.charge(
-      ctx.used.indices,
-      p.indices >= 0 ? accessorAt(ctx, model, p.indices, where + " indices").count : vertexCount,
-      ctx.budget.indices, "indices", where + " indices");
-  const std::vector<float> pos = attribute(ctx, model, position->second, posUse, TINYGLTF_TYPE_VEC3,
-                                           {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, 0);
+  const uint64_t given =
+      p.indices >= 0 ? accessorAt(ctx, model, p.indices, where + " indices").count : vertexCount;
+  const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP, fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+  // Strips and fans become lists: 3 (n - 2) indices, charged as such.
+  ctx.charge(ctx.used.indices, strip || fan ? 3 * (std::max<uint64_t>(given, 2) - 2) : given,
+             ctx.budget.indices, "indices", where + " indices");
+  // KHR_mesh_quantization adds (normalized) 8- and 16-bit integer positions, normals, tangents
+  // and texture coordinates to the core float (and normalized unsigned UV) formats; the node
+  // transform carries the dequantization scale and offset, so decoding is exact (readComponent).
+  const std::initializer_list<Format> quantized = {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
+                                                   {TINYGLTF_COMPONENT_TYPE_BYTE, false},
+                                                   {TINYGLTF_COMPONENT_TYPE_BYTE, true},
+                                                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, false},
+                                                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true},
+                                                   {TINYGLTF_COMPONENT_TYPE_SHORT, false},
+                                                   {TINYGLTF_COMPONENT_TYPE_SHORT, true},
+                                                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, false},
+                                                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true}};
+  const std::initializer_list<Format> signedNormalized = {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
+                                                          {TINYGLTF_COMPONENT_TYPE_BYTE, true},
+                                                          {TINYGLTF_COMPONENT_TYPE_SHORT, true}};
+  const std::vector<float> pos =
+      attribute(ctx, model, position->second, posUse, TINYGLTF_TYPE_VEC3, quantized, 0);
   const size_t n = pos.size() / 3;
   if (n > std::numeric_limits<uint32_t>::max()) ctx.fail(where + ": too many vertices");
   mesh.vertices.resize(n);
@@ -365,26 +383,46 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
 
   const auto normal = found("NORMAL");
   if (normal != p.attributes.end()) {
-    const std::vector<float> d =
-        attribute(ctx, model, normal->second, where + " NORMAL", TINYGLTF_TYPE_VEC3,
-                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, n);
+    const std::vector<float> d = attribute(ctx, model, normal->second, where + " NORMAL",
+                                           TINYGLTF_TYPE_VEC3, signedNormalized, n);
     for (size_t i = 0; i < n; ++i) mesh.vertices[i].normal = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
   }
-  const auto uv = found("TEXCOORD_0");
-  if (uv != p.attributes.end()) {
+  for (int set = 0; set < 2; ++set) {
+    const std::string semantic = "TEXCOORD_" + to_string(set);
+    const auto uv = found(semantic.c_str());
+    if (uv == p.attributes.end()) continue;
     const std::vector<float> d =
-        attribute(ctx, model, uv->second, where + " TEXCOORD_0", TINYGLTF_TYPE_VEC2,
+        attribute(ctx, model, uv->second, where + " " + semantic, TINYGLTF_TYPE_VEC2, quantized, n);
+    for (size_t i = 0; i < n; ++i)
+      (set == 0 ? mesh.vertices[i].uv : mesh.vertices[i].uv1) = {d[2 * i], d[2 * i + 1]};
+  }
+  const auto color = found("COLOR_0");
+  if (color != p.attributes.end()) {
+    // VEC3 or VEC4 (alpha 1 when absent), float or normalized unsigned 8/16 bits (spec 3.7.2.1).
+    const std::string use = where + " COLOR_0";
+    const tinygltf::Accessor& a = accessorAt(ctx, model, color->second, use);
+    const int type = a.type == TINYGLTF_TYPE_VEC3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+    const size_t k = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    const std::vector<float> d =
+        attribute(ctx, model, color->second, use, type,
                   {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
                    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true},
                    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true}},
                   n);
-    for (size_t i = 0; i < n; ++i) mesh.vertices[i].uv = {d[2 * i], d[2 * i + 1]};
+    for (size_t i = 0; i < n; ++i) {
+      glm::vec4 c(1.0f);
+      for (size_t j = 0; j < k; ++j) c[int(j)] = d[k * i + j];
+      // Floats may hold anything: held to [0, 1] (NaN stays, for validate() to name).
+      for (int j = 0; j < 4; ++j)
+        if (!(c[j] >= 0.0f && c[j] <= 1.0f) && !std::isnan(c[j])) c[j] = std::clamp(c[j], 0.0f, 1.0f);
+      mesh.vertices[i].color = c;
+    }
+    mesh.vertexColors = true;
   }
   const auto tangent = found("TANGENT");
   if (tangent != p.attributes.end()) {
-    const std::vector<float> d =
-        attribute(ctx, model, tangent->second, where + " TANGENT", TINYGLTF_TYPE_VEC4,
-                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, false}}, n);
+    const std::vector<float> d = attribute(ctx, model, tangent->second, where + " TANGENT",
+                                           TINYGLTF_TYPE_VEC4, signedNormalized, n);
     for (size_t i = 0; i < n; ++i) {
       mesh.vertices[i].tangent = {d[4 * i], d[4 * i + 1], d[4 * i + 2], d[4 * i + 3]};
     }
@@ -392,7 +430,7 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
   for (const auto& [semantic, accessor] : p.attributes) {
     (void)accessor;
     if (semantic == "POSITION" || semantic == "NORMAL" || semantic == "TEXCOORD_0" ||
-        semantic == "TANGENT") {
+        semantic == "TEXCOORD_1" || semantic == "COLOR_0" || semantic == "TANGENT") {
       continue;
     }
     ctx.warnOnce("attribute " + semantic,
@@ -421,6 +459,20 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
   } else {
     mesh.indices.resize(n);
     for (size_t k = 0; k < n; ++k) mesh.indices[k] = static_cast<uint32_t>(k);
+  }
+  if (strip || fan) {
+    // glTF 3.7.2.1: strip triangle i is (v_i, v_{i+1+i%2}, v_{i+2-i%2}), so every triangle keeps
+    // the strip's winding; fan triangle i is (v_{i+1}, v_{i+2}, v_0).
+    const std::vector<uint32_t> listed = std::move(mesh.indices);
+    mesh.indices.clear();
+    for (size_t i = 0; i + 2 < listed.size(); ++i) {
+      if (strip) {
+        mesh.indices.insert(mesh.indices.end(),
+                            {listed[i], listed[i + 1 + i % 2], listed[i + 2 - i % 2]});
+      } else {
+        mesh.indices.insert(mesh.indices.end(), {listed[i + 1], listed[i + 2], listed[0]});
+      }
+    }
   }
   if (mesh.indices.size() % 3 != 0) {
     ctx.fail(where + ": " + to_string(mesh.indices.size()) +

@@ -78,6 +78,8 @@ float clampNoted(Context& ctx, double v, double lo, double hi, const std::string
 float cappedNoted(Context& ctx, double v, double hi, const std::string& what);
 
 bool supportedExtension(const std::string& extension);
+// "extension 'X' is not supported; ignored (what that costs the picture)".
+std::string ignoredExtensionNote(const std::string& extension);
 // Notes (once per file) an extension that is used but not implemented.
 void noteExtension(Context& ctx, const std::string& extension);
 // The non-empty lines of `s`.
@@ -95,8 +97,25 @@ class MaterialReader {
   // The Scene::textures entry for glTF texture `index` decoded as sRGB or linear (-1: none).
   // One image can be both (an ORM map is linear, the same file reused as base colour is not),
   // so entries are per (image, srgb) pair.
+  // `uv` receives the slot's KHR_texture_transform and UV set (identity on TEXCOORD_0 when
+  // the texture is ignored).
   int32_t texture(int index, int texCoord, const tinygltf::ExtensionMap& extensions, bool srgb,
-                  const std::string& where, const char* slot);
+                  const std::string& where, const char* slot, TextureTransform& uv);
+  // A textureInfo inside an extension (tinygltf leaves those as JSON values).
+  int32_t textureInfo(const tinygltf::Value& info, bool srgb, const std::string& where,
+                      const char* slot, TextureTransform& uv);
+  void transform(const tinygltf::Value& extension, const std::string& use, int& texCoord,
+                 TextureTransform& uv);
+  void transmission(Material& m, const tinygltf::Value& extension, const std::string& where);
+  void volume(Material& m, const tinygltf::Value& extension, const std::string& where);
+  // A number member of an extension object held to [lo, hi] with a note; `fallback` when it
+  // is absent (or, with a note, not a number).
+  double number(const tinygltf::Value& object, const char* key, double fallback, double lo,
+                double hi, const std::string& where);
+  // An array member of n numbers, each held to [lo, hi]; false (with a note if present but
+  // malformed) leaves `out` alone.
+  bool numbers(const tinygltf::Value& object, const char* key, size_t n, double lo, double hi,
+               const std::string& where, float* out);
 
   Context& ctx_;
   const tinygltf::Model& model_;

@@ -5,12 +5,13 @@
 // container, image headers) in gltf_guard.cpp, and URI confinement in gltf_files.cpp.
 //
 // Supported: .gltf with external, embedded (data URI) or GLB-chunk buffers and images; the
-// default scene's node tree; TRIANGLES primitives; the core metallic-roughness material with
-// KHR_materials_emissive_strength; KHR_lights_punctual; perspective cameras. Skipped with a
-// note in Scene::warnings: other primitive modes, orthographic cameras, textures on
-// TEXCOORD_n with n > 0, animations, skins, morph targets, other extensions.
-// KHR_texture_transform is not implemented (a per-texture UV transform needs shader support
-// that the G-buffer pass lacks), so it is ignored when only used and rejected when required.
+// default scene's node tree; TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (as lists); COLOR_0,
+// TEXCOORD_0 and _1; the core metallic-roughness material with KHR_materials_emissive_strength
+// and KHR_texture_transform; KHR_mesh_quantization; KHR_lights_punctual; perspective cameras.
+// KHR_materials_transmission, _ior and _volume are read into Material but not drawn (noted).
+// Skipped with a note in Scene::warnings: points and lines, orthographic cameras, textures on
+// TEXCOORD_n with n > 1, animations, skins, morph targets, other extensions (docs/gltf.md lists
+// each with its note).
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -291,9 +292,11 @@ class Loader {
       }
       int64_t& built = builtMesh_[firstPrimitive_[mesh] + p];
       if (built == kNotBuilt) {
-        if (prim.mode != TINYGLTF_MODE_TRIANGLES) {
+        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            prim.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
           ctx_.warn(at + ": mode " + modeName(prim.mode) + " (" + to_string(prim.mode) +
-                    ") is not supported, only TRIANGLES; skipped");
+                    ") is not supported, only TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN; "
+                    "skipped");
           built = kSkipped;
         } else {
           const bool normalMapped = scene_.materials[material].normalTexture >= 0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,13 +23,47 @@ namespace gloam::gltf {
 using std::to_string;
 
 bool supportedExtension(const std::string& extension) {
-  return extension == "KHR_lights_punctual" || extension == "KHR_materials_emissive_strength";
+  for (const char* e : {"KHR_lights_punctual", "KHR_materials_emissive_strength",
+                        "KHR_texture_transform", "KHR_mesh_quantization"})
+    if (extension == e) return true;
+  return false;
+}
+
+std::string ignoredExtensionNote(const std::string& e) {
+  // What an ignored extension costs the picture, for the ones the Khronos sample assets use
+  // (docs/gltf.md has the whole table).
+  static const std::map<std::string, std::string> why{
+      // Read into Material (validated) for a later refraction pass, but not drawn yet.
+      {"KHR_materials_transmission",
+       "the surface is drawn opaque, as its base layer: no light passes through"},
+      {"KHR_materials_ior", "the dielectric specular stays F0 = 0.04 (ior 1.5)"},
+      {"KHR_materials_volume", "no refraction or attenuation inside the volume"},
+      {"KHR_materials_clearcoat", "the clear coat layer is not drawn (the base layer is)"},
+      {"KHR_materials_sheen", "no sheen lobe (the base layer is drawn)"},
+      {"KHR_materials_specular", "the dielectric specular stays F0 = 0.04, white"},
+      {"KHR_materials_iridescence", "no thin-film colour shift"},
+      {"KHR_materials_anisotropy", "highlights are isotropic"},
+      {"KHR_materials_dispersion", "all wavelengths refract alike"},
+      {"KHR_materials_diffuse_transmission", "no light passes through diffusely"},
+      {"KHR_materials_unlit", "unlit materials are lit like the core material"},
+      {"KHR_materials_variants", "only the default material of each primitive is used"},
+      {"KHR_materials_pbrSpecularGlossiness",
+       "the metallic-roughness fallback of the material is used"},
+      {"KHR_draco_mesh_compression", "only an uncompressed fallback can be drawn"},
+      {"EXT_meshopt_compression", "only an uncompressed fallback can be drawn"},
+      {"KHR_texture_basisu", "KTX2 textures have no PNG/JPEG fallback here: untextured"},
+      {"EXT_texture_webp", "WebP textures are not decoded: the PNG/JPEG fallback or none"},
+      {"EXT_mesh_gpu_instancing", "instanced nodes are drawn once, at the node"},
+      {"KHR_xmp_json_ld", "metadata only"},
+      {"KHR_animation_pointer", "animations are ignored"},
+  };
+  const auto it = why.find(e);
+  return "extension '" + e + "' is not supported; ignored" +
+         (it == why.end() ? std::string() : " (" + it->second + ")");
 }
 
 void noteExtension(Context& ctx, const std::string& e) {
-  if (!supportedExtension(e)) {
-    ctx.warnOnce("extension " + e, "extension '" + e + "' is not supported; ignored");
-  }
+  if (!supportedExtension(e)) ctx.warnOnce("extension " + e, ignoredExtensionNote(e));
 }
 
 std::vector<std::string> lines(const std::string& s) {
@@ -190,48 +225,170 @@ Material MaterialReader::material(size_t index) {
                              where + ": alphaCutoff");
   m.doubleSided = g.doubleSided;
   for (const auto& [name, value] : g.extensions) {
-    if (name != "KHR_materials_emissive_strength") {
-      noteExtension(ctx_, name);
-    } else if (value.Has("emissiveStrength") && value.Get("emissiveStrength").IsNumber()) {
+    if (name == "KHR_materials_emissive_strength") {
       // With emissiveFactor in [0, 1], this bounds the emissive layer by the HDR target's
       // largest value: 1e20 x 1e20 once wrote Inf there.
-      m.emissiveStrength = clampNoted(ctx_, value.Get("emissiveStrength").GetNumberAsDouble(), 0.0,
-                                      GLOAM_HDR_MAX, where + ": emissiveStrength");
+      m.emissiveStrength = float(number(value, "emissiveStrength", 1.0, 0.0, GLOAM_HDR_MAX,
+                                        where + ": KHR_materials_emissive_strength"));
+    } else if (name == "KHR_materials_transmission") {
+      transmission(m, value, where);
+      noteExtension(ctx_, name);  // read, not drawn: the warning says what that costs
+    } else if (name == "KHR_materials_ior") {
+      // ior 0 is no valid glass (the spec asks >= 1); above 10 nothing real is left to see.
+      m.ior = float(number(value, "ior", 1.5, 1.0, 10.0, where + ": KHR_materials_ior"));
+      noteExtension(ctx_, name);
+    } else if (name == "KHR_materials_volume") {
+      volume(m, value, where);
+      noteExtension(ctx_, name);
+    } else {
+      noteExtension(ctx_, name);
     }
   }
+  using Slot = TextureSlot;
+  const auto uvOf = [&m](Slot slot) -> TextureTransform& { return m.uvTransforms[size_t(slot)]; };
   m.baseColorTexture = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                               pbr.baseColorTexture.extensions, true, where, "baseColorTexture");
+                               pbr.baseColorTexture.extensions, true, where, "baseColorTexture",
+                               uvOf(Slot::BaseColor));
   m.metallicRoughnessTexture =
       texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-              pbr.metallicRoughnessTexture.extensions, false, where, "metallicRoughnessTexture");
+              pbr.metallicRoughnessTexture.extensions, false, where, "metallicRoughnessTexture",
+              uvOf(Slot::MetallicRoughness));
   m.normalTexture = texture(g.normalTexture.index, g.normalTexture.texCoord,
-                            g.normalTexture.extensions, false, where, "normalTexture");
+                            g.normalTexture.extensions, false, where, "normalTexture",
+                            uvOf(Slot::Normal));
   // Any scale is valid glTF; past +-1000 the perturbed normal is flat against the surface
   // anyway, and the shader's normalize() stays finite.
   m.normalScale = clampNoted(ctx_, g.normalTexture.scale, -kMaxNormalScale, kMaxNormalScale,
                              where + ": normalTexture.scale");
   m.occlusionTexture = texture(g.occlusionTexture.index, g.occlusionTexture.texCoord,
-                               g.occlusionTexture.extensions, false, where, "occlusionTexture");
+                               g.occlusionTexture.extensions, false, where, "occlusionTexture",
+                               uvOf(Slot::Occlusion));
   m.occlusionStrength = unit(g.occlusionTexture.strength, "occlusionTexture.strength");
   m.emissiveTexture = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
-                              g.emissiveTexture.extensions, true, where, "emissiveTexture");
+                              g.emissiveTexture.extensions, true, where, "emissiveTexture",
+                              uvOf(Slot::Emissive));
   return m;
 }
 
+double MaterialReader::number(const tinygltf::Value& object, const char* key, double fallback,
+                              double lo, double hi, const std::string& where) {
+  if (!object.IsObject() || !object.Has(key)) return fallback;
+  const tinygltf::Value& v = object.Get(key);
+  if (!v.IsNumber()) {
+    ctx_.warn(where + ": '" + key + "' is not a number; " + to_string(fallback) + " used");
+    return fallback;
+  }
+  return clampNoted(ctx_, v.GetNumberAsDouble(), lo, hi, where + "." + key);
+}
+
+bool MaterialReader::numbers(const tinygltf::Value& object, const char* key, size_t n,
+                             double lo, double hi, const std::string& where, float* out) {
+  if (!object.IsObject() || !object.Has(key)) return false;
+  const tinygltf::Value& v = object.Get(key);
+  bool ok = v.IsArray() && v.ArrayLen() == n;
+  for (size_t i = 0; ok && i < n; ++i) ok = v.Get(int(i)).IsNumber();
+  if (!ok) {
+    ctx_.warn(where + ": '" + key + "' is not an array of " + to_string(n) +
+              " numbers; the default is used");
+    return false;
+  }
+  for (size_t i = 0; i < n; ++i)
+    out[i] = clampNoted(ctx_, v.Get(int(i)).GetNumberAsDouble(), lo, hi,
+                        where + "." + key + "[" + to_string(i) + "]");
+  return true;
+}
+
+void MaterialReader::transmission(Material& m, const tinygltf::Value& e, const std::string& where) {
+  const std::string at = where + ": KHR_materials_transmission";
+  m.transmission = float(number(e, "transmissionFactor", 0.0, 0.0, 1.0, at));
+  if (e.IsObject() && e.Has("transmissionTexture"))
+    m.transmissionTexture =
+        textureInfo(e.Get("transmissionTexture"), false, where, "transmissionTexture",
+                    m.uvTransforms[size_t(TextureSlot::Transmission)]);
+}
+
+void MaterialReader::volume(Material& m, const tinygltf::Value& e, const std::string& where) {
+  const std::string at = where + ": KHR_materials_volume";
+  // Mesh units; past 1e6 no screen-space refraction stays on screen anyway.
+  m.thickness = float(number(e, "thicknessFactor", 0.0, 0.0, 1e6, at));
+  // Absent is infinite (no attenuation): 0 here; a positive distance is kept.
+  m.attenuationDistance =
+      float(number(e, "attenuationDistance", 0.0, 0.0, std::numeric_limits<float>::max(), at));
+  float c[3];
+  if (numbers(e, "attenuationColor", 3, 0.0, 1.0, at, c)) m.attenuationColor = {c[0], c[1], c[2]};
+  if (e.IsObject() && e.Has("thicknessTexture"))
+    ctx_.warnOnce("thicknessTexture", at +
+                                          ": thicknessTexture is ignored; thicknessFactor is the "
+                                          "thickness everywhere");
+}
+
+int32_t MaterialReader::textureInfo(const tinygltf::Value& info, bool srgb,
+                                    const std::string& where, const char* slot,
+                                    TextureTransform& uv) {
+  const std::string use = where + " " + slot;
+  if (!info.IsObject() || !info.Has("index") || !info.Get("index").IsInt()) {
+    ctx_.warn(use + ": no integer 'index'; the texture is ignored");
+    return -1;
+  }
+  const int index = info.Get("index").GetNumberAsInt();
+  int texCoord = 0;
+  if (info.Has("texCoord")) {
+    if (!info.Get("texCoord").IsInt()) {
+      ctx_.warn(use + ": 'texCoord' is not an integer; the texture is ignored");
+      return -1;
+    }
+    texCoord = info.Get("texCoord").GetNumberAsInt();
+  }
+  tinygltf::ExtensionMap extensions;
+  if (info.Has("extensions") && info.Get("extensions").IsObject()) {
+    const tinygltf::Value& ext = info.Get("extensions");
+    for (const std::string& k : ext.Keys()) extensions[k] = ext.Get(k);
+  }
+  if (index < 0) {
+    ctx_.warn(use + ": negative texture index " + to_string(index) + "; ignored");
+    return -1;
+  }
+  return texture(index, texCoord, extensions, srgb, where, slot, uv);
+}
+
+void MaterialReader::transform(const tinygltf::Value& e, const std::string& use, int& texCoord,
+                               TextureTransform& uv) {
+  const std::string at = use + ": KHR_texture_transform";
+  // Any finite value is valid; past 1e6 texture coordinates lose all float precision.
+  float v[2];
+  if (numbers(e, "offset", 2, -1e6, 1e6, at, v)) uv.offset = {v[0], v[1]};
+  if (numbers(e, "scale", 2, -1e6, 1e6, at, v)) uv.scale = {v[0], v[1]};
+  uv.rotation = float(number(e, "rotation", 0.0, -1e6, 1e6, at));
+  if (e.IsObject() && e.Has("texCoord")) {
+    if (e.Get("texCoord").IsInt())
+      texCoord = e.Get("texCoord").GetNumberAsInt();  // overrides the textureInfo's
+    else
+      ctx_.warn(at + ": 'texCoord' is not an integer; ignored");
+  }
+}
+
 int32_t MaterialReader::texture(int index, int texCoord, const tinygltf::ExtensionMap& extensions,
-                                bool srgb, const std::string& where, const char* slot) {
+                                bool srgb, const std::string& where, const char* slot,
+                                TextureTransform& uv) {
   if (index < 0) return -1;
   const std::string use = where + " " + slot;
   if (static_cast<size_t>(index) >= model_.textures.size()) {
     ctx_.fail(use + ": texture " + to_string(index) + " out of range (file has " +
               to_string(model_.textures.size()) + " textures)");
   }
-  for (const auto& extension : extensions) noteExtension(ctx_, extension.first);
-  if (texCoord != 0) {
+  for (const auto& [name, value] : extensions) {
+    if (name == "KHR_texture_transform")
+      transform(value, use, texCoord, uv);
+    else
+      noteExtension(ctx_, name);
+  }
+  if (texCoord != 0 && texCoord != 1) {
     ctx_.warn(use + " uses TEXCOORD_" + to_string(texCoord) +
-              "; only TEXCOORD_0 is supported, so the texture is ignored");
+              "; only TEXCOORD_0 and TEXCOORD_1 are supported, so the texture is ignored");
+    uv = TextureTransform{};
     return -1;
   }
+  uv.texCoord = uint32_t(texCoord);
   const tinygltf::Texture& t = model_.textures[size_t(index)];
   const std::string textureName = label("texture", size_t(index), t.name);
   for (const auto& extension : t.extensions) noteExtension(ctx_, extension.first);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <tuple>
@@ -14,6 +15,20 @@
 namespace gloam {
 
 namespace {
+
+// COLOR_0 as four 16-bit unorms (GpuVertex::color): exact for 8- and 16-bit colours.
+glm::uvec2 packColor(glm::vec4 c) {
+  const auto u16 = [](float v) { return uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f)); };
+  return {u16(c.r) | u16(c.g) << 16, u16(c.b) | u16(c.a) << 16};
+}
+
+// KHR_texture_transform as the two rows of the 2x3 matrix offset x rotation x scale (the
+// extension's order: scale first), UV set in the first row's w.
+void packTransform(const TextureTransform& t, glm::vec4* rows) {
+  const float c = std::cos(t.rotation), s = std::sin(t.rotation);
+  rows[0] = glm::vec4(c * t.scale.x, s * t.scale.y, t.offset.x, float(t.texCoord));
+  rows[1] = glm::vec4(-s * t.scale.x, c * t.scale.y, t.offset.y, 0.0f);
+}
 
 uint32_t mipCount(uint32_t w, uint32_t h) {
   uint32_t levels = 1;
@@ -86,7 +101,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     meshFirstIndex.push_back(uint32_t(indices.size()));
     meshVertexOffset.push_back(uint32_t(vertices.size()));
     for (const Vertex& v : m.vertices) {
-      vertices.push_back({glm::vec4(v.position, v.uv.x), glm::vec4(v.normal, v.uv.y), v.tangent});
+      vertices.push_back({glm::vec4(v.position, v.uv.x), glm::vec4(v.normal, v.uv.y), v.tangent,
+                          v.uv1, packColor(v.color)});
     }
     indices.insert(indices.end(), m.indices.begin(), m.indices.end());
   }
@@ -121,6 +137,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
               (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
     g.normalScale = m.normalScale;
     g.occlusionStrength = m.occlusionStrength;
+    for (uint32_t slot = 0; slot < GLOAM_TEXTURE_SLOTS; ++slot)
+      packTransform(m.uvTransforms[slot], &g.uvTransform[2 * slot]);
     materials.push_back(g);
   }
   if (materials.empty()) materials.push_back(shared::GpuMaterial{});
@@ -136,8 +154,11 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
   gs->textures.push_back(uploadTexture(device, flatNormal, scene.name + ".texture.flat_normal"));
   auto slots = [](const Material& m) {
-    return std::array<int32_t, 5>{m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture,
-                                  m.occlusionTexture, m.emissiveTexture};
+    return std::array<int32_t, GLOAM_TEXTURE_SLOTS>{m.baseColorTexture,
+                                                    m.metallicRoughnessTexture,
+                                                    m.normalTexture,
+                                                    m.occlusionTexture,
+                                                    m.emissiveTexture};
   };
   for (const Material& m : scene.materials) {
     for (int32_t t : slots(m)) {
@@ -180,8 +201,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textureSampler.push_back(samplerFor(flatNormal));
   for (const Texture* t : uploadedTextures) gs->textureSampler.push_back(samplerFor(*t));
 
-  // Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
-  std::array<VkDescriptorSetLayoutBinding, 5> bindings{};
+  // Set 1 of the raster passes: the glTF texture slots (shaders/lib/material.glsl).
+  std::array<VkDescriptorSetLayoutBinding, GLOAM_TEXTURE_SLOTS> bindings{};
   for (uint32_t b = 0; b < bindings.size(); ++b)
     bindings[b] = {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
                    nullptr};
@@ -199,7 +220,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     VkDescriptorSet set =
         gs->pool.allocate(gs->materialSetLayout, scene.name + ".material." + m.name);
     vk::DescriptorWriter writer(set);
-    const std::array<int32_t, 5> used = slots(m);
+    const std::array<int32_t, GLOAM_TEXTURE_SLOTS> used = slots(m);
     for (uint32_t b = 0; b < used.size(); ++b) {
       // Unused slots hold white (or a flat normal): the shader skips them by flag anyway.
       const size_t fallback = b == 2 ? 1 : 0;

@@ -172,15 +172,26 @@ void Scene::validate() const {
         {"metallicRoughnessTexture", m.metallicRoughnessTexture},
         {"normalTexture", m.normalTexture},
         {"occlusionTexture", m.occlusionTexture},
-        {"emissiveTexture", m.emissiveTexture}};
+        {"emissiveTexture", m.emissiveTexture},   {"transmissionTexture", m.transmissionTexture}};
     for (const auto& [slot, t] : slots) {
       if (t < -1 || t >= static_cast<int64_t>(textures.size()))
         fail(at + ": " + slot + " " + std::to_string(t) + " out of range (scene has " +
              std::to_string(textures.size()) + " textures)");
     }
     if (!finite(m.baseColorFactor) || !finite(m.metallic) || !finite(m.roughness) ||
-        !finite(m.emissiveFactor) || !finite(m.emissiveStrength) || !finite(m.alphaCutoff)) {
+        !finite(m.emissiveFactor) || !finite(m.emissiveStrength) || !finite(m.alphaCutoff) ||
+        !finite(m.transmission) || !finite(m.ior) || !finite(m.thickness) ||
+        !finite(m.attenuationColor) || !finite(m.attenuationDistance)) {
       fail(at + ": non-finite factor");
+    }
+    if (!(m.ior >= 1.0f) || m.thickness < 0.0f || m.attenuationDistance < 0.0f)
+      fail(at + ": ior must be >= 1, thickness and attenuationDistance >= 0");
+    for (const TextureTransform& t : m.uvTransforms) {
+      if (!finite(t.offset) || !finite(t.rotation) || !finite(t.scale))
+        fail(at + ": non-finite texture transform");
+      if (t.texCoord > 1)
+        fail(at + ": texture transform on TEXCOORD_" + std::to_string(t.texCoord) +
+             " (only TEXCOORD_0 and TEXCOORD_1 exist)");
     }
   }
 
@@ -203,6 +214,8 @@ void Scene::validate() const {
                         : !finite(v.normal)  ? "normal"
                         : !finite(v.uv)      ? "uv"
                         : !finite(v.tangent) ? "tangent"
+                        : !finite(v.uv1)     ? "uv1"
+                        : !finite(v.color)   ? "color"
                                              : nullptr;
       if (bad) fail(at + " vertex " + std::to_string(k) + ": non-finite " + bad);
     }

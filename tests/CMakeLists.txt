@@ -26,6 +26,7 @@ add_executable(gloam_unit_tests
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp
+  unit/material_plan_test.cpp
   unit/layout_test.cpp
   unit/exr_test.cpp
   unit/brdf_test.cpp

@@ -15,7 +15,9 @@ inline reference::Surface surfaceFromAovs(const Frame& f, const Camera& cam, uin
   for (int c = 0; c < 3; ++c) {
     s.normal[c] = f.find(Aov::Normal)->at(x, y, c);
     s.baseColor[c] = f.find(Aov::Albedo)->at(x, y, c);
-    s.emissive[c] = f.find(Aov::Emissive)->at(x, y, c);
+    // No emissive layer: planFrame left it out because no drawn material emits.
+    const ImageData* e = f.find(Aov::Emissive);
+    s.emissive[c] = e ? e->at(x, y, c) : 0.0f;
   }
   s.roughness = f.find(Aov::Roughness)->at(x, y, 0);
   s.metallic = f.find(Aov::Metallic)->at(x, y, 0);

@@ -239,7 +239,12 @@ TEST(FramePlan, UnproducibleAovIsAnErrorUnlessAllWasAsked) {
   FramePlan p = plan(opaqueOnly(), s);
   EXPECT_TRUE(p.aovs.has(Aov::Albedo));
   EXPECT_TRUE(p.aovs.has(Aov::Lights));
-  EXPECT_TRUE(p.aovs.has(Aov::Emissive));
+  // Nothing emits in opaqueOnly(): "all" leaves the (all 0) emissive layer out, as reflection.
+  EXPECT_FALSE(p.aovs.has(Aov::Emissive));
+  EXPECT_TRUE(hasNote(p, "AOV 'emissive' omitted"));
+  SceneFeatures glowing = opaqueOnly();
+  glowing.emissive = true;
+  EXPECT_TRUE(plan(glowing, s).aovs.has(Aov::Emissive));
   EXPECT_TRUE(p.aovs.has(Aov::Ao));
   EXPECT_TRUE(p.aovs.has(Aov::AoRaw));
   EXPECT_FALSE(p.aovs.has(Aov::Reflection));

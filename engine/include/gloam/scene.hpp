@@ -116,7 +116,13 @@ struct Texture {
   TextureWrap wrapV = TextureWrap::Repeat;
   bool magNearest = false;
   bool minNearest = false;
+  // Computed by the glTF loader and the demo scenes; after editing rgba, set it again with
+  // measureRange() (or leave the default, which plans conservatively).
+  TextureRange range{};
 };
+
+// Every texel's channels, min and max (one pass over rgba).
+TextureRange measureRange(const Texture& texture);
 
 enum class LightType { Point, Spot, Directional };
 
@@ -174,8 +180,17 @@ struct SceneFeatures {
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t texturedMaterials = 0;
-  float minRoughness = 1.0f;  // over drawn opaque/mask materials
-  bool emissive = false;
+  // Over the drawn opaque and mask materials, factor x the smallest texel of a
+  // metallic-roughness texture (its G channel; Texture::range).
+  float minRoughness = 1.0f;
+  bool emissive = false;  // a drawn material can emit (factor x strength x texture's largest)
+  // The diagonal of the drawn geometry's bounds (world units): the screen-space effects'
+  // world-unit defaults are fractions of it (resolveScale, settings.hpp).
+  float size = 0.0f;
+  // Which drawn material decided minRoughness, emissive and maskDraws, for
+  // the plan's notes (e.g. "material 0 'BottleMat': roughness down to 0.04 (factor 1 x
+  // metallicRoughnessTexture G >= 10/255)"); empty when none did.
+  std::string smoothestMaterial, emissiveMaterial, maskMaterial;
   bool operator==(const SceneFeatures&) const = default;
 };
 
@@ -212,7 +227,13 @@ class Scene {
   void touchGeometry();
 
   Bounds bounds() const;
+  // What the frame planner needs (planFrame); cheap enough to call every frame (the size is
+  // computed once per geometryId).
   SceneFeatures features() const;
+  // Whether a draw's alpha test can discard anything: a MASK material whose alpha (factor x
+  // base colour texture's smallest alpha x vertex colour) can fall below its cutoff. A MASK
+  // draw that cannot is drawn as opaque.
+  bool alphaTested(const Draw& draw) const;
   size_t triangleCount() const;
   // Checks indices, material/texture references and finite positions; throws gloam::Error
   // naming the first bad element.
@@ -224,6 +245,9 @@ class Scene {
 
  private:
   uint64_t geometryId_ = 0;
+  // features().size for geometryId sizeOf_: bounds() walks every vertex, features() runs per frame.
+  mutable uint64_t sizeOf_ = 0;
+  mutable float size_ = 0.0f;
 };
 
 }  // namespace gloam

@@ -68,6 +68,10 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
     case Aov::Lights:
       if (mode != LightingMode::Tiled) return "only the tiled mode culls lights per tile";
       return {};
+    case Aov::Emissive:
+      if (!gbuffer) return "the forward mode writes no G-buffer";
+      if (!p.has(PassId::EmissiveCopy)) return "no drawn material emits (it would be all 0)";
+      return {};
     default:
       if (!gbuffer) return "the forward mode writes no G-buffer";
       return {};
@@ -86,6 +90,12 @@ void checkLightingSettings(const Settings& s) {
                 " is out of range (0..1024)");
   if (!(s.lightCutoff > 0.0f) || !(s.lightCutoff < 1e30f))
     throw Error("light cutoff must be a positive finite number");
+}
+
+// " (material 3 'Glass': roughness down to 0.04 ...)": which material made a pass necessary
+// (SceneFeatures names it), for the plan's notes and --stats.
+std::string because(const std::string& material) {
+  return material.empty() ? std::string() : " (" + material + ")";
 }
 
 }  // namespace
@@ -119,9 +129,21 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       plan.notes.push_back("g-buffer: high precision (16-bit colour/material, float normal)");
     // Emissive is only in the HDR target until shading adds light: keep a copy of it for the
     // emissive view and AOV.
-    if (s.view == View::Emissive || s.aovs.has(Aov::Emissive)) {
-      plan.passes.push_back(PassId::EmissiveCopy);
-      plan.notes.push_back("emissive: the HDR target copied after the G-buffer pass");
+    // When no drawn material can emit (factor x strength x the emissive texture's largest
+    // texel is 0), the copy would be all 0: it runs only for an explicit request then (the
+    // emissive view, or --aov emissive), not for --aov all.
+    const bool explicitEmissive =
+        s.view == View::Emissive || (s.aovs.has(Aov::Emissive) &&
+                                     (s.aovs.bits & AovSet::kAllAvailable) == 0);
+    if (s.aovs.has(Aov::Emissive) || s.view == View::Emissive) {
+      if (f.emissive || explicitEmissive) {
+        plan.passes.push_back(PassId::EmissiveCopy);
+        plan.notes.push_back("emissive: the HDR target copied after the G-buffer pass" +
+                             (f.emissive ? because(f.emissiveMaterial)
+                                         : std::string(" (no drawn material emits: all 0)")));
+      } else {
+        plan.notes.push_back("no drawn material emits: no emissive copy");
+      }
     }
     const bool cull = s.mode == LightingMode::Tiled && localLights > 0;
     // Reflections march the pyramid's full chain; culling reads only one texel per tile.
@@ -183,9 +205,13 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                            (s.ssr.hiz
                                 ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
                                 : "linear, " + std::to_string(s.ssr.steps) + " steps") +
-                           (s.ssr.diffuseOnly ? ", diffuse only" : ""));
+                           (s.ssr.diffuseOnly ? ", diffuse only" : "") +
+                           because(f.smoothestMaterial));
     } else if (s.ssr.enabled) {
-      plan.notes.push_back("no surface below the reflection roughness cutoff: no SSR");
+      char cutoff[64];
+      std::snprintf(cutoff, sizeof cutoff, "no surface below the reflection roughness cutoff %g",
+                    double(s.ssr.roughnessCutoff));
+      plan.notes.push_back(cutoff + because(f.smoothestMaterial) + ": no SSR");
     }
   }
   // Translucency: blended surfaces over the lit opaque image (no BLEND material: no pass).
@@ -211,7 +237,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
   if (f.maskDraws == 0)
     plan.notes.push_back("no MASK materials: alpha-mask variant not built");
   else
-    plan.notes.push_back(std::to_string(f.maskDraws) + " MASK draws: alpha-mask variant built");
+    plan.notes.push_back(std::to_string(f.maskDraws) + " MASK draws: alpha-mask variant built" +
+                         because(f.maskMaterial));
 
   // AOVs: an explicit request for one no pass produces is an error, never a black layer.
   const bool allAvailable = (s.aovs.bits & AovSet::kAllAvailable) != 0;

@@ -100,6 +100,7 @@ Texture grilleTexture() {
       px[3] = hole ? 0 : 255;
     }
   }
+  t.range = measureRange(t);
   return t;
 }
 

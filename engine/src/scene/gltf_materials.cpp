@@ -431,6 +431,7 @@ int32_t MaterialReader::texture(int index, int texCoord, const tinygltf::Extensi
   }
   out.width = uint32_t(image.width);
   out.height = uint32_t(image.height);
+  out.range = measureRange(out);
   if (t.sampler >= 0) {
     if (static_cast<size_t>(t.sampler) >= model_.samplers.size())
       ctx_.fail(textureName + " (" + use + "): sampler " + to_string(t.sampler) +

@@ -243,7 +243,10 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     r.vertexOffset = int32_t(meshVertexOffset[d.mesh]);
     r.material = d.material;
     r.model = d.transform;
-    r.alphaMode = mat.alphaMode;
+    // A MASK draw whose alpha never falls below its cutoff discards nothing: it is drawn
+    // opaque (Scene::features plans no alpha-mask pipeline for it).
+    r.alphaMode = mat.alphaMode == AlphaMode::Mask && !scene.alphaTested(d) ? AlphaMode::Opaque
+                                                                             : mat.alphaMode;
     r.doubleSided = mat.doubleSided;
     r.mirrored = glm::determinant(glm::mat3(d.transform)) < 0.0f;
     Bounds b;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -106,26 +107,70 @@ Bounds Scene::bounds() const {
   return b;
 }
 
+TextureRange measureRange(const Texture& t) {
+  if (t.rgba.size() < 4) return TextureRange{};  // nothing to measure: "unknown"
+  TextureRange r;
+  r.min = {255, 255, 255, 255};
+  r.max = {0, 0, 0, 0};
+  for (size_t i = 0; i + 3 < t.rgba.size(); i += 4)
+    for (size_t c = 0; c < 4; ++c) {
+      r.min[c] = std::min(r.min[c], t.rgba[i + c]);
+      r.max[c] = std::max(r.max[c], t.rgba[i + c]);
+    }
+  return r;
+}
+
+namespace {
+
+const Texture* textureAt(const Scene& s, int32_t index) {
+  return index >= 0 && size_t(index) < s.textures.size() ? &s.textures[size_t(index)] : nullptr;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The smallest alpha a MASK material's fragments can have on `mesh` (what gbuffer.frag tests).
+float lowestAlpha(const Scene& s, const Material& m, const Mesh& mesh) {
+  if (mesh.vertexColors) return 0.0f;  // COLOR_0's alpha multiplies it: not measured
+  const Texture* t = textureAt(s, m.baseColorTexture);
+  return m.baseColorFactor.a * (t ? float(t->range.min[3]) / 255.0f : 1.0f);
+}
+
+}  // namespace
+
+bool Scene::alphaTested(const Draw& d) const {
+  if (d.material >= materials.size() || d.mesh >= meshes.size()) return false;
+  const Material& m = materials[d.material];
+  if (m.alphaMode != AlphaMode::Mask) return false;
+  // A margin of 1/512: the GPU's unorm-to-float conversion of the same texel may round the
+  // other way, and a fragment that would be discarded must never be kept.
+  return lowestAlpha(*this, m, meshes[d.mesh]) < m.alphaCutoff + 1.0f / 512.0f;
+}
+
 SceneFeatures Scene::features() const {
   SceneFeatures f;
-  std::vector<bool> used(materials.size(), false);
+  std::vector<bool> used(materials.size(), false), inGBuffer(materials.size(), false);
   for (const Draw& d : draws) {
     if (d.material >= materials.size()) continue;
     const Material& m = materials[d.material];
+    const auto who = [&] { return label("material", d.material, m.name); };
     used[d.material] = true;
-    switch (m.alphaMode) {
-      case AlphaMode::Opaque:
-        ++f.opaqueDraws;
-        break;
-      case AlphaMode::Mask:
-        ++f.maskDraws;
-        break;
-      case AlphaMode::Blend:
-        ++f.blendDraws;
-        break;
+    if (m.alphaMode == AlphaMode::Blend) {
+      ++f.blendDraws;  // the translucent pass's: never in the G-buffer
+      continue;
     }
-    // Reflections are traced from the G-buffer, which blended surfaces never enter.
-    if (m.alphaMode != AlphaMode::Blend) f.minRoughness = std::min(f.minRoughness, m.roughness);
+    inGBuffer[d.material] = true;
+    if (alphaTested(d)) {
+      if (f.maskDraws++ == 0)
+        f.maskMaterial = who() + ": alpha down to " +
+                         number(lowestAlpha(*this, m, meshes[d.mesh])) + ", below its cutoff " +
+                         number(m.alphaCutoff);
+    } else {
+      ++f.opaqueDraws;
+    }
   }
   f.lights = static_cast<uint32_t>(lights.size());
   for (const Light& l : lights) f.localLights += l.type != LightType::Directional;
@@ -133,9 +178,39 @@ SceneFeatures Scene::features() const {
     if (!used[i]) continue;
     const Material& m = materials[i];
     if (m.baseColorTexture >= 0) ++f.texturedMaterials;
+    if (!inGBuffer[i]) continue;  // what follows is about what the G-buffer holds
+    const std::string who = label("material", i, m.name);
+    // Reflections are traced from the G-buffer: its smoothest texel decides whether they run.
+    const Texture* mr = textureAt(*this, m.metallicRoughnessTexture);
+    const float rough = m.roughness * (mr ? float(mr->range.min[1]) / 255.0f : 1.0f);
+    if (rough < f.minRoughness) {
+      f.minRoughness = rough;
+      f.smoothestMaterial =
+          who + ": roughness down to " + number(rough) + " (factor " + number(m.roughness) +
+          (mr ? " x metallicRoughnessTexture G >= " + std::to_string(mr->range.min[1]) + "/255)"
+              : ")");
+    }
+    // Emission the G-buffer writes: factor x strength x the emissive texture's largest texel.
+    const Texture* em = textureAt(*this, m.emissiveTexture);
     const glm::vec3 e = m.emissiveFactor * m.emissiveStrength;
-    if (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f) f.emissive = true;
+    bool emits = false;
+    for (int c = 0; c < 3; ++c) emits = emits || (e[c] > 0.0f && (!em || em->range.max[c] > 0));
+    if (emits && !f.emissive) {
+      f.emissive = true;
+      f.emissiveMaterial = who + ": emissiveFactor (" + number(e.x) + ", " + number(e.y) + ", " +
+                           number(e.z) + ")" +
+                           (em ? " x emissiveTexture up to (" + std::to_string(em->range.max[0]) +
+                                     ", " + std::to_string(em->range.max[1]) + ", " +
+                                     std::to_string(em->range.max[2]) + ")/255"
+                               : "");
+    }
   }
+  if (sizeOf_ != geometryId_) {
+    const Bounds b = bounds();
+    size_ = b.empty() ? 0.0f : glm::length(b.max - b.min);
+    sizeOf_ = geometryId_;
+  }
+  f.size = size_;
   return f;
 }
 

@@ -60,6 +60,7 @@ add_executable(gloam_gpu_tests
   gpu/gpu_fixture.cpp
   gpu/context_test.cpp
   gpu/gbuffer_test.cpp
+  gpu/material_uv_test.cpp
   gpu/render_test.cpp
   gpu/pyramid_test.cpp
   gpu/lighting_test.cpp

@@ -532,6 +532,84 @@ TEST(GltfLoader, LoadsGlbPicksTheDefaultSceneAndSkipsNonTriangleModes) {
   EXPECT_EQ(Scene::loadGltf(d.write(dir, "noscene")).draws.size(), 2u);
 }
 
+TEST(GltfLoader, DecodesQuantizedAttributesExactly) {
+  // KHR_mesh_quantization: 16-bit normalized positions (dequantized by the node's scale and
+  // translation), 8-bit normalized normals, 8-bit integer TEXCOORD_0, 16-bit normalized
+  // TEXCOORD_1. Each must decode to the spec's formula exactly: max(c / (2^(n-1) - 1), -1)
+  // for signed normalized values, c itself for unnormalized ones.
+  constexpr int kByte = 5120, kShort = 5122;
+  Doc d;
+  d.members.push_back("'extensionsUsed': ['KHR_mesh_quantization']");
+  d.members.push_back("'extensionsRequired': ['KHR_mesh_quantization']");
+  const std::vector<int16_t> p = {-32768, 0, 16384, 0, 32767, 0,     0,  0,
+                                  32767,  32767, -1, 0, 0,    32767, 1, 0};  // stride 8
+  const std::vector<int8_t> n = {0, 0, 127, 0, 0, 0, -128, 0, 0, -127, 0, 0, 127, 0, 0, 0};
+  const std::vector<int8_t> t0 = {-3, 5, 0, 0, 127, -128, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0};
+  const std::vector<int16_t> t1 = {-32767, 32767, 12345, -1, 0, 1, -32768, 100};
+  const std::string norm = ", 'normalized': true";
+  const int pos = d.accessor(d.view(p, 8), kShort, 4, "VEC3", 0, norm);
+  const int nor = d.accessor(d.view(n, 4), kByte, 4, "VEC3", 0, norm);
+  const int uv0 = d.accessor(d.view(t0, 4), kByte, 4, "VEC2");
+  const int uv1 = d.accessor(d.view(t1), kShort, 4, "VEC2", 0, norm);
+  const std::string attributes = "{'POSITION': " + std::to_string(pos) + ", 'NORMAL': " +
+                                 std::to_string(nor) + ", 'TEXCOORD_0': " +
+                                 std::to_string(uv0) + ", 'TEXCOORD_1': " + std::to_string(uv1) + "}";
+  d.add("meshes", "{'primitives': [" + primitive(attributes, quadIndices(d), 0) + "]}");
+  d.add("materials", "{'name': 'plain'}");
+  d.add("nodes", "{'mesh': 0, 'scale': [4, 4, 4], 'translation': [1, 2, 3]}");
+  d.add("scenes", "{'nodes': [0]}");
+  const Scene s = Scene::loadGltf(d.write(freshDir("quantized")));
+  EXPECT_FALSE(hasWarning(s, "KHR_mesh_quantization"));
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const std::vector<gloam::Vertex>& v = s.meshes[0].vertices;
+  ASSERT_EQ(v.size(), 4u);
+  const auto snorm16 = [](int c) { return float(std::max(c / 32767.0, -1.0)); };
+  const auto snorm8 = [](int c) { return float(std::max(c / 127.0, -1.0)); };
+  for (size_t i = 0; i < 4; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(v[i].position[c], snorm16(p[4 * i + size_t(c)])) << "vertex " << i << " axis " << c;
+      EXPECT_EQ(v[i].normal[c], snorm8(n[4 * i + size_t(c)])) << "vertex " << i << " axis " << c;
+    }
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_EQ(v[i].uv[c], float(t0[4 * i + size_t(c)])) << "vertex " << i;
+      EXPECT_EQ(v[i].uv1[c], snorm16(t1[2 * i + size_t(c)])) << "vertex " << i;
+    }
+  }
+  EXPECT_EQ(snorm16(-32768), -1.0f);  // the one value clamped
+  // The node transform carries the dequantization: world = 4 x decoded + (1, 2, 3).
+  expectNear(worldVertex(s, 0, 2), vec3(5, 6, 3 + 4 * snorm16(-1)), 1e-6f);
+}
+
+TEST(GltfLoader, StripsAndFansBecomeListsThatKeepTheirWinding) {
+  // Five vertices on the unit circle's upper half, all counter-clockwise seen from +Z.
+  Doc d;
+  std::vector<vec3> pts;
+  for (int i = 0; i < 5; ++i)
+    pts.push_back(vec3(std::cos(0.7f * float(i)), std::sin(0.7f * float(i)), 0.0f));
+  const int pos = d.accessor(d.view(pts), kFloat, 5, "VEC3");
+  const std::string a = "{'POSITION': " + std::to_string(pos) + "}";
+  // Strip order 0, 1, 4, 2, 3 zig-zags across the arc; fan order is the arc from vertex 0.
+  const int strip = d.accessor(d.view(std::vector<uint16_t>{0, 1, 4, 2, 3}), kUShort, 5, "SCALAR");
+  const int fan = d.accessor(d.view(std::vector<uint16_t>{0, 1, 2, 3, 4}), kUShort, 5, "SCALAR");
+  d.add("meshes", "{'primitives': [" + primitive(a, strip, 0, ", 'mode': 5") + ", " +
+                      primitive(a, fan, 0, ", 'mode': 6") + "]}");
+  d.add("materials", "{'name': 'plain'}");
+  d.add("nodes", "{'mesh': 0}");
+  d.add("scenes", "{'nodes': [0]}");
+  const Scene s = Scene::loadGltf(d.write(freshDir("strips")));
+  ASSERT_EQ(s.meshes.size(), 2u);
+  // glTF 3.7.2.1: strip triangle i is (p_i, p_{i+1+i%2}, p_{i+2-i%2}); fan i is (p_{i+1},
+  // p_{i+2}, p_0).
+  EXPECT_EQ(s.meshes[0].indices, (std::vector<uint32_t>{0, 1, 4, 1, 2, 4, 4, 2, 3}));
+  EXPECT_EQ(s.meshes[1].indices, (std::vector<uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+  for (const gloam::Mesh& m : s.meshes)
+    for (size_t t = 0; t < m.indices.size(); t += 3) {
+      const vec3 e1 = m.vertices[m.indices[t + 1]].position - m.vertices[m.indices[t]].position;
+      const vec3 e2 = m.vertices[m.indices[t + 2]].position - m.vertices[m.indices[t]].position;
+      EXPECT_GT(glm::cross(e1, e2).z, 0.0f) << m.name << " triangle " << t / 3;
+    }
+}
+
 // ---- Malformed input: each file must fail with a gloam::Error naming it and the problem.
 
 using Maker = std::function<std::string(const fs::path&)>;  // writes files, returns the path

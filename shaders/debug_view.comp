@@ -41,7 +41,9 @@ void main() {
   } else if (view == GLOAM_VIEW_NORMAL) {
     c = sky ? vec3(0.0) : viewNormal(octDecode(max(s.xy, vec2(-1.0))));
   } else if (view == GLOAM_VIEW_DEPTH) {
-    c = sky ? vec3(0.0) : vec3(viewDepth(linearizeReversedZ(d, pc.params.y, pc.params.z), pc.params.y,
+    c = sky ? vec3(0.0) : vec3(viewDepth(linearizeDepth(d, pc.params.y, pc.params.z,
+                                                       (pc.extent.w & GLOAM_VIEW_ORTHO_BIT) != 0u ? 1.0 : 0.0),
+                                        pc.params.y,
                                          pc.params.w));
   } else if (view == GLOAM_VIEW_ROUGHNESS) {
     c = vec3(s.r);

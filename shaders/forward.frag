@@ -15,6 +15,7 @@ layout(constant_id = 0) const bool kAlphaMask = false;
 layout(constant_id = 1) const bool kMatchGBuffer = true;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1, std430) readonly buffer Materials { GpuMaterial materials[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
@@ -43,7 +44,7 @@ void main() {
     occlusion = round(occlusion * 255.0) / 255.0;
     n = octDecode(round(clamp(octEncode(n), -1.0, 1.0) * 32767.0) / 32767.0);
   }
-  vec3 v = normalize(camera.position.xyz - inWorld);
+  vec3 v = toViewer(inWorld);
   vec3 color = sf.emissive;
   color += ambientEvaluate(n, baseColor, metallic, camera.ambientSky.rgb,
                            camera.ambientGround.rgb, occlusion);

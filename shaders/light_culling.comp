@@ -13,6 +13,7 @@ layout(constant_id = 0) const uint kTileSize = 16;
 layout(local_size_x = GLOAM_CULL_GROUP) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(set = 0, binding = 2, std430) buffer Tiles { uint header[GLOAM_TILE_HEADER_UINTS]; uint data[]; };
 layout(set = 0, binding = 3) uniform texture2D pyramidClosest;
@@ -24,11 +25,23 @@ shared vec3 boxMin;
 shared vec3 boxMax;
 shared bool tileEmpty;
 
+// View distance t of reversed-Z depth d, from the projection matrix itself: d = clip.z / clip.w
+// of (0, 0, -t, 1) solved for t, which holds for the perspective (finite or infinite far) and
+// the orthographic projection alike. (A branch on the projection here, before the barrier
+// below, made lavapipe 22.3 leak ~0.3 MiB of host memory per dispatch: Soak caught it.)
+float projectedViewDistance(float d) {
+  mat4 P = camera.proj;
+  return (P[3][2] - d * P[3][3]) / max(P[2][2] - d * P[2][3], 1e-30);
+}
+
 // View-space point through framebuffer position q (pixels) at view distance t.
 vec3 viewPoint(vec2 q, float t) {
   vec2 ndc = q / vec2(pc.extent.xy) * 2.0 - 1.0;
-  // proj[0][0] = f / aspect, proj[1][1] = -f (y down): invert per axis.
-  return vec3(ndc.x / camera.proj[0][0] * t, ndc.y / camera.proj[1][1] * t, -t);
+  // Perspective: proj[0][0] = f / aspect, proj[1][1] = -f (y down), x and y grow with t.
+  // Orthographic: proj[0][0] = 1 / (ymag aspect), proj[1][1] = -1 / ymag, parallel rays (a
+  // tile's volume is a box).
+  float s = cameraOrtho() ? 1.0 : t;
+  return vec3(ndc.x / camera.proj[0][0] * s, ndc.y / camera.proj[1][1] * s, -t);
 }
 
 void main() {
@@ -42,9 +55,8 @@ void main() {
     float farthest = texelFetch(pyramidFarthest, texel, level).r;
     tileEmpty = !(closest > 0.0);
     if (!tileEmpty) {
-      float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
-      float tMin = linearizeReversedZ(closest, zNear, zFar);
-      float tMax = linearizeReversedZ(min(farthest, 1.0), zNear, zFar);
+      float tMin = projectedViewDistance(closest);
+      float tMax = projectedViewDistance(min(farthest, 1.0));
       // Float rounding must never shrink the box: widen it by a relative epsilon.
       tMin *= 1.0 - 1e-4;
       tMax *= 1.0 + 1e-4;

@@ -17,6 +17,7 @@ layout(constant_id = 2) const bool kWriteDiffuse = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Tiles { uint header[GLOAM_TILE_HEADER_UINTS]; uint data[]; };
 layout(set = 0, binding = 3) uniform texture2D depthImage;
@@ -60,7 +61,7 @@ void main() {
   vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 pos = w.xyz / w.w;
-  vec3 v = normalize(camera.position.xyz - pos);
+  vec3 v = toViewer(pos);
 
   vec3 emissive = imageLoad(hdr, p).rgb;
   color = emissive;

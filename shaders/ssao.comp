@@ -32,6 +32,7 @@ layout(constant_id = 3) const bool kRangeCheck = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D noiseTile;
@@ -68,12 +69,12 @@ void main() {
     imageStore(aoRaw, p, vec4(1.0));  // sky, or a zero radius: nothing occludes
     return;
   }
-  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
+  float zNear = camera.depthParams.x;
   vec2 ndc = (vec2(src) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 P = w.xyz / w.w;
   vec3 N = octDecode(texelFetch(gbuffer1, src, 0).rg);
-  float tPixel = linearizeReversedZ(d, zNear, zFar);
+  float tPixel = viewDistance(d);
 
   // Orthonormal basis around N (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
   float sgn = N.z >= 0.0 ? 1.0 : -1.0;
@@ -99,7 +100,8 @@ void main() {
     for (uint s = 0u; s < kSteps; ++s) {
       float dist = radius * (float(s) + noise.y) / float(kSteps);
       vec4 clip = camera.viewProj * vec4(P + dir * dist, 1.0);
-      if (!(clip.w > zNear)) break;  // behind the camera: off screen
+      float tSample = clipViewDistance(clip);  // view distance of the sample
+      if (!(tSample > zNear)) break;  // behind the camera (or the near plane): off screen
       vec2 q = clip.xy / clip.w;
       if (any(greaterThan(abs(q), vec2(1.0)))) break;  // border check: ignore the ray
       ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(full)), full - 1);
@@ -108,8 +110,8 @@ void main() {
       float ds = texelFetch(pyramidClosest, pix, 0).r;
       float df = texelFetch(pyramidFarthest, pix, 0).r;
       if (ds > 0.0 && df <= 1.0) {
-        float tNear = linearizeReversedZ(ds, zNear, zFar);
-        float tFar = linearizeReversedZ(df, zNear, zFar);
+        float tNear = viewDistance(ds);
+        float tFar = viewDistance(df);
         ds = tFar - tNear < 0.05 * tNear ? 0.5 * (ds + df) : df;
       }
       vec2 centre = min(vec2(pix * 2) + 1.0, vec2(full) - 0.5);  // the 2x2 block's centre
@@ -118,8 +120,7 @@ void main() {
       vec2 centre = vec2(pix) + 0.5;
 #endif
       if (!(ds > 0.0)) continue;  // sky at that pixel: open
-      float tScene = linearizeReversedZ(ds, zNear, zFar);
-      float tSample = clip.w;  // view distance of the sample (clip.w = -z_view)
+      float tScene = viewDistance(ds);
       // The surface seen at that pixel, rebuilt at the pixel's centre.
       vec2 qc = centre * camera.viewport.zw * 2.0 - 1.0;
       vec4 ws = camera.invViewProj * vec4(qc, ds, 1.0);

@@ -19,6 +19,7 @@
 layout(constant_id = 0) const bool kNormalWeights = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D aoRaw;
@@ -34,7 +35,6 @@ shared vec3 sNormal[kApron * kApron];
 shared float sAo[kApron * kApron];
 
 void main() {
-  float zNear = camera.depthParams.x, zFar = camera.depthParams.y;
 #ifdef SSAO_HALF
   ivec2 origin = ivec2(gl_WorkGroupID.xy) * 4 - 2;
   ivec2 hi = ivec2(pc.extent.zw) - 1;
@@ -61,7 +61,7 @@ void main() {
     float d = texelFetch(depthImage, q, 0).r;
 #endif
     bool covered = d > 0.0;  // false for sky and NaN
-    sDepth[i] = covered ? linearizeReversedZ(d, zNear, zFar) : 0.0;
+    sDepth[i] = covered ? viewDistance(d) : 0.0;
     sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, src, 0).rg) : vec3(0.0);
     float ao = texelFetch(aoRaw, q, 0).r;
     sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
@@ -78,7 +78,7 @@ void main() {
     imageStore(aoOut, p, vec4(1.0));
     return;
   }
-  float tc = linearizeReversedZ(dc, zNear, zFar);
+  float tc = viewDistance(dc);
   vec3 nc = kNormalWeights ? octDecode(texelFetch(gbuffer1, p, 0).rg) : vec3(0.0);
 #else
   ivec2 local = ivec2(gl_LocalInvocationID.xy) + 2;

@@ -35,6 +35,7 @@ layout(constant_id = 4) const bool kWriteHits = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D gbuffer2;
@@ -70,7 +71,7 @@ void main() {
 
   vec3 P = worldAt(vec2(p) + 0.5, d);
   vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
-  vec3 V = normalize(P - camera.position.xyz);
+  vec3 V = -toViewer(P);
   vec3 R = reflect(V, N);
   if (roughness > 0.0) {
     vec2 noise = texelFetch(noiseTile, p & 3, 0).rg * 2.0 - 1.0;
@@ -85,8 +86,9 @@ void main() {
   vec4 c0 = camera.viewProj * vec4(P, 1.0);
   vec4 c1 = camera.viewProj * vec4(P + R * len, 1.0);
   float zNear = camera.depthParams.x;
-  if (c1.w < zNear) {
-    float f = (c0.w - zNear) / max(c0.w - c1.w, 1e-12);
+  float t0 = clipViewDistance(c0), t1 = clipViewDistance(c1);
+  if (t1 < zNear) {
+    float f = (t0 - zNear) / max(t0 - t1, 1e-12);
     len *= clamp(f, 0.0, 1.0) * 0.999;
     c1 = camera.viewProj * vec4(P + R * len, 1.0);
   }
@@ -99,7 +101,6 @@ void main() {
   vec2 dir = delta / L;
   float dd = (d1 - d0) / L;  // reversed-Z depth per pixel of travel
 
-  float zFar = camera.depthParams.y;
   float thickness = pc.params.y;
   float t = 1.0;  // start one pixel away: the pixel itself is the reflector
   int level = 0;
@@ -151,8 +152,8 @@ void main() {
     float dRay = d0 + dd * t;
     bool occluded = false;
     if (ds > 0.0 && dRay < ds) {
-      float tSurface = linearizeReversedZ(ds, zNear, zFar);
-      float tRay = linearizeReversedZ(max(dRay, 1e-30), zNear, zFar);
+      float tSurface = viewDistance(ds);
+      float tRay = viewDistance(max(dRay, 1e-30));
       float behind = tRay - tSurface;  // > 0: the ray is behind the surface
       if (behind > 0.0) {
         if (behind <= thickness) {

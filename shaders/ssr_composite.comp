@@ -9,6 +9,7 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer0;
 layout(set = 0, binding = 3) uniform texture2D gbuffer1;
@@ -31,7 +32,7 @@ void main() {
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 P = w.xyz / w.w;
   vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
-  vec3 V = normalize(camera.position.xyz - P);
+  vec3 V = toViewer(P);
   vec3 base = srgbDecode(texelFetch(gbuffer0, p, 0).rgb);
   float metallic = texelFetch(gbuffer2, p, 0).g;
   vec3 f0 = mix(vec3(0.04), base, metallic);

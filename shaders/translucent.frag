@@ -8,6 +8,7 @@
 #include "lib/material.glsl"
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
 layout(set = 0, binding = 1, std430) readonly buffer Materials { GpuMaterial materials[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(set = 0, binding = 3, std430) readonly buffer DrawLights { uint drawLights[]; };
@@ -28,7 +29,7 @@ void main() {
   float alpha = clamp(s.baseColor.a, 0.0, 1.0);
   float metallic = clamp(s.metallic, 0.0, 1.0);
   float roughness = clamp(s.roughness, 0.0, 1.0);
-  vec3 v = normalize(camera.position.xyz - inWorld);
+  vec3 v = toViewer(inWorld);
   vec3 color = ambientEvaluate(s.normal, baseColor, metallic, camera.ambientSky.rgb,
                                camera.ambientGround.rgb, s.occlusion);
   for (uint i = 0u; i < draw.lightCount; ++i)

@@ -94,6 +94,7 @@ Camera scaleCamera(Camera c, float factor) {
   c.world[3] = glm::vec4(glm::vec3(c.world[3]) * factor, 1.0f);
   c.zNear *= factor;
   c.zFar *= factor;
+  c.ymag *= factor;  // orthographic: the view volume scales with the scene
   return c;
 }
 

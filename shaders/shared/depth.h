@@ -18,6 +18,18 @@ GLOAM_FN float linearizeReversedZ(float d, float zNear, float zFar) {
   return (zNear * zFar) / max(d * (zFar - zNear) + zNear, 1e-30f);
 }
 
+// Orthographic reversed-Z (Camera::orthographic, finite far plane): the projected depth of a
+// point at view distance t is d = (f - t) / (f - n), linear in t, and its inverse
+// t = f - d (f - n).
+GLOAM_FN float linearizeOrthoZ(float d, float zNear, float zFar) {
+  return zFar - d * (zFar - zNear);
+}
+
+// Either projection: `ortho` > 0.5 is orthographic (GpuCamera::depthParams.z).
+GLOAM_FN float linearizeDepth(float d, float zNear, float zFar, float ortho) {
+  return ortho > 0.5 ? linearizeOrthoZ(d, zNear, zFar) : linearizeReversedZ(d, zNear, zFar);
+}
+
 // The two projection-matrix terms that produce reversed-Z: with t = -z_view,
 // clip.w = t and clip.z = A t + B, so d = A + B / t.
 // Finite: A = -n / (f - n), B = n f / (f - n); infinite: A = 0, B = n.

@@ -25,7 +25,7 @@ GLOAM_STRUCT(GpuCamera) {
   mat4 viewProj;
   mat4 invViewProj;
   vec4 position;      // xyz world position, w unused
-  vec4 depthParams;   // x = zNear, y = zFar (<= 0: infinite), zw = reversed-Z terms A, B
+  vec4 depthParams;   // x = zNear, y = zFar (<= 0: infinite), z = 1 orthographic (0 perspective)
   vec4 viewport;      // x = width, y = height, z = 1/width, w = 1/height
   vec4 ambientSky;    // rgb: hemispherical ambient from above (also the sky colour)
   vec4 ambientGround; // rgb: hemispherical ambient from below
@@ -120,6 +120,7 @@ GLOAM_STRUCT(GpuViewPush) {
 };
 GLOAM_ASSERT_SIZE(GpuViewPush, 48)
 #define GLOAM_VIEW_TILES_BIT 1u  // tile lists are bound (tiled mode with local lights)
+#define GLOAM_VIEW_ORTHO_BIT 2u  // orthographic camera (depth linear in view distance)
 
 // SsaoPass and SsaoBlurPass (push constants). Knobs that change the loop structure (rays,
 // steps, noise, range check) are specialization constants instead.

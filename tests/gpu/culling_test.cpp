@@ -63,9 +63,9 @@ struct CullResult {
 
 CullResult checkCulling(const std::shared_ptr<Context>& ctx, uint32_t lightCount, uint32_t w,
                         uint32_t h, float minRange, float maxRange, uint32_t tileSize,
-                        uint32_t capacity = 4096) {
+                        uint32_t capacity = 4096, const Camera* camera = nullptr) {
   Scene scene = Scene::demo("courtyard", DemoOptions{0, 1});
-  const Camera cam = scene.cameras.at(0);
+  const Camera cam = camera ? *camera : scene.cameras.at(0);
   scene.lights = randomLights(lightCount, lightCount + tileSize, minRange, maxRange, cam);
   Settings st;
   st.width = w;
@@ -129,6 +129,16 @@ TEST_F(GpuTest, CullingHasNoFalseNegatives) {
   EXPECT_EQ(big.falseNegatives, 0u);
   for (uint32_t tile : {8u, 32u})
     EXPECT_EQ(checkCulling(ctx, 256, 96, 54, 0.2f, 6.0f, tile).falseNegatives, 0u);
+}
+
+TEST_F(GpuTest, OrthographicCullingHasNoFalseNegatives) {
+  // Parallel view rays: a tile's volume is a box, not a frustum slice.
+  const Camera top = Camera::ortho({2, 14, 6}, {0, 0, 0}, 9.0f, 1.0f, 40.0f);
+  for (uint32_t n : {64u, 4096u}) {
+    CullResult r = checkCulling(ctx, n, 96, 54, 0.2f, 6.0f, 16, 4096, &top);
+    EXPECT_EQ(r.falseNegatives, 0u) << n << " lights";
+    EXPECT_GT(r.reachingPairs, 0u);
+  }
 }
 
 TEST_F(GpuTest, TiledShadingMatchesTheCpuReference) {

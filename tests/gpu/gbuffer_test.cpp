@@ -228,3 +228,47 @@ TEST_F(GpuTest, ShadedQuadMatchesTheSharedBrdf) {
   // The display image is the ACES-fitted, sRGB-encoded beauty.
   EXPECT_GT(f.ldrRgba8[(size_t(cy) * kW + cx) * 4], 200);
 }
+
+TEST_F(GpuTest, OrthographicDepthAndNormalsMatchTheAnalyticPlane) {
+  // A plane tilted towards the camera, z = -3 - y / 2, seen by an orthographic camera at the
+  // origin looking down -Z: parallel view rays, so a pixel's depth is linear in its image row
+  // and the quad's image size does not depend on its distance.
+  Scene s;
+  s.name = "ortho_plane";
+  s.materials.push_back(knownMaterial());
+  gloam::test::addQuad(s, {-1, -2, -2}, {2, 0, 0}, {0, 4, -2}, 0);
+  Camera c;
+  c.orthographic = true;
+  c.ymag = 1.0f;
+  c.zNear = 0.5f;
+  c.zFar = 10.0f;
+  Frame f = renderAll(ctx, s, c);
+  const ImageData* depth = f.find(Aov::Depth);
+  const ImageData* normal = f.find(Aov::Normal);
+  ASSERT_TRUE(depth && normal);
+  const double aspect = double(kW) / kH;
+  // x in [-1, 1] covers pixel centres with |ndc.x| < 1 / (ymag aspect).
+  const double px0 = (1.0 - 1.0 / aspect) * 0.5 * kW, px1 = (1.0 + 1.0 / aspect) * 0.5 * kW;
+  const glm::dvec3 n = glm::normalize(glm::dvec3(0, 1, 2));
+  uint32_t covered = 0, wrongCoverage = 0;
+  double worstDepth = 0, worstNormal = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const double cx = x + 0.5;
+      const bool inside = cx > px0 && cx < px1;
+      const bool onEdge = std::abs(cx - px0) < 0.01 || std::abs(cx - px1) < 0.01;
+      const float d = depth->at(x, y, 0);
+      if (!onEdge && inside != (d > 0.0f)) ++wrongCoverage;
+      if (!(d > 0.0f)) continue;
+      ++covered;
+      const double wy = (1.0 - (y + 0.5) / kH * 2.0) * c.ymag;  // the pixel's world y
+      worstDepth = std::max(worstDepth, std::abs(d - (3.0 + 0.5 * wy)));
+      for (int i = 0; i < 3; ++i)
+        worstNormal = std::max(worstNormal, std::abs(normal->at(x, y, i) - n[i]));
+    }
+  EXPECT_EQ(wrongCoverage, 0u);
+  EXPECT_GT(covered, 4000u);
+  // D32 depth over a 9.5-unit range: float rounding of d, times (far - near).
+  EXPECT_LT(worstDepth, 1e-5 * 10.0) << "linear depth reconstruction";
+  EXPECT_LT(worstNormal, 2e-3) << "octahedral normal";
+}

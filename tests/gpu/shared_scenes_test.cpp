@@ -54,3 +54,42 @@ TEST_F(GpuTest, EverySharedSceneRendersCleanly) {
   }
   EXPECT_GE(rendered, 10u);
 }
+
+TEST_F(GpuTest, CamerasRendersBothCameras) {
+  // Cameras.gltf: camera 0 perspective, camera 1 orthographic (xmag = ymag = 1).
+  const fs::path file = sharedDir() / "assets" / "gltf" / "Cameras" / "glTF" / "Cameras.gltf";
+  if (!fs::is_regular_file(file)) GTEST_SKIP() << "no shared Cameras.gltf at " << file;
+  Scene scene = Scene::loadGltf(file.string());
+  ASSERT_EQ(scene.cameras.size(), 2u);
+  ASSERT_TRUE(scene.cameras[1].orthographic);
+  Light key;
+  key.type = LightType::Directional;
+  key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
+  key.intensity = 3.0f;
+  scene.lights.push_back(key);
+  Settings st;
+  st.width = 160;
+  st.height = 90;
+  st.aovs = AovSet::all();
+  for (size_t i = 0; i < 2; ++i) {
+    SCOPED_TRACE("camera " + std::to_string(i));
+    const Camera& cam = scene.cameras[i];
+    Frame f = Renderer(ctx, st).render(scene, cam);
+    size_t drawn = 0, bad = 0;
+    for (float v : f.beauty.pixels) bad += !std::isfinite(v);
+    const ImageData& depth = *f.find(Aov::Depth);
+    for (uint32_t y = 0; y < depth.height; ++y)
+      for (uint32_t x = 0; x < depth.width; ++x) {
+        const float d = depth.at(x, y, 0);
+        if (!(d > 0.0f)) continue;
+        ++drawn;
+        // Every covered depth lies inside the camera's depth range.
+        if (cam.zFar > 0.0f) {
+          EXPECT_LE(d, cam.zFar * 1.0001f);
+        }
+        EXPECT_GE(d, cam.zNear * 0.9999f);
+      }
+    EXPECT_EQ(bad, 0u);
+    EXPECT_GT(drawn, 500u);
+  }
+}

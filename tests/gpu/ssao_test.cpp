@@ -263,3 +263,32 @@ TEST_F(GpuTest, SsaoExtremesStayFinite) {
     }
   }
 }
+
+TEST_F(GpuTest, OrthographicAoMatchesTheRayTracedReference) {
+  // The corner above through an orthographic camera: SSAO's samples project along parallel
+  // rays and its depths are linear; the reference traces from the same G-buffer positions.
+  Scene s = emptyScene();
+  addQuad(s, {-10, 0, 10}, {20, 0, 0}, {0, 0, -20}, 0);  // floor y = 0, faces +Y
+  addQuad(s, {-10, 0, -3}, {20, 0, 0}, {0, 10, 0}, 0);   // wall z = -3, faces +Z
+  const Camera c = Camera::ortho({0, 1.5f, 1.5f}, {0, 0.3f, -3.0f}, 1.5f, 0.1f, 20.0f);
+  Frame f = renderAo(ctx, s, c, Preset::Quality);
+  const ImageData& ao = *f.find(Aov::Ao);
+  const ImageData& depth = *f.find(Aov::Depth);
+  const ImageData ref =
+      reference::AoReference(s).aoImage(c, depth, *f.find(Aov::Normal), 0.5f, 512);
+  double err = 0, darkest = 1.0;
+  size_t count = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = kW / 8; x < kW - kW / 8; ++x) {
+      if (!(depth.at(x, y, 0) > 0.0f)) continue;
+      err += std::abs(ao.at(x, y, 0) - ref.at(x, y, 0));
+      darkest = std::min(darkest, double(ref.at(x, y, 0)));
+      ++count;
+    }
+  err /= double(count);
+  std::printf("orthographic corner: quality MAE vs ray-traced %.4f (reference darkest %.3f)\n",
+              err, darkest);
+  EXPECT_GT(count, 10000u);
+  EXPECT_LT(darkest, 0.7) << "the crease must be in view";
+  EXPECT_LT(err, 0.05);
+}

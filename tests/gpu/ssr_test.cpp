@@ -424,3 +424,32 @@ TEST_F(GpuTest, SsrDiffuseOnlyReflectsTheDiffusePartOfTheHit) {
   EXPECT_LT(worstDiffuse, 2e-3);
   EXPECT_GT(sumSpecular / sumFull, 0.05) << "the test needs a visible specular part";
 }
+
+TEST_F(GpuTest, OrthographicSsrFindsTheMirroredBoxWhereTheReferenceSeesIt) {
+  // Parallel view rays: every pixel reflects the same view direction, the ray's near-plane
+  // clip uses the view distance (clip.w is 1), and depths are linear.
+  const Scene s = mirrorFloorAndBox();
+  const Camera c = Camera::ortho({0, 1, 4}, {0, 0.3f, 0}, 1.2f, 0.1f, 30.0f);
+  Settings st;
+  const reference::ReflectionTracer tracer(s);
+  for (bool hiz : {true, false}) {
+    // Seen from above along parallel rays, the floor's mirror rays near the box rise under its
+    // bottom face (hidden) and pass just behind its front face's lower edge: with the default
+    // 0.15 thickness (15 % of the box) 38 of those count as hits on the front face (precision
+    // 0.83, every one a HiddenHit at the edge). A thickness of 0.06 keeps the test about
+    // the projection, not about that world-unit default (issue 15's scale-aware defaults).
+    Frame f = renderSsr(ctx, s, c, hiz, hiz ? Preset::Balanced : Preset::Reference, kW, kH,
+                        [](SsrSettings& r) { r.thickness = 0.06f; });
+    const reference::ReflectionReference ref =
+        tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+    const Score sc = score(f, ref);
+    std::printf("orthographic mirror floor, %s: %zu visible reference hits, recall %.3f, "
+                "precision %.3f\n",
+                hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.recall(),
+                sc.precision());
+    EXPECT_GT(sc.visible, 150u);
+    EXPECT_GE(sc.recall(), 0.9) << (hiz ? "hi-z" : "linear");
+    EXPECT_GE(sc.precision(), 0.95) << (hiz ? "hi-z" : "linear");
+  }
+}

@@ -432,7 +432,7 @@ TEST(GltfLoader, ConvertsOneToFourChannelImages) {
   EXPECT_FALSE(gloam::gltf::toRgba8(std::vector<unsigned char>(8), 1, 1, 1, 32, out, why));
 }
 
-TEST(GltfLoader, ReadsPerspectiveCamerasAndSkipsOrthographicOnes) {
+TEST(GltfLoader, ReadsPerspectiveAndOrthographicCameras) {
   Doc d = quadDoc();
   d.add("cameras",
         "{'name': 'wide', 'type': 'perspective', 'perspective': {'yfov': 0.6, "
@@ -451,7 +451,7 @@ TEST(GltfLoader, ReadsPerspectiveCamerasAndSkipsOrthographicOnes) {
   d.add("nodes", "{'camera': 2}");
   d.arrays["scenes"] = {"{'nodes': [0, 1, 2, 3]}"};
   const Scene s = Scene::loadGltf(d.write(freshDir("cameras")));
-  ASSERT_EQ(s.cameras.size(), 2u);
+  ASSERT_EQ(s.cameras.size(), 3u);
   const gloam::Camera& c = s.cameras[0];
   EXPECT_EQ(c.name, "wide");  // the node has no name
   EXPECT_FLOAT_EQ(c.yfov, 0.6f);
@@ -463,7 +463,13 @@ TEST(GltfLoader, ReadsPerspectiveCamerasAndSkipsOrthographicOnes) {
   expectNear(vec3(c.world * vec4(1, 0, 0, 0)), vec3(1, 0, 0));  // unit length: scale removed
   EXPECT_EQ(s.cameras[1].name, "near");
   EXPECT_FLOAT_EQ(s.cameras[1].zFar, 100.0f);
-  EXPECT_TRUE(hasWarning(s, "orthographic"));
+  EXPECT_FALSE(s.cameras[1].orthographic);
+  const gloam::Camera& o = s.cameras[2];
+  EXPECT_TRUE(o.orthographic);
+  EXPECT_FLOAT_EQ(o.ymag, 1.0f);
+  EXPECT_FLOAT_EQ(o.zNear, 0.1f);
+  EXPECT_FLOAT_EQ(o.zFar, 10.0f);
+  EXPECT_FALSE(hasWarning(s, "orthographic"));
 }
 
 TEST(GltfLoader, ReadsPunctualLightsFromNodes) {
@@ -883,9 +889,12 @@ TEST(GltfSharedAssets, KnownFeaturesComeThrough) {
   EXPECT_EQ(blend, 1u);
 
   const Scene cams = load("Cameras");
-  ASSERT_EQ(cams.cameras.size(), 1u);  // the orthographic one is skipped
+  ASSERT_EQ(cams.cameras.size(), 2u);
   EXPECT_FLOAT_EQ(cams.cameras[0].yfov, 0.7f);
-  EXPECT_TRUE(hasWarning(cams, "orthographic"));
+  EXPECT_FALSE(cams.cameras[0].orthographic);
+  EXPECT_TRUE(cams.cameras[1].orthographic);  // camera 1: xmag = ymag = 1
+  EXPECT_FLOAT_EQ(cams.cameras[1].ymag, 1.0f);
+  EXPECT_FALSE(hasWarning(cams, "orthographic"));
 
   const Scene lamp = load("LightsPunctualLamp");
   ASSERT_EQ(lamp.lights.size(), 5u);

@@ -139,17 +139,25 @@ struct Light {
   float outerConeAngle = 0.785398163f;
 };
 
-// Perspective camera; zFar <= 0 is an infinite far plane (reversed-Z, DESIGN.md §2).
+// Perspective or orthographic camera; reversed-Z depth (DESIGN.md §2). Perspective: zFar <= 0
+// is an infinite far plane. Orthographic (glTF's orthographic camera): the view volume is
+// ymag above and below the view axis, ymag x aspect (the image's) to either side, and zFar
+// must be finite; depth is then linear in view distance.
 struct Camera {
   std::string name;
   glm::mat4 world{1.0f};  // camera-to-world; the camera looks down its local -Z
-  float yfov = 0.8f;      // radians
+  float yfov = 0.8f;      // radians (perspective)
   float zNear = 0.05f;
   float zFar = 0.0f;
+  bool orthographic = false;
+  float ymag = 1.0f;  // orthographic: half the view volume's height, world units
 
   static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0}, float yfov = 0.8f,
                        float zNear = 0.05f, float zFar = 0.0f);
+  static Camera ortho(glm::vec3 eye, glm::vec3 target, float ymag, float zNear, float zFar,
+                      glm::vec3 up = {0, 1, 0});
   glm::vec3 position() const { return glm::vec3(world[3]); }
+  glm::vec3 forward() const { return -glm::normalize(glm::vec3(world[2])); }
   glm::mat4 view() const;
   // Vulkan clip space (y down), reversed-Z depth in [0, 1].
   glm::mat4 projection(float aspect) const;

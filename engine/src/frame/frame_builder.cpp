@@ -165,7 +165,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     vp.width = w, vp.height = h;
     vp.view = s.view;
     vp.exposure = s.exposure;
-    vp.zNear = p.zNear, vp.zFar = p.zFar;
+    vp.zNear = p.zNear, vp.zFar = p.zFar, vp.ortho = p.ortho;
     vp.tiled = bool(out.tiles);
     vp.tileSize = s.tileSize;
     vp.tilesX = (w + s.tileSize - 1) / s.tileSize;

@@ -25,6 +25,7 @@ struct FrameImports {
 struct FrameParams {
   uint32_t directionalLights = 0, lights = 0;
   float zNear = 0.05f, zFar = 0.0f;
+  bool ortho = false;  // Camera::orthographic
   bool maskDraws = false;
   const std::vector<TranslucentPass::DrawOrder>* translucentOrder = nullptr;
 };

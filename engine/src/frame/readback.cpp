@@ -100,10 +100,11 @@ ImageData metallic16(const uint16_t* p, uint32_t w, uint32_t h) {
   return unormChannel(p, w, h, "metallic", 1);
 }
 
-ImageData depth(const float* p, uint32_t w, uint32_t h, float zNear, float zFar) {
+ImageData depth(const float* p, uint32_t w, uint32_t h, float zNear, float zFar, bool ortho) {
   ImageData d = make("depth", w, h, {"Z"}, PixelType::Float);
   for (size_t i = 0; i < size_t(w) * h; ++i)
-    d.pixels[i] = p[i] > 0.0f ? shared::linearizeReversedZ(p[i], zNear, zFar) : 0.0f;
+    d.pixels[i] =
+        p[i] > 0.0f ? shared::linearizeDepth(p[i], zNear, zFar, ortho ? 1.0f : 0.0f) : 0.0f;
   return d;
 }
 

@@ -20,7 +20,8 @@ ImageData normalF32(const float* rg32f, const float* depth, uint32_t w, uint32_t
 ImageData roughness16(const uint16_t* rgba16, uint32_t w, uint32_t h);
 ImageData metallic16(const uint16_t* rgba16, uint32_t w, uint32_t h);
 // Linear view depth (metres along -Z); 0 where nothing was drawn (reversed-Z clear value).
-ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFar);
+ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFar,
+                bool ortho = false);
 // RGBA16F or RGBA32F pixels to float RGBA; `layer` "" for beauty.
 ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::string& layer,
               std::vector<std::string> channels);

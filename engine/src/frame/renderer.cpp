@@ -30,6 +30,12 @@ glm::vec3 vec3Of(const float (&v)[3]) {
 }
 
 void checkCamera(const Camera& camera) {
+  if (camera.orthographic) {
+    if (!(camera.zNear >= 0.0f) || !(camera.zFar > camera.zNear) || !(camera.ymag > 0.0f))
+      throw Error("camera '" + camera.name +
+                  "': an orthographic camera needs 0 <= zNear < zFar and ymag > 0");
+    return;
+  }
   if (!(camera.zNear > 0.0f) || !(camera.yfov > 0.0f && camera.yfov < 3.14159f))
     throw Error("camera '" + camera.name + "': zNear must be > 0 and yfov in (0, pi)");
   if (camera.zFar > 0.0f && camera.zFar <= camera.zNear)
@@ -51,6 +57,7 @@ struct Renderer::Impl {
     uint64_t geometry = 0;
     uint32_t directionalLights = 0, lights = 0;
     float zNear = 0, zFar = 0;
+    bool ortho = false;  // the camera's projection (the debug view's depth linearization)
     VkBuffer lightsBuffer = VK_NULL_HANDLE, drawLightsBuffer = VK_NULL_HANDLE;
     bool hostTarget = false;
     HostTarget target;
@@ -58,7 +65,7 @@ struct Renderer::Impl {
       const HostTarget &a = target, &b = o.target;
       return settings == o.settings && features == o.features && geometry == o.geometry &&
              directionalLights == o.directionalLights && lights == o.lights && zNear == o.zNear &&
-             zFar == o.zFar && lightsBuffer == o.lightsBuffer &&
+             zFar == o.zFar && ortho == o.ortho && lightsBuffer == o.lightsBuffer &&
              drawLightsBuffer == o.drawLightsBuffer && hostTarget == o.hostTarget &&
              (!hostTarget || (a.image == b.image && a.format == b.format && a.width == b.width &&
                               a.height == b.height && a.layoutBefore == b.layoutBefore &&
@@ -232,8 +239,7 @@ struct Renderer::Impl {
     c.viewProj = c.proj * c.view;
     c.invViewProj = glm::inverse(c.viewProj);
     c.position = glm::vec4(camera.position(), 1.0f);
-    glm::vec2 ab = shared::reversedZTerms(camera.zNear, camera.zFar);
-    c.depthParams = glm::vec4(camera.zNear, camera.zFar, ab.x, ab.y);
+    c.depthParams = glm::vec4(camera.zNear, camera.zFar, camera.orthographic ? 1.0f : 0.0f, 0.0f);
     c.viewport =
         glm::vec4(settings.width, settings.height, 1.0f / settings.width, 1.0f / settings.height);
     c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
@@ -349,6 +355,7 @@ struct Renderer::Impl {
     p.lights = uint32_t(packed.lights.size());
     p.zNear = camera.zNear;
     p.zFar = camera.zFar;
+    p.ortho = camera.orthographic;
     p.maskDraws = features.maskDraws > 0;
     p.translucentOrder = &translucentOrder;
     slot.outputs = buildFrame(g, plan, settings, in, p);
@@ -401,6 +408,7 @@ struct Renderer::Impl {
                  uint32_t(packed.lights.size()),
                  camera.zNear,
                  camera.zFar,
+                 camera.orthographic,
                  slot.lights.handle(),
                  slot.drawLights.handle(),
                  target != nullptr,

@@ -33,7 +33,8 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
         b.program({"debug_view", spv::debug_view_comp, {}, sizeof(shared::GpuViewPush)});
     shared::GpuViewPush push{};
     push.extent =
-        glm::uvec4(p.width, p.height, uint32_t(p.view), p.tiled ? GLOAM_VIEW_TILES_BIT : 0u);
+        glm::uvec4(p.width, p.height, uint32_t(p.view),
+                   (p.tiled ? GLOAM_VIEW_TILES_BIT : 0u) | (p.ortho ? GLOAM_VIEW_ORTHO_BIT : 0u));
     push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
     push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
     const uint32_t w = p.width, h = p.height;

@@ -17,6 +17,7 @@ struct DebugViewPass {
     View view = View::Beauty;
     float exposure = 1.0f;
     float zNear = 0.05f, zFar = 0.0f;
+    bool ortho = false;  // orthographic camera: depth is linear in view distance
     bool tiled = false;  // the tile lists are bound
     uint32_t tileSize = 16, tilesX = 1, capacity = 1;
     uint32_t fullScale = 1;  // lights at which the heat map reaches red

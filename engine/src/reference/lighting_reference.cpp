@@ -13,12 +13,20 @@ glm::dvec3 viewRay(const Camera& cam, uint32_t width, uint32_t height, double px
   const double aspect = double(width) / double(height);
   const double ndcX = 2.0 * px / double(width) - 1.0;
   const double ndcY = 2.0 * py / double(height) - 1.0;
+  if (cam.orthographic) {
+    const double ymag = cam.ymag;  // half the view volume's height
+    return {ndcX * aspect * ymag, -ndcY * ymag, -1.0};
+  }
   return {ndcX * aspect * tanHalf, -ndcY * tanHalf, -1.0};
 }
 
 glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x, uint32_t y,
                          double viewDepth) {
-  const glm::dvec3 view = viewRay(cam, width, height, x + 0.5, y + 0.5) * viewDepth;
+  glm::dvec3 view = viewRay(cam, width, height, x + 0.5, y + 0.5);
+  if (cam.orthographic)
+    view.z = -viewDepth;  // parallel rays: x and y do not grow with depth
+  else
+    view *= viewDepth;
   return glm::dvec3(glm::dmat4(cam.world) * glm::dvec4(view, 1.0));
 }
 

@@ -16,11 +16,12 @@ namespace gloam::reference {
 // The view-space point at view distance t = 1 (z = -1) seen through image position
 // (px, py): continuous coordinates in pixels, x right and y down, pixel (x, y) covering
 // [x, x + 1) x [y, y + 1), so its centre is (x + 0.5, y + 0.5). Same yfov and aspect
-// (width / height) as Camera::projection().
+// (width / height) as Camera::projection(). Orthographic cameras: the point at t = 1 on the
+// pixel's (parallel) view ray.
 glm::dvec3 viewRay(const Camera& cam, uint32_t width, uint32_t height, double px, double py);
 
 // World position of pixel (x, y)'s centre at linear view depth `viewDepth` (the depth AOV:
-// t = -z_view, not the Euclidean distance to the camera).
+// t = -z_view, not the Euclidean distance to the camera), for either projection.
 glm::dvec3 worldPosition(const Camera& cam, uint32_t width, uint32_t height, uint32_t x, uint32_t y,
                          double viewDepth);
 

@@ -104,7 +104,8 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const Impl& im = *impl_;
   const glm::dvec3 camPos(cam.position());
   const double aspect = double(w) / double(h);
-  const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * glm::dmat4(cam.view());
+  const glm::dmat4 view = glm::dmat4(cam.view());
+  const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * view;
 
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
     const double depth = depthAov.pixels[i];
@@ -116,7 +117,8 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     if (!(len > 0.0) || !std::isfinite(len)) return;  // no usable surface: NotReflective
     nrm /= len;
     const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
-    const glm::dvec3 v = glm::normalize(p - camPos);
+    // From the eye to the surface; one direction for every pixel of an orthographic camera.
+    const glm::dvec3 v = cam.orthographic ? glm::dvec3(cam.forward()) : glm::normalize(p - camPos);
     const glm::dvec3 r = glm::reflect(v, nrm);
     if (!(glm::dot(r, nrm) > 0.0)) {
       out.cls[i] = ReflectionClass::Miss;  // grazing or back-facing: leaves into the surface
@@ -151,11 +153,12 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
 
     // Screen-space visibility of the hit.
     const glm::dvec4 clip = viewProj * glm::dvec4(hp, 1.0);
-    const double tH = clip.w;  // = -z_view
+    // The view depth -z_view (clip.w for a perspective camera; an orthographic one has w = 1).
+    const double tH = -(view * glm::dvec4(hp, 1.0)).z;
     ReflectionClass c = ReflectionClass::HiddenHit;
     glm::dvec2 px(-1.0);
-    if (tH > 0.0) {
-      px = glm::dvec2((clip.x / tH + 1.0) * 0.5 * w, (clip.y / tH + 1.0) * 0.5 * h);
+    if (tH > 0.0 && clip.w > 0.0) {
+      px = glm::dvec2((clip.x / clip.w + 1.0) * 0.5 * w, (clip.y / clip.w + 1.0) * 0.5 * h);
       if (px.x >= 0.0 && px.x < double(w) && px.y >= 0.0 && px.y < double(h)) {
         const uint32_t hx = std::min(uint32_t(px.x), w - 1);
         const uint32_t hy = std::min(uint32_t(px.y), h - 1);

@@ -7,9 +7,10 @@
 // Supported: .gltf with external, embedded (data URI) or GLB-chunk buffers and images; the
 // default scene's node tree; TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (as lists); COLOR_0,
 // TEXCOORD_0 and _1; the core metallic-roughness material with KHR_materials_emissive_strength
-// and KHR_texture_transform; KHR_mesh_quantization; KHR_lights_punctual; perspective cameras.
+// and KHR_texture_transform; KHR_mesh_quantization; KHR_lights_punctual; perspective and
+// orthographic cameras.
 // KHR_materials_transmission, _ior and _volume are read into Material but not drawn (noted).
-// Skipped with a note in Scene::warnings: points and lines, orthographic cameras, textures on
+// Skipped with a note in Scene::warnings: points and lines, textures on
 // TEXCOORD_n with n > 1, animations, skins, morph targets, other extensions (docs/gltf.md lists
 // each with its note).
 #include <glm/glm.hpp>
@@ -331,9 +332,16 @@ class Loader {
     }
     const tinygltf::Camera& g = model_.cameras[index];
     const std::string name = label("camera", index, g.name) + " (" + where + ")";
-    if (g.type != "perspective") {
+    const bool ortho = g.type == "orthographic";
+    if (g.type != "perspective" && !ortho) {
       ctx_.warn(name + ": " + (g.type.empty() ? "untyped" : g.type) +
                 " cameras are not supported; skipped");
+      return;
+    }
+    if (ortho && !(g.orthographic.zfar > g.orthographic.znear && g.orthographic.znear >= 0.0 &&
+                   g.orthographic.ymag != 0.0 && std::isfinite(g.orthographic.zfar) &&
+                   std::isfinite(g.orthographic.ymag))) {
+      ctx_.warn(name + ": an orthographic camera needs 0 <= znear < zfar and ymag != 0; skipped");
       return;
     }
     // Camera::world is a rigid transform: keep the view direction (-Z) and up (+Y), drop
@@ -354,9 +362,19 @@ class Loader {
     c.name = node.name.empty() ? g.name : node.name;
     c.world = glm::mat4(glm::vec4(glm::cross(yn, zn), 0.0f), glm::vec4(yn, 0.0f),
                         glm::vec4(zn, 0.0f), glm::vec4(glm::vec3(world[3]), 1.0f));
-    c.yfov = float(g.perspective.yfov);
-    c.zNear = float(g.perspective.znear);
-    c.zFar = float(g.perspective.zfar);  // absent: 0, an infinite far plane
+    if (ortho) {
+      // The view volume's height is kept; its width follows the image's aspect (as a
+      // perspective camera's yfov does), so an image of another shape than xmag / ymag shows
+      // more or less to the sides rather than a stretched picture.
+      c.orthographic = true;
+      c.ymag = float(std::abs(g.orthographic.ymag));
+      c.zNear = float(g.orthographic.znear);
+      c.zFar = float(g.orthographic.zfar);
+    } else {
+      c.yfov = float(g.perspective.yfov);
+      c.zNear = float(g.perspective.znear);
+      c.zFar = float(g.perspective.zfar);  // absent: 0, an infinite far plane
+    }
     scene_.cameras.push_back(c);
   }
 

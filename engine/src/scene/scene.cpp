@@ -75,11 +75,29 @@ Camera Camera::lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float yfov,
   return c;
 }
 
+Camera Camera::ortho(glm::vec3 eye, glm::vec3 target, float ymag, float zNear, float zFar,
+                     glm::vec3 up) {
+  Camera c = lookAt(eye, target, up, 0.8f, zNear, zFar);
+  c.orthographic = true;
+  c.ymag = ymag;
+  return c;
+}
+
 glm::mat4 Camera::view() const {
   return glm::inverse(world);
 }
 
 glm::mat4 Camera::projection(float aspect) const {
+  if (orthographic) {
+    // Reversed-Z orthographic: clip.w = 1 and clip.z = d = (f - t) / (f - n) with t = -z_view,
+    // 1 at the near plane and 0 at the far plane (linearizeOrthoZ inverts it).
+    glm::mat4 m(1.0f);
+    m[0][0] = 1.0f / (ymag * aspect);
+    m[1][1] = -1.0f / ymag;  // Vulkan's clip y points down
+    m[2][2] = 1.0f / (zFar - zNear);
+    m[3][2] = zFar / (zFar - zNear);
+    return m;
+  }
   // Built by hand rather than with glm::perspective so the result cannot depend on
   // GLM_FORCE_* macros set elsewhere. With t = -z_view, clip.w = t and clip.z = A t + B
   // (so the matrix holds -A against z) give d = A + B / t = n (f - t) / (t (f - n)): 1 at
@@ -336,8 +354,15 @@ void Scene::validate() const {
   for (size_t i = 0; i < cameras.size(); ++i) {
     const Camera& c = cameras[i];
     const std::string at = label("camera", i, c.name);
-    if (!finite(c.world) || !finite(c.yfov) || !finite(c.zNear) || !finite(c.zFar)) {
+    if (!finite(c.world) || !finite(c.yfov) || !finite(c.zNear) || !finite(c.zFar) ||
+        !finite(c.ymag)) {
       fail(at + ": non-finite parameter");
+    }
+    if (c.orthographic) {
+      if (!(c.ymag > 0.0f)) fail(at + ": ymag " + std::to_string(c.ymag) + " must be > 0");
+      if (!(c.zNear >= 0.0f) || !(c.zFar > c.zNear))
+        fail(at + ": an orthographic camera needs 0 <= zNear < zFar (finite)");
+      continue;
     }
     if (!(c.yfov > 0.0f && c.yfov < 3.14159f)) {
       fail(at + ": yfov " + std::to_string(c.yfov) + " outside (0, pi)");

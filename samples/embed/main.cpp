@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
     gloam::Settings settings;
     settings.width = W;
     settings.height = H;
+    // The world-unit defaults (AO radius, SSR thickness) sized to this scene, as gloam does.
+    gloam::scaleToScene(settings, scene.features().size);
     gloam::Renderer renderer(ctx, settings);
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     CHECK(vkBeginCommandBuffer(cmd, &begin));

@@ -16,7 +16,7 @@
 namespace gloam::cli {
 
 int runBench(const BenchArgs& a) {
-  Settings base = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
+  const Settings unscaled = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   checkRange("--repeats", a.repeats, 1, kMaxRepeats);
   checkRange("--reference-rays", a.referenceRays, 1, kMaxRays);
   for (uint32_t l : a.lights) checkRange("--lights", l, 0, kMaxLights);
@@ -49,6 +49,12 @@ int runBench(const BenchArgs& a) {
     SceneArgs sa = a.scene;
     sa.lights = requested;
     Scene scene = loadScene(sa);
+    // This scene's world-unit knobs (scaleToScene); the AO reference uses the same radius.
+    const Settings base = [&] {
+      Settings s = unscaled;
+      scaleToScene(s, scene, a.lighting);
+      return s;
+    }();
     const uint32_t lights = uint32_t(scene.lights.size());
     Camera camera = pickCamera(scene, sa.camera);
     // The reference for rgb_rmse_vs_forward: one forward frame, masked by opaque depth.

@@ -86,6 +86,7 @@ int runRender(const RenderArgs& a) {
   checkOutputs(outputs);
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
+  scaleToScene(settings, scene, a.lighting);
 
   auto ctx = makeContext();
   // Plan before building anything, so a bad request fails fast.

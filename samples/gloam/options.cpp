@@ -16,6 +16,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   checkRange("--tile-capacity", l.tileCapacity, 1, 65536);
   checkPositive("--exposure", l.exposure);
   if (l.aoRadius) checkPositive("--ao-radius", *l.aoRadius);
+  if (l.ssrThickness) checkPositive("--ssr-thickness", *l.ssrThickness);
   if (l.ssaoRays) checkRange("--ssao-rays", *l.ssaoRays, 1, 64);
   if (l.ssaoSteps) checkRange("--ssao-steps", *l.ssaoSteps, 1, 32);
   Settings s;
@@ -30,6 +31,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssr.enabled = !l.noSsr;
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
   if (l.aoRadius) s.ssao.radius = s.ssao.range = *l.aoRadius;
+  if (l.ssrThickness) s.ssr.thickness = *l.ssrThickness;
   auto res = parseSsaoResolution(l.ssaoResolution);
   if (!res) throw Error("unknown --ssao-resolution '" + l.ssaoResolution + "' (full, half)");
   s.ssao.resolution = *res;
@@ -45,6 +47,12 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.exposure = l.exposure;
   validate(s, ~0u);  // the size against the device's limits when the frame is planned
   return s;
+}
+
+void scaleToScene(Settings& s, const Scene& scene, const LightingArgs& l) {
+  gloam::scaleToScene(s, scene.features().size);
+  if (l.aoRadius) s.ssao.radius = s.ssao.range = *l.aoRadius;
+  if (l.ssrThickness) s.ssr.thickness = *l.ssrThickness;
 }
 
 LightingMode parseMode(const std::string& name) {
@@ -71,7 +79,12 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
                 "reflect only the diffuse (view-independent) part of the lit colour");
   cmd->add_option_function<float>(
       "--ao-radius", [&l](const float& v) { l.aoRadius = v; },
-      "SSAO radius and range check in world units (> 0)");
+      "SSAO radius and range check in world units (> 0; default: 0.5 x the scene's bounds "
+      "diagonal / 30)");
+  cmd->add_option_function<float>(
+      "--ssr-thickness", [&l](const float& v) { l.ssrThickness = v; },
+      "SSR: how far behind a surface a ray still hits it, world units (> 0; default: 0.15 x "
+      "the scene's bounds diagonal / 30)");
   cmd->add_option("--ssao-resolution", l.ssaoResolution,
                   "full, or half (SSAO on the half-size depth, depth-aware upsample)");
   cmd->add_option_function<uint32_t>(

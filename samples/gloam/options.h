@@ -20,7 +20,8 @@ struct LightingArgs {
   bool noSsao = false;
   bool noSsr = false;
   bool ssrDiffuseOnly = false;
-  std::optional<float> aoRadius;  // absent: the default
+  std::optional<float> aoRadius;      // absent: the default, scaled to the scene
+  std::optional<float> ssrThickness;  // absent: the default, scaled to the scene
   std::string ssaoResolution = "full";
   std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
@@ -33,6 +34,9 @@ LightingMode parseMode(const std::string& name);
 // A debug view by name (--view); throws gloam::Error listing the known views.
 View parseViewName(const std::string& name);
 void addLightingOptions(CLI::App* cmd, LightingArgs& l);
+// The world-unit defaults scaled to the scene's size (scaleToScene), then the explicit
+// --ao-radius and --ssr-thickness over them.
+void scaleToScene(Settings& s, const Scene& scene, const LightingArgs& l);
 void reportOverflow(const Frame& f);
 // Limits for planning before a device exists (knobs, AOVs, views); the Renderer plans again
 // against its device's real limits.

@@ -571,6 +571,7 @@ int run(const Args& a) {
   if (!a.saveLast.empty()) checkWritable(a.saveLast + ".exr", "--save-last");
   Scene scene = loadScene(a.scene);
   pickCamera(scene, a.scene.camera);
+  scaleToScene(settings, scene, a.lighting);  // as gloam render does
   // A window is at most 16384 px a side here (no display makes larger ones); the device's own
   // limits are checked again once it exists.
   validate(settings, 16384);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "frame/lights.h"
 #include "gpu_fixture.h"
 #include "reference/lighting_reference.h"
@@ -451,5 +453,62 @@ TEST_F(GpuTest, OrthographicSsrFindsTheMirroredBoxWhereTheReferenceSeesIt) {
     EXPECT_GT(sc.visible, 150u);
     EXPECT_GE(sc.recall(), 0.9) << (hiz ? "hi-z" : "linear");
     EXPECT_GE(sc.precision(), 0.95) << (hiz ? "hi-z" : "linear");
+  }
+}
+
+TEST_F(GpuTest, DefaultSsaoAndSsrGiveTheSamePictureAtEveryScale) {
+  // The mirror floor and box scaled by 0.01, 1 and 100 with its camera (a directional light
+  // does not depend on the units): with the world-unit knobs scaled to the scene
+  // (scaleToScene, the CLI's default), AO and reflections must agree with the unscaled frame.
+  // Tolerance: float depth precision moves a few edge pixels, so 99 % of covered pixels
+  // must agree within 0.02 (AO) and 2 % of the value (reflection), the means within 0.002.
+  const Scene base = mirrorFloorAndBox();
+  const Camera baseCam = Camera::lookAt({0, 1, 4}, {0, 0.3f, 0});
+  auto renderAt = [&](float k) {
+    Scene s = base;
+    for (Draw& d : s.draws) d.transform = glm::scale(glm::mat4(1.0f), glm::vec3(k)) * d.transform;
+    s.touchGeometry();
+    Camera c = baseCam;
+    c.world[3] = glm::vec4(glm::vec3(c.world[3]) * k, 1.0f);
+    c.zNear *= k;
+    Settings st;
+    st.width = kW;
+    st.height = kH;
+    st.aovs = AovSet::all();
+    scaleToScene(st, s.features().size);
+    return Renderer(ctx, st).render(s, c);
+  };
+  const Frame ref = renderAt(1.0f);
+  const ImageData& ao1 = *ref.find(Aov::Ao);
+  const ImageData& r1 = *ref.find(Aov::Reflection);
+  double reflected = 0;
+  for (size_t i = 0; i < size_t(kW) * kH; ++i) reflected += r1.pixels[i * 4 + 3] > 0.0f;
+  ASSERT_GT(reflected, 300.0) << "the scene must show reflections";
+  for (float k : {0.01f, 100.0f}) {
+    const Frame f = renderAt(k);
+    const ImageData& ao = *f.find(Aov::Ao);
+    const ImageData& r = *f.find(Aov::Reflection);
+    size_t n = 0, aoOff = 0, rOff = 0;
+    double aoSum = 0, rSum = 0;
+    for (size_t i = 0; i < size_t(kW) * kH; ++i) {
+      if (!(ref.find(Aov::Depth)->pixels[i] > 0.0f)) continue;
+      ++n;
+      const double da = std::abs(ao.pixels[i] - ao1.pixels[i]);
+      aoSum += da;
+      aoOff += da > 0.02;
+      double dr = 0;
+      for (int ch = 0; ch < 4; ++ch)
+        dr = std::max(dr, double(std::abs(r.pixels[i * 4 + ch] - r1.pixels[i * 4 + ch])) /
+                              (std::abs(r1.pixels[i * 4 + ch]) + 0.05));
+      rSum += dr;
+      rOff += dr > 0.02;
+    }
+    std::printf("scale %g: AO mean |diff| %.2e (%zu of %zu pixels over 0.02), reflection mean "
+                "rel. diff %.2e (%zu over 2 %%)\n",
+                k, aoSum / n, aoOff, n, rSum / n, rOff);
+    EXPECT_LT(aoSum / n, 0.002) << "scale " << k;
+    EXPECT_LT(rSum / n, 0.002) << "scale " << k;
+    EXPECT_LE(aoOff, n / 100) << "scale " << k;
+    EXPECT_LE(rOff, n / 100) << "scale " << k;
   }
 }

@@ -156,6 +156,16 @@ struct Settings {
 // the balanced knobs; a preset is applied to settings, it is not a field of them (one field
 // that named a preset while the knobs said otherwise was ignored by the engine).
 void applyPreset(Settings& settings, Preset preset);
+
+// The world-unit knobs (SsaoSettings::radius and range, SsrSettings::thickness and
+// maxDistance) default to values chosen for a scene the size of the courtyard demo, whose
+// bounds diagonal is about kReferenceSceneSize. scaleToScene() multiplies each of them by
+// sceneSize / kReferenceSceneSize (sceneSize: SceneFeatures::size, the drawn bounds'
+// diagonal; <= 0 or non-finite leaves them alone), so the same scene in centimetres or in
+// kilometres gets the same picture (docs/scale.md). Values set after it are kept as given:
+// the CLI applies --ao-radius and --ssr-thickness afterwards.
+inline constexpr float kReferenceSceneSize = 30.0f;
+void scaleToScene(Settings& settings, float sceneSize);
 // Default settings at this size with the preset's knobs.
 Settings presetSettings(Preset preset, uint32_t width = 1280, uint32_t height = 720);
 

@@ -197,6 +197,17 @@ void applyPreset(Settings& s, Preset p) {
   }
 }
 
+void scaleToScene(Settings& s, float sceneSize) {
+  if (!(sceneSize > 0.0f) || !(sceneSize < 1e30f)) return;
+  // Scene bounds rather than per-pixel view depth: AO and its ray-traced reference need one
+  // radius in world units, and a bound fixed per scene keeps every camera and frame alike.
+  const float k = sceneSize / kReferenceSceneSize;
+  s.ssao.radius *= k;
+  s.ssao.range *= k;
+  s.ssr.thickness *= k;
+  s.ssr.maxDistance *= k;
+}
+
 void validate(const Settings& s, uint32_t maxDimension) {
   if (uint32_t(s.view) >= uint32_t(View::Count))
     throw Error("view " + std::to_string(uint32_t(s.view)) + " is not a known debug view");

@@ -75,8 +75,9 @@ float AoReference::visibility(glm::dvec3 p, glm::dvec3 n, float radius, uint32_t
 
   // Self-intersection guard, relative to the magnitude of p: float positions far from the
   // origin are coarser. The origin moves off the surface along n and hits nearer than eps
-  // along the ray are ignored, so creases narrower than ~eps read as open.
-  const double eps = 1e-4 * std::max(1.0, glm::length(p));
+  // along the ray are ignored, so creases narrower than ~eps read as open. The floor is the
+  // radius, not 1 world unit: the reference must not change with the scene's units.
+  const double eps = 1e-4 * std::max(double(radius), glm::length(p));
   const glm::dvec3 o = p + n * eps;
 
   // Orthonormal basis around n (Duff et al. 2017), the one ssao.comp builds.

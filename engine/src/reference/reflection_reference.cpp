@@ -124,7 +124,9 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
       out.cls[i] = ReflectionClass::Miss;  // grazing or back-facing: leaves into the surface
       return;
     }
-    const double eps = 1e-4 * std::max(1.0, glm::length(p));
+    // Relative to the point's magnitude and its view depth, never to 1 world unit: a 1 cm
+    // scene once lost its reflections' first 1e-4 (1 % of the scene) to this guard.
+    const double eps = 1e-4 * std::max(depth, glm::length(p));
     const glm::dvec3 o = p + nrm * eps;
 
     RTCIntersectContext context;
@@ -163,7 +165,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
         const uint32_t hx = std::min(uint32_t(px.x), w - 1);
         const uint32_t hy = std::min(uint32_t(px.y), h - 1);
         const double d = depthAov.pixels[size_t(hy) * w + hx];
-        if (std::abs(tH - d) <= 0.02 * d + 1e-3) c = ReflectionClass::VisibleHit;
+        if (std::abs(tH - d) <= 0.02 * d) c = ReflectionClass::VisibleHit;  // scale-free
       }
     }
     out.cls[i] = c;

@@ -87,3 +87,19 @@ TEST(ReversedZ, ClearValueAndExtremesStayFinite) {
   EXPECT_NEAR(gloam::shared::linearizeReversedZ(1.0f, 0.1f, 100.0f), 0.1f, 1e-7f);
   EXPECT_NEAR(gloam::shared::linearizeReversedZ(1.0f, 0.1f, 0.0f), 0.1f, 1e-7f);
 }
+
+TEST(ReversedZ, OrthographicIsLinearAndInvertedByLinearizeOrthoZ) {
+  const gloam::Camera cam = gloam::Camera::ortho({0, 0, 0}, {0, 0, -1}, 2.0f, 0.5f, 50.5f);
+  const glm::mat4 p = cam.projection(2.0f);
+  for (double t : {0.5, 1.0, 7.25, 30.0, 50.5}) {
+    const glm::vec4 c = p * glm::vec4(3.0f, -1.5f, -float(t), 1.0f);
+    EXPECT_FLOAT_EQ(c.w, 1.0f);  // parallel rays: no perspective divide
+    const float d = c.z / c.w;
+    EXPECT_NEAR(d, (50.5 - t) / 50.0, 1e-6);  // 1 at the near plane, 0 at the far plane
+    EXPECT_NEAR(gloam::shared::linearizeOrthoZ(d, 0.5f, 50.5f), t, 1e-5 * 50.0);
+    EXPECT_NEAR(gloam::shared::linearizeDepth(d, 0.5f, 50.5f, 1.0f), t, 1e-5 * 50.0);
+    // x and y do not depend on t: ymag 2 above and below, ymag x aspect = 4 to the sides.
+    EXPECT_NEAR(c.x, 3.0f / 4.0f, 1e-6f);
+    EXPECT_NEAR(c.y, 1.5f / 2.0f, 1e-6f);  // clip y points down
+  }
+}

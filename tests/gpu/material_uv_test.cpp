@@ -134,8 +134,7 @@ TEST_F(GpuTest, VertexColoursMultiplyTheBaseColour) {
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x) {
       glm::dvec2 uv;
-      if (!quadUv(x, y, uv) || uv.x < 0.02 || uv.x > 0.98 || uv.y < 0.02 || uv.y > 0.98)
-        continue;
+      if (!quadUv(x, y, uv) || uv.x < 0.02 || uv.x > 0.98 || uv.y < 0.02 || uv.y > 0.98) continue;
       const double want[3] = {uv.x, 0.5 * (1.0 - uv.y), 0.25};
       for (int ch = 0; ch < 3; ++ch) {
         // 8-bit sRGB storage: half a code value, in linear units at this value.

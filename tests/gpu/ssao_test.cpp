@@ -286,8 +286,8 @@ TEST_F(GpuTest, OrthographicAoMatchesTheRayTracedReference) {
       ++count;
     }
   err /= double(count);
-  std::printf("orthographic corner: quality MAE vs ray-traced %.4f (reference darkest %.3f)\n",
-              err, darkest);
+  std::printf("orthographic corner: quality MAE vs ray-traced %.4f (reference darkest %.3f)\n", err,
+              darkest);
   EXPECT_GT(count, 10000u);
   EXPECT_LT(darkest, 0.7) << "the crease must be in view";
   EXPECT_LT(err, 0.05);

@@ -446,10 +446,10 @@ TEST_F(GpuTest, OrthographicSsrFindsTheMirroredBoxWhereTheReferenceSeesIt) {
         tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
                      st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
     const Score sc = score(f, ref);
-    std::printf("orthographic mirror floor, %s: %zu visible reference hits, recall %.3f, "
-                "precision %.3f\n",
-                hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.recall(),
-                sc.precision());
+    std::printf(
+        "orthographic mirror floor, %s: %zu visible reference hits, recall %.3f, "
+        "precision %.3f\n",
+        hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.recall(), sc.precision());
     EXPECT_GT(sc.visible, 150u);
     EXPECT_GE(sc.recall(), 0.9) << (hiz ? "hi-z" : "linear");
     EXPECT_GE(sc.precision(), 0.95) << (hiz ? "hi-z" : "linear");
@@ -503,9 +503,10 @@ TEST_F(GpuTest, DefaultSsaoAndSsrGiveTheSamePictureAtEveryScale) {
       rSum += dr;
       rOff += dr > 0.02;
     }
-    std::printf("scale %g: AO mean |diff| %.2e (%zu of %zu pixels over 0.02), reflection mean "
-                "rel. diff %.2e (%zu over 2 %%)\n",
-                k, aoSum / n, aoOff, n, rSum / n, rOff);
+    std::printf(
+        "scale %g: AO mean |diff| %.2e (%zu of %zu pixels over 0.02), reflection mean "
+        "rel. diff %.2e (%zu over 2 %%)\n",
+        k, aoSum / n, aoOff, n, rSum / n, rOff);
     EXPECT_LT(aoSum / n, 0.002) << "scale " << k;
     EXPECT_LT(rSum / n, 0.002) << "scale " << k;
     EXPECT_LE(aoOff, n / 100) << "scale " << k;

@@ -547,8 +547,8 @@ TEST(GltfLoader, DecodesQuantizedAttributesExactly) {
   Doc d;
   d.members.push_back("'extensionsUsed': ['KHR_mesh_quantization']");
   d.members.push_back("'extensionsRequired': ['KHR_mesh_quantization']");
-  const std::vector<int16_t> p = {-32768, 0, 16384, 0, 32767, 0,     0,  0,
-                                  32767,  32767, -1, 0, 0,    32767, 1, 0};  // stride 8
+  const std::vector<int16_t> p = {-32768, 0,     16384, 0, 32767, 0,     0, 0,
+                                  32767,  32767, -1,    0, 0,     32767, 1, 0};  // stride 8
   const std::vector<int8_t> n = {0, 0, 127, 0, 0, 0, -128, 0, 0, -127, 0, 0, 127, 0, 0, 0};
   const std::vector<int8_t> t0 = {-3, 5, 0, 0, 127, -128, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0};
   const std::vector<int16_t> t1 = {-32767, 32767, 12345, -1, 0, 1, -32768, 100};
@@ -557,9 +557,9 @@ TEST(GltfLoader, DecodesQuantizedAttributesExactly) {
   const int nor = d.accessor(d.view(n, 4), kByte, 4, "VEC3", 0, norm);
   const int uv0 = d.accessor(d.view(t0, 4), kByte, 4, "VEC2");
   const int uv1 = d.accessor(d.view(t1), kShort, 4, "VEC2", 0, norm);
-  const std::string attributes = "{'POSITION': " + std::to_string(pos) + ", 'NORMAL': " +
-                                 std::to_string(nor) + ", 'TEXCOORD_0': " +
-                                 std::to_string(uv0) + ", 'TEXCOORD_1': " + std::to_string(uv1) + "}";
+  const std::string attributes =
+      "{'POSITION': " + std::to_string(pos) + ", 'NORMAL': " + std::to_string(nor) +
+      ", 'TEXCOORD_0': " + std::to_string(uv0) + ", 'TEXCOORD_1': " + std::to_string(uv1) + "}";
   d.add("meshes", "{'primitives': [" + primitive(attributes, quadIndices(d), 0) + "]}");
   d.add("materials", "{'name': 'plain'}");
   d.add("nodes", "{'mesh': 0, 'scale': [4, 4, 4], 'translation': [1, 2, 3]}");

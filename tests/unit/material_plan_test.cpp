@@ -34,7 +34,8 @@ Scene quad(const Material& m, std::vector<Texture> textures) {
   s.name = "quad";
   Mesh mesh;
   mesh.name = "quad";
-  for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(1, 1, 0), glm::vec3(0, 1, 0)}) {
+  for (glm::vec3 p :
+       {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(1, 1, 0), glm::vec3(0, 1, 0)}) {
     Vertex v;
     v.position = p;
     mesh.vertices.push_back(v);

@@ -61,8 +61,8 @@ Frame decodeFrame(const DecodeInputs& in) {
              : readback::normal(reinterpret_cast<const int16_t*>(gb1), depth, w, h);
   }
   if (aovs.has(Aov::Depth))
-    f.aovs[Aov::Depth] = readback::depth(depth, w, h, in.camera.zNear, in.camera.zFar,
-                                         in.camera.orthographic);
+    f.aovs[Aov::Depth] =
+        readback::depth(depth, w, h, in.camera.zNear, in.camera.zFar, in.camera.orthographic);
   if (aovs.has(Aov::Roughness))
     f.aovs[Aov::Roughness] =
         high ? readback::roughness16(u16(gb2), w, h) : readback::roughness(gb2, w, h);

@@ -133,8 +133,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     // texel is 0), the copy would be all 0: it runs only for an explicit request then (the
     // emissive view, or --aov emissive), not for --aov all.
     const bool explicitEmissive =
-        s.view == View::Emissive || (s.aovs.has(Aov::Emissive) &&
-                                     (s.aovs.bits & AovSet::kAllAvailable) == 0);
+        s.view == View::Emissive ||
+        (s.aovs.has(Aov::Emissive) && (s.aovs.bits & AovSet::kAllAvailable) == 0);
     if (s.aovs.has(Aov::Emissive) || s.view == View::Emissive) {
       if (f.emissive || explicitEmissive) {
         plan.passes.push_back(PassId::EmissiveCopy);
@@ -201,12 +201,11 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     if (ssr) {
       plan.passes.push_back(PassId::Reflections);
       plan.passes.push_back(PassId::Composite);
-      plan.notes.push_back(std::string("ssr: ") +
-                           (s.ssr.hiz
-                                ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
-                                : "linear, " + std::to_string(s.ssr.steps) + " steps") +
-                           (s.ssr.diffuseOnly ? ", diffuse only" : "") +
-                           because(f.smoothestMaterial));
+      plan.notes.push_back(
+          std::string("ssr: ") +
+          (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
+                     : "linear, " + std::to_string(s.ssr.steps) + " steps") +
+          (s.ssr.diffuseOnly ? ", diffuse only" : "") + because(f.smoothestMaterial));
     } else if (s.ssr.enabled) {
       char cutoff[64];
       std::snprintf(cutoff, sizeof cutoff, "no surface below the reflection roughness cutoff %g",

@@ -348,7 +348,8 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
              accessorName(position->second, posUse));
   const uint64_t given =
       p.indices >= 0 ? accessorAt(ctx, model, p.indices, where + " indices").count : vertexCount;
-  const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP, fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+  const bool strip = p.mode == TINYGLTF_MODE_TRIANGLE_STRIP,
+             fan = p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
   // Strips and fans become lists: 3 (n - 2) indices, charged as such.
   ctx.charge(ctx.used.indices, strip || fan ? 3 * (std::max<uint64_t>(given, 2) - 2) : given,
              ctx.budget.indices, "indices", where + " indices");
@@ -403,18 +404,18 @@ Mesh buildPrimitive(Context& ctx, const tinygltf::Model& model, size_t meshIndex
     const tinygltf::Accessor& a = accessorAt(ctx, model, color->second, use);
     const int type = a.type == TINYGLTF_TYPE_VEC3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
     const size_t k = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
-    const std::vector<float> d =
-        attribute(ctx, model, color->second, use, type,
-                  {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
-                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true},
-                   {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true}},
-                  n);
+    const std::vector<float> d = attribute(ctx, model, color->second, use, type,
+                                           {{TINYGLTF_COMPONENT_TYPE_FLOAT, false},
+                                            {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, true},
+                                            {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, true}},
+                                           n);
     for (size_t i = 0; i < n; ++i) {
       glm::vec4 c(1.0f);
       for (size_t j = 0; j < k; ++j) c[int(j)] = d[k * i + j];
       // Floats may hold anything: held to [0, 1] (NaN stays, for validate() to name).
       for (int j = 0; j < 4; ++j)
-        if (!(c[j] >= 0.0f && c[j] <= 1.0f) && !std::isnan(c[j])) c[j] = std::clamp(c[j], 0.0f, 1.0f);
+        if (!(c[j] >= 0.0f && c[j] <= 1.0f) && !std::isnan(c[j]))
+          c[j] = std::clamp(c[j], 0.0f, 1.0f);
       mesh.vertices[i].color = c;
     }
     mesh.vertexColors = true;

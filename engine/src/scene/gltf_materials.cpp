@@ -253,20 +253,20 @@ Material MaterialReader::material(size_t index) {
       texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
               pbr.metallicRoughnessTexture.extensions, false, where, "metallicRoughnessTexture",
               uvOf(Slot::MetallicRoughness));
-  m.normalTexture = texture(g.normalTexture.index, g.normalTexture.texCoord,
-                            g.normalTexture.extensions, false, where, "normalTexture",
-                            uvOf(Slot::Normal));
+  m.normalTexture =
+      texture(g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.extensions, false,
+              where, "normalTexture", uvOf(Slot::Normal));
   // Any scale is valid glTF; past +-1000 the perturbed normal is flat against the surface
   // anyway, and the shader's normalize() stays finite.
   m.normalScale = clampNoted(ctx_, g.normalTexture.scale, -kMaxNormalScale, kMaxNormalScale,
                              where + ": normalTexture.scale");
-  m.occlusionTexture = texture(g.occlusionTexture.index, g.occlusionTexture.texCoord,
-                               g.occlusionTexture.extensions, false, where, "occlusionTexture",
-                               uvOf(Slot::Occlusion));
+  m.occlusionTexture =
+      texture(g.occlusionTexture.index, g.occlusionTexture.texCoord, g.occlusionTexture.extensions,
+              false, where, "occlusionTexture", uvOf(Slot::Occlusion));
   m.occlusionStrength = unit(g.occlusionTexture.strength, "occlusionTexture.strength");
-  m.emissiveTexture = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
-                              g.emissiveTexture.extensions, true, where, "emissiveTexture",
-                              uvOf(Slot::Emissive));
+  m.emissiveTexture =
+      texture(g.emissiveTexture.index, g.emissiveTexture.texCoord, g.emissiveTexture.extensions,
+              true, where, "emissiveTexture", uvOf(Slot::Emissive));
   return m;
 }
 
@@ -281,8 +281,8 @@ double MaterialReader::number(const tinygltf::Value& object, const char* key, do
   return clampNoted(ctx_, v.GetNumberAsDouble(), lo, hi, where + "." + key);
 }
 
-bool MaterialReader::numbers(const tinygltf::Value& object, const char* key, size_t n,
-                             double lo, double hi, const std::string& where, float* out) {
+bool MaterialReader::numbers(const tinygltf::Value& object, const char* key, size_t n, double lo,
+                             double hi, const std::string& where, float* out) {
   if (!object.IsObject() || !object.Has(key)) return false;
   const tinygltf::Value& v = object.Get(key);
   bool ok = v.IsArray() && v.ArrayLen() == n;
@@ -317,9 +317,8 @@ void MaterialReader::volume(Material& m, const tinygltf::Value& e, const std::st
   float c[3];
   if (numbers(e, "attenuationColor", 3, 0.0, 1.0, at, c)) m.attenuationColor = {c[0], c[1], c[2]};
   if (e.IsObject() && e.Has("thicknessTexture"))
-    ctx_.warnOnce("thicknessTexture", at +
-                                          ": thicknessTexture is ignored; thicknessFactor is the "
-                                          "thickness everywhere");
+    ctx_.warnOnce("thicknessTexture", at + ": thicknessTexture is ignored; thicknessFactor is the "
+                                           "thickness everywhere");
 }
 
 int32_t MaterialReader::textureInfo(const tinygltf::Value& info, bool srgb,

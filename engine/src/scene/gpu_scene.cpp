@@ -18,7 +18,9 @@ namespace {
 
 // COLOR_0 as four 16-bit unorms (GpuVertex::color): exact for 8- and 16-bit colours.
 glm::uvec2 packColor(glm::vec4 c) {
-  const auto u16 = [](float v) { return uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f)); };
+  const auto u16 = [](float v) {
+    return uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
+  };
   return {u16(c.r) | u16(c.g) << 16, u16(c.b) | u16(c.a) << 16};
 }
 
@@ -154,10 +156,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
   gs->textures.push_back(uploadTexture(device, flatNormal, scene.name + ".texture.flat_normal"));
   auto slots = [](const Material& m) {
-    return std::array<int32_t, GLOAM_TEXTURE_SLOTS>{m.baseColorTexture,
-                                                    m.metallicRoughnessTexture,
-                                                    m.normalTexture,
-                                                    m.occlusionTexture,
+    return std::array<int32_t, GLOAM_TEXTURE_SLOTS>{m.baseColorTexture, m.metallicRoughnessTexture,
+                                                    m.normalTexture, m.occlusionTexture,
                                                     m.emissiveTexture};
   };
   for (const Material& m : scene.materials) {
@@ -246,7 +246,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     // A MASK draw whose alpha never falls below its cutoff discards nothing: it is drawn
     // opaque (Scene::features plans no alpha-mask pipeline for it).
     r.alphaMode = mat.alphaMode == AlphaMode::Mask && !scene.alphaTested(d) ? AlphaMode::Opaque
-                                                                             : mat.alphaMode;
+                                                                            : mat.alphaMode;
     r.doubleSided = mat.doubleSided;
     r.mirrored = glm::determinant(glm::mat3(d.transform)) < 0.0f;
     Bounds b;

@@ -265,7 +265,8 @@ void Scene::validate() const {
         {"metallicRoughnessTexture", m.metallicRoughnessTexture},
         {"normalTexture", m.normalTexture},
         {"occlusionTexture", m.occlusionTexture},
-        {"emissiveTexture", m.emissiveTexture},   {"transmissionTexture", m.transmissionTexture}};
+        {"emissiveTexture", m.emissiveTexture},
+        {"transmissionTexture", m.transmissionTexture}};
     for (const auto& [slot, t] : slots) {
       if (t < -1 || t >= static_cast<int64_t>(textures.size()))
         fail(at + ": " + slot + " " + std::to_string(t) + " out of range (scene has " +

@@ -193,7 +193,7 @@ struct SceneFeatures {
   float minRoughness = 1.0f;
   bool emissive = false;  // a drawn material can emit (factor x strength x texture's largest)
   // The diagonal of the drawn geometry's bounds (world units): the screen-space effects'
-  // world-unit defaults are fractions of it (resolveScale, settings.hpp).
+  // world-unit defaults are scaled by it (scaleToScene, settings.hpp; docs/scale.md).
   float size = 0.0f;
   // Which drawn material decided minRoughness, emissive and maskDraws, for
   // the plan's notes (e.g. "material 0 'BottleMat': roughness down to 0.04 (factor 1 x

@@ -26,6 +26,7 @@ add_executable(gloam_unit_tests
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp
+  unit/material_plan_test.cpp
   unit/layout_test.cpp
   unit/exr_test.cpp
   unit/brdf_test.cpp
@@ -60,6 +61,7 @@ add_executable(gloam_gpu_tests
   gpu/gpu_fixture.cpp
   gpu/context_test.cpp
   gpu/gbuffer_test.cpp
+  gpu/material_uv_test.cpp
   gpu/render_test.cpp
   gpu/pyramid_test.cpp
   gpu/lighting_test.cpp

@@ -151,6 +151,8 @@ int main(int argc, char** argv) {
     gloam::Settings settings;
     settings.width = W;
     settings.height = H;
+    // The world-unit defaults (AO radius, SSR thickness) sized to this scene, as gloam does.
+    gloam::scaleToScene(settings, scene.features().size);
     gloam::RendererOptions options;
     options.framesInFlight = kInFlight;
     gloam::Renderer renderer(ctx, settings, options);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "frame/lights.h"
 #include "gpu_fixture.h"
 #include "reference/lighting_reference.h"
@@ -423,4 +425,91 @@ TEST_F(GpuTest, SsrDiffuseOnlyReflectsTheDiffusePartOfTheHit) {
   EXPECT_LT(worstFull, 2e-3);
   EXPECT_LT(worstDiffuse, 2e-3);
   EXPECT_GT(sumSpecular / sumFull, 0.05) << "the test needs a visible specular part";
+}
+
+TEST_F(GpuTest, OrthographicSsrFindsTheMirroredBoxWhereTheReferenceSeesIt) {
+  // Parallel view rays: every pixel reflects the same view direction, the ray's near-plane
+  // clip uses the view distance (clip.w is 1), and depths are linear.
+  const Scene s = mirrorFloorAndBox();
+  const Camera c = Camera::ortho({0, 1, 4}, {0, 0.3f, 0}, 1.2f, 0.1f, 30.0f);
+  Settings st;
+  const reference::ReflectionTracer tracer(s);
+  for (bool hiz : {true, false}) {
+    // Seen from above along parallel rays, the floor's mirror rays near the box rise under its
+    // bottom face (hidden) and pass just behind its front face's lower edge: with the default
+    // 0.15 thickness (15 % of the box) 38 of those count as hits on the front face (precision
+    // 0.83, every one a HiddenHit at the edge). A thickness of 0.06 keeps the test about
+    // the projection, not about that world-unit default (issue 15's scale-aware defaults).
+    Frame f = renderSsr(ctx, s, c, hiz, hiz ? Preset::Balanced : Preset::Reference, kW, kH,
+                        [](SsrSettings& r) { r.thickness = 0.06f; });
+    const reference::ReflectionReference ref =
+        tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+    const Score sc = score(f, ref);
+    std::printf(
+        "orthographic mirror floor, %s: %zu visible reference hits, recall %.3f, "
+        "precision %.3f\n",
+        hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.recall(), sc.precision());
+    EXPECT_GT(sc.visible, 150u);
+    EXPECT_GE(sc.recall(), 0.9) << (hiz ? "hi-z" : "linear");
+    EXPECT_GE(sc.precision(), 0.95) << (hiz ? "hi-z" : "linear");
+  }
+}
+
+TEST_F(GpuTest, DefaultSsaoAndSsrGiveTheSamePictureAtEveryScale) {
+  // The mirror floor and box scaled by 0.01, 1 and 100 with its camera (a directional light
+  // does not depend on the units): with the world-unit knobs scaled to the scene
+  // (scaleToScene, the CLI's default), AO and reflections must agree with the unscaled frame.
+  // Tolerance: float depth precision moves a few edge pixels, so 99 % of covered pixels
+  // must agree within 0.02 (AO) and 2 % of the value (reflection), the means within 0.002.
+  const Scene base = mirrorFloorAndBox();
+  const Camera baseCam = Camera::lookAt({0, 1, 4}, {0, 0.3f, 0});
+  auto renderAt = [&](float k) {
+    Scene s = base;
+    for (Draw& d : s.draws) d.transform = glm::scale(glm::mat4(1.0f), glm::vec3(k)) * d.transform;
+    s.touchGeometry();
+    Camera c = baseCam;
+    c.world[3] = glm::vec4(glm::vec3(c.world[3]) * k, 1.0f);
+    c.zNear *= k;
+    Settings st;
+    st.width = kW;
+    st.height = kH;
+    st.aovs = AovSet::all();
+    scaleToScene(st, s.features().size);
+    return Renderer(ctx, st).render(s, c);
+  };
+  const Frame ref = renderAt(1.0f);
+  const ImageData& ao1 = *ref.find(Aov::Ao);
+  const ImageData& r1 = *ref.find(Aov::Reflection);
+  double reflected = 0;
+  for (size_t i = 0; i < size_t(kW) * kH; ++i) reflected += r1.pixels[i * 4 + 3] > 0.0f;
+  ASSERT_GT(reflected, 300.0) << "the scene must show reflections";
+  for (float k : {0.01f, 100.0f}) {
+    const Frame f = renderAt(k);
+    const ImageData& ao = *f.find(Aov::Ao);
+    const ImageData& r = *f.find(Aov::Reflection);
+    size_t n = 0, aoOff = 0, rOff = 0;
+    double aoSum = 0, rSum = 0;
+    for (size_t i = 0; i < size_t(kW) * kH; ++i) {
+      if (!(ref.find(Aov::Depth)->pixels[i] > 0.0f)) continue;
+      ++n;
+      const double da = std::abs(ao.pixels[i] - ao1.pixels[i]);
+      aoSum += da;
+      aoOff += da > 0.02;
+      double dr = 0;
+      for (int ch = 0; ch < 4; ++ch)
+        dr = std::max(dr, double(std::abs(r.pixels[i * 4 + ch] - r1.pixels[i * 4 + ch])) /
+                              (std::abs(r1.pixels[i * 4 + ch]) + 0.05));
+      rSum += dr;
+      rOff += dr > 0.02;
+    }
+    std::printf(
+        "scale %g: AO mean |diff| %.2e (%zu of %zu pixels over 0.02), reflection mean "
+        "rel. diff %.2e (%zu over 2 %%)\n",
+        k, aoSum / n, aoOff, n, rSum / n, rOff);
+    EXPECT_LT(aoSum / n, 0.002) << "scale " << k;
+    EXPECT_LT(rSum / n, 0.002) << "scale " << k;
+    EXPECT_LE(aoOff, n / 100) << "scale " << k;
+    EXPECT_LE(rOff, n / 100) << "scale " << k;
+  }
 }

@@ -1,6 +1,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -15,6 +16,8 @@ struct Vertex {
   glm::vec3 normal{0.0f, 0.0f, 1.0f};
   glm::vec2 uv{0.0f};
   glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec2 uv1{0.0f};    // TEXCOORD_1 (a texture's KHR_texture_transform may pick it)
+  glm::vec4 color{1.0f};  // COLOR_0, linear RGBA in [0, 1]; multiplies the base colour
 };
 
 // One triangle list with one material (a glTF primitive).
@@ -22,9 +25,35 @@ struct Mesh {
   std::string name;
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
+  // The vertices carry a COLOR_0 (else every colour is 1): its alpha can lower the base
+  // colour's, so a MASK material keeps its alpha test on this mesh (Scene::alphaTested).
+  bool vertexColors = false;
 };
 
 enum class AlphaMode { Opaque, Mask, Blend };
+
+// The texture slots of a material, in the order of its descriptor set (shaders/lib/material.glsl;
+// GLOAM_TEXTURE_SLOTS of them reach the GPU). Transmission is read by the loader only.
+enum class TextureSlot : uint32_t {
+  BaseColor,
+  MetallicRoughness,
+  Normal,
+  Occlusion,
+  Emissive,
+  Transmission,
+  Count
+};
+
+// KHR_texture_transform of one texture slot: the UV the texture is sampled at is
+// offset + R(rotation) x scale x uv, with uv from TEXCOORD_<texCoord> (0 or 1), R rotating
+// counter-clockwise in UV space (the extension's matrix: translation x rotation x scale).
+struct TextureTransform {
+  glm::vec2 offset{0.0f};
+  float rotation = 0.0f;  // radians
+  glm::vec2 scale{1.0f};
+  uint32_t texCoord = 0;
+  bool operator==(const TextureTransform&) const = default;
+};
 
 // glTF 2.0 metallic-roughness material.
 struct Material {
@@ -46,10 +75,34 @@ struct Material {
   int32_t occlusionTexture = -1;          // occlusion in R
   float occlusionStrength = 1.0f;         // lerp(1, occlusion, strength)
   int32_t emissiveTexture = -1;           // multiplies emissiveFactor * emissiveStrength
+  // Per slot: which UV set and transform it is sampled with (identity on TEXCOORD_0).
+  std::array<TextureTransform, size_t(TextureSlot::Count)> uvTransforms{};
+  // KHR_materials_transmission: the share of light that passes through the (dielectric)
+  // surface, x the transmission texture's R. Read and validated, not drawn yet: the surface
+  // renders as its base layer (the loader warns; docs/gltf.md).
+  float transmission = 0.0f;
+  int32_t transmissionTexture = -1;
+  float ior = 1.5f;  // KHR_materials_ior
+  // KHR_materials_volume: the thickness (mesh units, scaled with the draw) a refracted ray
+  // travels inside; 0 is thin-walled (no bending). Light inside is attenuated to
+  // attenuationColor after attenuationDistance (0: infinite, no attenuation).
+  float thickness = 0.0f;
+  glm::vec3 attenuationColor{1.0f};
+  float attenuationDistance = 0.0f;
 };
 
 // 8-bit RGBA texture, row-major, top row first.
 enum class TextureWrap { Repeat, ClampToEdge, MirroredRepeat };
+
+// The smallest and largest value of each RGBA channel a texture holds. Filtering and mip maps
+// only average texels, so no sample of the texture leaves [min, max]: what the frame planner
+// needs to know of a texture (Scene::features). The default, 0..255, means "unknown" and
+// plans as if the texture could hold anything; measureRange() gives the real range.
+struct TextureRange {
+  std::array<uint8_t, 4> min{0, 0, 0, 0};
+  std::array<uint8_t, 4> max{255, 255, 255, 255};
+  bool operator==(const TextureRange&) const = default;
+};
 
 struct Texture {
   std::string name;
@@ -63,7 +116,13 @@ struct Texture {
   TextureWrap wrapV = TextureWrap::Repeat;
   bool magNearest = false;
   bool minNearest = false;
+  // Computed by the glTF loader and the demo scenes; after editing rgba, set it again with
+  // measureRange() (or leave the default, which plans conservatively).
+  TextureRange range{};
 };
+
+// Every texel's channels, min and max (one pass over rgba).
+TextureRange measureRange(const Texture& texture);
 
 enum class LightType { Point, Spot, Directional };
 
@@ -80,17 +139,25 @@ struct Light {
   float outerConeAngle = 0.785398163f;
 };
 
-// Perspective camera; zFar <= 0 is an infinite far plane (reversed-Z, DESIGN.md §2).
+// Perspective or orthographic camera; reversed-Z depth (DESIGN.md §2). Perspective: zFar <= 0
+// is an infinite far plane. Orthographic (glTF's orthographic camera): the view volume is
+// ymag above and below the view axis, ymag x aspect (the image's) to either side, and zFar
+// must be finite; depth is then linear in view distance.
 struct Camera {
   std::string name;
   glm::mat4 world{1.0f};  // camera-to-world; the camera looks down its local -Z
-  float yfov = 0.8f;      // radians
+  float yfov = 0.8f;      // radians (perspective)
   float zNear = 0.05f;
   float zFar = 0.0f;
+  bool orthographic = false;
+  float ymag = 1.0f;  // orthographic: half the view volume's height, world units
 
   static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0}, float yfov = 0.8f,
                        float zNear = 0.05f, float zFar = 0.0f);
+  static Camera ortho(glm::vec3 eye, glm::vec3 target, float ymag, float zNear, float zFar,
+                      glm::vec3 up = {0, 1, 0});
   glm::vec3 position() const { return glm::vec3(world[3]); }
+  glm::vec3 forward() const { return -glm::normalize(glm::vec3(world[2])); }
   glm::mat4 view() const;
   // Vulkan clip space (y down), reversed-Z depth in [0, 1].
   glm::mat4 projection(float aspect) const;
@@ -121,8 +188,17 @@ struct SceneFeatures {
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t texturedMaterials = 0;
-  float minRoughness = 1.0f;  // over drawn opaque/mask materials
-  bool emissive = false;
+  // Over the drawn opaque and mask materials, factor x the smallest texel of a
+  // metallic-roughness texture (its G channel; Texture::range).
+  float minRoughness = 1.0f;
+  bool emissive = false;  // a drawn material can emit (factor x strength x texture's largest)
+  // The diagonal of the drawn geometry's bounds (world units): the screen-space effects'
+  // world-unit defaults are scaled by it (scaleToScene, settings.hpp; docs/scale.md).
+  float size = 0.0f;
+  // Which drawn material decided minRoughness, emissive and maskDraws, for
+  // the plan's notes (e.g. "material 0 'BottleMat': roughness down to 0.04 (factor 1 x
+  // metallicRoughnessTexture G >= 10/255)"); empty when none did.
+  std::string smoothestMaterial, emissiveMaterial, maskMaterial;
   bool operator==(const SceneFeatures&) const = default;
 };
 
@@ -210,7 +286,13 @@ class Scene {
   void animate(float t, size_t index = 0);
 
   Bounds bounds() const;
+  // What the frame planner needs (planFrame); cheap enough to call every frame (the size is
+  // computed once per geometryId).
   SceneFeatures features() const;
+  // Whether a draw's alpha test can discard anything: a MASK material whose alpha (factor x
+  // base colour texture's smallest alpha x vertex colour) can fall below its cutoff. A MASK
+  // draw that cannot is drawn as opaque.
+  bool alphaTested(const Draw& draw) const;
   size_t triangleCount() const;
   // Checks indices, material/texture references and finite positions; throws gloam::Error
   // naming the first bad element.
@@ -222,6 +304,9 @@ class Scene {
 
  private:
   uint64_t geometryId_ = 0;
+  // features().size for geometryId sizeOf_: bounds() walks every vertex, features() runs per frame.
+  mutable uint64_t sizeOf_ = 0;
+  mutable float size_ = 0.0f;
 };
 
 }  // namespace gloam

@@ -18,6 +18,22 @@ namespace gloam {
 
 namespace {
 
+// COLOR_0 as four 16-bit unorms (GpuVertex::color): exact for 8- and 16-bit colours.
+glm::uvec2 packColor(glm::vec4 c) {
+  const auto u16 = [](float v) {
+    return uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
+  };
+  return {u16(c.r) | u16(c.g) << 16, u16(c.b) | u16(c.a) << 16};
+}
+
+// KHR_texture_transform as the two rows of the 2x3 matrix offset x rotation x scale (the
+// extension's order: scale first), UV set in the first row's w.
+void packTransform(const TextureTransform& t, glm::vec4* rows) {
+  const float c = std::cos(t.rotation), s = std::sin(t.rotation);
+  rows[0] = glm::vec4(c * t.scale.x, s * t.scale.y, t.offset.x, float(t.texCoord));
+  rows[1] = glm::vec4(-s * t.scale.x, c * t.scale.y, t.offset.y, 0.0f);
+}
+
 uint32_t mipCount(uint32_t w, uint32_t h) {
   uint32_t levels = 1;
   while ((std::max(w, h) >> levels) > 0) ++levels;
@@ -96,6 +112,8 @@ shared::GpuMaterial packMaterial(const Material& m) {
             (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
   g.normalScale = m.normalScale;
   g.occlusionStrength = m.occlusionStrength;
+  for (uint32_t slot = 0; slot < GLOAM_TEXTURE_SLOTS; ++slot)
+    packTransform(m.uvTransforms[slot], &g.uvTransform[2 * slot]);
   return g;
 }
 
@@ -127,7 +145,10 @@ GpuScene::Shape GpuScene::shapeOf(const Scene& scene) {
   Shape s;
   for (const Mesh& m : scene.meshes)
     s.meshes.push_back(uint64_t(m.vertices.size()) << 32 | uint64_t(m.indices.size()));
-  for (const Draw& d : scene.draws) s.draws.push_back(uint64_t(d.mesh) << 32 | d.material);
+  for (const Draw& d : scene.draws) {
+    s.draws.push_back(uint64_t(d.mesh) << 32 | d.material);
+    s.alphaTested.push_back(scene.alphaTested(d));  // decides the draw's pipeline and order
+  }
   for (const Material& m : scene.materials)
     s.materials.push_back({int32_t(m.alphaMode), int32_t(m.doubleSided), m.baseColorTexture,
                            m.metallicRoughnessTexture, m.normalTexture, m.occlusionTexture,
@@ -208,7 +229,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     meshFirstIndex.push_back(uint32_t(indices.size()));
     meshVertexOffset.push_back(uint32_t(vertices.size()));
     for (const Vertex& v : m.vertices) {
-      vertices.push_back({glm::vec4(v.position, v.uv.x), glm::vec4(v.normal, v.uv.y), v.tangent});
+      vertices.push_back({glm::vec4(v.position, v.uv.x), glm::vec4(v.normal, v.uv.y), v.tangent,
+                          v.uv1, packColor(v.color)});
     }
     indices.insert(indices.end(), m.indices.begin(), m.indices.end());
   }
@@ -238,8 +260,9 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textures.push_back(uploadTexture(device, white, scene.name + ".texture.white"));
   gs->textures.push_back(uploadTexture(device, flatNormal, scene.name + ".texture.flat_normal"));
   auto slots = [](const Material& m) {
-    return std::array<int32_t, 5>{m.baseColorTexture, m.metallicRoughnessTexture, m.normalTexture,
-                                  m.occlusionTexture, m.emissiveTexture};
+    return std::array<int32_t, GLOAM_TEXTURE_SLOTS>{m.baseColorTexture, m.metallicRoughnessTexture,
+                                                    m.normalTexture, m.occlusionTexture,
+                                                    m.emissiveTexture};
   };
   for (const Material& m : scene.materials) {
     for (int32_t t : slots(m)) {
@@ -282,8 +305,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   gs->textureSampler.push_back(samplerFor(flatNormal));
   for (const Texture* t : uploadedTextures) gs->textureSampler.push_back(samplerFor(*t));
 
-  // Set 1 of the raster passes: the five glTF texture slots (shaders/lib/material.glsl).
-  std::array<VkDescriptorSetLayoutBinding, 5> bindings{};
+  // Set 1 of the raster passes: the glTF texture slots (shaders/lib/material.glsl).
+  std::array<VkDescriptorSetLayoutBinding, GLOAM_TEXTURE_SLOTS> bindings{};
   for (uint32_t b = 0; b < bindings.size(); ++b)
     bindings[b] = {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
                    nullptr};
@@ -301,7 +324,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     VkDescriptorSet set =
         gs->pool.allocate(gs->materialSetLayout, scene.name + ".material." + m.name);
     vk::DescriptorWriter writer(set);
-    const std::array<int32_t, 5> used = slots(m);
+    const std::array<int32_t, GLOAM_TEXTURE_SLOTS> used = slots(m);
     for (uint32_t b = 0; b < used.size(); ++b) {
       // Unused slots hold white (or a flat normal): the shader skips them by flag anyway.
       const size_t fallback = b == 2 ? 1 : 0;
@@ -332,7 +355,10 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     r.material = d.material;
     r.instance = i;
     r.mesh = d.mesh;
-    r.alphaMode = mat.alphaMode;
+    // A MASK draw whose alpha never falls below its cutoff discards nothing: it is drawn
+    // opaque (Scene::features plans no alpha-mask pipeline for it).
+    r.alphaMode = mat.alphaMode == AlphaMode::Mask && !scene.alphaTested(d) ? AlphaMode::Opaque
+                                                                            : mat.alphaMode;
     r.doubleSided = mat.doubleSided;
     gs->place(r, d.transform);
     gs->draws.push_back(r);

@@ -102,6 +102,7 @@ struct GpuScene {
   struct Shape {
     std::vector<uint64_t> meshes;     // vertex count << 32 | index count
     std::vector<uint64_t> draws;      // mesh << 32 | material
+    std::vector<bool> alphaTested;    // Scene::alphaTested per draw
     std::vector<std::array<int32_t, 8>> materials;  // alpha mode, sidedness, texture slots
     size_t textures = 0;
     bool operator==(const Shape&) const = default;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -74,11 +75,29 @@ Camera Camera::lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up, float yfov,
   return c;
 }
 
+Camera Camera::ortho(glm::vec3 eye, glm::vec3 target, float ymag, float zNear, float zFar,
+                     glm::vec3 up) {
+  Camera c = lookAt(eye, target, up, 0.8f, zNear, zFar);
+  c.orthographic = true;
+  c.ymag = ymag;
+  return c;
+}
+
 glm::mat4 Camera::view() const {
   return glm::inverse(world);
 }
 
 glm::mat4 Camera::projection(float aspect) const {
+  if (orthographic) {
+    // Reversed-Z orthographic: clip.w = 1 and clip.z = d = (f - t) / (f - n) with t = -z_view,
+    // 1 at the near plane and 0 at the far plane (linearizeOrthoZ inverts it).
+    glm::mat4 m(1.0f);
+    m[0][0] = 1.0f / (ymag * aspect);
+    m[1][1] = -1.0f / ymag;  // Vulkan's clip y points down
+    m[2][2] = 1.0f / (zFar - zNear);
+    m[3][2] = zFar / (zFar - zNear);
+    return m;
+  }
   // Built by hand rather than with glm::perspective so the result cannot depend on
   // GLM_FORCE_* macros set elsewhere. With t = -z_view, clip.w = t and clip.z = A t + B
   // (so the matrix holds -A against z) give d = A + B / t = n (f - t) / (t (f - n)): 1 at
@@ -106,26 +125,70 @@ Bounds Scene::bounds() const {
   return b;
 }
 
+TextureRange measureRange(const Texture& t) {
+  if (t.rgba.size() < 4) return TextureRange{};  // nothing to measure: "unknown"
+  TextureRange r;
+  r.min = {255, 255, 255, 255};
+  r.max = {0, 0, 0, 0};
+  for (size_t i = 0; i + 3 < t.rgba.size(); i += 4)
+    for (size_t c = 0; c < 4; ++c) {
+      r.min[c] = std::min(r.min[c], t.rgba[i + c]);
+      r.max[c] = std::max(r.max[c], t.rgba[i + c]);
+    }
+  return r;
+}
+
+namespace {
+
+const Texture* textureAt(const Scene& s, int32_t index) {
+  return index >= 0 && size_t(index) < s.textures.size() ? &s.textures[size_t(index)] : nullptr;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The smallest alpha a MASK material's fragments can have on `mesh` (what gbuffer.frag tests).
+float lowestAlpha(const Scene& s, const Material& m, const Mesh& mesh) {
+  if (mesh.vertexColors) return 0.0f;  // COLOR_0's alpha multiplies it: not measured
+  const Texture* t = textureAt(s, m.baseColorTexture);
+  return m.baseColorFactor.a * (t ? float(t->range.min[3]) / 255.0f : 1.0f);
+}
+
+}  // namespace
+
+bool Scene::alphaTested(const Draw& d) const {
+  if (d.material >= materials.size() || d.mesh >= meshes.size()) return false;
+  const Material& m = materials[d.material];
+  if (m.alphaMode != AlphaMode::Mask) return false;
+  // A margin of 1/512: the GPU's unorm-to-float conversion of the same texel may round the
+  // other way, and a fragment that would be discarded must never be kept.
+  return lowestAlpha(*this, m, meshes[d.mesh]) < m.alphaCutoff + 1.0f / 512.0f;
+}
+
 SceneFeatures Scene::features() const {
   SceneFeatures f;
-  std::vector<bool> used(materials.size(), false);
+  std::vector<bool> used(materials.size(), false), inGBuffer(materials.size(), false);
   for (const Draw& d : draws) {
     if (d.material >= materials.size()) continue;
     const Material& m = materials[d.material];
+    const auto who = [&] { return label("material", d.material, m.name); };
     used[d.material] = true;
-    switch (m.alphaMode) {
-      case AlphaMode::Opaque:
-        ++f.opaqueDraws;
-        break;
-      case AlphaMode::Mask:
-        ++f.maskDraws;
-        break;
-      case AlphaMode::Blend:
-        ++f.blendDraws;
-        break;
+    if (m.alphaMode == AlphaMode::Blend) {
+      ++f.blendDraws;  // the translucent pass's: never in the G-buffer
+      continue;
     }
-    // Reflections are traced from the G-buffer, which blended surfaces never enter.
-    if (m.alphaMode != AlphaMode::Blend) f.minRoughness = std::min(f.minRoughness, m.roughness);
+    inGBuffer[d.material] = true;
+    if (alphaTested(d)) {
+      if (f.maskDraws++ == 0)
+        f.maskMaterial = who() + ": alpha down to " +
+                         number(lowestAlpha(*this, m, meshes[d.mesh])) + ", below its cutoff " +
+                         number(m.alphaCutoff);
+    } else {
+      ++f.opaqueDraws;
+    }
   }
   f.lights = static_cast<uint32_t>(lights.size());
   for (const Light& l : lights) f.localLights += l.type != LightType::Directional;
@@ -133,9 +196,39 @@ SceneFeatures Scene::features() const {
     if (!used[i]) continue;
     const Material& m = materials[i];
     if (m.baseColorTexture >= 0) ++f.texturedMaterials;
+    if (!inGBuffer[i]) continue;  // what follows is about what the G-buffer holds
+    const std::string who = label("material", i, m.name);
+    // Reflections are traced from the G-buffer: its smoothest texel decides whether they run.
+    const Texture* mr = textureAt(*this, m.metallicRoughnessTexture);
+    const float rough = m.roughness * (mr ? float(mr->range.min[1]) / 255.0f : 1.0f);
+    if (rough < f.minRoughness) {
+      f.minRoughness = rough;
+      f.smoothestMaterial =
+          who + ": roughness down to " + number(rough) + " (factor " + number(m.roughness) +
+          (mr ? " x metallicRoughnessTexture G >= " + std::to_string(mr->range.min[1]) + "/255)"
+              : ")");
+    }
+    // Emission the G-buffer writes: factor x strength x the emissive texture's largest texel.
+    const Texture* em = textureAt(*this, m.emissiveTexture);
     const glm::vec3 e = m.emissiveFactor * m.emissiveStrength;
-    if (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f) f.emissive = true;
+    bool emits = false;
+    for (int c = 0; c < 3; ++c) emits = emits || (e[c] > 0.0f && (!em || em->range.max[c] > 0));
+    if (emits && !f.emissive) {
+      f.emissive = true;
+      f.emissiveMaterial = who + ": emissiveFactor (" + number(e.x) + ", " + number(e.y) + ", " +
+                           number(e.z) + ")" +
+                           (em ? " x emissiveTexture up to (" + std::to_string(em->range.max[0]) +
+                                     ", " + std::to_string(em->range.max[1]) + ", " +
+                                     std::to_string(em->range.max[2]) + ")/255"
+                               : "");
+    }
   }
+  if (sizeOf_ != geometryId_) {
+    const Bounds b = bounds();
+    size_ = b.empty() ? 0.0f : glm::length(b.max - b.min);
+    sizeOf_ = geometryId_;
+  }
+  f.size = size_;
   return f;
 }
 
@@ -168,17 +261,31 @@ void Scene::validate() const {
     const Material& m = materials[i];
     const std::string at = label("material", i, m.name);
     const std::pair<const char*, int32_t> slots[] = {
-        {"baseColorTexture", m.baseColorTexture}, {"metallicRoughnessTexture", m.metallicRoughnessTexture},
-        {"normalTexture", m.normalTexture},       {"occlusionTexture", m.occlusionTexture},
-        {"emissiveTexture", m.emissiveTexture}};
+        {"baseColorTexture", m.baseColorTexture},
+        {"metallicRoughnessTexture", m.metallicRoughnessTexture},
+        {"normalTexture", m.normalTexture},
+        {"occlusionTexture", m.occlusionTexture},
+        {"emissiveTexture", m.emissiveTexture},
+        {"transmissionTexture", m.transmissionTexture}};
     for (const auto& [slot, t] : slots) {
       if (t < -1 || t >= static_cast<int64_t>(textures.size()))
         fail(at + ": " + slot + " " + std::to_string(t) + " out of range (scene has " +
              std::to_string(textures.size()) + " textures)");
     }
     if (!finite(m.baseColorFactor) || !finite(m.metallic) || !finite(m.roughness) ||
-        !finite(m.emissiveFactor) || !finite(m.emissiveStrength) || !finite(m.alphaCutoff)) {
+        !finite(m.emissiveFactor) || !finite(m.emissiveStrength) || !finite(m.alphaCutoff) ||
+        !finite(m.transmission) || !finite(m.ior) || !finite(m.thickness) ||
+        !finite(m.attenuationColor) || !finite(m.attenuationDistance)) {
       fail(at + ": non-finite factor");
+    }
+    if (!(m.ior >= 1.0f) || m.thickness < 0.0f || m.attenuationDistance < 0.0f)
+      fail(at + ": ior must be >= 1, thickness and attenuationDistance >= 0");
+    for (const TextureTransform& t : m.uvTransforms) {
+      if (!finite(t.offset) || !finite(t.rotation) || !finite(t.scale))
+        fail(at + ": non-finite texture transform");
+      if (t.texCoord > 1)
+        fail(at + ": texture transform on TEXCOORD_" + std::to_string(t.texCoord) +
+             " (only TEXCOORD_0 and TEXCOORD_1 exist)");
     }
   }
 
@@ -201,6 +308,8 @@ void Scene::validate() const {
                         : !finite(v.normal)  ? "normal"
                         : !finite(v.uv)      ? "uv"
                         : !finite(v.tangent) ? "tangent"
+                        : !finite(v.uv1)     ? "uv1"
+                        : !finite(v.color)   ? "color"
                                              : nullptr;
       if (bad) fail(at + " vertex " + std::to_string(k) + ": non-finite " + bad);
     }
@@ -246,8 +355,15 @@ void Scene::validate() const {
   for (size_t i = 0; i < cameras.size(); ++i) {
     const Camera& c = cameras[i];
     const std::string at = label("camera", i, c.name);
-    if (!finite(c.world) || !finite(c.yfov) || !finite(c.zNear) || !finite(c.zFar)) {
+    if (!finite(c.world) || !finite(c.yfov) || !finite(c.zNear) || !finite(c.zFar) ||
+        !finite(c.ymag)) {
       fail(at + ": non-finite parameter");
+    }
+    if (c.orthographic) {
+      if (!(c.ymag > 0.0f)) fail(at + ": ymag " + std::to_string(c.ymag) + " must be > 0");
+      if (!(c.zNear >= 0.0f) || !(c.zFar > c.zNear))
+        fail(at + ": an orthographic camera needs 0 <= zNear < zFar (finite)");
+      continue;
     }
     if (!(c.yfov > 0.0f && c.yfov < 3.14159f)) {
       fail(at + ": yfov " + std::to_string(c.yfov) + " outside (0, pi)");
@@ -266,15 +382,16 @@ Camera Scene::defaultCamera() const {
   float radius = 1.0f;
   if (!b.empty()) {
     centre = (b.min + b.max) * 0.5f;
-    radius = std::max(glm::length(b.max - b.min) * 0.5f, 1e-3f);
+    // Relative to the bounds alone, so a scene and its scaled copy get the same picture (a
+    // floor in absolute units put a 0.1 mm model behind the near plane).
+    radius = std::max(glm::length(b.max - b.min) * 0.5f, 1e-20f);
   }
   const float yfov = 0.8f;
   // The bounding sphere just fits the vertical field of view at radius / sin(fov / 2);
   // 10% more leaves a margin.
   const float distance = radius / std::sin(yfov * 0.5f) * 1.1f;
   const glm::vec3 dir = glm::normalize(glm::vec3(0.6f, 0.45f, 1.0f));
-  Camera c = Camera::lookAt(centre + dir * distance, centre, {0, 1, 0}, yfov,
-                            std::max(radius * 1e-3f, 1e-3f), 0.0f);
+  Camera c = Camera::lookAt(centre + dir * distance, centre, {0, 1, 0}, yfov, radius * 1e-3f, 0.0f);
   c.name = "default";
   return c;
 }

@@ -173,8 +173,13 @@ TEST(HostileUris, TheMessageNamesOnlyTheUriWhetherTheTargetExistsOrNot) {
     SCOPED_TRACE(present);
     const std::string a = message(present), b = message(absent);
     EXPECT_EQ(a, b);
-    EXPECT_EQ(a.find("44"), std::string::npos) << a;
     EXPECT_EQ(a.find(dir.string() + "/exists"), std::string::npos) << a;
+    // The file's size (44 bytes) is not told; the folder's name holds the process id, which
+    // may contain "44" itself, so it is taken out first.
+    std::string rest = a;
+    for (size_t at; (at = rest.find(dir.string())) != std::string::npos;)
+      rest.replace(at, dir.string().size(), "DIR");
+    EXPECT_EQ(rest.find("44"), std::string::npos) << a;
   }
 }
 

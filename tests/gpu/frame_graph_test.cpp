@@ -101,23 +101,8 @@ TEST_F(GpuTest, HostRecordedFramesCreateNothingAndABusySlotIsAnError) {
   }
   vkEndCommandBuffer(cmd);
   // A host that submits and waits correctly never sees the error.
-  VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-  cbi.commandBuffer = cmd;
-  VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-  signal.semaphore = pending.semaphore;
-  signal.value = pending.value;
-  signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-  VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-  si.commandBufferInfoCount = 1;
-  si.pCommandBufferInfos = &cbi;
-  si.signalSemaphoreInfoCount = 1;
-  si.pSignalSemaphoreInfos = &signal;
-  ASSERT_EQ(vkQueueSubmit2(d.queue(), 1, &si, VK_NULL_HANDLE), VK_SUCCESS);
-  VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
-  wi.semaphoreCount = 1;
-  wi.pSemaphores = &pending.semaphore;
-  wi.pValues = &pending.value;
-  ASSERT_EQ(vkWaitSemaphores(d.handle(), &wi, UINT64_MAX), VK_SUCCESS);
+  ASSERT_EQ(gloam::test::submitSignalling(d, cmd, pending), VK_SUCCESS);
+  ASSERT_EQ(gloam::test::waitFor(d, pending), VK_SUCCESS);
   d.freeCommandBuffer(cmd);
   t.layoutBefore = t.layoutAfter;
   EXPECT_NO_THROW(frame());

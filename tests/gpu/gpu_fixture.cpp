@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "vk/device.h"
+
 namespace gloam::test {
 
 std::shared_ptr<Context> GpuTest::ctx;
@@ -70,6 +72,29 @@ Scene quadScene(float x0, float x1, float y0, float y1, float z, const Material&
   s.materials.push_back(m);
   s.draws.push_back({0, 0, glm::mat4(1.0f)});
   return s;
+}
+
+VkResult submitSignalling(vk::Device& device, VkCommandBuffer cmd, const FrameSignal& signal) {
+  VkCommandBufferSubmitInfo ci{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  ci.commandBuffer = cmd;
+  VkSemaphoreSubmitInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  si.semaphore = signal.semaphore;
+  si.value = signal.value;
+  si.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.commandBufferInfoCount = 1;
+  submit.pCommandBufferInfos = &ci;
+  submit.signalSemaphoreInfoCount = 1;
+  submit.pSignalSemaphoreInfos = &si;
+  return vkQueueSubmit2(device.queue(), 1, &submit, VK_NULL_HANDLE);
+}
+
+VkResult waitFor(vk::Device& device, const FrameSignal& signal, uint64_t timeoutNs) {
+  VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
+  wi.semaphoreCount = 1;
+  wi.pSemaphores = &signal.semaphore;
+  wi.pValues = &signal.value;
+  return vkWaitSemaphores(device.handle(), &wi, timeoutNs);
 }
 
 }  // namespace gloam::test

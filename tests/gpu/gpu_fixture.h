@@ -8,7 +8,16 @@
 
 #include "gloam/gloam.hpp"
 
+namespace gloam::vk {
+class Device;
+}
+
 namespace gloam::test {
+
+// The host's side of Renderer::record: submits `cmd` signalling the frame's FrameSignal (no
+// wait), and waits for a signal (at most `timeoutNs`).
+VkResult submitSignalling(vk::Device& device, VkCommandBuffer cmd, const FrameSignal& signal);
+VkResult waitFor(vk::Device& device, const FrameSignal& signal, uint64_t timeoutNs = UINT64_MAX);
 
 class GpuTest : public ::testing::Test {
  protected:

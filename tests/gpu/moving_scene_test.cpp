@@ -244,25 +244,9 @@ TEST_F(GpuTest, FramesInFlightEachShowTheStateTheyWereRecordedWith) {
     vkEndCommandBuffer(cmd);
     cmds.push_back(cmd);
   }
-  for (int k = 0; k < 3; ++k) {
-    VkCommandBufferSubmitInfo ci{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-    ci.commandBuffer = cmds[k];
-    VkSemaphoreSubmitInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-    si.semaphore = signals[k].semaphore;
-    si.value = signals[k].value;
-    si.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-    submit.commandBufferInfoCount = 1;
-    submit.pCommandBufferInfos = &ci;
-    submit.signalSemaphoreInfoCount = 1;
-    submit.pSignalSemaphoreInfos = &si;
-    ASSERT_EQ(vkQueueSubmit2(d.queue(), 1, &submit, VK_NULL_HANDLE), VK_SUCCESS);
-  }
-  VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
-  wi.semaphoreCount = 1;
-  wi.pSemaphores = &signals[2].semaphore;
-  wi.pValues = &signals[2].value;
-  ASSERT_EQ(vkWaitSemaphores(d.handle(), &wi, 60'000'000'000ull), VK_SUCCESS);
+  for (int k = 0; k < 3; ++k)
+    ASSERT_EQ(gloam::test::submitSignalling(d, cmds[k], signals[k]), VK_SUCCESS);
+  ASSERT_EQ(gloam::test::waitFor(d, signals[2], 60'000'000'000ull), VK_SUCCESS);
   for (VkCommandBuffer c : cmds) d.freeCommandBuffer(c);
   std::vector<std::vector<uint8_t>> got(3);
   for (int k = 0; k < 3; ++k) {
@@ -300,9 +284,11 @@ TEST_F(GpuTest, AnAnimatedFileRendersEachPoseAsAFreshUploadDoes) {
   }
 }
 
-// A scene uploaded again every frame (touchGeometry) with different colours: the new upload's
-// buffers may get the handles of the upload destroyed before it, so cached descriptor sets
-// must follow the objects, not the handles (graph/executor.cpp); each frame shows its colour.
+// A scene uploaded again every frame (touchGeometry) with other colours and light: each frame
+// shows its own data, not a cached set's. This does not reproduce the handle-reuse bug the
+// executor's object ids fixed (graph/executor.cpp): the validation layer wraps handles and
+// never reuses them, and without it lavapipe's reuse was not deterministic enough (the
+// test passed with the bug too); bench/host_loop/frame_loop.cpp --move reupload showed it.
 TEST_F(GpuTest, ASceneUploadedEveryFrameShowsEachFramesData) {
   Scene s = crowd();
   const Settings st = smallSettings();

@@ -15,6 +15,25 @@ fs::path sharedDir() {
   const char* env = std::getenv("GLOAM_SHARED_DIR");
   return env && *env ? fs::path(env) : fs::path(GLOAM_SOURCE_DIR) / ".." / "shared";
 }
+
+// The directional key light gloam adds to a file without lights (samples/gloam/common.cpp).
+void addKeyLight(Scene& scene) {
+  Light key;
+  key.type = LightType::Directional;
+  key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
+  key.intensity = 3.0f;
+  scene.lights.push_back(key);
+}
+
+// Inf or NaN values in the beauty and (with `aovs`) every AOV.
+size_t nonFinite(const Frame& f, bool aovs) {
+  size_t bad = 0;
+  for (float v : f.beauty.pixels) bad += !std::isfinite(v);
+  if (aovs)
+    for (const auto& [aov, img] : f.aovs)
+      for (float v : img.pixels) bad += !std::isfinite(v);
+  return bad;
+}
 }  // namespace
 
 TEST_F(GpuTest, EverySharedSceneRendersCleanly) {
@@ -28,24 +47,14 @@ TEST_F(GpuTest, EverySharedSceneRendersCleanly) {
       if (file.path().extension() != ".gltf") continue;
       SCOPED_TRACE(file.path().string());
       Scene scene = Scene::loadGltf(file.path().string());
-      if (scene.lights.empty()) {
-        Light key;
-        key.type = LightType::Directional;
-        key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
-        key.intensity = 3.0f;
-        scene.lights.push_back(key);
-      }
+      if (scene.lights.empty()) addKeyLight(scene);
       Settings st;
       st.width = 96;
       st.height = 54;
       st.aovs = AovSet::all();
       const Camera cam = scene.cameras.empty() ? scene.defaultCamera() : scene.cameras[0];
       Frame f = Renderer(ctx, st).render(scene, cam);
-      size_t bad = 0;
-      for (float v : f.beauty.pixels) bad += !std::isfinite(v);
-      for (const auto& [aov, img] : f.aovs)
-        for (float v : img.pixels) bad += !std::isfinite(v);
-      EXPECT_EQ(bad, 0u);
+      EXPECT_EQ(nonFinite(f, true), 0u);
       size_t drawn = 0;
       for (float d : f.find(Aov::Depth)->pixels) drawn += d > 0.0f;
       EXPECT_GT(drawn, 50u) << "the default camera must see the model";
@@ -62,11 +71,7 @@ TEST_F(GpuTest, CamerasRendersBothCameras) {
   Scene scene = Scene::loadGltf(file.string());
   ASSERT_EQ(scene.cameras.size(), 2u);
   ASSERT_TRUE(scene.cameras[1].orthographic);
-  Light key;
-  key.type = LightType::Directional;
-  key.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
-  key.intensity = 3.0f;
-  scene.lights.push_back(key);
+  addKeyLight(scene);
   Settings st;
   st.width = 160;
   st.height = 90;
@@ -75,8 +80,8 @@ TEST_F(GpuTest, CamerasRendersBothCameras) {
     SCOPED_TRACE("camera " + std::to_string(i));
     const Camera& cam = scene.cameras[i];
     Frame f = Renderer(ctx, st).render(scene, cam);
-    size_t drawn = 0, bad = 0;
-    for (float v : f.beauty.pixels) bad += !std::isfinite(v);
+    size_t drawn = 0;
+    const size_t bad = nonFinite(f, false);
     const ImageData& depth = *f.find(Aov::Depth);
     for (uint32_t y = 0; y < depth.height; ++y)
       for (uint32_t x = 0; x < depth.width; ++x) {

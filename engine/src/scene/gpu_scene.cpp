@@ -141,24 +141,50 @@ void GpuScene::place(DrawRange& r, const glm::mat4& model) const {
   r.boundsMax = b.max;
 }
 
+namespace {
+
+// What the structure (GpuScene::matches) records of one mesh, draw and material.
+uint64_t meshKey(const Mesh& m) {
+  return uint64_t(m.vertices.size()) << 32 | uint64_t(m.indices.size());
+}
+uint64_t drawKey(const Draw& d) {
+  return uint64_t(d.mesh) << 32 | d.material;
+}
+std::array<int32_t, 8> materialKey(const Material& m) {
+  return {int32_t(m.alphaMode),      int32_t(m.doubleSided),     m.baseColorTexture,
+          m.metallicRoughnessTexture, m.normalTexture,            m.occlusionTexture,
+          m.emissiveTexture,          0};
+}
+
+}  // namespace
+
 GpuScene::Shape GpuScene::shapeOf(const Scene& scene) {
   Shape s;
-  for (const Mesh& m : scene.meshes)
-    s.meshes.push_back(uint64_t(m.vertices.size()) << 32 | uint64_t(m.indices.size()));
+  for (const Mesh& m : scene.meshes) s.meshes.push_back(meshKey(m));
   for (const Draw& d : scene.draws) {
-    s.draws.push_back(uint64_t(d.mesh) << 32 | d.material);
+    s.draws.push_back(drawKey(d));
     s.alphaTested.push_back(scene.alphaTested(d));  // decides the draw's pipeline and order
   }
-  for (const Material& m : scene.materials)
-    s.materials.push_back({int32_t(m.alphaMode), int32_t(m.doubleSided), m.baseColorTexture,
-                           m.metallicRoughnessTexture, m.normalTexture, m.occlusionTexture,
-                           m.emissiveTexture, 0});
+  for (const Material& m : scene.materials) s.materials.push_back(materialKey(m));
   s.textures = scene.textures.size();
   return s;
 }
 
+// Compared in place, element by element: called every frame, it allocates nothing.
 bool GpuScene::matches(const Scene& scene) const {
-  return !stale_ && scene.geometryId() == geometryId && shapeOf(scene) == shape_;
+  if (stale_ || scene.geometryId() != geometryId || scene.textures.size() != shape_.textures ||
+      scene.meshes.size() != shape_.meshes.size() || scene.draws.size() != shape_.draws.size() ||
+      scene.materials.size() != shape_.materials.size())
+    return false;
+  for (size_t i = 0; i < scene.meshes.size(); ++i)
+    if (meshKey(scene.meshes[i]) != shape_.meshes[i]) return false;
+  for (size_t i = 0; i < scene.materials.size(); ++i)
+    if (materialKey(scene.materials[i]) != shape_.materials[i]) return false;
+  for (size_t i = 0; i < scene.draws.size(); ++i)
+    if (drawKey(scene.draws[i]) != shape_.draws[i] ||
+        scene.alphaTested(scene.draws[i]) != shape_.alphaTested[i])
+      return false;
+  return true;
 }
 
 void GpuScene::step(const Scene& scene, Updates& out, const std::shared_ptr<const void>& view) {

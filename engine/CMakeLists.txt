@@ -3,6 +3,7 @@ gloam_add_shaders(TARGET gloam_shaders
   SOURCES
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag
+    ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag@VELOCITY
     ${PROJECT_SOURCE_DIR}/shaders/forward.frag
     ${PROJECT_SOURCE_DIR}/shaders/depth_pyramid.comp
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp
@@ -18,6 +19,9 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
+    ${PROJECT_SOURCE_DIR}/shaders/temporal.comp
+    ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR
+    ${PROJECT_SOURCE_DIR}/shaders/history_geometry.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
@@ -46,6 +50,7 @@ add_library(gloam STATIC
   src/passes/ssao_pass.cpp
   src/passes/translucent_pass.cpp
   src/passes/ssr_pass.cpp
+  src/passes/temporal_pass.cpp
   src/frame/frame_plan.cpp
   src/frame/frame_builder.cpp
   src/frame/frame_decode.cpp

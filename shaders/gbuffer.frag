@@ -15,6 +15,11 @@ layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec4 inUv;  // xy TEXCOORD_0, zw TEXCOORD_1
 layout(location = 3) in vec4 inTangent;
 layout(location = 4) in vec4 inColor;
+#ifdef VELOCITY
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+layout(location = 5) in vec4 inPrevClip;
+layout(location = 6) in float inPrevDistance;
+#endif
 
 // Formats of the compact layout; the high-precision one (Settings::gbuffer) holds the same
 // values in RGBA16_UNORM / RG32F / RGBA16_UNORM (docs/gbuffer.md), with this same shader.
@@ -22,6 +27,10 @@ layout(location = 0) out vec4 outGBuffer0;  // RGBA8_UNORM: sRGB-encoded base co
 layout(location = 1) out vec2 outGBuffer1;  // RG16_SNORM: octahedral world normal
 layout(location = 2) out vec4 outGBuffer2;  // RGBA8_UNORM: roughness, metallic, flags, unused
 layout(location = 3) out vec4 outHdr;       // RGBA16F/32F: emissive
+#ifdef VELOCITY
+// RGBA16F: xy this pixel's UV minus its UV in the previous frame, z its previous view distance.
+layout(location = 4) out vec4 outVelocity;
+#endif
 
 void main() {
   GpuMaterial m = materials[draw.materialIndex];
@@ -31,4 +40,8 @@ void main() {
   outGBuffer1 = octEncode(s.normal);
   outGBuffer2 = vec4(clamp(s.roughness, 0.0, 1.0), clamp(s.metallic, 0.0, 1.0), 0.0, 0.0);
   outHdr = vec4(s.emissive, 1.0);
+#ifdef VELOCITY
+  vec2 prevUv = inPrevClip.xy / inPrevClip.w * 0.5 + 0.5;
+  outVelocity = vec4(gl_FragCoord.xy * camera.viewport.zw - prevUv, inPrevDistance, 0.0);
+#endif
 }

@@ -21,6 +21,10 @@ layout(location = 1) out vec4 outUv;     // xy TEXCOORD_0, zw TEXCOORD_1
 layout(location = 2) out vec3 outWorld;  // read by the forward and translucent passes
 layout(location = 3) out vec4 outTangent;  // world-space tangent, w = handedness
 layout(location = 4) out vec4 outColor;
+// Motion vectors (GBufferPass with a velocity target, docs/temporal.md): the vertex through the
+// previous frame's camera and the draw's previous transform, and its view distance there.
+layout(location = 5) out vec4 outPrevClip;
+layout(location = 6) out float outPrevDistance;
 
 void main() {
   GpuInstance inst = instances[draw.instance];
@@ -33,4 +37,7 @@ void main() {
   outTangent = vec4(mat3(inst.model) * inTangent.xyz, inTangent.w);
   outColor = inColor;
   gl_Position = camera.viewProj * world;
+  vec4 prevWorld = inst.prevModel * vec4(inPositionU.xyz, 1.0);
+  outPrevClip = camera.prevViewProj * prevWorld;
+  outPrevDistance = -(camera.prevView * prevWorld).z;
 }

@@ -85,6 +85,12 @@ void main() {
 
   vec2 noise = kNoise ? texelFetch(noiseTile, p & (GLOAM_SSAO_NOISE_SIZE - 1), 0).rg
                       : vec2(0.0, 0.5);
+  // Temporal AO: frame k shifts every texel's rotation and start offset by the R2 sequence
+  // (docs/temporal.md), so accumulated frames sample new directions at every pixel.
+  // The offsets stay within the tile's [0.05, 0.95] (noiseTile()).
+  if ((camera.frame.z & 1u) != 0u)
+    noise = vec2(fract(noise.x + camera.sequence.x),
+                 0.05 + 0.9 * fract((noise.y - 0.05) / 0.9 + camera.sequence.y));
   float rotation = noise.x * 6.28318531;
   float radius = pc.params.x, range = pc.params.y;
   // Height above the tangent plane below which a surface is P's own (float noise, normal

@@ -17,6 +17,10 @@
 
 // Normal weights cost a decode per texel; the fast preset blurs on depth alone.
 layout(constant_id = 0) const bool kNormalWeights = true;
+// Temporal AO accumulated before the blur (docs/temporal.md): the input holds AO and its age
+// (RG), and the neighbours' weight shrinks with the centre's age, from 1 at age 1 to 0 at
+// kShrinkAge frames: history that already averaged that many direction sets needs no blur.
+layout(constant_id = 1) const uint kShrinkAge = 0;  // 0: a plain blur
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 #include "lib/camera.glsl"
@@ -90,6 +94,13 @@ void main() {
   }
   vec3 nc = sNormal[c];
 #endif
+  float shrink = 1.0;
+#ifndef SSAO_HALF
+  if (kShrinkAge > 1u) {
+    float age = texelFetch(aoRaw, p, 0).g;
+    shrink = clamp((float(kShrinkAge) - age) / float(kShrinkAge - 1u), 0.0, 1.0);
+  }
+#endif
   float sum = 0.0, weight = 0.0;
   for (int dy = -2; dy <= 1; ++dy) {
     for (int dx = -2; dx <= 1; ++dx) {
@@ -105,6 +116,7 @@ void main() {
         float c2 = cs * cs, c4 = c2 * c2;
         wq *= c4 * c4;
       }
+      if (dx != 0 || dy != 0) wq *= shrink;
       sum += ao * wq;
       weight += wq;
     }

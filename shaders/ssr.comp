@@ -74,7 +74,10 @@ void main() {
   vec3 V = -toViewer(P);
   vec3 R = reflect(V, N);
   if (roughness > 0.0) {
-    vec2 noise = texelFetch(noiseTile, p & 3, 0).rg * 2.0 - 1.0;
+    vec2 noise = texelFetch(noiseTile, p & 3, 0).rg;
+    // Temporal SSR: frame k shifts the jitter by the R2 sequence (docs/temporal.md).
+    if ((camera.frame.z & 2u) != 0u) noise = fract(noise + camera.sequence.xy);
+    noise = noise * 2.0 - 1.0;
     vec3 T = normalize(abs(N.y) < 0.99 ? cross(N, vec3(0, 1, 0)) : cross(N, vec3(1, 0, 0)));
     vec3 B = cross(N, T);
     R = normalize(R + roughness * roughness * (T * noise.x + B * noise.y));

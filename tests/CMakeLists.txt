@@ -23,6 +23,7 @@ add_executable(gloam_unit_tests
   unit/depth_test.cpp
   unit/sync_test.cpp
   unit/frame_plan_test.cpp
+  unit/temporal_plan_test.cpp
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp
@@ -76,6 +77,7 @@ add_executable(gloam_gpu_tests
   gpu/frame_graph_test.cpp
   gpu/host_target_test.cpp
   gpu/moving_scene_test.cpp
+  gpu/temporal_test.cpp
   gpu/hostile_render_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
@@ -126,6 +128,14 @@ gloam_cli_fail(time_without_animation "has no animations" render;--time;1)
 gloam_cli_fail(time_not_finite "--time nan must be a finite number" render;--time;nan)
 gloam_cli_fail(absurd_size "--width 100000 is outside 1..16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
+gloam_cli_fail(unknown_temporal "unknown --temporal 'sometimes'" render;--temporal;sometimes)
+gloam_cli_fail(history_zero "--history 0 is outside 1..256" render;--history;0)
+gloam_cli_fail(frames_zero "--frames 0 is outside 1..100000" render;--frames;0)
+gloam_cli_fail(unknown_path "camera path 'spiral': cannot be read" render;--frames;2;--path;spiral)
+gloam_cli_fail(path_not_json "not JSON" render;--frames;2;--path;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+gloam_cli_fail(bad_out_pattern "needs exactly one %d" render;--frames;2;--out-pattern;/tmp/gloam_f.exr)
+gloam_cli_fail(bad_out_pattern_conversion "only %d, %0Nd (N 1..9) and %% are allowed"
+               render;--frames;2;--out-pattern;/tmp/gloam_%s.exr)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
 gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
                render;--mode;forward;--aov;reflection;${small})
@@ -251,6 +261,11 @@ add_test(NAME cli.animation_out_of_range
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_fail.cmake)
 set_tests_properties(cli.animation_out_of_range PROPERTIES LABELS cli
   ENVIRONMENT "${GLOAM_GPU_ENV}" FIXTURES_REQUIRED animated_file)
+add_test(NAME cli.temporal_runs
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/temporal
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/temporal.cmake)
+set_tests_properties(cli.temporal_runs PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 300)
 add_test(NAME cli.bench_small
   COMMAND gloam_cli bench --width 160 --height 90 --lights 1,16 --repeats 2
           --json ${GLOAM_TEST_OUTPUT_DIR}/cli_bench.json)

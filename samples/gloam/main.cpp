@@ -8,11 +8,13 @@
 #include <map>
 
 #include "bench.h"
+#include "camera_path.h"
 #include "common.h"
 #include "graph_output.h"
 #include "options.h"
 #include "reference/ao_reference.h"
 #include "sweep.h"
+#include "temporal_bench.h"
 
 using namespace gloam;
 using namespace gloam::cli;
@@ -33,7 +35,53 @@ struct RenderArgs {
   std::string graph;          // --graph F.svg|F.dot
   std::string pipelineCache;  // --pipeline-cache F
   bool hdr32 = false;
+  // A run of frames (docs/temporal.md): the camera along --path, the animation from --time on.
+  uint32_t frames = 1;
+  std::string path = "static";
+  std::string outPattern;  // --out-pattern out/f%04d.exr: every frame's EXR
+  double fps = 30.0;
 };
+
+// "out/f%04d.exr" -> the name of frame i. Exactly one %d or %0Nd (N 1..9); %% is a percent.
+std::string patternName(const std::string& pattern, uint32_t i) {
+  std::string out;
+  int conversions = 0;
+  for (size_t k = 0; k < pattern.size(); ++k) {
+    if (pattern[k] != '%') {
+      out += pattern[k];
+      continue;
+    }
+    if (k + 1 < pattern.size() && pattern[k + 1] == '%') {
+      out += '%';
+      ++k;
+      continue;
+    }
+    size_t e = k + 1;
+    int width = 0;
+    if (e < pattern.size() && pattern[e] == '0' && e + 1 < pattern.size() &&
+        pattern[e + 1] >= '1' && pattern[e + 1] <= '9') {
+      width = pattern[e + 1] - '0';
+      e += 2;
+    }
+    if (e >= pattern.size() || pattern[e] != 'd')
+      throw Error("--out-pattern '" + pattern + "': only %d, %0Nd (N 1..9) and %% are allowed");
+    std::string n = std::to_string(i);
+    if (int(n.size()) < width) n = std::string(size_t(width) - n.size(), '0') + n;
+    out += n;
+    ++conversions;
+    k = e;
+  }
+  if (conversions != 1)
+    throw Error("--out-pattern '" + pattern + "' needs exactly one %d or %0Nd (the frame number)");
+  return out;
+}
+
+// The distance the built-in paths turn about: to the centre of the scene's bounds.
+float pathFocus(const Scene& scene, const Camera& camera) {
+  const Bounds b = scene.bounds();
+  if (b.empty()) return 1.0f;
+  return std::max(glm::length(0.5f * (b.min + b.max) - camera.position()), 1e-3f);
+}
 
 struct ReferenceArgs {
   SceneArgs scene;
@@ -83,23 +131,44 @@ int runRender(const RenderArgs& a) {
   if (!a.stats.empty()) outputs.push_back({a.stats, "--stats"});
   if (!a.graph.empty()) outputs.push_back({a.graph, "--graph"});
   if (!a.pipelineCache.empty()) outputs.push_back({a.pipelineCache, "--pipeline-cache"});
+  checkRange("--frames", a.frames, 1, 100000);
+  if (!(a.fps > 0.0 && a.fps <= 1e6)) throw Error("--fps must be in (0, 1e6]");
+  if (!a.outPattern.empty()) {
+    patternName(a.outPattern, 0);  // checks the pattern
+    for (uint32_t i : {0u, a.frames - 1})
+      checkWritable(patternName(a.outPattern, i), "--out-pattern");
+  }
   checkOutputs(outputs);
   Scene scene = loadScene(a.scene);
-  Camera camera = pickCamera(scene, a.scene.camera);
+  const Camera start = pickCamera(scene, a.scene.camera);
+  const CameraPath path =
+      makePath(a.path, start, pathFocus(scene, start), double(a.frames - 1) / a.fps);
   scaleToScene(settings, scene, a.lighting);
+  double t0 = 0.0;
+  if (!a.scene.time.empty()) t0 = std::strtod(a.scene.time.c_str(), nullptr);  // checked
 
   auto ctx = makeContext();
   // Plan before building anything, so a bad request fails fast.
   planFrame(scene.features(), settings, ctx->limits());
   if (!a.pipelineCache.empty()) loadCache(*ctx, a.pipelineCache);
   Renderer renderer(ctx, settings);
-  Frame frame = renderer.render(scene, camera);
+  Frame frame;
+  Camera camera = start;
+  for (uint32_t i = 0; i < a.frames; ++i) {
+    const double t = double(i) / a.fps;
+    camera = path.at(t, start);
+    if (!a.scene.time.empty() && i > 0) scene.animate(float(t0 + t), a.scene.animation);
+    frame = renderer.render(scene, camera);
+    if (!a.outPattern.empty()) writeExr(patternName(a.outPattern, i), frame, settings.aovs);
+  }
   reportOverflow(frame);
   writeExr(a.out, frame, settings.aovs);
   if (!a.png.empty()) writePng(a.png, frame.width, frame.height, frame.ldrRgba8);
   if (!a.stats.empty()) writeText(a.stats, statsJson(*ctx, settings, a.preset, frame));
   if (!a.graph.empty()) writeFrameGraph(renderer, a.graph);
   if (!a.pipelineCache.empty()) saveCache(*ctx, a.pipelineCache);
+  if (a.frames > 1)
+    std::printf("gloam render: %u frames along '%s'; the last:\n", a.frames, path.name.c_str());
   std::printf("gloam render: %s %ux%u on %s: %.2f ms GPU (", scene.name.c_str(), frame.width,
               frame.height, ctx->deviceName().c_str(), frame.stats.frameMs);
   for (size_t i = 0; i < frame.stats.passes.size(); ++i)
@@ -136,11 +205,29 @@ int main(int argc, char** argv) {
   rc->add_option(
       "--pipeline-cache", render.pipelineCache,
       "load the Vulkan pipeline cache from F if it exists, save it there after the frame");
+  rc->add_option("--frames", render.frames,
+                 "render N frames along --path (temporal reuse accumulates over them); --out and "
+                 "--png get the last");
+  rc->add_option("--path", render.path,
+                 "camera path: static, orbit, dolly, strafe, or FILE.json (docs/temporal.md)");
+  rc->add_option("--out-pattern", render.outPattern,
+                 "write every frame's EXR, e.g. out/f%04d.exr (the folder must exist)");
+  rc->add_option("--fps", render.fps, "frames per second of the path and the animation (30)");
 
   BenchArgs bench;
   CLI::App* bc = app.add_subcommand("bench", "GPU timings per pass (medians over repeats)");
   addSceneOptions(bc, bench.scene, false);
-  addLightingOptions(bc, bench.lighting);
+  addLightingOptions(bc, bench.lighting, false);
+  TemporalBenchArgs temporalBench;
+  CLI::Option* to = bc->add_flag(
+      "--temporal", temporalBench.enabled,
+      "per frame along --path, each preset with and without temporal reuse against the "
+      "ray-traced references of each frame (docs/temporal.md)");
+  bc->add_option("--path", temporalBench.path,
+                 "with --temporal: static, orbit, dolly, strafe or FILE.json")
+      ->needs(to);
+  bc->add_option("--frames", temporalBench.frames, "with --temporal: frames along the path (2..1000)")
+      ->needs(to);
   bc->add_option("--modes", bench.modes, "lighting modes, e.g. forward,deferred,tiled")
       ->delimiter(',');
   bc->add_option("--presets", bench.presets, "presets, e.g. fast,balanced,quality,reference")
@@ -196,6 +283,7 @@ int main(int argc, char** argv) {
       sweep.json = bench.json;
       return runSweep(sweep);
     }
+    if (*bc && temporalBench.enabled) return runTemporalBench(bench, temporalBench);
     if (*bc) return runBench(bench);
     if (*fc) return runReference(ref);
     return runRender(render);  // no subcommand: render the demo scene with defaults

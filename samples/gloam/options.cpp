@@ -42,6 +42,21 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
   if (l.noSsaoNoise) s.ssao.noise = false;
+  checkRange("--history", l.history, 1, 256);
+  if (l.temporal == "ao" || l.temporal == "ao,ssr" || l.temporal == "ssr,ao" || l.temporal == "on")
+    s.temporal.ao = true;
+  if (l.temporal == "ssr" || l.temporal == "ao,ssr" || l.temporal == "ssr,ao" || l.temporal == "on")
+    s.temporal.ssr = true;
+  if (l.temporal != "off" && !s.temporal.ao && !s.temporal.ssr)
+    throw Error("unknown --temporal '" + l.temporal + "' (off, ao, ssr, ao,ssr or on)");
+  s.temporal.maxHistory = l.history;
+  s.temporal.clampSsr = !l.noSsrClamp;
+  checkRange("--blur-shrink-age", l.shrinkAge, 0, 256);
+  s.temporal.aoBeforeBlur = !l.aoAfterBlur;
+  s.temporal.shrinkAge = l.shrinkAge;
+  auto vel = parseVelocitySource(l.velocity);
+  if (!vel) throw Error("unknown --velocity '" + l.velocity + "' (auto, target, depth)");
+  s.temporal.velocity = *vel;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -69,7 +84,7 @@ View parseViewName(const std::string& name) {
   throw Error("unknown view '" + name + "' (known: " + known + ")");
 }
 
-void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
+void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_option("--tile-size", l.tileSize, "light culling tile size: 8, 16 or 32");
   cmd->add_option("--tile-capacity", l.tileCapacity, "lights per tile list (overflow is counted)");
   cmd->add_option("--exposure", l.exposure, "linear exposure before the tonemap curve");
@@ -96,6 +111,19 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_flag("--no-ssao-blur", l.noSsaoBlur, "raw SSAO, no bilateral blur");
   cmd->add_flag("--no-ssao-noise", l.noSsaoNoise, "the same SSAO directions at every pixel");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
+  if (temporal)
+    cmd->add_option("--temporal", l.temporal,
+                    "accumulate over frames: off, ao, ssr, ao,ssr or on (docs/temporal.md)");
+  cmd->add_option("--history", l.history, "temporal: frames a pixel's history averages at most (1..256)");
+  cmd->add_flag("--ao-after-blur", l.aoAfterBlur,
+                "temporal AO: accumulate the blurred AO (default: the raw AO, then the blur)");
+  cmd->add_option("--blur-shrink-age", l.shrinkAge,
+                  "temporal AO before the blur: history age at which the blur stops (0: never)");
+  cmd->add_flag("--no-ssr-clamp", l.noSsrClamp,
+                "temporal SSR: no neighbourhood clamp of the history colour");
+  cmd->add_option("--velocity", l.velocity,
+                  "temporal motion: auto, target (G-buffer motion vectors) or depth (rebuilt from "
+                  "depth and the previous camera)");
 }
 
 DeviceLimits anyDeviceLimits() {

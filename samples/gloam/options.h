@@ -26,6 +26,13 @@ struct LightingArgs {
   std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
+  // Temporal reuse (docs/temporal.md): "off", "ao", "ssr" or "ao,ssr".
+  std::string temporal = "off";
+  uint32_t history = TemporalSettings{}.maxHistory;
+  bool noSsrClamp = false;
+  std::string velocity = "auto";
+  bool aoAfterBlur = false;
+  uint32_t shrinkAge = TemporalSettings{}.shrinkAge;
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
@@ -33,7 +40,8 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
 LightingMode parseMode(const std::string& name);
 // A debug view by name (--view); throws gloam::Error listing the known views.
 View parseViewName(const std::string& name);
-void addLightingOptions(CLI::App* cmd, LightingArgs& l);
+// `temporal`: add --temporal (the bench has its own --temporal, which runs with and without).
+void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal = true);
 // The world-unit defaults scaled to the scene's size (scaleToScene), then the explicit
 // --ao-radius and --ssr-thickness over them.
 void scaleToScene(Settings& s, const Scene& scene, const LightingArgs& l);

@@ -30,8 +30,16 @@ GLOAM_STRUCT(GpuCamera) {
   vec4 ambientSky;    // rgb: hemispherical ambient from above (also the sky colour)
   vec4 ambientGround; // rgb: hemispherical ambient from below
   uvec4 lightCounts;  // x directional lights (first in the buffer), y all lights
+  // Temporal reuse (docs/temporal.md): the previous frame's camera (this frame's on the first
+  // frame and after a reset); frame.x the sampling sequence's index k (0 when temporal is
+  // off), frame.y 1 when the history images hold the previous frame (0: first frame, reset);
+  // sequence.xy the shift frame k adds (mod 1) to every noise-tile texel's two values.
+  mat4 prevView;
+  mat4 prevViewProj;
+  uvec4 frame;
+  vec4 sequence;
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 6 * 16)
+GLOAM_ASSERT_SIZE(GpuCamera, 6 * 64 + 8 * 16)
 
 // Material as the G-buffer shader sees it (std430 SSBO, set 0 binding 1).
 #define GLOAM_ALPHA_OPAQUE 0u
@@ -146,6 +154,18 @@ GLOAM_STRUCT(GpuSsaoPush) {
 };
 GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
 #define GLOAM_SSAO_NOISE_SIZE 4
+
+// TemporalPass (push constants): AO or SSR history resolve (docs/temporal.md).
+GLOAM_STRUCT(GpuTemporalPush) {
+  vec4 params;   // x max history (frames), y relative depth tolerance, z normal cosine tolerance
+  uvec4 extent;  // xy image size
+};
+GLOAM_ASSERT_SIZE(GpuTemporalPush, 32)
+// The sampling sequence (docs/temporal.md): frame k shifts each noise texel's (rotation,
+// offset) by k x (a1, a2) mod 1, the R2 sequence's constants (Roberts 2018: 1/g and 1/g^2,
+// g the plastic number), so the shifts of any run of frames cover the unit square evenly.
+#define GLOAM_TEMPORAL_A1 0.7548776662466927
+#define GLOAM_TEMPORAL_A2 0.5698402909980532
 
 // ReflectionPass and CompositePass (push constants).
 GLOAM_STRUCT(GpuSsrPush) {

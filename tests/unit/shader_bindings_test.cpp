@@ -85,6 +85,16 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.mode = LightingMode::Forward; });
   add([](Settings& s) { s.view = View::Emissive; });
   add([](Settings& s) { s.gbuffer = GBufferPrecision::High; });
+  // Temporal reuse: the velocity target and both motion sources, before and after the blur.
+  add([](Settings& s) {
+    s.temporal.ao = s.temporal.ssr = true;
+    s.temporal.velocity = VelocitySource::Target;
+  });
+  add([](Settings& s) {
+    s.temporal.ao = s.temporal.ssr = true;
+    s.temporal.velocity = VelocitySource::Depth;
+    s.temporal.aoBeforeBlur = false;
+  });
   return out;
 }
 
@@ -120,6 +130,9 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
        {"gbuffer.opaque", "gbuffer.mask", "gbuffer.opaque.high", "forward.opaque", "forward.mask",
         "depth_pyramid", "light_culling.tile16", "ssao.4x3", "ssao.half.4x3", "ssao_blur",
         "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
-        "ssr_composite", "translucent", "tonemap", "debug_view"})
+        "ssr_composite", "translucent", "tonemap", "debug_view", "gbuffer.opaque.velocity",
+        "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
+        "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp", "ssao_blur.shrink8",
+        "history.geometry"})
     EXPECT_TRUE(checked.count(name)) << name << " was not checked";
 }

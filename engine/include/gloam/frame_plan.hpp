@@ -22,9 +22,12 @@ enum class PassId {
   LightCulling,
   Ssao,
   SsaoBlur,
+  AoTemporal,   // AO accumulated over frames (Settings::temporal.ao)
   Shading,
   Reflections,
+  SsrTemporal,  // reflections accumulated over frames (Settings::temporal.ssr)
   Composite,
+  History,      // the depth and normals the next frame's temporal passes test against
   Translucent,
   Tonemap,
   View  // a debug view of one AOV into the LDR image, instead of Tonemap (Settings::view)
@@ -44,6 +47,7 @@ struct FramePlan {
   bool tiledShading = false;       // ShadingPass reads tile lists (else loops over all lights)
   uint32_t pyramidLevels = 0;      // mips of the depth pyramid; 0: no pyramid
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
+  bool velocityTarget = false;     // the G-buffer pass writes motion vectors (docs/temporal.md)
   AovSet aovs;                     // what will be read back
   uint32_t skippedDraws = 0;       // draws no planned pass renders (reported, never silent)
   std::vector<std::string> notes;  // why a pass is in or out

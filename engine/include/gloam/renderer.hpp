@@ -84,6 +84,11 @@ class Renderer {
   // (culled ones greyed), resources with lifetimes and arena offsets, every read and write.
   std::string frameGraphDot() const;
 
+  // Temporal reuse (Settings::temporal, docs/temporal.md): the next frame starts without
+  // history, as after a camera cut. A resize or any other settings change resets it too; so
+  // does a frame whose camera jumped (more than 25 % of the view distance or 30 degrees).
+  void resetHistory();
+
   // Changes size, knobs, AOVs or view; the next frame reallocates only the images whose
   // description changed and rebuilds only the pipelines whose specialisation changed.
   void setSettings(const Settings& settings);

@@ -195,6 +195,10 @@ struct SceneFeatures {
   // The diagonal of the drawn geometry's bounds (world units): the screen-space effects'
   // world-unit defaults are scaled by it (scaleToScene, settings.hpp; docs/scale.md).
   float size = 0.0f;
+  // A draw has moved since the scene was uploaded. Scene::features() cannot know it (a Scene
+  // has no past); the Renderer sets it from the scene's GPU copy before planning, and
+  // VelocitySource::Auto writes motion vectors only then.
+  bool moving = false;
   // Which drawn material decided minRoughness, emissive and maskDraws, for
   // the plan's notes (e.g. "material 0 'BottleMat': roughness down to 0.04 (factor 1 x
   // metallicRoughnessTexture G >= 10/255)"); empty when none did.

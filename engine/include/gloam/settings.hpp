@@ -23,6 +23,8 @@ enum class Aov : uint32_t {
   Reflection,
   Lights,
   Emissive,
+  Velocity,  // screen motion to the previous frame (UV units) and previous view depth
+  History,   // temporal: frames each pixel's AO and SSR history averages (1: rejected, reset)
   Count
 };
 
@@ -121,6 +123,38 @@ struct SsrSettings {
   bool operator==(const SsrSettings&) const = default;
 };
 
+// Where the temporal passes get each pixel's motion from (docs/temporal.md): a velocity target
+// the G-buffer pass writes from current and previous camera and per-draw transforms (right
+// for moving draws), or the depth buffer and the previous camera alone (static geometry only:
+// a moving draw's pixels then reproject as if it stood still). Auto: the target when the
+// scene has a moving draw, depth otherwise.
+enum class VelocitySource { Auto, Target, Depth };
+std::string_view toString(VelocitySource v);
+std::optional<VelocitySource> parseVelocitySource(std::string_view name);
+
+// Temporal accumulation of SSAO and SSR over frames (docs/temporal.md). Off, every frame
+// stands alone and samples the same directions. On, the sampling sequence advances per frame
+// and each pixel blends its reprojected history with the new frame (exponential blend of at
+// most maxHistory frames); history is rejected where the reprojected surface's depth or
+// normal differ, and reset on a camera cut (Renderer::resetHistory), a resize or a change of
+// any other setting.
+struct TemporalSettings {
+  bool ao = false;              // accumulate AO (the AO shading reads)
+  bool ssr = false;             // accumulate reflections (colour and weight)
+  uint32_t maxHistory = 16;     // 1..256: the blend weight of a new frame is >= 1/maxHistory
+  bool clampSsr = true;         // clamp SSR history to the new frame's 3x3 colour range
+  // AO accumulates the raw AO, and the bilateral blur then runs over the accumulation with
+  // a footprint that shrinks as history grows (none from shrinkAge frames on; 0: the full
+  // blur always). false: the blurred AO accumulates. Full resolution only (half-resolution AO
+  // accumulates after its upsampling blur). Chosen by measurement: docs/temporal.md.
+  bool aoBeforeBlur = true;
+  uint32_t shrinkAge = 8;
+  float depthTolerance = 0.02f; // relative view-depth difference that rejects history
+  float normalTolerance = 0.9f; // cosine between normals below which history is rejected
+  VelocitySource velocity = VelocitySource::Auto;
+  bool operator==(const TemporalSettings&) const = default;
+};
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -145,6 +179,7 @@ struct Settings {
   bool readTileLists = false;
   SsaoSettings ssao;
   SsrSettings ssr;
+  TemporalSettings temporal;
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;

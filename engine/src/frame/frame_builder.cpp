@@ -51,12 +51,12 @@ graph::ImageRef viewSource(View v, const FrameOutputs& o) {
     case View::Metallic:
       return o.gbuffer2;
     case View::Ao:
-      return o.ao ? o.ao : o.aoRaw;
+      return o.aoFinal;
     case View::AoRaw:
       return o.aoRaw;
     case View::Reflection:
     case View::ReflectionWeight:
-      return o.reflection;
+      return o.reflectionTemporal ? o.reflectionTemporal : o.reflection;
     case View::Emissive:
       return o.emissive;
     default:
@@ -116,9 +116,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // instead of re-running geometry (the point of deferred shading).
   if (plan.has(PassId::GBuffer)) {
     const GBufferPass::Outputs gb =
-        GBufferPass::add(g, {in.camera, in.scene}, {w, h, hdrFormat, s.gbuffer, p.maskDraws});
+        GBufferPass::add(g, {in.camera, in.scene},
+                         {w, h, hdrFormat, s.gbuffer, p.maskDraws, plan.velocityTarget});
     out.depth = gb.depth, out.gbuffer0 = gb.gbuffer0, out.gbuffer1 = gb.gbuffer1;
-    out.gbuffer2 = gb.gbuffer2, out.hdr = gb.hdr;
+    out.gbuffer2 = gb.gbuffer2, out.hdr = gb.hdr, out.velocity = gb.velocity;
   }
 
   // Emissive: the HDR target holds only emissive until shading adds light to it.
@@ -147,12 +148,42 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
                                 in.noise,  out.pyramidClosest, out.pyramidFarthest};
   const SsaoPass::Settings ssaoSettings{w, h, s.ssao};
   if (plan.has(PassId::Ssao)) out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
-  if (plan.has(PassId::SsaoBlur)) out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);
+
+  // Temporal AO: this frame's AO blended with its reprojected history, so a few rays per frame
+  // add up over frames; disoccluded pixels start again from this frame alone. Accumulated
+  // before the blur (full resolution), the blur's footprint shrinks as history grows: an old
+  // history already averaged the directions the blur would gather from its neighbours.
+  const TemporalPass::Inputs temporalIn{in.camera, out.depth, out.gbuffer1,
+                                        out.velocity ? out.velocity : in.unusedVelocity};
+  const TemporalPass::Settings temporalSettings{w, h, s.temporal, plan.velocityTarget};
+  const bool temporalAo = plan.has(PassId::AoTemporal);
+  const bool beforeBlur = temporalAo && plan.has(PassId::SsaoBlur) && s.temporal.aoBeforeBlur &&
+                          s.ssao.resolution == SsaoResolution::Full;
+  if (beforeBlur) {
+    out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history, temporalSettings);
+    SsaoPass::Settings shrink = ssaoSettings;
+    shrink.shrinkAge = std::max(s.temporal.shrinkAge, 1u);
+    out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoTemporal, shrink);
+  } else {
+    if (plan.has(PassId::SsaoBlur))
+      out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);
+    if (temporalAo)
+      out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.ao ? out.ao : out.aoRaw,
+                                           in.history, temporalSettings);
+  }
+  // What shading multiplies ambient light by: the last of these the frame made.
+  const graph::ImageRef aoFinal = beforeBlur     ? out.ao
+                                  : out.aoTemporal ? out.aoTemporal
+                                  : out.ao         ? out.ao
+                                  : out.aoRaw      ? out.aoRaw
+                                                   : in.aoWhite;
+
+  out.aoFinal = aoFinal == in.aoWhite ? graph::ImageRef{} : aoFinal;
 
   // Shading: every pixel loops over its tile's lights (or every light, untiled).
   const bool reflections = plan.has(PassId::Reflections);
   if (plan.has(PassId::Shading)) {
-    const graph::ImageRef ao = out.ao ? out.ao : out.aoRaw ? out.aoRaw : in.aoWhite;
+    const graph::ImageRef ao = aoFinal;
     out.diffuse =
         ShadingPass::add(g,
                          {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
@@ -172,9 +203,22 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     const SsrPass::Outputs r = SsrPass::addTrace(g, ssrIn, ssrSettings);
     out.reflection = r.reflection;
     out.reflectionHits = r.hits;
+    // Temporal SSR: jittered rays of rough surfaces averaged over frames, history clamped to
+    // this frame's neighbourhood so reflections that move unlike their surface do not smear.
+    if (plan.has(PassId::SsrTemporal))
+      out.reflectionTemporal =
+          TemporalPass::addSsr(g, temporalIn, out.reflection, in.history, temporalSettings,
+                               &out.reflectionAge);
     if (plan.has(PassId::Composite))
-      SsrPass::addComposite(g, ssrIn, out.reflection, out.hdr, ssrSettings, s.hdr32);
+      SsrPass::addComposite(g, ssrIn, out.reflectionTemporal ? out.reflectionTemporal
+                                                            : out.reflection,
+                            out.hdr, ssrSettings, s.hdr32);
   }
+
+  // History: this frame's depth and normals, after every pass that tested against the last
+  // frame's, for the next frame's temporal passes.
+  if (plan.has(PassId::History))
+    TemporalPass::addGeometry(g, temporalIn, in.history, temporalSettings);
 
   // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the lit
   // opaque image, depth-tested against it.
@@ -227,9 +271,12 @@ ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
   add(out.gbuffer0, a.has(Aov::Albedo));
   add(out.gbuffer1, a.has(Aov::Normal));
   add(out.gbuffer2, a.has(Aov::Roughness) || a.has(Aov::Metallic));
-  add(out.reflection, a.has(Aov::Reflection));
-  add(out.aoRaw, a.has(Aov::AoRaw) || (a.has(Aov::Ao) && !out.ao));
-  add(out.ao, a.has(Aov::Ao));
+  add(out.reflectionTemporal ? out.reflectionTemporal : out.reflection, a.has(Aov::Reflection));
+  add(out.aoRaw, a.has(Aov::AoRaw));
+  add(out.aoFinal, a.has(Aov::Ao));
+  add(out.velocity, a.has(Aov::Velocity));
+  add(out.aoTemporal, a.has(Aov::History));
+  add(out.reflectionAge, a.has(Aov::History));
   add(out.emissive, a.has(Aov::Emissive));
   if (out.tiles) {
     const uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) *
@@ -307,6 +354,19 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   in.aoWhite = g.importImage({"ao_white", VK_FORMAT_R8_UNORM, 1, 1}, {});
   in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});
   in.unusedHits = g.importImage({"unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1}, {});
+  if (f.plan.has(PassId::History)) {
+    const uint32_t w = settings.width, h = settings.height;
+    if (f.plan.has(PassId::AoTemporal))
+      in.history.ao = g.importImage({"history.ao", TemporalPass::kAoFormat, w, h}, {});
+    if (f.plan.has(PassId::SsrTemporal)) {
+      in.history.ssr = g.importImage({"history.ssr", TemporalPass::kSsrFormat, w, h}, {});
+      in.history.ssrAge = g.importImage({"history.ssr_age", TemporalPass::kAgeFormat, w, h}, {});
+    }
+    in.history.geometry =
+        g.importImage({"history.geometry", TemporalPass::kGeometryFormat, w, h}, {});
+    in.unusedVelocity =
+        g.importImage({"unused_velocity", TemporalPass::kVelocityFormat, 1, 1}, {});
+  }
   FrameParams p;
   p.lights = features.lights;
   p.maskDraws = features.maskDraws > 0;

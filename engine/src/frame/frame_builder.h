@@ -7,6 +7,7 @@
 #include "gloam/frame_plan.hpp"
 #include "graph/frame_graph.h"
 #include "passes/scene_raster.h"
+#include "passes/temporal_pass.h"
 #include "passes/translucent_pass.h"
 
 namespace gloam {
@@ -24,6 +25,10 @@ struct FrameImports {
   // while the scene has never changed (no pass). Read when the frame is recorded.
   graph::BufferRef upload;
   const GpuScene::Updates* updates = nullptr;
+  // Temporal reuse (plan has AoTemporal or SsrTemporal): the persistent history images, and an
+  // RGBA16F image bound in place of the velocity target when motion is rebuilt from depth.
+  TemporalPass::History history;
+  graph::ImageRef unusedVelocity;
 };
 
 // Per-frame values the passes bake into their push constants.
@@ -40,6 +45,8 @@ struct FrameOutputs {
   graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr, ldr;
   graph::ImageRef emissive, pyramidClosest, pyramidFarthest, aoRaw, ao, diffuse;
   graph::ImageRef reflection, reflectionHits;
+  graph::ImageRef velocity, aoTemporal, reflectionTemporal, reflectionAge;
+  graph::ImageRef aoFinal;  // the AO shading reads (the AO AOV and view): one of the above
   graph::BufferRef tiles;
 };
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <glm/gtc/packing.hpp>
+
 #include "frame/readback.h"
 #include "shared/gpu_types.h"
 
@@ -78,7 +80,8 @@ Frame decodeFrame(const DecodeInputs& in) {
         readback::hdr(data(o.reflectionHits), true, w, h, "reflection_hits", {"X", "Y", "N"});
   if (aovs.has(Aov::Reflection))
     f.aovs[Aov::Reflection] =
-        readback::hdr(data(o.reflection), false, w, h, "reflection", {"R", "G", "B", "A"});
+        readback::hdr(data(o.reflectionTemporal ? o.reflectionTemporal : o.reflection), false, w, h,
+                      "reflection", {"R", "G", "B", "A"});
   if (aovs.has(Aov::AoRaw)) {
     // At half resolution each raw texel covers 2x2 pixels of the AOV (nearest).
     const graph::ImageInfo& raw = in.graph.resource(o.aoRaw).image;
@@ -96,8 +99,31 @@ Frame decodeFrame(const DecodeInputs& in) {
       f.aovs[Aov::AoRaw] = std::move(full);
     }
   }
-  if (aovs.has(Aov::Ao))
-    f.aovs[Aov::Ao] = readback::scalar16f(data(o.ao ? o.ao : o.aoRaw), w, h, "ao");
+  if (aovs.has(Aov::Velocity))  // UV motion and previous view distance (docs/temporal.md)
+    f.aovs[Aov::Velocity] =
+        readback::hdr(data(o.velocity), false, w, h, "velocity", {"U", "V", "Z"});
+  if (aovs.has(Aov::History)) {
+    // Ages in frames: the accumulated AO's G channel, the reflection age image; 0 where that
+    // effect does not accumulate.
+    ImageData hist;
+    hist.layer = "history";
+    hist.width = w;
+    hist.height = h;
+    hist.channels = {"ao", "ssr"};
+    hist.pixels.assign(size_t(w) * h * 2, 0.0f);
+    const uint16_t* ao = reinterpret_cast<const uint16_t*>(data(o.aoTemporal));
+    const uint16_t* ssr = reinterpret_cast<const uint16_t*>(data(o.reflectionAge));
+    for (size_t i = 0; i < size_t(w) * h; ++i) {
+      if (ao) hist.pixels[i * 2] = glm::unpackHalf1x16(ao[i * 2 + 1]);
+      if (ssr) hist.pixels[i * 2 + 1] = glm::unpackHalf1x16(ssr[i]);
+    }
+    f.aovs[Aov::History] = std::move(hist);
+  }
+  if (aovs.has(Aov::Ao)) {
+    // The AO shading read: accumulated after the blur (RG16F, AO in R) or one frame's (R16F).
+    const bool rg = o.aoFinal == o.aoTemporal;
+    f.aovs[Aov::Ao] = readback::scalar16f(data(o.aoFinal), w, h, "ao", rg ? 2 : 1);
+  }
   return f;
 }
 

@@ -28,6 +28,12 @@ std::string_view toString(PassId p) {
       return "ssao";
     case PassId::SsaoBlur:
       return "ssao_blur";
+    case PassId::AoTemporal:
+      return "ao_temporal";
+    case PassId::SsrTemporal:
+      return "ssr_temporal";
+    case PassId::History:
+      return "history";
     case PassId::Shading:
       return "shading";
     case PassId::Reflections:
@@ -71,6 +77,13 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
     case Aov::Emissive:
       if (!gbuffer) return "the forward mode writes no G-buffer";
       if (!p.has(PassId::EmissiveCopy)) return "no drawn material emits (it would be all 0)";
+      return {};
+    case Aov::History:
+      if (!p.has(PassId::History)) return "temporal reuse is off (or has nothing to accumulate)";
+      return {};
+    case Aov::Velocity:
+      if (!gbuffer) return "the forward mode writes no G-buffer";
+      if (!p.velocityTarget) return "no velocity target (asked for by name, or temporal with --velocity target)";
       return {};
     default:
       if (!gbuffer) return "the forward mode writes no G-buffer";
@@ -135,6 +148,29 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     const bool explicitEmissive =
         s.view == View::Emissive ||
         (s.aovs.has(Aov::Emissive) && (s.aovs.bits & AovSet::kAllAvailable) == 0);
+    // Motion vectors: for the temporal passes when draws move (or when asked for), and for
+    // the velocity AOV asked for by name (not for "all": a fifth attachment no one reads).
+    const bool temporalAo = s.ssao.enabled && s.ssao.radius > 0.0f && s.temporal.ao;
+    const bool temporalSsr =
+        s.ssr.enabled && f.minRoughness < s.ssr.roughnessCutoff && s.temporal.ssr;
+    const bool temporal = temporalAo || temporalSsr;
+    const VelocitySource vs = s.temporal.velocity;
+    const bool velocityAsked =
+        s.aovs.has(Aov::Velocity) && (s.aovs.bits & AovSet::kAllAvailable) == 0;
+    plan.velocityTarget = velocityAsked || (temporal && (vs == VelocitySource::Target ||
+                                                         (vs == VelocitySource::Auto && f.moving)));
+    if (plan.velocityTarget && limits.maxColorAttachments < 5)
+      throw Error("motion vectors need a fifth G-buffer attachment; this device allows " +
+                  std::to_string(limits.maxColorAttachments) + " (use --velocity depth)");
+    if (temporal) {
+      plan.notes.push_back(
+          std::string("temporal: ") + (temporalAo ? "AO" : "") +
+          (temporalAo && temporalSsr ? " and " : "") + (temporalSsr ? "SSR" : "") +
+          " accumulated over up to " + std::to_string(s.temporal.maxHistory) +
+          " frames, motion " +
+          (plan.velocityTarget ? "from the G-buffer's velocity target"
+                               : "rebuilt from depth and the previous camera (no draw moves)"));
+    }
     if (s.aovs.has(Aov::Emissive) || s.view == View::Emissive) {
       if (f.emissive || explicitEmissive) {
         plan.passes.push_back(PassId::EmissiveCopy);
@@ -185,6 +221,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     if (ssao) {
       plan.passes.push_back(PassId::Ssao);
       if (s.ssao.blur) plan.passes.push_back(PassId::SsaoBlur);
+      if (temporalAo) plan.passes.push_back(PassId::AoTemporal);
       char radius[32];
       std::snprintf(radius, sizeof radius, "%g", double(s.ssao.radius));
       plan.notes.push_back("ssao: " + std::to_string(s.ssao.rays) + " rays x " +
@@ -200,6 +237,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.
     if (ssr) {
       plan.passes.push_back(PassId::Reflections);
+      if (temporalSsr) plan.passes.push_back(PassId::SsrTemporal);
       plan.passes.push_back(PassId::Composite);
       plan.notes.push_back(
           std::string("ssr: ") +
@@ -212,6 +250,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                     double(s.ssr.roughnessCutoff));
       plan.notes.push_back(cutoff + because(f.smoothestMaterial) + ": no SSR");
     }
+    if (temporal) plan.passes.push_back(PassId::History);
   }
   // Translucency: blended surfaces over the lit opaque image (no BLEND material: no pass).
   if (f.blendDraws > 0) {
@@ -245,6 +284,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
   for (uint32_t i = 0; i < uint32_t(Aov::Count); ++i) {
     Aov a = Aov(i);
     if (!s.aovs.has(a) || a == Aov::Beauty) continue;
+    if (a == Aov::Velocity && allAvailable && !plan.velocityTarget) continue;  // see above
     const std::string missing = missingProducer(a, plan, s.mode);
     if (missing.empty()) {
       plan.aovs.add(a);

@@ -123,11 +123,12 @@ ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::
   return d;
 }
 
-ImageData scalar16f(const void* pixels, uint32_t w, uint32_t h, const std::string& layer) {
+ImageData scalar16f(const void* pixels, uint32_t w, uint32_t h, const std::string& layer,
+                    uint32_t stride) {
   ImageData d = make("", w, h, {"Y"});
   d.layer = layer;
   const uint16_t* p = static_cast<const uint16_t*>(pixels);
-  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = glm::unpackHalf1x16(p[i]);
+  for (size_t i = 0; i < size_t(w) * h; ++i) d.pixels[i] = glm::unpackHalf1x16(p[i * stride]);
   return d;
 }
 

@@ -26,8 +26,10 @@ ImageData depth(const float* d32, uint32_t w, uint32_t h, float zNear, float zFa
 ImageData hdr(const void* pixels, bool is32, uint32_t w, uint32_t h, const std::string& layer,
               std::vector<std::string> channels);
 
-// One R16F channel (the AO images) as a single-channel layer `layer`.Y.
-ImageData scalar16f(const void* pixels, uint32_t w, uint32_t h, const std::string& layer);
+// The first channel of 16-bit float pixels of `stride` channels (the AO images: R16F, or the
+// accumulated AO's RG16F) as a single-channel layer `layer`.Y.
+ImageData scalar16f(const void* pixels, uint32_t w, uint32_t h, const std::string& layer,
+                    uint32_t stride = 1);
 
 // The `lights` AOV: each pixel holds the number of lights in its tile's list.
 ImageData tileLights(const TileLists& tiles, uint32_t w, uint32_t h);

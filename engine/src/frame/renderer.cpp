@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "frame/frame_builder.h"
 #include "frame/frame_decode.h"
@@ -14,6 +16,7 @@
 #include "gloam/error.hpp"
 #include "graph/executor.h"
 #include "passes/ssao_pass.h"
+#include "passes/temporal_pass.h"
 #include "passes/translucent_pass.h"
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
@@ -125,7 +128,21 @@ struct Renderer::Impl {
   Stats completed;  // the newest completed frame's stats (lastStats)
   uint64_t completedFrame = 0;
 
-  vk::Image aoWhite, noise, unusedDiffuse, unusedHits;
+  vk::Image aoWhite, noise, unusedDiffuse, unusedHits, unusedVelocity;
+
+  // Temporal reuse (docs/temporal.md): the previous frame's camera, and whether the history
+  // images hold that frame (recorded with temporal passes, these settings, no reset since).
+  struct PrevCamera {
+    glm::mat4 view{1.0f}, viewProj{1.0f};
+    glm::vec3 position{0.0f}, forward{0.0f, 0.0f, -1.0f};
+    bool ortho = false;
+  };
+  std::optional<PrevCamera> prevCamera;
+  bool historyValid = false;
+  bool resetRequested = false;
+  Settings historySettings;
+  uint64_t historyGeometry = 0;  // Scene::geometryId of the frame the history holds
+  uint64_t temporalIndex = 0;    // the sampling sequence's frame index k
   std::shared_ptr<GpuScene> scene;  // shared with the context's other views (Context::gpuScene)
   // This view's identity for the scene's world steps (GpuScene::step).
   std::shared_ptr<const void> viewToken = std::make_shared<int>(0);
@@ -201,6 +218,8 @@ struct Renderer::Impl {
                                        1, 1, VK_IMAGE_USAGE_STORAGE_BIT});
     unusedHits = vk::Image(device, {"ssr.unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1, 1,
                                     VK_IMAGE_USAGE_STORAGE_BIT});
+    unusedVelocity = vk::Image(device, {"temporal.unused_velocity", TemporalPass::kVelocityFormat,
+                                        1, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT});
     const std::array<uint8_t, 64> tile = SsaoPass::noiseTile();
     vk::Buffer staging(device, "ssao.noise_tile.staging", tile.size(),
                        VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
@@ -292,7 +311,37 @@ struct Renderer::Impl {
     write(slot, slot.drawLights, slot.drawLightsShadow, list.data(), list.size() * 4);
   }
 
-  void updateCamera(Slot& slot, const Camera& camera) {
+  // A camera cut: the projection changed kind, or the camera moved more than a quarter of the
+  // scene's size or turned more than 45 degrees in one frame. Reprojection would find some
+  // history there, but of a view that has nothing to do with this one.
+  bool cameraCut(const Camera& camera, float sceneSize) const {
+    if (!prevCamera) return true;
+    const PrevCamera& p = *prevCamera;
+    const glm::vec3 forward = -glm::vec3(camera.world[2]);
+    const float len = glm::length(forward);
+    if (p.ortho != camera.orthographic || !(len > 0.0f)) return true;
+    if (glm::dot(forward / len, p.forward) < std::cos(glm::radians(45.0f))) return true;
+    const float moved = glm::length(camera.position() - p.position);
+    return sceneSize > 0.0f && moved > 0.25f * sceneSize;
+  }
+
+  // The temporal state of this frame: whether history may be read, and the sequence index.
+  // History is valid when the previous frame wrote it with these settings and this scene, no
+  // reset was asked for, and the camera did not cut.
+  bool temporalFrame(const Scene& sc, const Camera& camera, const SceneFeatures& features) {
+    const bool temporal = plan.has(PassId::History);
+    const bool valid = temporal && historyValid && !resetRequested &&
+                       historySettings == settings && historyGeometry == sc.geometryId() &&
+                       !cameraCut(camera, features.size);
+    historyValid = temporal;
+    historySettings = settings;
+    historyGeometry = sc.geometryId();
+    resetRequested = false;
+    temporalIndex = temporal ? (valid ? temporalIndex + 1 : 0) : 0;
+    return valid;
+  }
+
+  void updateCamera(Slot& slot, const Camera& camera, bool historyReadable) {
     cameraNear = camera.zNear;
     cameraFar = camera.zFar;
     shared::GpuCamera c{};
@@ -300,6 +349,25 @@ struct Renderer::Impl {
     c.view = camera.view();
     c.proj = camera.projection(aspect);
     c.viewProj = c.proj * c.view;
+    // Temporal: the previous camera (this one when there is no usable history), the sequence.
+    const bool temporal = plan.has(PassId::History);
+    c.prevView = historyReadable ? prevCamera->view : c.view;
+    c.prevViewProj = historyReadable ? prevCamera->viewProj : c.viewProj;
+    const uint32_t k = temporal ? uint32_t(temporalIndex % 65536) : 0u;
+    const uint32_t advances = (plan.has(PassId::AoTemporal) ? 1u : 0u) |
+                              (plan.has(PassId::SsrTemporal) ? 2u : 0u);
+    c.frame = glm::uvec4(k, historyReadable ? 1u : 0u, k ? advances : 0u, 0u);
+    double unused = 0;
+    c.sequence = glm::vec4(float(std::modf(k * GLOAM_TEMPORAL_A1, &unused)),
+                           float(std::modf(k * GLOAM_TEMPORAL_A2, &unused)), 0.0f, 0.0f);
+    PrevCamera next;
+    next.view = c.view;
+    next.viewProj = c.viewProj;
+    next.position = camera.position();
+    const glm::vec3 forward = -glm::vec3(camera.world[2]);
+    next.forward = glm::length(forward) > 0.0f ? glm::normalize(forward) : glm::vec3(0, 0, -1);
+    next.ortho = camera.orthographic;
+    prevCamera = next;
     c.invViewProj = glm::inverse(c.viewProj);
     c.position = glm::vec4(camera.position(), 1.0f);
     c.depthParams = glm::vec4(camera.zNear, camera.zFar, camera.orthographic ? 1.0f : 0.0f, 0.0f);
@@ -311,7 +379,7 @@ struct Renderer::Impl {
     write(slot, slot.camera, slot.cameraShadow, &c, sizeof(c));
   }
 
-  FrameImports imports(graph::FrameGraph& g, Slot& slot) {
+  FrameImports imports(graph::FrameGraph& g, Slot& slot, uint64_t frame) {
     FrameImports in;
     in.camera = g.importBuffer(slot.camera);
     in.lights = g.importBuffer(slot.lights);
@@ -326,6 +394,23 @@ struct Renderer::Impl {
     in.aoWhite = g.importImage(aoWhite);
     in.unusedDiffuse = g.importImage(unusedDiffuse);
     in.unusedHits = g.importImage(unusedHits);
+    if (plan.has(PassId::History)) {
+      // Persistent: the history survives frames and is shared by every slot (the GPU runs the
+      // frames in order, so frame k+1 reads what frame k stored).
+      const uint32_t w = settings.width, h = settings.height;
+      const VkImageUsageFlags copied = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+      TemporalPass::History& hist = in.history;
+      if (plan.has(PassId::AoTemporal))
+        store.declare(g, {"history.ao", TemporalPass::kAoFormat, w, h}, copied, frame, hist.ao);
+      if (plan.has(PassId::SsrTemporal)) {
+        store.declare(g, {"history.ssr", TemporalPass::kSsrFormat, w, h}, copied, frame, hist.ssr);
+        store.declare(g, {"history.ssr_age", TemporalPass::kAgeFormat, w, h}, copied, frame,
+                      hist.ssrAge);
+      }
+      store.declare(g, {"history.geometry", TemporalPass::kGeometryFormat, w, h},
+                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT, frame, hist.geometry);
+      in.unusedVelocity = g.importImage(unusedVelocity);
+    }
     return in;
   }
 
@@ -353,7 +438,7 @@ struct Renderer::Impl {
     st.transientBytesAliased = executor.arenaBytes();
     st.readbackBytes = slot.readback.bytes();
     st.bytesAllocated = executor.arenaBytes() + store.bytes() + aoWhite.bytes() + noise.bytes() +
-                        unusedDiffuse.bytes() + unusedHits.bytes();
+                        unusedDiffuse.bytes() + unusedHits.bytes() + unusedVelocity.bytes();
     for (const Slot& s : slots)
       st.bytesAllocated += s.camera.bytes() + s.lights.bytes() + s.drawLights.bytes() +
                            s.readback.bytes() + s.upload.bytes();
@@ -378,10 +463,10 @@ struct Renderer::Impl {
   // The frame as a graph, in the slot: imports, the passes (frame/frame_builder.cpp), and the
   // read-back (render) or the host target (record).
   void buildGraph(Slot& slot, const SceneFeatures& features, const Camera& camera,
-                  const HostTarget* target, HostWrite how, VkImageView view) {
+                  const HostTarget* target, HostWrite how, VkImageView view, uint64_t frame) {
     slot.graph = std::make_unique<graph::FrameGraph>();
     graph::FrameGraph& g = *slot.graph;
-    const FrameImports in = imports(g, slot);
+    const FrameImports in = imports(g, slot, frame);
     FrameParams p;
     p.directionalLights = packed.directionalCount;
     p.lights = uint32_t(packed.lights.size());
@@ -410,7 +495,9 @@ struct Renderer::Impl {
                HostWrite how = HostWrite::Copy) {
     validate(settings, limits.maxImageDimension2D);
     checkCamera(camera);
-    const SceneFeatures features = sc.features();
+    SceneFeatures features = sc.features();
+    // Planned once here so that bad settings fail before anything is staged, and again below
+    // once the world step knows whether a draw moves (VelocitySource::Auto).
     plan = planFrame(features, settings, limits);
     Slot& slot = slots[current];
     // A host that waited for its own fence may still find the timeline a moment behind (the
@@ -431,6 +518,8 @@ struct Renderer::Impl {
     // From here the scene's mirror expects this frame's copies to run: a frame that fails
     // before it is recorded leaves the GPU copy stale, so the scene is uploaded afresh.
     try {
+      features.moving = scene->dynamic();
+      plan = planFrame(features, settings, limits);
       prepareGraph(slot, sc, camera, target, how, features, frame);
     } catch (...) {
       scene->invalidate();
@@ -441,7 +530,7 @@ struct Renderer::Impl {
   void prepareGraph(Slot& slot, const Scene& sc, const Camera& camera, const HostTarget* target,
                     HostWrite how, const SceneFeatures& features, uint64_t frame) {
     uploadLights(slot, sc);
-    updateCamera(slot, camera);
+    updateCamera(slot, camera, temporalFrame(sc, camera, features));
     planTranslucency(slot, camera);
 
     const VkImageView view = target && how == HostWrite::Draw
@@ -465,7 +554,7 @@ struct Renderer::Impl {
                  how,
                  view};
     const bool rebuilt = !slot.graph || !(slot.key == key);
-    if (rebuilt) buildGraph(slot, features, camera, target, how, view);
+    if (rebuilt) buildGraph(slot, features, camera, target, how, view, frame);
     slot.key = std::move(key);
     executor.prepare(*slot.graph, current, frame);
     serial = frame;
@@ -494,6 +583,10 @@ Renderer::Renderer(std::shared_ptr<Context> context, const Settings& settings,
 Renderer::~Renderer() {
   // A destructor cannot report failure; the resources are released all the same.
   if (impl_) impl_->waitIdle();
+}
+
+void Renderer::resetHistory() {
+  impl_->resetRequested = true;
 }
 
 void Renderer::setSettings(const Settings& settings) {

@@ -10,7 +10,7 @@ namespace gloam {
 namespace {
 constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
     "beauty", "albedo", "normal",     "depth",  "roughness", "metallic",
-    "ao",     "ao_raw", "reflection", "lights", "emissive"};
+    "ao",     "ao_raw", "reflection", "lights", "emissive", "velocity", "history"};
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "beauty",   "albedo",  "normal", "depth",      "roughness",
     "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",
@@ -18,7 +18,17 @@ constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
+constexpr std::array<std::string_view, 3> kVelocityNames = {"auto", "target", "depth"};
 }  // namespace
+
+std::string_view toString(VelocitySource v) {
+  return kVelocityNames.at(size_t(v));
+}
+std::optional<VelocitySource> parseVelocitySource(std::string_view name) {
+  for (size_t i = 0; i < kVelocityNames.size(); ++i)
+    if (kVelocityNames[i] == name) return VelocitySource(i);
+  return std::nullopt;
+}
 
 std::string_view toString(Aov aov) {
   return kAovNames.at(size_t(aov));
@@ -236,6 +246,19 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (!(a.radius >= 0.0f && a.radius < 1e30f) || !(a.range >= 0.0f && a.range < 1e30f) ||
       !(a.bias >= 0.0f && a.bias < 1.0f))
     throw Error("SSAO radius and range must be finite and >= 0, bias in [0, 1)");
+  const TemporalSettings& t = s.temporal;
+  if (t.maxHistory < 1 || t.maxHistory > 256)
+    throw Error("temporal history length must be 1..256 frames (got " +
+                std::to_string(t.maxHistory) + ")");
+  if (!(t.depthTolerance > 0.0f && t.depthTolerance < 1e30f) ||
+      !(t.normalTolerance >= -1.0f && t.normalTolerance <= 1.0f))
+    throw Error("temporal depth tolerance must be > 0 and finite, the normal tolerance in [-1, 1]");
+  if (t.shrinkAge > 256)
+    throw Error("temporal blur shrink age must be 0..256 frames (got " +
+                std::to_string(t.shrinkAge) + ")");
+  if (uint32_t(t.velocity) > uint32_t(VelocitySource::Depth))
+    throw Error("temporal velocity source " + std::to_string(uint32_t(t.velocity)) +
+                " is not known");
 }
 
 }  // namespace gloam

@@ -23,14 +23,21 @@ GBufferPass::Outputs GBufferPass::add(graph::FrameGraph& g, const Inputs& in, co
     out.hdr = b.createImage({"frame.hdr", s.hdrFormat, w, h});
     for (graph::ImageRef c : {out.gbuffer0, out.gbuffer1, out.gbuffer2, out.hdr})
       b.color(c, graph::LoadOp::Clear);
+    // Attachment 4: cleared to 0 (no motion) where nothing is drawn.
+    if (s.velocity) {
+      out.velocity = b.createImage({"frame.velocity", kVelocityFormat, w, h});
+      b.color(out.velocity, graph::LoadOp::Clear);
+    }
     b.depth(out.depth, graph::LoadOp::Clear, true, 0.0f);  // reversed-Z: 0 is the far plane
     b.uniform(0, in.camera);
     b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
     useSceneGeometry(b, in.scene);
     const bool high = s.precision == GBufferPrecision::High;
-    declareSceneDraws(
-        b, sceneRasterProgram(high ? "gbuffer.opaque.high" : "gbuffer.opaque", spv::gbuffer_frag),
-        high ? "gbuffer.mask.high" : "gbuffer.mask", s.maskVariant, in.scene.scene, w, h);
+    const std::string suffix = std::string(high ? ".high" : "") + (s.velocity ? ".velocity" : "");
+    declareSceneDraws(b,
+                      sceneRasterProgram("gbuffer.opaque" + suffix,
+                                         s.velocity ? spv::gbuffer_frag_VELOCITY : spv::gbuffer_frag),
+                      "gbuffer.mask" + suffix, s.maskVariant, in.scene.scene, w, h);
   });
   return out;
 }

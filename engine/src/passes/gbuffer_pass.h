@@ -16,13 +16,16 @@ struct GBufferPass {
   };
   struct Outputs {
     graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr;
+    graph::ImageRef velocity;  // RGBA16F motion vectors (Settings::velocity), else null
   };
   struct Settings {
     uint32_t width = 1, height = 1;
     VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     GBufferPrecision precision = GBufferPrecision::Compact;
     bool maskVariant = false;  // the scene has MASK draws: build the alpha-test pipeline
+    bool velocity = false;     // also write motion vectors (docs/temporal.md)
   };
+  static constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
   // UNORM holding sRGB-encoded values, coded in the shaders (shared/color.h).

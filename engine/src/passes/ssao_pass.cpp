@@ -80,9 +80,10 @@ graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph:
     commonInputs(b, in, aoRaw);
     b.storage(4, ao, vk::Use::StorageWriteCompute);
     const graph::ProgramRef prog =
-        b.program({half ? "ssao_blur.half_upsample" : "ssao_blur",
+        b.program({std::string(half ? "ssao_blur.half_upsample" : "ssao_blur") +
+                       (st.shrinkAge ? ".shrink" + std::to_string(st.shrinkAge) : ""),
                    half ? spv::ssao_blur_comp_SSAO_HALF : spv::ssao_blur_comp,
-                   {{0, s.blurNormals ? 1u : 0u}},
+                   {{0, s.blurNormals ? 1u : 0u}, {1, st.shrinkAge}},
                    sizeof(shared::GpuSsaoPush)});
     const shared::GpuSsaoPush p =
         push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);

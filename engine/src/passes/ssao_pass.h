@@ -20,6 +20,9 @@ struct SsaoPass {
   struct Settings {
     uint32_t width = 1, height = 1;
     SsaoSettings ssao;
+    // The blur's input is accumulated AO (R: AO, G: age) and its footprint shrinks to none
+    // at this age (TemporalSettings::shrinkAge); 0: a plain blur of raw AO.
+    uint32_t shrinkAge = 0;
   };
 
   // The 4x4 noise tile, RGBA8: r = rotation of the direction set (x 2 pi), g = start offset

@@ -1,0 +1,112 @@
+#include "passes/temporal_pass.h"
+
+#include "gloam_spv.h"
+#include "graph/executor.h"
+#include "shared/gpu_types.h"
+
+namespace gloam {
+
+namespace {
+
+shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
+  shared::GpuTemporalPush p{};
+  const TemporalSettings& t = s.temporal;
+  p.params = glm::vec4(float(t.maxHistory), t.depthTolerance, t.normalTolerance, 0.0f);
+  p.extent = glm::uvec4(s.width, s.height, 0, 0);
+  return p;
+}
+
+void commonInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in) {
+  b.uniform(0, in.camera);
+  b.sampled(1, in.depth);
+  b.sampled(2, in.gbuffer1);
+  b.sampled(3, in.velocity);
+}
+
+// Whole-image copies from this frame's resolve into the history the next frame reads.
+void addStore(graph::FrameGraph& g, const std::string& name,
+              std::initializer_list<std::pair<graph::ImageRef, graph::ImageRef>> copies) {
+  g.addPass(name, [&](graph::PassBuilder& b) {
+    std::vector<std::pair<graph::ImageRef, graph::ImageRef>> list(copies);
+    for (const auto& [src, dst] : list) {
+      b.use(src, vk::Use::TransferSrc);
+      b.use(dst, vk::Use::TransferDst);
+    }
+    b.execute([list](graph::PassContext& c) {
+      for (const auto& [src, dst] : list) {
+        const vk::Image& img = c.image(src);
+        VkImageCopy copy{};
+        copy.srcSubresource = copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.extent = {img.width(), img.height(), 1};
+        vkCmdCopyImage(c.cmd(), c.imageHandle(src), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                       c.imageHandle(dst), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+      }
+    });
+  });
+}
+
+}  // namespace
+
+graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, graph::ImageRef ao,
+                                    const History& h, const Settings& s) {
+  graph::ImageRef out;
+  g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
+    out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});
+    commonInputs(b, in);
+    b.sampled(4, ao);
+    b.sampled(5, h.ao);
+    b.sampled(6, h.geometry);
+    b.storage(7, out, vk::Use::StorageWriteCompute);
+    const graph::ProgramRef prog =
+        b.program({s.velocityTarget ? "temporal.ao.velocity" : "temporal.ao.depth",
+                   spv::temporal_comp,
+                   {{0, s.velocityTarget ? 1u : 0u}, {1, 0u}},
+                   sizeof(shared::GpuTemporalPush)});
+    graph::dispatch8x8(b, prog, push(s), s.width, s.height);
+  });
+  addStore(g, "ao_temporal/store", {{out, h.ao}});
+  return out;
+}
+
+graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
+                                     graph::ImageRef reflection, const History& h,
+                                     const Settings& s, graph::ImageRef* ageOut) {
+  graph::ImageRef out, age;
+  g.addPass("ssr_temporal/resolve", [&](graph::PassBuilder& b) {
+    out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
+    age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
+    commonInputs(b, in);
+    b.sampled(4, reflection);
+    b.sampled(5, h.ssr);
+    b.sampled(6, h.geometry);
+    b.storage(7, out, vk::Use::StorageWriteCompute);
+    b.sampled(8, h.ssrAge);
+    b.storage(9, age, vk::Use::StorageWriteCompute);
+    const bool clamp = s.temporal.clampSsr;
+    const graph::ProgramRef prog = b.program(
+        {std::string("temporal.ssr.") + (s.velocityTarget ? "velocity" : "depth") +
+             (clamp ? ".clamp" : ""),
+         spv::temporal_comp_TEMPORAL_SSR,
+         {{0, s.velocityTarget ? 1u : 0u}, {1, clamp ? 1u : 0u}},
+         sizeof(shared::GpuTemporalPush)});
+    graph::dispatch8x8(b, prog, push(s), s.width, s.height);
+  });
+  addStore(g, "ssr_temporal/store", {{out, h.ssr}, {age, h.ssrAge}});
+  if (ageOut) *ageOut = age;
+  return out;
+}
+
+void TemporalPass::addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h,
+                               const Settings& s) {
+  g.addPass("history/geometry", [&](graph::PassBuilder& b) {
+    b.uniform(0, in.camera);
+    b.sampled(1, in.depth);
+    b.sampled(2, in.gbuffer1);
+    b.storage(3, h.geometry, vk::Use::StorageWriteCompute);
+    const graph::ProgramRef prog = b.program(
+        {"history.geometry", spv::history_geometry_comp, {}, sizeof(shared::GpuTemporalPush)});
+    graph::dispatch8x8(b, prog, push(s), s.width, s.height);
+  });
+}
+
+}  // namespace gloam

@@ -1,0 +1,52 @@
+#pragma once
+#include "gloam/settings.hpp"
+#include "graph/frame_graph.h"
+
+namespace gloam {
+
+// TemporalPass (shaders/temporal.comp, docs/temporal.md): AO and SSR accumulated over
+// frames. Each resolve reprojects its history through the pixel's motion, rejects history
+// whose surface differs, blends, and copies the result into the history for the next frame
+// (a resolve cannot write the image it reads at reprojected positions). The history images
+// are persistent resources the Renderer declares (History); the geometry they are tested
+// against is written by addGeometry at the end of the frame.
+struct TemporalPass {
+  struct Inputs {
+    graph::BufferRef camera;
+    graph::ImageRef depth, gbuffer1;
+    graph::ImageRef velocity;  // the G-buffer's velocity target, or any RGBA16F image when unused
+  };
+  struct History {
+    graph::ImageRef ao;         // RG16F: AO, age (frames)
+    graph::ImageRef ssr;        // RGBA16F: reflection colour, weight
+    graph::ImageRef ssrAge;     // R16F: frames
+    graph::ImageRef geometry;   // RG32UI: view distance (float bits), packSnorm2x16 normal
+  };
+  struct Settings {
+    uint32_t width = 1, height = 1;
+    TemporalSettings temporal;
+    bool velocityTarget = false;  // read motion from Inputs::velocity (else rebuild from depth)
+  };
+
+  static constexpr VkFormat kAoFormat = VK_FORMAT_R16G16_SFLOAT;
+  static constexpr VkFormat kSsrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+  static constexpr VkFormat kAgeFormat = VK_FORMAT_R16_SFLOAT;
+  static constexpr VkFormat kGeometryFormat = VK_FORMAT_R32G32_UINT;
+  static constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+  // "ao_temporal/resolve" + "ao_temporal/store": the accumulated AO (R: AO, G: age), which
+  // shading reads in place of `ao`.
+  static graph::ImageRef addAo(graph::FrameGraph& g, const Inputs& in, graph::ImageRef ao,
+                               const History& h, const Settings& s);
+  // "ssr_temporal/resolve" + "ssr_temporal/store": the accumulated reflection (colour, weight)
+  // the composite adds in place of `reflection`.
+  // `age` (optional) receives the resolved age image (the history AOV).
+  static graph::ImageRef addSsr(graph::FrameGraph& g, const Inputs& in,
+                                graph::ImageRef reflection, const History& h, const Settings& s,
+                                graph::ImageRef* age = nullptr);
+  // "history/geometry": this frame's view distance and normal, for the next frame's tests.
+  static void addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h,
+                          const Settings& s);
+};
+
+}  // namespace gloam

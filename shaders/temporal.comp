@@ -1,0 +1,173 @@
+#version 460
+// TemporalPass: blends this frame's AO (or, with TEMPORAL_SSR, reflection colour and weight)
+// with its history reprojected to this frame (docs/temporal.md).
+// - Motion: each pixel's position in the previous frame (UV) and its view distance there,
+//   from the G-buffer's velocity target (kVelocityTarget: right for moving draws) or rebuilt
+//   from depth with the previous camera (static geometry).
+// - Rejection: the history is read with bilinear weights over its 4 nearest texels, and a
+//   texel counts only when the surface stored there (history geometry: view distance and
+//   normal of the previous frame) is this surface: view distance within depthTolerance
+//   (relative) of the expected one, normals within normalTolerance (cosine). Texels outside
+//   the image, a reset (camera.frame.y == 0) and non-finite values count as rejected.
+// - Blend: an exponential blend whose weight for the new frame is 1/age, age = the accepted
+//   history's age + 1, at most maxHistory; a rejected pixel starts again at age 1 (the new
+//   frame alone). The first maxHistory frames are therefore a plain average.
+// - SSR: the history colour and weight are clamped to the 3x3 range of the new frame
+//   (kClamp), which bounds the ghosting of reflections that moved differently from their
+//   surface (their history is found through the surface's motion, not the hit's). Colours
+//   blend premultiplied by their weights.
+// Output values are always finite and AO within [0, 1], reflection weight within [0, 1].
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+#include "shared/depth.h"
+#include "shared/gpu_types.h"
+#include "shared/octahedral.h"
+
+layout(constant_id = 0) const bool kVelocityTarget = false;
+layout(constant_id = 1) const bool kClamp = true;
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
+#include "lib/camera.glsl"
+layout(set = 0, binding = 1) uniform texture2D depthImage;
+layout(set = 0, binding = 2) uniform texture2D gbuffer1;
+layout(set = 0, binding = 3) uniform texture2D velocity;  // xy UV motion, z previous view distance
+layout(set = 0, binding = 4) uniform texture2D current;
+layout(set = 0, binding = 5) uniform texture2D history;
+layout(set = 0, binding = 6) uniform utexture2D historyGeometry;  // x view distance, y normal
+#ifdef TEMPORAL_SSR
+layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D resolved;
+layout(set = 0, binding = 8) uniform texture2D historyAge;
+layout(set = 0, binding = 9, r16f) uniform writeonly image2D resolvedAge;
+#define Value vec4
+#else
+layout(set = 0, binding = 7, rg16f) uniform writeonly image2D resolved;  // x AO, y age
+#define Value float
+#endif
+layout(push_constant, std430) uniform Push { GpuTemporalPush pc; };
+
+bool finite4(vec4 v) {
+  return !any(isnan(v)) && !any(isinf(v));
+}
+
+// A new frame's value, made safe: a non-finite one is "nothing known" (AO 1, no reflection).
+Value loadCurrent(ivec2 q) {
+  vec4 v = texelFetch(current, q, 0);
+#ifdef TEMPORAL_SSR
+  return finite4(v) ? vec4(clamp(v.rgb, vec3(0.0), vec3(GLOAM_HDR_MAX)), clamp(v.a, 0.0, 1.0))
+                    : vec4(0.0);
+#else
+  return finite4(v) ? clamp(v.r, 0.0, 1.0) : 1.0;
+#endif
+}
+
+void store(ivec2 p, Value v, float age) {
+#ifdef TEMPORAL_SSR
+  imageStore(resolved, p, v);
+  imageStore(resolvedAge, p, vec4(age));
+#else
+  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
+#endif
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = ivec2(pc.extent.xy);
+  if (any(greaterThanEqual(p, size))) return;
+  Value cur = loadCurrent(p);
+  float d = texelFetch(depthImage, p, 0).r;
+  if (!(d > 0.0)) {  // sky: nothing to accumulate
+    store(p, cur, 1.0);
+    return;
+  }
+  vec2 uv = (vec2(p) + 0.5) * camera.viewport.zw;
+  vec2 prevUv;
+  float prevDepth;
+  if (kVelocityTarget) {
+    vec4 v = texelFetch(velocity, p, 0);
+    prevUv = uv - v.xy;
+    prevDepth = v.z;
+  } else {
+    vec4 w = camera.invViewProj * vec4(uv * 2.0 - 1.0, d, 1.0);
+    vec3 P = w.xyz / w.w;
+    vec4 prevClip = camera.prevViewProj * vec4(P, 1.0);
+    prevUv = prevClip.xy / prevClip.w * 0.5 + 0.5;
+    prevDepth = -(camera.prevView * vec4(P, 1.0)).z;
+  }
+  vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
+
+  Value hist = Value(0.0);
+  float histAge = 0.0, weight = 0.0;
+  bool usable = camera.frame.y != 0u && prevDepth > 0.0 && !isnan(prevUv.x) &&
+                !isnan(prevUv.y) && !isinf(prevUv.x) && !isinf(prevUv.y) &&
+                all(greaterThanEqual(prevUv, vec2(0.0))) && all(lessThanEqual(prevUv, vec2(1.0)));
+  if (usable) {
+    vec2 t = prevUv * vec2(size) - 0.5;
+    ivec2 base = ivec2(floor(t));
+    vec2 f = t - vec2(base);
+    for (int k = 0; k < 4; ++k) {
+      ivec2 o = ivec2(k & 1, k >> 1);
+      ivec2 q = base + o;
+      if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) continue;
+      float bw = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
+      if (!(bw > 0.0)) continue;
+      uvec2 g = texelFetch(historyGeometry, q, 0).rg;
+      float gd = uintBitsToFloat(g.x);
+      if (!(abs(gd - prevDepth) <= pc.params.y * prevDepth)) continue;  // also rejects NaN
+      if (!(dot(octDecode(unpackSnorm2x16(g.y)), N) >= pc.params.z)) continue;
+      vec4 h = texelFetch(history, q, 0);
+#ifdef TEMPORAL_SSR
+      float a = texelFetch(historyAge, q, 0).r;
+      if (!finite4(h) || !(a >= 0.0 && a <= 4096.0)) continue;  // NaN or Inf never enter history
+      h.a = clamp(h.a, 0.0, 1.0);
+      hist += bw * vec4(h.rgb * h.a, h.a);  // premultiplied, as the blend below
+#else
+      float a = h.g;
+      if (!finite4(h) || !(a >= 0.0 && a <= 4096.0)) continue;
+      hist += bw * h.r;
+#endif
+      histAge += bw * a;
+      weight += bw;
+    }
+  }
+  if (!(weight > 1e-3)) {  // disoccluded, off-screen, reset: the new frame alone
+    store(p, cur, 1.0);
+    return;
+  }
+  hist /= weight;
+  histAge /= weight;
+#ifdef TEMPORAL_SSR
+  hist.rgb = hist.a > 0.0 ? hist.rgb / hist.a : vec3(0.0);
+#endif
+  float age = min(histAge + 1.0, pc.params.x);
+  float alpha = 1.0 / age;
+#ifdef TEMPORAL_SSR
+  if (kClamp) {
+    // The colour range of the new frame's reflecting neighbours (a texel that reflects
+    // nothing this frame has no colour to bound it with) and the range of their weights.
+    vec3 lo = vec3(GLOAM_HDR_MAX), hi = vec3(0.0);
+    float wlo = cur.a, whi = cur.a;
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x) {
+        vec4 c = loadCurrent(clamp(p + ivec2(x, y), ivec2(0), size - 1));
+        wlo = min(wlo, c.a);
+        whi = max(whi, c.a);
+        if (c.a > 0.0) {
+          lo = min(lo, c.rgb);
+          hi = max(hi, c.rgb);
+        }
+      }
+    if (all(lessThanEqual(lo, hi))) hist.rgb = clamp(hist.rgb, lo, hi);
+    hist.a = clamp(hist.a, wlo, whi);
+  }
+  // Colours blend weighted by their reflection weights (premultiplied): a frame whose ray
+  // found nothing adds weight 0, not black.
+  float a = mix(hist.a, cur.a, alpha);
+  vec3 rgb = mix(hist.rgb * hist.a, cur.rgb * cur.a, alpha) / max(a, 1e-6);
+  Value v = a > 0.0 ? vec4(clamp(rgb, vec3(0.0), vec3(GLOAM_HDR_MAX)), clamp(a, 0.0, 1.0))
+                    : vec4(0.0);
+#else
+  Value v = clamp(mix(hist, cur, alpha), 0.0, 1.0);
+#endif
+  store(p, v, age);
+}

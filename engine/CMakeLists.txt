@@ -54,11 +54,13 @@ add_library(gloam STATIC
   src/frame/readback.cpp
   src/frame/renderer.cpp
   src/frame/settings.cpp
+  src/frame/minification.cpp
   src/scene/scene.cpp
   src/scene/mesh_builders.cpp
   src/scene/animation.cpp
   src/scene/demo_courtyard.cpp
   src/scene/gpu_scene.cpp
+  src/scene/texture_mips.cpp
   src/scene/gltf_loader.cpp
   src/scene/gltf_geometry.cpp
   src/scene/gltf_materials.cpp

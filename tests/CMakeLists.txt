@@ -40,7 +40,8 @@ add_executable(gloam_unit_tests
   unit/sweep_test.cpp
   unit/graph_test.cpp
   unit/memory_test.cpp
-  unit/shader_bindings_test.cpp)
+  unit/shader_bindings_test.cpp
+  unit/texture_mips_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/samples/gloam)
 target_compile_definitions(gloam_unit_tests PRIVATE
@@ -76,7 +77,8 @@ add_executable(gloam_gpu_tests
   gpu/frame_graph_test.cpp
   gpu/host_target_test.cpp
   gpu/moving_scene_test.cpp
-  gpu/hostile_render_test.cpp)
+  gpu/hostile_render_test.cpp
+  gpu/minification_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -126,6 +128,8 @@ gloam_cli_fail(time_without_animation "has no animations" render;--time;1)
 gloam_cli_fail(time_not_finite "--time nan must be a finite number" render;--time;nan)
 gloam_cli_fail(absurd_size "--width 100000 is outside 1..16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
+gloam_cli_fail(unknown_specular_aa "unknown --specular-aa 'lean'" render;--specular-aa;lean)
+gloam_cli_fail(unknown_coverage_mips "unknown --coverage-mips 'yes'" render;--coverage-mips;yes)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
 gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
                render;--mode;forward;--aov;reflection;${small})

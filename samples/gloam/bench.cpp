@@ -2,6 +2,7 @@
 #include "bench.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,8 +13,95 @@
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
 #include "reference/reflection_reference.h"
+#include "scene/texture_mips.h"
 
 namespace gloam::cli {
+
+namespace {
+
+// Texture minification against the minification reference (gloam/minification.hpp): direct
+// light only (no ambient, SSAO or SSR; RGBA32F), mip 0 only at kK x the size box-filtered
+// down, against the scene rendered with specular anti-aliasing off and on; and each MASK
+// material's base colour alpha coverage over mip levels 0..6 with plain and
+// coverage-preserving mips (the largest drift from level 0), with the CPU time the chains
+// took to build (the GPU-blit chain they replace costs no host time).
+struct MinificationReport {
+  MinificationError off, toksvig;
+  struct Mask {
+    std::string material;
+    double level0 = 0.0, driftPlain = 0.0, driftKept = 0.0, buildMs = 0.0;
+  };
+  std::vector<Mask> masks;
+  double normalBuildMs = 0.0;  // all normal maps' chains with mean lengths
+};
+
+MinificationReport minificationReport(const std::shared_ptr<Context>& ctx, const Scene& scene,
+                                      const Camera& camera, const Settings& base) {
+  constexpr uint32_t kK = 4;
+  Settings s = base;
+  s.ssao.enabled = false;
+  s.ssr.enabled = false;
+  s.hdr32 = true;
+  s.aovs = AovSet::of({Aov::Beauty});
+  for (int c = 0; c < 3; ++c) s.ambientSky[c] = s.ambientGround[c] = 0.0f;
+  MinificationReport r;
+  const ImageData reference =
+      boxDownsample(Renderer(ctx, minificationReferenceSettings(s, kK)).render(scene, camera).beauty,
+                    kK);
+  s.textures.specularAa = SpecularAa::Off;
+  r.off = compareToReference(Renderer(ctx, s).render(scene, camera).beauty, reference);
+  s.textures.specularAa = SpecularAa::Toksvig;
+  r.toksvig = compareToReference(Renderer(ctx, s).render(scene, camera).beauty, reference);
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  };
+  std::vector<bool> normalSeen(scene.textures.size(), false);
+  for (const Material& m : scene.materials) {
+    if (m.normalTexture >= 0 && !normalSeen[size_t(m.normalTexture)]) {
+      normalSeen[size_t(m.normalTexture)] = true;
+      const auto t0 = Clock::now();
+      buildMips(scene.textures[size_t(m.normalTexture)], {-1.0f, true});
+      r.normalBuildMs += ms(t0);
+    }
+    if (m.alphaMode != AlphaMode::Mask || m.baseColorTexture < 0 || m.baseColorFactor.a <= 0.0f)
+      continue;
+    const Texture& t = scene.textures[size_t(m.baseColorTexture)];
+    const float cutoff = std::min(m.alphaCutoff / m.baseColorFactor.a, 1.0f);
+    MinificationReport::Mask k;
+    k.material = m.name;
+    const std::vector<MipLevel> plain = buildMips(t, {});
+    const auto t0 = Clock::now();
+    const std::vector<MipLevel> kept = buildMips(t, {cutoff, false});
+    k.buildMs = ms(t0);
+    k.level0 = alphaCoverage(kept[0], cutoff);
+    for (size_t l = 1; l < std::min<size_t>(kept.size(), 7); ++l) {
+      k.driftPlain = std::max(k.driftPlain, std::abs(alphaCoverage(plain[l], cutoff) - k.level0));
+      k.driftKept = std::max(k.driftKept, std::abs(alphaCoverage(kept[l], cutoff) - k.level0));
+    }
+    r.masks.push_back(k);
+  }
+  return r;
+}
+
+void writeMinification(JsonWriter& j, const MinificationReport& r) {
+  j.beginObject("minification");
+  j.value("energy_ratio_specular_aa_off", r.off.energyRatio);
+  j.value("relative_rmse_specular_aa_off", r.off.relativeRmse);
+  j.value("energy_ratio_specular_aa_toksvig", r.toksvig.energyRatio);
+  j.value("relative_rmse_specular_aa_toksvig", r.toksvig.relativeRmse);
+  j.value("normal_mip_build_ms", r.normalBuildMs);
+  j.beginArray("alpha_coverage");
+  for (const MinificationReport::Mask& m : r.masks) {
+    j.beginObject().value("material", m.material).value("level0", m.level0);
+    j.value("max_drift_plain", m.driftPlain).value("max_drift_preserving", m.driftKept);
+    j.value("build_ms", m.buildMs).endObject();
+  }
+  j.endArray();
+  j.endObject();
+}
+
+}  // namespace
 
 int runBench(const BenchArgs& a) {
   const Settings unscaled = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
@@ -77,6 +165,20 @@ int runBench(const BenchArgs& a) {
         aoReference = reference::AoReference(scene).aoImage(camera, *depthFrame.find(Aov::Depth),
                                                             *depthFrame.find(Aov::Normal),
                                                             base.ssao.radius, a.referenceRays);
+    }
+    MinificationReport minification;
+    if (a.reference) {
+      minification = minificationReport(ctx, scene, camera, base);
+      std::printf("%-10s minification (direct light vs mip 0 at 4x, box-filtered): energy ratio "
+                  "%.4f off, %.4f toksvig; relative RMSE %.4f off, %.4f toksvig\n",
+                  scene.name.c_str(), minification.off.energyRatio,
+                  minification.toksvig.energyRatio, minification.off.relativeRmse,
+                  minification.toksvig.relativeRmse);
+      for (const MinificationReport::Mask& m : minification.masks)
+        std::printf("%-10s alpha coverage '%s': level 0 %.4f, max drift over mips 1..6 %.4f "
+                    "plain, %.4f preserving (built in %.2f ms)\n",
+                    scene.name.c_str(), m.material.c_str(), m.level0, m.driftPlain, m.driftKept,
+                    m.buildMs);
     }
     reference::ReflectionReference reflectionRef;
     if (a.reference && base.ssr.enabled)
@@ -148,6 +250,7 @@ int runBench(const BenchArgs& a) {
                     ? 0.0
                     : relativeRmse(last.beauty, forwardFrame.beauty, *depthFrame.find(Aov::Depth));
             j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
+            writeMinification(j, minification);
             char buf[160];
             std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
             table += buf;

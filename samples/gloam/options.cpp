@@ -38,6 +38,12 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   auto gb = parseGBufferPrecision(l.gbuffer);
   if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
   s.gbuffer = *gb;
+  auto saa = parseSpecularAa(l.specularAa);
+  if (!saa) throw Error("unknown --specular-aa '" + l.specularAa + "' (off, toksvig)");
+  s.textures.specularAa = *saa;
+  if (l.coverageMips != "on" && l.coverageMips != "off")
+    throw Error("unknown --coverage-mips '" + l.coverageMips + "' (on, off)");
+  s.textures.coverageMips = l.coverageMips == "on";
   if (l.ssaoRays) s.ssao.rays = *l.ssaoRays;
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
@@ -96,6 +102,11 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_flag("--no-ssao-blur", l.noSsaoBlur, "raw SSAO, no bilateral blur");
   cmd->add_flag("--no-ssao-noise", l.noSsaoNoise, "the same SSAO directions at every pixel");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
+  cmd->add_option("--specular-aa", l.specularAa,
+                  "normal-map specular anti-aliasing: toksvig (roughness widened where the mip's "
+                  "normals spread) or off");
+  cmd->add_option("--coverage-mips", l.coverageMips,
+                  "coverage-preserving alpha mips for alpha-tested textures: on or off");
 }
 
 DeviceLimits anyDeviceLimits() {

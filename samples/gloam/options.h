@@ -26,6 +26,8 @@ struct LightingArgs {
   std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
+  std::string specularAa = "off";
+  std::string coverageMips = "off";
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,

@@ -83,10 +83,23 @@ SurfaceSample sampleMaterial(GpuMaterial m, vec2 uv0, vec2 uv1, vec4 color, vec3
       tx = dot(tx, tx) > 0.0 ? normalize(tx) : t;
       bx = dot(bx, bx) > 0.0 ? normalize(bx) : b;
     }
-    vec3 tn = sampleSlot(normalTexture, m, kSlotNormal, u).xyz * 2.0 - 1.0;
+    vec4 ns = sampleSlot(normalTexture, m, kSlotNormal, u);
+    vec3 tn = ns.xyz * 2.0 - 1.0;
     tn.xy *= m.normalScale;
     vec3 mapped = tx * tn.x + bx * tn.y + n * tn.z;
     if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
+    if ((m.flags & GLOAM_MATERIAL_NORMAL_LENGTH) != 0u) {
+      // Specular anti-aliasing (Toksvig 2005): the mip's mean normal length |Na| (alpha)
+      // gives the variance of the normals it averages, sigma^2 = (1 - |Na|) / |Na| (x the
+      // normal scale squared: the tilts scale with it), added to the GGX alpha^2 as slope
+      // variances add under convolution (Kaplanyan et al. 2016), alpha = roughness^2. The
+      // weight 1 on sigma^2 is measured (docs/gltf.md): 2 overshoots the energy by 20 %.
+      float len = max(ns.w, 1.0 / 255.0);
+      float variance = (1.0 - len) / len * m.normalScale * m.normalScale;
+      float a = clamp(s.roughness, 0.0, 1.0);
+      a *= a;
+      s.roughness = sqrt(sqrt(min(a * a + variance, 1.0)));
+    }
   }
   if (!frontFacing) n = -n;
   s.normal = n;

@@ -58,6 +58,8 @@ GLOAM_STRUCT(GpuMaterial) {
 #define GLOAM_MATERIAL_NORMAL_TEXTURE 4u
 #define GLOAM_MATERIAL_OCCLUSION_TEXTURE 8u
 #define GLOAM_MATERIAL_EMISSIVE_TEXTURE 16u
+// The normal texture's alpha holds each mip's mean normal length (TextureSettings::specularAa).
+#define GLOAM_MATERIAL_NORMAL_LENGTH 32u
 GLOAM_ASSERT_SIZE(GpuMaterial, 64 + 32 * GLOAM_TEXTURE_SLOTS)
 
 // One draw's placement (std430, set 0 binding GLOAM_BINDING_INSTANCES of the raster passes),

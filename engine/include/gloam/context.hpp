@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "gloam/settings.hpp"
+
 namespace gloam {
 
 struct GpuScene;
@@ -82,8 +84,10 @@ class Context {
   // code: uploaded when a scene is first drawn or its structure changed (GpuScene::matches),
   // freed with the last view that holds it. `uploaded`: whether this call uploaded it. Views
   // of one scene record on one thread and submit in recording order to one queue
-  // (docs/embedding.md).
-  std::shared_ptr<GpuScene> gpuScene(const Scene& scene, bool* uploaded = nullptr);
+  // (docs/embedding.md). `textures`: how its mips are built; views that draw one scene with
+  // different TextureSettings each upload it again when they differ from the last upload.
+  std::shared_ptr<GpuScene> gpuScene(const Scene& scene, bool* uploaded = nullptr,
+                                     const TextureSettings& textures = {});
 
  private:
   Context();

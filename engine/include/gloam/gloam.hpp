@@ -6,6 +6,7 @@
 #include "frame.hpp"
 #include "frame_plan.hpp"
 #include "load_options.hpp"
+#include "minification.hpp"
 #include "output.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"

@@ -86,6 +86,24 @@ enum class GBufferPrecision { Compact, High };
 std::string_view toString(GBufferPrecision p);
 std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name);
 
+// Texture minification (docs/gltf.md, "Texture minification"): how the mip chains of normal
+// maps and alpha-tested base colour textures are built at upload. Changing these uploads the
+// scene again (its textures' mips differ).
+enum class SpecularAa { Off, Toksvig };
+std::string_view toString(SpecularAa s);
+std::optional<SpecularAa> parseSpecularAa(std::string_view name);
+struct TextureSettings {
+  // Toksvig: each normal map mip stores its mean normal's length, and the G-buffer (and the
+  // forward and translucent passes) widen roughness where it shortens (Toksvig 2005).
+  SpecularAa specularAa = SpecularAa::Off;
+  // MASK base colour textures get coverage-preserving alpha mips (Castano 2010).
+  bool coverageMips = false;
+  // Debug, the minification reference: every texture sampled at mip 0 only (render at k x
+  // the size and box-filter down; gloam bench --reference).
+  bool mip0Only = false;
+  bool operator==(const TextureSettings&) const = default;
+};
+
 // Screen-space ambient occlusion (docs/ssao.md). rays/steps/noise/blur come from the preset
 // (applyPreset); radius and range are in world units.
 struct SsaoSettings {
@@ -145,6 +163,7 @@ struct Settings {
   bool readTileLists = false;
   SsaoSettings ssao;
   SsrSettings ssr;
+  TextureSettings textures;
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;

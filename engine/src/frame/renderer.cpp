@@ -259,9 +259,9 @@ struct Renderer::Impl {
   // when its structure changed, then one world step (GpuScene::step) staged into the slot's
   // upload ring.
   void updateScene(Slot& slot, const Scene& sc) {
-    if (!scene || !scene->matches(sc)) {
+    if (!scene || !scene->matches(sc) || scene->textureSettings() != settings.textures) {
       bool uploaded = false;
-      std::shared_ptr<GpuScene> next = context->gpuScene(sc, &uploaded);
+      std::shared_ptr<GpuScene> next = context->gpuScene(sc, &uploaded, settings.textures);
       if (scene) retire.retireShared(serial, std::move(scene));
       scene = std::move(next);
       if (uploaded) slot.bytesUploaded += scene->uploadBytes();

@@ -90,6 +90,14 @@ std::optional<SsaoResolution> parseSsaoResolution(std::string_view name) {
   if (name == "half") return SsaoResolution::Half;
   return std::nullopt;
 }
+std::string_view toString(SpecularAa s) {
+  return s == SpecularAa::Toksvig ? "toksvig" : "off";
+}
+std::optional<SpecularAa> parseSpecularAa(std::string_view name) {
+  if (name == "off") return SpecularAa::Off;
+  if (name == "toksvig") return SpecularAa::Toksvig;
+  return std::nullopt;
+}
 std::string_view toString(GBufferPrecision p) {
   return p == GBufferPrecision::High ? "high" : "compact";
 }

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "gloam/error.hpp"
+#include "scene/texture_mips.h"
 #include "shared/gpu_types.h"
 #include "vk/check.h"
 #include "vk/device.h"
@@ -41,8 +42,10 @@ uint32_t mipCount(uint32_t w, uint32_t h) {
 }
 
 // Uploads mip 0 and builds the rest of the chain on the GPU with linear blits, each mip
-// from the one above (the Use table tracks each mip, so each blit waits for the one before).
-vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string& name) {
+// from the one above (the Use table tracks each mip, so each blit waits for the one before);
+// or, given `mips` (buildMips: coverage-preserving alpha, normal lengths), uploads them all.
+vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string& name,
+                        const std::vector<MipLevel>* mips = nullptr) {
   vk::ImageDesc desc;
   desc.name = name;
   desc.format = t.srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
@@ -52,22 +55,46 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
   desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   vk::Image image(device, desc);
-  vk::Buffer staging(device, name + ".staging", t.rgba.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+  if (mips && mips->size() != desc.mipLevels)
+    throw Error("texture '" + t.name + "': its CPU mip chain has the wrong number of levels");
+  size_t bytes = t.rgba.size();
+  if (mips) {
+    bytes = 0;
+    for (const MipLevel& l : *mips) bytes += l.rgba.size();
+  }
+  vk::Buffer staging(device, name + ".staging", bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                      vk::MemoryUsage::Upload);
-  std::memcpy(staging.mapped(), t.rgba.data(), t.rgba.size());
+  std::vector<VkBufferImageCopy> regions;
+  if (mips) {
+    VkDeviceSize offset = 0;
+    for (uint32_t m = 0; m < mips->size(); ++m) {
+      const MipLevel& l = (*mips)[m];
+      std::memcpy(static_cast<uint8_t*>(staging.mapped()) + offset, l.rgba.data(), l.rgba.size());
+      VkBufferImageCopy region{};
+      region.bufferOffset = offset;
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, 1};
+      region.imageExtent = {l.width, l.height, 1};
+      regions.push_back(region);
+      offset += l.rgba.size();
+    }
+  } else {
+    std::memcpy(staging.mapped(), t.rgba.data(), t.rgba.size());
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {t.width, t.height, 1};
+    regions.push_back(region);
+  }
   staging.flush();
   device.submitAndWait(
       [&](VkCommandBuffer cmd) {
         vk::BarrierBatch batch;
         image.use(batch, vk::Use::TransferDst);  // every mip: UNDEFINED -> TRANSFER_DST
         batch.flush(cmd);
-        VkBufferImageCopy region{};
-        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.imageExtent = {t.width, t.height, 1};
         vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(),
-                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(regions.size()),
+                               regions.data());
         int32_t w = int32_t(t.width), h = int32_t(t.height);
-        for (uint32_t m = 1; m < desc.mipLevels; ++m) {
+        for (uint32_t m = 1; !mips && m < desc.mipLevels; ++m) {
           image.use(batch, vk::Use::TransferSrc, vk::SubRange::mip(m - 1));
           batch.flush(cmd);
           const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
@@ -91,7 +118,7 @@ vk::Image uploadTexture(vk::Device& device, const Texture& t, const std::string&
 
 }  // namespace
 
-shared::GpuMaterial packMaterial(const Material& m) {
+shared::GpuMaterial packMaterial(const Material& m, uint32_t extraFlags) {
   shared::GpuMaterial g{};
   g.baseColorFactor = m.baseColorFactor;
   // The product of two finite factors can overflow float (1e20 x 1e20); in double it
@@ -109,7 +136,7 @@ shared::GpuMaterial packMaterial(const Material& m) {
             (m.metallicRoughnessTexture >= 0 ? GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE : 0u) |
             (m.normalTexture >= 0 ? GLOAM_MATERIAL_NORMAL_TEXTURE : 0u) |
             (m.occlusionTexture >= 0 ? GLOAM_MATERIAL_OCCLUSION_TEXTURE : 0u) |
-            (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u);
+            (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u) | extraFlags;
   g.normalScale = m.normalScale;
   g.occlusionStrength = m.occlusionStrength;
   for (uint32_t slot = 0; slot < GLOAM_TEXTURE_SLOTS; ++slot)
@@ -231,7 +258,7 @@ void GpuScene::step(const Scene& scene, Updates& out, const std::shared_ptr<cons
     }
   }
   for (size_t m = 0; m < scene.materials.size(); ++m) {
-    const shared::GpuMaterial g = packMaterial(scene.materials[m]);
+    const shared::GpuMaterial g = packMaterial(scene.materials[m], materialFlags_[m]);
     if (std::memcmp(&g, &materialMirror_[m], sizeof(g)) == 0) continue;
     materialMirror_[m] = g;
     stage(out.materialCopies, &g, sizeof(g), m);
@@ -239,9 +266,11 @@ void GpuScene::step(const Scene& scene, Updates& out, const std::shared_ptr<cons
   if (!out.empty()) dynamic_ = true;
 }
 
-std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scene) {
+std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scene,
+                                           const TextureSettings& textureSettings) {
   scene.validate();
   auto gs = std::make_unique<GpuScene>();
+  gs->textureSettings_ = textureSettings;
   gs->device_ = &device;
   gs->geometryId = scene.geometryId();
   static std::atomic<uint64_t> uploads{0};
@@ -269,8 +298,37 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       vk::uploadBuffer(device, scene.name + ".indices", indices.data(),
                        indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
 
+  // Which textures get a CPU mip chain (texture_mips.h): a normal map used in no other slot
+  // stores its mean normal's length in alpha (the materials that sample it are flagged);
+  // a MASK material's base colour keeps its alpha coverage, at the first such material's
+  // cutoff in texture alpha (cutoff / baseColorFactor.a).
+  std::vector<MipOptions> mipOptions(scene.textures.size());
+  std::vector<int> otherUse(scene.textures.size(), 0), normalUse(scene.textures.size(), 0);
+  for (const Material& m : scene.materials) {
+    for (int32_t t : {m.baseColorTexture, m.metallicRoughnessTexture, m.occlusionTexture,
+                      m.emissiveTexture})
+      if (t >= 0) ++otherUse[size_t(t)];
+    if (m.normalTexture >= 0) ++normalUse[size_t(m.normalTexture)];
+    if (textureSettings.coverageMips && m.alphaMode == AlphaMode::Mask &&
+        m.baseColorTexture >= 0 && m.baseColorFactor.a > 0.0f &&
+        mipOptions[size_t(m.baseColorTexture)].coverageCutoff < 0.0f)
+      mipOptions[size_t(m.baseColorTexture)].coverageCutoff =
+          std::min(m.alphaCutoff / m.baseColorFactor.a, 1.0f);
+  }
+  gs->materialFlags_.assign(scene.materials.size(), 0u);
+  if (textureSettings.specularAa == SpecularAa::Toksvig) {
+    for (size_t t = 0; t < scene.textures.size(); ++t)
+      mipOptions[t].normalLength = normalUse[t] > 0 && otherUse[t] == 0;
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+      const int32_t t = scene.materials[i].normalTexture;
+      if (t >= 0 && mipOptions[size_t(t)].normalLength)
+        gs->materialFlags_[i] = GLOAM_MATERIAL_NORMAL_LENGTH;
+    }
+  }
+
   std::vector<shared::GpuMaterial> materials;
-  for (const Material& m : scene.materials) materials.push_back(packMaterial(m));
+  for (size_t i = 0; i < scene.materials.size(); ++i)
+    materials.push_back(packMaterial(scene.materials[i], gs->materialFlags_[i]));
   if (materials.empty()) materials.push_back(shared::GpuMaterial{});
   // Written again by world steps (the scene-update pass copies changed records in).
   gs->materials = vk::uploadBuffer(device, scene.name + ".materials", materials.data(),
@@ -295,7 +353,12 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       if (t < 0 || textureSlot[size_t(t)] >= 0) continue;
       textureSlot[size_t(t)] = int32_t(gs->textures.size());
       const Texture& tex = scene.textures[size_t(t)];
-      gs->textures.push_back(uploadTexture(device, tex, scene.name + ".texture." + tex.name));
+      const MipOptions& o = mipOptions[size_t(t)];
+      std::vector<MipLevel> mips;
+      if (o.coverageCutoff >= 0.0f || o.normalLength) mips = buildMips(tex, o);
+      for (size_t l = 1; l < mips.size(); ++l) gs->uploadBytes_ += mips[l].rgba.size();
+      gs->textures.push_back(uploadTexture(device, tex, scene.name + ".texture." + tex.name,
+                                           mips.empty() ? nullptr : &mips));
       uploadedTextures.push_back(&tex);
     }
   }
@@ -317,7 +380,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     si.addressModeU = mode(t.wrapU);
     si.addressModeV = mode(t.wrapV);
     si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    si.maxLod = VK_LOD_CLAMP_NONE;
+    si.maxLod = textureSettings.mip0Only ? 0.0f : VK_LOD_CLAMP_NONE;
     VkSampler sampler = VK_NULL_HANDLE;
     vk::check(vkCreateSampler(device.handle(), &si, nullptr, &sampler), "vkCreateSampler",
               "material sampler");
@@ -402,7 +465,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       gs->instanceMirror_.size() * sizeof(shared::GpuInstance),
       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   gs->shape_ = shapeOf(scene);
-  gs->uploadBytes_ = vertices.size() * sizeof(shared::GpuVertex) + indices.size() * 4 +
+  gs->uploadBytes_ += vertices.size() * sizeof(shared::GpuVertex) + indices.size() * 4 +
                      materials.size() * sizeof(shared::GpuMaterial) +
                      gs->instanceMirror_.size() * sizeof(shared::GpuInstance);
   for (const Texture* t : uploadedTextures) gs->uploadBytes_ += t->rgba.size();

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "gloam/scene.hpp"
+#include "gloam/settings.hpp"
 #include "vk/program.h"
 #include "shared/gpu_types.h"
 #include "vk/resources.h"
@@ -57,10 +58,15 @@ struct GpuScene {
   std::vector<DrawRange> draws;               // opaque, then mask, then blend
   uint64_t triangles = 0;
 
-  static std::unique_ptr<GpuScene> upload(vk::Device& device, const Scene& scene);
+  // `textures`: how the mip chains of normal maps and alpha-tested textures are built
+  // (TextureSettings); a scene drawn with other texture settings needs a new upload.
+  static std::unique_ptr<GpuScene> upload(vk::Device& device, const Scene& scene,
+                                          const TextureSettings& textures = {});
+  const TextureSettings& textureSettings() const { return textureSettings_; }
   ~GpuScene();
   uint64_t bytes() const;
-  // Host bytes the upload wrote (vertices, indices, materials, instances, texture mip 0s).
+  // Host bytes the upload wrote (vertices, indices, materials, instances, texture mip 0s and
+  // the mip chains built on the CPU).
   uint64_t uploadBytes() const { return uploadBytes_; }
 
   // Whether `scene` still has the structure this upload was made from: the same meshes
@@ -93,6 +99,9 @@ struct GpuScene {
   bool stale_ = false;
   std::weak_ptr<const void> driver_;  // the view whose frames advance the world
   uint64_t uploadId_ = 0;
+  TextureSettings textureSettings_;
+  // Per material: flags the upload adds to its record (GLOAM_MATERIAL_NORMAL_LENGTH).
+  std::vector<uint32_t> materialFlags_;
   // What the GPU copies hold (or will, once the staged copies run).
   std::vector<shared::GpuInstance> instanceMirror_;
   std::vector<shared::GpuMaterial> materialMirror_;
@@ -112,8 +121,8 @@ struct GpuScene {
   void place(DrawRange& r, const glm::mat4& model) const;
 };
 
-// The GPU material record of a glTF material (factors and flags).
-shared::GpuMaterial packMaterial(const Material& m);
+// The GPU material record of a glTF material (factors and flags, | extraFlags).
+shared::GpuMaterial packMaterial(const Material& m, uint32_t extraFlags = 0);
 // The instance record of a draw at `model` whose previous placement was `prev`.
 shared::GpuInstance packInstance(const glm::mat4& model, const glm::mat4& prev);
 

@@ -274,16 +274,17 @@ vk::Device& Context::device() {
   return *device_;
 }
 
-std::shared_ptr<GpuScene> Context::gpuScene(const Scene& scene, bool* uploaded) {
+std::shared_ptr<GpuScene> Context::gpuScene(const Scene& scene, bool* uploaded,
+                                            const TextureSettings& textures) {
   auto& scenes = state_->scenes;
   for (auto it = scenes.begin(); it != scenes.end();)
     it = it->second.expired() ? scenes.erase(it) : std::next(it);
   if (uploaded) *uploaded = false;
   if (auto it = scenes.find(scene.geometryId()); it != scenes.end()) {
     std::shared_ptr<GpuScene> held = it->second.lock();
-    if (held && held->matches(scene)) return held;
+    if (held && held->matches(scene) && held->textureSettings() == textures) return held;
   }
-  std::shared_ptr<GpuScene> fresh = GpuScene::upload(*device_, scene);
+  std::shared_ptr<GpuScene> fresh = GpuScene::upload(*device_, scene, textures);
   scenes[scene.geometryId()] = fresh;
   if (uploaded) *uploaded = true;
   return fresh;

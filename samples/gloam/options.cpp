@@ -44,6 +44,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.coverageMips != "on" && l.coverageMips != "off")
     throw Error("unknown --coverage-mips '" + l.coverageMips + "' (on, off)");
   s.textures.coverageMips = l.coverageMips == "on";
+  s.textures.mip0Only = l.mip0Only;
   if (l.ssaoRays) s.ssao.rays = *l.ssaoRays;
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
@@ -107,6 +108,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
                   "normals spread) or off");
   cmd->add_option("--coverage-mips", l.coverageMips,
                   "coverage-preserving alpha mips for alpha-tested textures: on or off");
+  cmd->add_flag("--mip0-only", l.mip0Only,
+                "debug: sample every texture at mip 0 only (render at k x the size and "
+                "box-filter down: the minification reference, docs/gltf.md)");
 }
 
 DeviceLimits anyDeviceLimits() {

@@ -26,8 +26,9 @@ struct LightingArgs {
   std::optional<uint32_t> ssaoRays, ssaoSteps;  // absent: the preset's
   bool noSsaoBlur = false, noSsaoNoise = false;
   std::string gbuffer = "compact";
-  std::string specularAa = "off";
-  std::string coverageMips = "off";
+  std::string specularAa = "toksvig";
+  std::string coverageMips = "on";
+  bool mip0Only = false;
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,

@@ -87,7 +87,8 @@ std::string_view toString(GBufferPrecision p);
 std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name);
 
 // Texture minification (docs/gltf.md, "Texture minification"): how the mip chains of normal
-// maps and alpha-tested base colour textures are built at upload. Changing these uploads the
+// maps and alpha-tested base colour textures are built at upload. Both on by default (the
+// measurements behind that choice: docs/gltf.md). Changing these uploads the
 // scene again (its textures' mips differ).
 enum class SpecularAa { Off, Toksvig };
 std::string_view toString(SpecularAa s);
@@ -95,9 +96,9 @@ std::optional<SpecularAa> parseSpecularAa(std::string_view name);
 struct TextureSettings {
   // Toksvig: each normal map mip stores its mean normal's length, and the G-buffer (and the
   // forward and translucent passes) widen roughness where it shortens (Toksvig 2005).
-  SpecularAa specularAa = SpecularAa::Off;
+  SpecularAa specularAa = SpecularAa::Toksvig;
   // MASK base colour textures get coverage-preserving alpha mips (Castano 2010).
-  bool coverageMips = false;
+  bool coverageMips = true;
   // Debug, the minification reference: every texture sampled at mip 0 only (render at k x
   // the size and box-filter down; gloam bench --reference).
   bool mip0Only = false;

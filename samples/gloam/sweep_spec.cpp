@@ -105,6 +105,8 @@ const std::vector<std::string>& knobNames() {
                                                  "tile_size",
                                                  "tile_capacity",
                                                  "gbuffer",
+                                                 "specular_aa",
+                                                 "coverage_mips",
                                                  "hdr32",
                                                  "translucent_lights",
                                                  "mode",
@@ -154,7 +156,13 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     auto p = parseGBufferPrecision(asString(k, v, "compact, high"));
     if (!p) badChoice(k, v, "compact, high");
     s.gbuffer = *p;
-  } else if (k == "hdr32")
+  } else if (k == "specular_aa") {
+    auto p = parseSpecularAa(asString(k, v, "off, toksvig"));
+    if (!p) badChoice(k, v, "off, toksvig");
+    s.textures.specularAa = *p;
+  } else if (k == "coverage_mips")
+    s.textures.coverageMips = asBool(k, v);
+  else if (k == "hdr32")
     s.hdr32 = asBool(k, v);
   else if (k == "translucent_lights")
     s.translucentLights = asUint(k, v);
@@ -190,6 +198,8 @@ std::vector<std::pair<std::string, std::string>> knobValues(const RunConfig& run
           {"tile_size", std::to_string(s.tileSize)},
           {"tile_capacity", std::to_string(s.tileCapacity)},
           {"gbuffer", std::string(toString(s.gbuffer))},
+          {"specular_aa", std::string(toString(s.textures.specularAa))},
+          {"coverage_mips", b(s.textures.coverageMips)},
           {"hdr32", b(s.hdr32)},
           {"translucent_lights", std::to_string(s.translucentLights)},
           {"mode", std::string(toString(s.mode))},

@@ -300,8 +300,9 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
 
   // Which textures get a CPU mip chain (texture_mips.h): a normal map used in no other slot
   // stores its mean normal's length in alpha (the materials that sample it are flagged);
-  // a MASK material's base colour keeps its alpha coverage, at the first such material's
-  // cutoff in texture alpha (cutoff / baseColorFactor.a).
+  // a MASK material's base colour gets its own copy whose alpha keeps its coverage at that
+  // material's cutoff in texture alpha (cutoff / baseColorFactor.a), one copy per texture and
+  // cutoff, so BLEND and other MASK materials that share the texture keep theirs.
   std::vector<MipOptions> mipOptions(scene.textures.size());
   std::vector<int> otherUse(scene.textures.size(), 0), normalUse(scene.textures.size(), 0);
   for (const Material& m : scene.materials) {
@@ -309,12 +310,13 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                       m.emissiveTexture})
       if (t >= 0) ++otherUse[size_t(t)];
     if (m.normalTexture >= 0) ++normalUse[size_t(m.normalTexture)];
-    if (textureSettings.coverageMips && m.alphaMode == AlphaMode::Mask &&
-        m.baseColorTexture >= 0 && m.baseColorFactor.a > 0.0f &&
-        mipOptions[size_t(m.baseColorTexture)].coverageCutoff < 0.0f)
-      mipOptions[size_t(m.baseColorTexture)].coverageCutoff =
-          std::min(m.alphaCutoff / m.baseColorFactor.a, 1.0f);
   }
+  const auto coverageCutoff = [&](const Material& m) {
+    return textureSettings.coverageMips && m.alphaMode == AlphaMode::Mask &&
+                   m.baseColorTexture >= 0 && m.baseColorFactor.a > 0.0f
+               ? std::min(m.alphaCutoff / m.baseColorFactor.a, 1.0f)
+               : -1.0f;
+  };
   gs->materialFlags_.assign(scene.materials.size(), 0u);
   if (textureSettings.specularAa == SpecularAa::Toksvig) {
     for (size_t t = 0; t < scene.textures.size(); ++t)
@@ -349,7 +351,10 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                                                     m.emissiveTexture};
   };
   for (const Material& m : scene.materials) {
-    for (int32_t t : slots(m)) {
+    const std::array<int32_t, GLOAM_TEXTURE_SLOTS> used = slots(m);
+    for (uint32_t b = 0; b < used.size(); ++b) {
+      const int32_t t = used[b];
+      if (b == 0 && coverageCutoff(m) >= 0.0f) continue;  // its own copy, below
       if (t < 0 || textureSlot[size_t(t)] >= 0) continue;
       textureSlot[size_t(t)] = int32_t(gs->textures.size());
       const Texture& tex = scene.textures[size_t(t)];
@@ -361,6 +366,26 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                                            mips.empty() ? nullptr : &mips));
       uploadedTextures.push_back(&tex);
     }
+  }
+  std::vector<int32_t> coverageSlot(scene.materials.size(), -1);
+  std::map<std::pair<int32_t, float>, int32_t> coverageCopies;
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    const float cutoff = coverageCutoff(m);
+    if (cutoff < 0.0f) continue;
+    const auto key = std::make_pair(m.baseColorTexture, cutoff);
+    if (auto it = coverageCopies.find(key); it != coverageCopies.end()) {
+      coverageSlot[i] = it->second;
+      continue;
+    }
+    const Texture& tex = scene.textures[size_t(m.baseColorTexture)];
+    const std::vector<MipLevel> mips = buildMips(tex, {cutoff, false});
+    for (size_t l = 1; l < mips.size(); ++l) gs->uploadBytes_ += mips[l].rgba.size();
+    coverageSlot[i] = coverageCopies[key] = int32_t(gs->textures.size());
+    gs->textures.push_back(uploadTexture(
+        device, tex, scene.name + ".texture." + tex.name + ".coverage" + std::to_string(cutoff),
+        &mips));
+    uploadedTextures.push_back(&tex);
   }
 
   // Samplers: one per distinct glTF sampler state in use.
@@ -418,7 +443,10 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
       // Unused slots hold white (or a flat normal): the shader skips them by flag anyway.
       const size_t fallback = b == 2 ? 1 : 0;
       const int32_t t = used[b];
-      const size_t slot = t >= 0 ? size_t(textureSlot[size_t(t)]) : fallback;
+      const size_t slot = b == 0 && i < coverageSlot.size() && coverageSlot[i] >= 0
+                              ? size_t(coverageSlot[i])
+                          : t >= 0 ? size_t(textureSlot[size_t(t)])
+                                   : fallback;
       writer.image(b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, gs->textures[slot].view(),
                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                    gs->samplers[gs->textureSampler[slot]]);

@@ -41,7 +41,8 @@ add_executable(gloam_unit_tests
   unit/sweep_test.cpp
   unit/graph_test.cpp
   unit/memory_test.cpp
-  unit/shader_bindings_test.cpp)
+  unit/shader_bindings_test.cpp
+  unit/texture_mips_test.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/samples/gloam)
 target_compile_definitions(gloam_unit_tests PRIVATE
@@ -78,7 +79,8 @@ add_executable(gloam_gpu_tests
   gpu/host_target_test.cpp
   gpu/moving_scene_test.cpp
   gpu/temporal_test.cpp
-  gpu/hostile_render_test.cpp)
+  gpu/hostile_render_test.cpp
+  gpu/minification_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -136,6 +138,8 @@ gloam_cli_fail(path_not_json "not JSON" render;--frames;2;--path;${CMAKE_CURRENT
 gloam_cli_fail(bad_out_pattern "needs exactly one %d" render;--frames;2;--out-pattern;/tmp/gloam_f.exr)
 gloam_cli_fail(bad_out_pattern_conversion "only %d, %0Nd (N 1..9) and %% are allowed"
                render;--frames;2;--out-pattern;/tmp/gloam_%s.exr)
+gloam_cli_fail(unknown_specular_aa "unknown --specular-aa 'lean'" render;--specular-aa;lean)
+gloam_cli_fail(unknown_coverage_mips "unknown --coverage-mips 'yes'" render;--coverage-mips;yes)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
 gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
                render;--mode;forward;--aov;reflection;${small})

@@ -38,6 +38,13 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   auto gb = parseGBufferPrecision(l.gbuffer);
   if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
   s.gbuffer = *gb;
+  auto saa = parseSpecularAa(l.specularAa);
+  if (!saa) throw Error("unknown --specular-aa '" + l.specularAa + "' (off, toksvig)");
+  s.textures.specularAa = *saa;
+  if (l.coverageMips != "on" && l.coverageMips != "off")
+    throw Error("unknown --coverage-mips '" + l.coverageMips + "' (on, off)");
+  s.textures.coverageMips = l.coverageMips == "on";
+  s.textures.mip0Only = l.mip0Only;
   if (l.ssaoRays) s.ssao.rays = *l.ssaoRays;
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
@@ -124,6 +131,14 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_option("--velocity", l.velocity,
                   "temporal motion: auto, target (G-buffer motion vectors) or depth (rebuilt from "
                   "depth and the previous camera)");
+  cmd->add_option("--specular-aa", l.specularAa,
+                  "normal-map specular anti-aliasing: toksvig (roughness widened where the mip's "
+                  "normals spread) or off");
+  cmd->add_option("--coverage-mips", l.coverageMips,
+                  "coverage-preserving alpha mips for alpha-tested textures: on or off");
+  cmd->add_flag("--mip0-only", l.mip0Only,
+                "debug: sample every texture at mip 0 only (render at k x the size and "
+                "box-filter down: the minification reference, docs/gltf.md)");
 }
 
 DeviceLimits anyDeviceLimits() {

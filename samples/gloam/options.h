@@ -33,6 +33,9 @@ struct LightingArgs {
   std::string velocity = "auto";
   bool aoAfterBlur = false;
   uint32_t shrinkAge = TemporalSettings{}.shrinkAge;
+  std::string specularAa = "toksvig";
+  std::string coverageMips = "on";
+  bool mip0Only = false;
 };
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,

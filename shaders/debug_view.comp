@@ -55,6 +55,11 @@ void main() {
     c = tonemapped(s.rgb);
   } else if (view == GLOAM_VIEW_REFLECTION_WEIGHT) {
     c = vec3(clamp(s.a, 0.0, 1.0));
+  } else if (view == GLOAM_VIEW_HISTORY) {
+    // Age in frames on the heat ramp, full scale = maxHistory (tiles.w): dark blue where the
+    // history was rejected this frame (age 1), red where it is full.
+    const float age = (pc.extent.w & GLOAM_VIEW_AGE_RED_BIT) != 0u ? s.r : s.g;
+    c = sky ? vec3(0.0) : heatRamp(age / float(max(pc.tiles.w, 1u)));
   } else if (view == GLOAM_VIEW_LIGHTS) {
     uint count = 0u;
     bool overflow = false;

@@ -3,6 +3,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -54,6 +55,22 @@ void check(const CameraPath& p, const std::string& where) {
 }  // namespace
 
 Camera CameraPath::at(double time, const Camera& base) const {
+  if (!builtin.empty()) {
+    const float t = float(std::clamp(time, keys.front().time, keys.back().time));
+    Camera c = base;
+    const glm::vec3 fwd = base.forward();
+    if (builtin == "orbit") {
+      const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) *
+                             glm::rotate(glm::mat4(1.0f), glm::radians(30.0f) * t, up) *
+                             glm::translate(glm::mat4(1.0f), -centre);
+      c.world = turn * base.world;
+    } else if (builtin == "dolly") {
+      c.world[3] += glm::vec4(fwd * (0.1f * focus * t), 0.0f);
+    } else if (builtin == "strafe") {
+      c.world[3] += glm::vec4(side * (0.1f * focus * t), 0.0f);
+    }
+    return c;
+  }
   glm::vec3 pos = keys.front().position, target = keys.front().target;
   if (time >= keys.back().time) {
     pos = keys.back().position;
@@ -109,6 +126,10 @@ CameraPath builtinPath(const std::string& name, const Camera& start, float focus
     p.keys.push_back(k);
   }
   check(p, "path '" + name + "'");
+  p.builtin = name;
+  p.centre = centre;
+  p.side = side;
+  p.focus = focus;
   return p;
 }
 

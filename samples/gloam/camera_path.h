@@ -23,6 +23,11 @@ struct CameraPath {
   std::string name;
   std::vector<CameraKey> keys;
   glm::vec3 up{0.0f, 1.0f, 0.0f};
+  // A built-in path moves the start camera's own transform (so its roll is kept and time 0 is
+  // exactly the start camera); a file's keys build the camera with lookAt.
+  std::string builtin;
+  glm::vec3 centre{0.0f}, side{1.0f, 0.0f, 0.0f};
+  float focus = 1.0f;
   Camera at(double time, const Camera& base) const;
 };
 

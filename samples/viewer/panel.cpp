@@ -98,6 +98,24 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     c |= ImGui::SliderFloat("thickness", &s.ssr.thickness, 0.01f, 1.0f);
     c |= ImGui::Checkbox("diffuse only", &s.ssr.diffuseOnly);
   }
+  // Temporal reuse (docs/temporal.md); the "history" view shows each pixel's age: dark blue
+  // where history was just rejected (fly fast past a column to see disocclusion and ghosts).
+  if (ImGui::CollapsingHeader("Temporal", ImGuiTreeNodeFlags_DefaultOpen)) {
+    c |= ImGui::Checkbox("AO##temporal", &s.temporal.ao);
+    ImGui::SameLine();
+    c |= ImGui::Checkbox("SSR##temporal", &s.temporal.ssr);
+    ImGui::SameLine();
+    c |= ImGui::Checkbox("clamp SSR", &s.temporal.clampSsr);
+    c |= sliderU("max history", s.temporal.maxHistory, 1, 256, true);
+    c |= sliderU("blur shrink age", s.temporal.shrinkAge, 0, 64);
+    c |= combo("motion", s.temporal.velocity, 3);
+    if (ImGui::Button("reset history")) st.resetHistory = true;
+    ImGui::SameLine();
+    if (ImGui::Button("show history age")) {
+      s.view = s.view == gloam::View::History ? gloam::View::Beauty : gloam::View::History;
+      c = true;
+    }
+  }
   if (ImGui::CollapsingHeader("Translucency")) c |= sliderU("lights K", s.translucentLights, 0, 64);
   st.changed |= c;
 }

@@ -20,6 +20,7 @@ struct PanelState {
   bool orbitLights = false;   // the demo's point and spot lights orbit the scene
   bool playing = true;        // the glTF animation plays
   float animationTime = 0.0f;  // seconds into animation 0 (the slider scrubs it)
+  bool resetHistory = false;   // temporal reuse: start the history again (Renderer::resetHistory)
 };
 
 struct PanelInfo {

@@ -310,6 +310,8 @@ void Viewer::applyPanel() {
   if (panel_.changed || s.width != goodSettings_.width || s.height != goodSettings_.height)
     tryApply(s);
   panel_.changed = false;
+  if (panel_.resetHistory) renderer_.resetHistory();
+  panel_.resetHistory = false;
 }
 
 // The same engine code as `gloam render`: a frame with every AOV, then writeExr/writePng.

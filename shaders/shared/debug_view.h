@@ -19,6 +19,7 @@ GLOAM_NAMESPACE_BEGIN
 #define GLOAM_VIEW_REFLECTION_WEIGHT 9u
 #define GLOAM_VIEW_LIGHTS 10u
 #define GLOAM_VIEW_EMISSIVE 11u
+#define GLOAM_VIEW_HISTORY 12u
 
 // World normal to colour: n * 0.5 + 0.5.
 GLOAM_FN vec3 viewNormal(vec3 n) {

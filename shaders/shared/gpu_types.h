@@ -147,6 +147,7 @@ GLOAM_STRUCT(GpuViewPush) {
 GLOAM_ASSERT_SIZE(GpuViewPush, 48)
 #define GLOAM_VIEW_TILES_BIT 1u  // tile lists are bound (tiled mode with local lights)
 #define GLOAM_VIEW_ORTHO_BIT 2u  // orthographic camera (depth linear in view distance)
+#define GLOAM_VIEW_AGE_RED_BIT 4u  // history view: the age is in R (SSR's age image), else G
 
 // SsaoPass and SsaoBlurPass (push constants). Knobs that change the loop structure (rays,
 // steps, noise, range check) are specialization constants instead.

@@ -12,6 +12,7 @@
 #include "graph_run.h"
 #include "passes/temporal_pass.h"
 #include "reference/ao_reference.h"
+#include "shared/debug_view.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
@@ -457,4 +458,33 @@ TEST_F(GpuTest, TemporalSsrStaysInRange) {
     for (uint32_t i = 0; i < kW * kH; ++i) maxAge = std::max(maxAge, h.pixels[i * 2 + 1]);
     EXPECT_EQ(maxAge, float(k));
   }
+}
+
+// The history view (docs/viewer.md): each pixel's AO history age on the heat ramp, full scale
+// maxHistory, within 1/255 of the same mapping applied to the history AOV; without temporal
+// reuse the view is an error that says why.
+TEST_F(GpuTest, HistoryViewShowsTheAgeOnTheHeatRamp) {
+  const Scene s = roomScene();
+  const Camera c = Camera::lookAt({0, 1, 3}, {0, 0, -4});
+  Settings st = temporalSettings();
+  st.view = View::History;
+  Renderer r(ctx, st);
+  Frame f;
+  for (int k = 0; k < 3; ++k) f = r.render(s, Camera::lookAt({0.05f * k, 1, 3}, {0, 0, -4}));
+  const ImageData& age = *f.find(Aov::History);
+  const ImageData& depth = *f.find(Aov::Depth);
+  int worst = 0;
+  for (uint32_t i = 0; i < kW * kH; ++i) {
+    const glm::vec3 want = depth.pixels[i] > 0.0f
+                               ? shared::heatRamp(age.pixels[i * 2] / float(st.temporal.maxHistory))
+                               : glm::vec3(0.0f);
+    for (int ch = 0; ch < 3; ++ch)
+      worst = std::max(worst, std::abs(int(f.ldrRgba8[i * 4 + ch]) -
+                                       int(std::lround(std::clamp(want[ch], 0.0f, 1.0f) * 255.0f))));
+  }
+  EXPECT_LE(worst, 1);
+  Settings off = st;
+  off.temporal.ao = false;
+  r.setSettings(off);
+  EXPECT_THROW(r.render(s, c), Error);
 }

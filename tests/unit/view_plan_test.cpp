@@ -42,6 +42,7 @@ TEST(ViewPlan, BeautyTonemapsAndAViewReplacesIt) {
   EXPECT_EQ(beauty.passes.back(), PassId::Tonemap);
   EXPECT_FALSE(beauty.has(PassId::View));
   for (uint32_t i = 1; i < uint32_t(View::Count); ++i) {
+    if (View(i) == View::History) continue;  // needs temporal reuse: temporal_plan_test.cpp
     const PureFrame f = describeFrame(courtyardLike(), small(View(i)), lavapipeLimits());
     const FramePlan& p = f.plan;
     SCOPED_TRACE(std::string(toString(View(i))));

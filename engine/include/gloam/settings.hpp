@@ -48,6 +48,7 @@ enum class View : uint32_t {
   ReflectionWeight,  // grey
   Lights,            // lights per tile as a heat-map ramp; full lists magenta on overflow
   Emissive,          // emissive colour, tonemapped like the beauty
+  History,           // temporal: history age per pixel, heat ramp of age / maxHistory (1: rejected)
   Count
 };
 std::string_view toString(View view);

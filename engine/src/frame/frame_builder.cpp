@@ -59,6 +59,8 @@ graph::ImageRef viewSource(View v, const FrameOutputs& o) {
       return o.reflectionTemporal ? o.reflectionTemporal : o.reflection;
     case View::Emissive:
       return o.emissive;
+    case View::History:
+      return o.aoTemporal ? o.aoTemporal : o.reflectionAge;
     default:
       return o.depth;  // the depth and lights views read depth (or nothing)
   }
@@ -241,6 +243,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     vp.capacity = s.tileCapacity;
     const uint32_t local = p.lights - std::min(p.lights, p.directionalLights);
     vp.fullScale = std::max(1u, std::min(s.tileCapacity, local));
+    if (s.view == View::History) {
+      vp.fullScale = s.temporal.maxHistory;
+      vp.ageInRed = !out.aoTemporal;
+    }
     out.ldr = DebugViewPass::add(
         g, {viewSource(s.view, out), out.depth, out.tiles ? out.tiles : in.lights}, vp);
   }

@@ -14,7 +14,7 @@ constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "beauty",   "albedo",  "normal", "depth",      "roughness",
     "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",
-    "lights",   "emissive"};
+    "lights",   "emissive", "history"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
@@ -69,6 +69,8 @@ Aov sourceAov(View v) {
       return Aov::Reflection;
     case View::Lights:
       return Aov::Lights;
+    case View::History:
+      return Aov::History;
     case View::Emissive:
     case View::Count:
       break;

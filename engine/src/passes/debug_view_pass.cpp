@@ -18,8 +18,9 @@ static_assert(GLOAM_VIEW_AO_RAW == uint32_t(View::AoRaw));
 static_assert(GLOAM_VIEW_REFLECTION == uint32_t(View::Reflection));
 static_assert(GLOAM_VIEW_REFLECTION_WEIGHT == uint32_t(View::ReflectionWeight));
 static_assert(GLOAM_VIEW_LIGHTS == uint32_t(View::Lights));
+static_assert(GLOAM_VIEW_HISTORY == uint32_t(View::History));
 static_assert(GLOAM_VIEW_EMISSIVE == uint32_t(View::Emissive));
-static_assert(uint32_t(View::Count) == 12);
+static_assert(uint32_t(View::Count) == 13);
 
 graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const Params& p) {
   graph::ImageRef ldr;
@@ -34,7 +35,8 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
     shared::GpuViewPush push{};
     push.extent =
         glm::uvec4(p.width, p.height, uint32_t(p.view),
-                   (p.tiled ? GLOAM_VIEW_TILES_BIT : 0u) | (p.ortho ? GLOAM_VIEW_ORTHO_BIT : 0u));
+                   (p.tiled ? GLOAM_VIEW_TILES_BIT : 0u) | (p.ortho ? GLOAM_VIEW_ORTHO_BIT : 0u) |
+                       (p.ageInRed ? GLOAM_VIEW_AGE_RED_BIT : 0u));
     push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
     push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
     const uint32_t w = p.width, h = p.height;

@@ -20,7 +20,8 @@ struct DebugViewPass {
     bool ortho = false;  // orthographic camera: depth is linear in view distance
     bool tiled = false;  // the tile lists are bound
     uint32_t tileSize = 16, tilesX = 1, capacity = 1;
-    uint32_t fullScale = 1;  // lights at which the heat map reaches red
+    uint32_t fullScale = 1;  // lights (history view: frames) at which the heat map reaches red
+    bool ageInRed = false;   // history view: the source is SSR's age image (age in R)
   };
 
   static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Params& p);

@@ -17,6 +17,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.vert
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.frag
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32
@@ -36,6 +38,7 @@ add_library(gloam STATIC
   src/graph/graph_dot.cpp
   src/passes/gbuffer_pass.cpp
   src/passes/scene_raster.cpp
+  src/passes/shadow_pass.cpp
   src/passes/forward_pass.cpp
   src/passes/depth_pyramid_pass.cpp
   src/passes/light_culling_pass.cpp
@@ -51,6 +54,7 @@ add_library(gloam STATIC
   src/frame/frame_decode.cpp
   src/frame/host_target.cpp
   src/frame/lights.cpp
+  src/frame/shadows.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp
   src/frame/settings.cpp

@@ -31,6 +31,8 @@ layout(set = 0, binding = 8, rgba32f) uniform image2D hdr;
 layout(set = 0, binding = 8, rgba16f) uniform image2D hdr;
 #endif
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D diffuse;
+layout(set = 0, binding = 10) uniform texture2D shadowAtlas;  // 1x1 unused without shadows
+#include "lib/shadows.glsl"
 layout(push_constant, std430) uniform Push { GpuShadingPush pc; };
 
 vec3 color;       // the lit colour, accumulated
@@ -38,8 +40,9 @@ vec3 diffuseSum;  // its diffuse part (kWriteDiffuse)
 
 void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm) {
   BrdfLobes lobes = evalPackedLightLobes(light, pos, n, v, baseColor, rm.y, rm.x);
-  color += lobes.diffuse + lobes.specular;
-  if (kWriteDiffuse) diffuseSum += lobes.diffuse;
+  float visible = shadowVisibility(light, pos, n);
+  color += (lobes.diffuse + lobes.specular) * visible;
+  if (kWriteDiffuse) diffuseSum += lobes.diffuse * visible;
 }
 
 void main() {

@@ -4,6 +4,7 @@
 // lights chosen on the CPU by their contribution to the draw's bounds (the restricted light
 // set), and output premultiplied: (colour x alpha, alpha), blended ONE, ONE_MINUS_SRC_ALPHA.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
 #include "lib/lighting.glsl"
 #include "lib/material.glsl"
 
@@ -12,7 +13,9 @@ layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 layout(set = 0, binding = 1, std430) readonly buffer Materials { GpuMaterial materials[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(set = 0, binding = 3, std430) readonly buffer DrawLights { uint drawLights[]; };
+layout(set = 0, binding = 4) uniform texture2D shadowAtlas;  // 1x1 unused without shadows
 layout(push_constant, std430) uniform Push { GpuDrawPush draw; };
+#include "lib/shadows.glsl"
 
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec4 inUv;  // xy TEXCOORD_0, zw TEXCOORD_1
@@ -32,9 +35,11 @@ void main() {
   vec3 v = toViewer(inWorld);
   vec3 color = ambientEvaluate(s.normal, baseColor, metallic, camera.ambientSky.rgb,
                                camera.ambientGround.rgb, s.occlusion);
-  for (uint i = 0u; i < draw.lightCount; ++i)
-    color += evalPackedLight(lights[drawLights[draw.lightListOffset + i]], inWorld, s.normal, v,
-                             baseColor, metallic, roughness);
+  for (uint i = 0u; i < draw.lightCount; ++i) {
+    GpuLight light = lights[drawLights[draw.lightListOffset + i]];
+    color += evalPackedLight(light, inWorld, s.normal, v, baseColor, metallic, roughness) *
+             shadowVisibility(light, inWorld, s.normal);
+  }
   // Emission is not covered by alpha (glTF: emissive adds light regardless of opacity).
   outHdr = vec4(sanitizeHdr(color * alpha + s.emissive), alpha);
 }

@@ -19,6 +19,13 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.ssrThickness) checkPositive("--ssr-thickness", *l.ssrThickness);
   if (l.ssaoRays) checkRange("--ssao-rays", *l.ssaoRays, 1, 64);
   if (l.ssaoSteps) checkRange("--ssao-steps", *l.ssaoSteps, 1, 32);
+  if (l.shadowCascades) checkRange("--shadow-cascades", *l.shadowCascades, 1, 4);
+  if (l.shadowPcf) checkRange("--shadow-pcf", *l.shadowPcf, 1, 7);
+  if (l.shadowLights) checkRange("--shadow-lights", *l.shadowLights, 0, 4);
+  if (l.shadowSize && (*l.shadowSize < 64 || *l.shadowSize > 4096 ||
+                       (*l.shadowSize & (*l.shadowSize - 1)) != 0))
+    throw Error("--shadow-size " + std::to_string(*l.shadowSize) +
+                " must be a power of two in 64..4096");
   Settings s;
   s.width = w;
   s.height = h;
@@ -42,6 +49,11 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
   if (l.noSsaoNoise) s.ssao.noise = false;
+  s.shadows.enabled = l.shadows;
+  if (l.shadowSize) s.shadows.mapSize = *l.shadowSize;
+  if (l.shadowCascades) s.shadows.cascades = *l.shadowCascades;
+  if (l.shadowPcf) s.shadows.pcf = *l.shadowPcf;
+  if (l.shadowLights) s.shadows.localLights = *l.shadowLights;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -95,6 +107,21 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
       "SSAO steps per direction, 1..32 (default: the preset's)");
   cmd->add_flag("--no-ssao-blur", l.noSsaoBlur, "raw SSAO, no bilateral blur");
   cmd->add_flag("--no-ssao-noise", l.noSsaoNoise, "the same SSAO directions at every pixel");
+  cmd->add_flag("--shadows", l.shadows,
+                "shadow maps: cascades for the brightest directional light, one map per "
+                "shadowed spot light (docs/shadows.md)");
+  cmd->add_option_function<uint32_t>(
+      "--shadow-size", [&l](const uint32_t& v) { l.shadowSize = v; },
+      "texels per side of each shadow map, a power of two 64..4096 (default: the preset's)");
+  cmd->add_option_function<uint32_t>(
+      "--shadow-cascades", [&l](const uint32_t& v) { l.shadowCascades = v; },
+      "cascades of the directional light's shadow, 1..4 (default: the preset's)");
+  cmd->add_option_function<uint32_t>(
+      "--shadow-pcf", [&l](const uint32_t& v) { l.shadowPcf = v; },
+      "PCF filter width in texels, 1..7 (default: the preset's)");
+  cmd->add_option_function<uint32_t>(
+      "--shadow-lights", [&l](const uint32_t& v) { l.shadowLights = v; },
+      "spot lights with a shadow map, the most important to the view, 0..4 (default 1)");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
 }
 

@@ -19,6 +19,8 @@ struct LightingArgs {
   float exposure = 1.0f;
   bool noSsao = false;
   bool noSsr = false;
+  bool shadows = false;
+  std::optional<uint32_t> shadowSize, shadowCascades, shadowPcf, shadowLights;  // preset's
   bool ssrDiffuseOnly = false;
   std::optional<float> aoRadius;      // absent: the default, scaled to the scene
   std::optional<float> ssrThickness;  // absent: the default, scaled to the scene

@@ -18,6 +18,19 @@ GLOAM_STRUCT(GpuVertex) {
 };
 GLOAM_ASSERT_SIZE(GpuVertex, 64)
 
+// One shadow map, a tile of the shadow atlas (ShadowPass, shaders/lib/shadows.glsl).
+#define GLOAM_MAX_SHADOW_MAPS 8
+GLOAM_STRUCT(GpuShadowMap) {
+  mat4 viewProj;  // world -> the map's clip space (reversed-Z: depth 1 nearest the light)
+  vec4 rect;      // xy the tile's first texel in the atlas, z its size in texels, w unused
+  // x world size of one texel (orthographic) or of one texel at unit distance along the axis
+  // (perspective), y 1 perspective (spot) / 0 orthographic, z the cascade's far view distance
+  // (directional; the last cascade's ends the shadowed range), w unused
+  vec4 params;
+  vec4 axis;      // xyz the map's view axis (the direction light travels), w unused
+};
+GLOAM_ASSERT_SIZE(GpuShadowMap, 112)
+
 // Per-frame camera block (std140 UBO, set 0 binding 0).
 GLOAM_STRUCT(GpuCamera) {
   mat4 view;
@@ -30,8 +43,20 @@ GLOAM_STRUCT(GpuCamera) {
   vec4 ambientSky;    // rgb: hemispherical ambient from above (also the sky colour)
   vec4 ambientGround; // rgb: hemispherical ambient from below
   uvec4 lightCounts;  // x directional lights (first in the buffer), y all lights
+  // Shadows: x normal bias (texels), y slope bias (texels), z PCF width (texels), w unused.
+  // A light with a map holds its first map in GpuLight::spot.z and its count in spot.w.
+  vec4 shadowParams;
+  uvec4 shadowCounts;  // x maps in use
+  GpuShadowMap shadowMaps[GLOAM_MAX_SHADOW_MAPS];
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 6 * 16)
+GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 8 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
+
+// ShadowPass (push constants): the map's matrix and the draw's placement.
+GLOAM_STRUCT(GpuShadowPush) {
+  mat4 viewProj;
+  uvec4 instance;  // x index into the instances buffer
+};
+GLOAM_ASSERT_SIZE(GpuShadowPush, 80)
 
 // Material as the G-buffer shader sees it (std430 SSBO, set 0 binding 1).
 #define GLOAM_ALPHA_OPAQUE 0u
@@ -167,7 +192,8 @@ GLOAM_STRUCT(GpuLight) {
   vec4 positionRange;   // xyz world position, w effective range (> 0; derived if none given)
   vec4 directionType;   // xyz unit direction the light travels, w type (GLOAM_LIGHT_*)
   vec4 colorIntensity;  // rgb colour x intensity (candela; lux for directional), w unused
-  vec4 spot;            // x cone scale, y cone offset (KHR_lights_punctual), zw unused
+  vec4 spot;            // x cone scale, y cone offset (KHR_lights_punctual), z first shadow
+                        // map, w shadow maps (0: unshadowed; frame/shadows.cpp)
   vec4 cullSphere;      // xyz world centre, w radius: bounds every point the light reaches
 };
 GLOAM_ASSERT_SIZE(GpuLight, 80)

@@ -187,6 +187,7 @@ struct SceneFeatures {
   uint32_t blendDraws = 0;
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
+  uint32_t directionalLights = 0, spotLights = 0;  // the kinds shadow maps are planned for
   uint32_t texturedMaterials = 0;
   // Over the drawn opaque and mask materials, factor x the smallest texel of a
   // metallic-roughness texture (its G channel; Texture::range).

@@ -121,6 +121,24 @@ struct SsrSettings {
   bool operator==(const SsrSettings&) const = default;
 };
 
+// Shadow maps for the lights that need them (docs/shadows.md): cascaded maps for the brightest
+// directional light, one perspective map each for the `localLights` spot lights that
+// contribute most to the view, all tiles of one depth atlas read by the shading and
+// translucent passes. Point lights stay unshadowed (no cube maps yet). Off by default: the
+// lighting tests and goldens compare against unshadowed references.
+struct ShadowSettings {
+  bool enabled = false;
+  uint32_t mapSize = 1024;  // texels per side of each map (a power of two, 64..4096)
+  uint32_t cascades = 3;    // 1..4 maps for the directional light, split over the view
+  uint32_t pcf = 2;         // PCF box filter width in texels (1..7): (pcf + 1)^2 taps
+  uint32_t localLights = 1; // K: spot lights with a map (0..4), the most important to the view
+  float normalBias = 1.0f;  // receiver offset along its normal, in texels of its map
+  float slopeBias = 1.0f;   // receiver offset towards the light, texels x tan(angle)
+  // How far from the camera cascades reach (world units); 0: the farthest drawn point.
+  float distance = 0.0f;
+  bool operator==(const ShadowSettings&) const = default;
+};
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -145,6 +163,7 @@ struct Settings {
   bool readTileLists = false;
   SsaoSettings ssao;
   SsrSettings ssr;
+  ShadowSettings shadows;
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;

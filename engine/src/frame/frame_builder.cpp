@@ -9,6 +9,7 @@
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
 #include "passes/shading_pass.h"
+#include "passes/shadow_pass.h"
 #include "passes/ssao_pass.h"
 #include "passes/ssr_pass.h"
 #include "passes/tonemap_pass.h"
@@ -149,6 +150,14 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   if (plan.has(PassId::Ssao)) out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
   if (plan.has(PassId::SsaoBlur)) out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);
 
+  // Shadows: depth from each shadowed light into its tile of one atlas, so shading can tell
+  // which surfaces a light reaches (planned only for lights that cast onto surfaces).
+  if (plan.has(PassId::Shadows))
+    out.shadowAtlas = ShadowPass::add(g, {in.scene, p.shadowMaps, p.shadowMapCount},
+                                      {plan.shadowAtlasWidth, plan.shadowAtlasHeight,
+                                       s.shadows.mapSize});
+  const graph::ImageRef shadowAtlas = out.shadowAtlas ? out.shadowAtlas : in.aoWhite;
+
   // Shading: every pixel loops over its tile's lights (or every light, untiled).
   const bool reflections = plan.has(PassId::Reflections);
   if (plan.has(PassId::Shading)) {
@@ -156,7 +165,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     out.diffuse =
         ShadingPass::add(g,
                          {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
-                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse},
+                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas},
                          {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
                           reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights});
   }
@@ -180,7 +189,8 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // opaque image, depth-tested against it.
   if (plan.has(PassId::Translucent))
     TranslucentPass::add(
-        g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder});
+        g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder,
+            shadowAtlas});
 
   // Tonemap: the display image (PNG, host target); the EXR keeps linear HDR. A debug view
   // shows one AOV in its place.
@@ -307,7 +317,11 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   in.aoWhite = g.importImage({"ao_white", VK_FORMAT_R8_UNORM, 1, 1}, {});
   in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});
   in.unusedHits = g.importImage({"unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1}, {});
+  static const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS> noMaps{};
+  static const uint32_t noMapCount = 0;
   FrameParams p;
+  p.shadowMaps = &noMaps;
+  p.shadowMapCount = &noMapCount;
   p.lights = features.lights;
   p.maskDraws = features.maskDraws > 0;
   f.outputs = buildFrame(g, f.plan, settings, in, p);

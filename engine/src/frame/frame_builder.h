@@ -2,6 +2,7 @@
 // The frame function: the planned passes declared into a frame graph, in pipeline order
 // (DESIGN.md §1). This is the one place where the order of the pipeline is written down;
 // docs/architecture.md shows the compiled graph and what adding a pass takes.
+#include <array>
 #include <vector>
 
 #include "gloam/frame_plan.hpp"
@@ -33,6 +34,9 @@ struct FrameParams {
   bool ortho = false;  // Camera::orthographic
   bool maskDraws = false;
   const std::vector<TranslucentPass::DrawOrder>* translucentOrder = nullptr;
+  // This frame's shadow maps (frame/shadows.cpp), read when the frame is recorded.
+  const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS>* shadowMaps = nullptr;
+  const uint32_t* shadowMapCount = nullptr;
 };
 
 // What the frame produced, for read-back, the host target and debug views.
@@ -40,6 +44,7 @@ struct FrameOutputs {
   graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr, ldr;
   graph::ImageRef emissive, pyramidClosest, pyramidFarthest, aoRaw, ao, diffuse;
   graph::ImageRef reflection, reflectionHits;
+  graph::ImageRef shadowAtlas;
   graph::BufferRef tiles;
 };
 

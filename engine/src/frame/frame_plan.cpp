@@ -14,6 +14,8 @@ namespace gloam {
 
 std::string_view toString(PassId p) {
   switch (p) {
+    case PassId::Shadows:
+      return "shadows";
     case PassId::GBuffer:
       return "gbuffer";
     case PassId::Forward:
@@ -119,6 +121,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     plan.passes.push_back(PassId::Forward);
     plan.notes.push_back("forward: every fragment evaluates all " + std::to_string(f.lights) +
                          " lights");
+    if (s.shadows.enabled) plan.notes.push_back("shadows: not in the forward mode (no maps)");
   } else {
     // G-buffer: rasterize opaque and masked surfaces once; lighting reads it.
     if (limits.maxColorAttachments < 4)
@@ -195,6 +198,42 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                                           : ", no blur"));
     } else {
       plan.notes.push_back("SSAO off: the AO input is 1");
+    }
+    // Shadows: maps only for lights that cast them onto surfaces the G-buffer holds.
+    const ShadowSettings& sh = s.shadows;
+    const uint32_t surfaces = f.opaqueDraws + f.maskDraws;
+    if (sh.enabled) {
+      const uint32_t cascades = f.directionalLights > 0 ? sh.cascades : 0;
+      const uint32_t spots = std::min(sh.localLights, f.spotLights);
+      const uint32_t maps = cascades + spots;
+      if (surfaces == 0) {
+        plan.notes.push_back("shadows: no opaque or masked surface to receive them: no maps");
+      } else if (maps == 0) {
+        plan.notes.push_back(
+            f.spotLights > 0 ? "shadows: 0 spot lights asked for (ShadowSettings::localLights) "
+                               "and no directional light: no maps"
+                             : "shadows: no directional or spot light: no maps");
+      } else {
+        const uint32_t cols = std::min(maps, 4u), rows = (maps + 3) / 4;
+        if (uint64_t(cols) * sh.mapSize > limits.maxImageDimension2D)
+          throw Error("a shadow atlas of " + std::to_string(cols) + " maps of " +
+                      std::to_string(sh.mapSize) + " texels exceeds this device's " +
+                      std::to_string(limits.maxImageDimension2D) +
+                      " per side: use a smaller shadow map size");
+        plan.shadowMaps = maps;
+        plan.shadowCascades = cascades;
+        plan.shadowSpotMaps = spots;
+        plan.shadowAtlasWidth = cols * sh.mapSize;
+        plan.shadowAtlasHeight = rows * sh.mapSize;
+        plan.passes.push_back(PassId::Shadows);
+        plan.notes.push_back(
+            "shadows: " + std::to_string(maps) + " maps of " + std::to_string(sh.mapSize) +
+            "^2 (" + std::to_string(cascades) + " cascades for the brightest of " +
+            std::to_string(f.directionalLights) + " directional lights, " +
+            std::to_string(spots) + " of " + std::to_string(f.spotLights) +
+            " spot lights), PCF " + std::to_string(sh.pcf) + " texels" +
+            (f.localLights > f.spotLights ? ", point lights unshadowed (no cube maps)" : ""));
+      }
     }
     plan.passes.push_back(PassId::Shading);
     // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.

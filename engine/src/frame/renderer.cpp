@@ -11,6 +11,7 @@
 #include "frame/frame_decode.h"
 #include "frame/host_target.h"
 #include "frame/lights.h"
+#include "frame/shadows.h"
 #include "gloam/error.hpp"
 #include "graph/executor.h"
 #include "passes/ssao_pass.h"
@@ -130,6 +131,7 @@ struct Renderer::Impl {
   // This view's identity for the scene's world steps (GpuScene::step).
   std::shared_ptr<const void> viewToken = std::make_shared<int>(0);
   PackedLights packed;
+  ShadowSetup shadows;  // this frame's maps (read when the frame is recorded)
   std::vector<TranslucentPass::DrawOrder> translucentOrder;
   float cameraNear = 0.05f, cameraFar = 0.0f;  // this frame's camera planes (debug views)
 
@@ -246,8 +248,22 @@ struct Renderer::Impl {
     slot.bytesUploaded += bytes;
   }
 
-  void uploadLights(Slot& slot, const Scene& sc) {
+  // The drawn geometry's world bounds (shadow casters and receivers), from the GPU scene's
+  // per-draw boxes (kept current by the world step).
+  Bounds drawnBounds() const {
+    Bounds b;
+    for (const GpuScene::DrawRange& d : scene->draws) {
+      if (d.alphaMode == AlphaMode::Blend) continue;
+      b.extend(d.boundsMin);
+      b.extend(d.boundsMax);
+    }
+    return b;
+  }
+
+  void uploadLights(Slot& slot, const Scene& sc, const Camera& camera) {
     packed = packLights(sc.lights, settings.lightCutoff);
+    shadows = planShadows(packed, sc.lights, camera, float(settings.width) / float(settings.height),
+                          drawnBounds(), settings.shadows, plan);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
     ensure(slot.lights, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
            vk::MemoryUsage::Upload);
@@ -308,6 +324,10 @@ struct Renderer::Impl {
     c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
     c.ambientGround = glm::vec4(vec3Of(settings.ambientGround), 0.0f);
     c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
+    const ShadowSettings& sh = settings.shadows;
+    c.shadowParams = glm::vec4(sh.normalBias, sh.slopeBias, float(sh.pcf), 0.0f);
+    c.shadowCounts = glm::uvec4(shadows.count, 0, 0, 0);
+    for (uint32_t i = 0; i < shadows.count; ++i) c.shadowMaps[i] = shadows.maps[i];
     write(slot, slot.camera, slot.cameraShadow, &c, sizeof(c));
   }
 
@@ -390,6 +410,8 @@ struct Renderer::Impl {
     p.ortho = camera.orthographic;
     p.maskDraws = features.maskDraws > 0;
     p.translucentOrder = &translucentOrder;
+    p.shadowMaps = &shadows.maps;
+    p.shadowMapCount = &shadows.count;
     slot.outputs = buildFrame(g, plan, settings, in, p);
     if (target) {
       addHostTarget(g, slot.outputs.ldr, *target, how, view);
@@ -440,7 +462,7 @@ struct Renderer::Impl {
 
   void prepareGraph(Slot& slot, const Scene& sc, const Camera& camera, const HostTarget* target,
                     HostWrite how, const SceneFeatures& features, uint64_t frame) {
-    uploadLights(slot, sc);
+    uploadLights(slot, sc, camera);
     updateCamera(slot, camera);
     planTranslucency(slot, camera);
 
@@ -477,6 +499,10 @@ struct Renderer::Impl {
     else
       slot.info.pipelinesBuilt.clear();
     slot.info.bytesUploaded = slot.bytesUploaded;
+    // Which lights got shadow maps can change with the camera, without a new graph.
+    std::erase_if(slot.info.notes,
+                  [](const std::string& n) { return n.rfind("shadow: ", 0) == 0; });
+    slot.info.notes.insert(slot.info.notes.end(), shadows.notes.begin(), shadows.notes.end());
   }
 
   void recordInto(VkCommandBuffer cmd) {

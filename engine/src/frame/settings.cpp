@@ -177,6 +177,23 @@ void applyPreset(Settings& s, Preset p) {
   // relative error against all lights and 16 leave 0.27 % for +0.1-0.2 ms of a pass that is
   // under 1 % of the frame: quality takes 16; `reference` all of them.
   s.translucentLights = p == Preset::Quality ? 16u : p == Preset::Reference ? 1024u : 8u;
+  // Shadows (when enabled): map size, cascades and PCF width per preset. Not yet chosen from
+  // a measured front (docs/shadows.md says what was measured).
+  ShadowSettings& sh = s.shadows;
+  switch (p) {
+    case Preset::Fast:
+      sh.mapSize = 512, sh.cascades = 2, sh.pcf = 1;
+      break;
+    case Preset::Balanced:
+      sh.mapSize = 1024, sh.cascades = 3, sh.pcf = 2;
+      break;
+    case Preset::Quality:
+      sh.mapSize = 2048, sh.cascades = 4, sh.pcf = 3;
+      break;
+    case Preset::Reference:
+      sh.mapSize = 4096, sh.cascades = 4, sh.pcf = 1;
+      break;
+  }
   // SSR: the preset sets the Hi-Z iteration cap and the linear march's step count; the
   // mode (Hi-Z or linear) is a separate choice. `reference` with the linear march takes
   // 256 steps of at most one pixel: the accuracy baseline.
@@ -198,6 +215,7 @@ void applyPreset(Settings& s, Preset p) {
 }
 
 void scaleToScene(Settings& s, float sceneSize) {
+  // ShadowSettings are in texels (biases) or scene-derived (distance 0): nothing to scale.
   if (!(sceneSize > 0.0f) || !(sceneSize < 1e30f)) return;
   // Scene bounds rather than per-pixel view depth: AO and its ray-traced reference need one
   // radius in world units, and a bound fixed per scene keeps every camera and frame alike.
@@ -236,6 +254,21 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (!(a.radius >= 0.0f && a.radius < 1e30f) || !(a.range >= 0.0f && a.range < 1e30f) ||
       !(a.bias >= 0.0f && a.bias < 1.0f))
     throw Error("SSAO radius and range must be finite and >= 0, bias in [0, 1)");
+  const ShadowSettings& sh = s.shadows;
+  if (sh.mapSize < 64 || sh.mapSize > 4096 || (sh.mapSize & (sh.mapSize - 1)) != 0)
+    throw Error("shadow map size " + std::to_string(sh.mapSize) +
+                " must be a power of two in 64..4096");
+  if (sh.cascades < 1 || sh.cascades > 4)
+    throw Error("shadow cascades " + std::to_string(sh.cascades) + " must be 1..4");
+  if (sh.pcf < 1 || sh.pcf > 7)
+    throw Error("shadow PCF width " + std::to_string(sh.pcf) + " must be 1..7 texels");
+  if (sh.localLights > 4)
+    throw Error("shadowed spot lights " + std::to_string(sh.localLights) + " must be 0..4");
+  if (!(sh.normalBias >= 0.0f && sh.normalBias <= 64.0f) ||
+      !(sh.slopeBias >= 0.0f && sh.slopeBias <= 64.0f))
+    throw Error("shadow normal and slope biases must be in [0, 64] texels");
+  if (!(sh.distance >= 0.0f && sh.distance < 1e30f))
+    throw Error("shadow distance must be finite and >= 0 (0: the scene's extent)");
 }
 
 }  // namespace gloam

@@ -21,6 +21,7 @@ graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const S
     b.sampled(7, in.ao);
     b.storage(8, in.hdr, vk::Use::StorageReadWriteCompute);
     b.storage(9, s.writeDiffuse ? diffuse : in.unusedDiffuse, vk::Use::StorageWriteCompute);
+    b.sampled(10, in.shadowAtlas);
     const graph::ProgramRef prog =
         b.program({s.tiled ? "shading.tiled" : "shading.deferred",
                    s.hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp,

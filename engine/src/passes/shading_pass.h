@@ -14,6 +14,7 @@ struct ShadingPass {
     graph::ImageRef ao;             // the blurred or raw AO, or a 1x1 white image
     graph::ImageRef hdr;            // emissive on entry, lit colour on exit
     graph::ImageRef unusedDiffuse;  // any RGBA16F storage image, bound when no diffuse is written
+    graph::ImageRef shadowAtlas;    // the shadow maps (ShadowPass), or any 1x1 sampled image
   };
   struct Settings {
     uint32_t width = 1, height = 1;

@@ -64,6 +64,7 @@ void TranslucentPass::add(graph::FrameGraph& g, const Inputs& in) {
     b.storage(1, in.scene.materials, vk::Use::StorageBufferReadCompute);
     b.storage(2, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(3, in.drawLights, vk::Use::StorageBufferReadCompute);
+    b.sampled(4, in.shadowAtlas);
     useSceneGeometry(b, in.scene);
     graph::GraphicsProgram p = sceneRasterProgram("translucent", spv::translucent_frag);
     p.premultipliedBlend = true;

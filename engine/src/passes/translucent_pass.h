@@ -25,6 +25,7 @@ struct TranslucentPass {
     graph::ImageRef depth;                          // opaque depth, read only
     graph::ImageRef hdr;                            // shaded opaque colour, blended onto
     const std::vector<DrawOrder>* order = nullptr;  // read by the execute step
+    graph::ImageRef shadowAtlas;  // the shadow maps (ShadowPass), or any 1x1 sampled image
   };
 
   // Back-to-front order of the BLEND draws and each one's lights (appended to `lightList`):

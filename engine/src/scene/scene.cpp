@@ -191,7 +191,11 @@ SceneFeatures Scene::features() const {
     }
   }
   f.lights = static_cast<uint32_t>(lights.size());
-  for (const Light& l : lights) f.localLights += l.type != LightType::Directional;
+  for (const Light& l : lights) {
+    f.localLights += l.type != LightType::Directional;
+    f.directionalLights += l.type == LightType::Directional;
+    f.spotLights += l.type == LightType::Spot;
+  }
   for (size_t i = 0; i < materials.size(); ++i) {
     if (!used[i]) continue;
     const Material& m = materials[i];

@@ -1,0 +1,229 @@
+#include "frame/shadows.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "shared/depth.h"
+
+namespace gloam {
+
+namespace {
+
+std::string number(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", double(v));
+  return b;
+}
+
+// A right-handed view looking along `dir` from `eye` with a fixed world up, so the map's
+// texel grid does not turn with the camera.
+glm::mat4 lightView(glm::vec3 eye, glm::vec3 dir) {
+  const glm::vec3 up = std::abs(dir.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  const glm::vec3 f = glm::normalize(dir);
+  const glm::vec3 r = glm::normalize(glm::cross(f, up));
+  const glm::vec3 u = glm::cross(r, f);
+  glm::mat4 m(1.0f);
+  m[0][0] = r.x, m[1][0] = r.y, m[2][0] = r.z;
+  m[0][1] = u.x, m[1][1] = u.y, m[2][1] = u.z;
+  m[0][2] = -f.x, m[1][2] = -f.y, m[2][2] = -f.z;
+  m[3][0] = -glm::dot(r, eye), m[3][1] = -glm::dot(u, eye), m[3][2] = glm::dot(f, eye);
+  return m;
+}
+
+std::array<glm::vec3, 8> corners(const Bounds& b) {
+  std::array<glm::vec3, 8> c;
+  for (int i = 0; i < 8; ++i)
+    c[size_t(i)] = {i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z};
+  return c;
+}
+
+// The camera slice [t0, t1] of view distance: its 8 corners.
+std::array<glm::vec3, 8> sliceCorners(const Camera& cam, float aspect, float t0, float t1) {
+  const glm::vec3 pos(cam.world[3]);
+  const glm::vec3 right = glm::normalize(glm::vec3(cam.world[0]));
+  const glm::vec3 up = glm::normalize(glm::vec3(cam.world[1]));
+  const glm::vec3 fwd = -glm::normalize(glm::vec3(cam.world[2]));
+  std::array<glm::vec3, 8> c;
+  for (int i = 0; i < 8; ++i) {
+    const float t = i & 4 ? t1 : t0;
+    const float hh = cam.orthographic ? cam.ymag : t * std::tan(0.5f * cam.yfov);
+    const float hw = hh * aspect;
+    c[size_t(i)] = pos + fwd * t + right * (i & 1 ? hw : -hw) + up * (i & 2 ? hh : -hh);
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<float> cascadeSplits(float n, float f, uint32_t cascades) {
+  std::vector<float> out;
+  constexpr float lambda = 0.75f;
+  for (uint32_t i = 1; i <= cascades; ++i) {
+    const float x = float(i) / float(cascades);
+    const float logSplit = n * std::pow(f / n, x);
+    const float uniform = n + (f - n) * x;
+    out.push_back(lambda * logSplit + (1.0f - lambda) * uniform);
+  }
+  out.back() = f;
+  return out;
+}
+
+ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLights,
+                        const Camera& camera, float aspect, const Bounds& bounds,
+                        const ShadowSettings& s, const FramePlan& plan) {
+  ShadowSetup out;
+  for (shared::GpuLight& l : packed.lights) l.spot.z = l.spot.w = 0.0f;
+  if (plan.shadowMaps == 0 || bounds.empty()) return out;
+  // Scene indices of the packed lights (directional first, then the rest, in scene order).
+  std::vector<uint32_t> sceneIndex;
+  for (uint32_t i = 0; i < sceneLights.size(); ++i)
+    if (sceneLights[i].type == LightType::Directional) sceneIndex.push_back(i);
+  for (uint32_t i = 0; i < sceneLights.size(); ++i)
+    if (sceneLights[i].type != LightType::Directional) sceneIndex.push_back(i);
+  auto name = [&](uint32_t packedIndex) {
+    return "light " + std::to_string(packedIndex < sceneIndex.size() ? sceneIndex[packedIndex]
+                                                                     : packedIndex);
+  };
+  auto peak = [](const shared::GpuLight& l) {
+    return std::max({l.colorIntensity.x, l.colorIntensity.y, l.colorIntensity.z});
+  };
+  const uint32_t size = s.mapSize;
+  auto tile = [&](uint32_t index) {
+    return glm::vec4(float((index % 4) * size), float((index / 4) * size), float(size), 0.0f);
+  };
+
+  // The shadowed range of view distance: the camera's near plane to the farthest drawn point
+  // in front of it (or the far plane, or ShadowSettings::distance, if nearer).
+  const glm::vec3 camPos(camera.world[3]);
+  const glm::vec3 fwd = -glm::normalize(glm::vec3(camera.world[2]));
+  float farthest = 0.0f;
+  for (const glm::vec3& c : corners(bounds)) farthest = std::max(farthest, glm::dot(c - camPos, fwd));
+  const float zNear = std::max(camera.zNear, 1e-6f);
+  float zFar = farthest;
+  if (camera.zFar > 0.0f) zFar = std::min(zFar, camera.zFar);
+  if (s.distance > 0.0f) zFar = std::min(zFar, s.distance);
+  zFar = std::max(zFar, zNear * 1.001f + 1e-6f);
+
+  uint32_t next = 0;
+  if (plan.shadowCascades > 0 && packed.directionalCount > 0) {
+    uint32_t best = 0;
+    for (uint32_t i = 1; i < packed.directionalCount; ++i)
+      if (peak(packed.lights[i]) > peak(packed.lights[best])) best = i;
+    shared::GpuLight& light = packed.lights[best];
+    const glm::vec3 dir = glm::normalize(glm::vec3(light.directionType));
+    const glm::mat4 view = lightView(glm::vec3(0.0f), dir);
+    // Depth range: every drawn point along the light, so casters outside the slice count.
+    float tMin = 1e30f, tMax = -1e30f;
+    for (const glm::vec3& c : corners(bounds)) {
+      const float t = -(view * glm::vec4(c, 1.0f)).z;
+      tMin = std::min(tMin, t), tMax = std::max(tMax, t);
+    }
+    const float pad = 0.01f * (tMax - tMin) + 1e-4f * std::max(std::abs(tMin), std::abs(tMax)) +
+                      1e-6f;
+    tMin -= pad, tMax += pad;
+    out.splits = cascadeSplits(zNear, zFar, plan.shadowCascades);
+    float t0 = zNear;
+    std::string splits;
+    for (uint32_t k = 0; k < plan.shadowCascades; ++k) {
+      const float t1 = out.splits[k];
+      // The slice's bounding sphere: its radius depends on the slice alone (not on the
+      // camera's rotation), quantized to 1/8 octaves so small moves keep it.
+      const std::array<glm::vec3, 8> sc = sliceCorners(camera, aspect, t0, t1);
+      glm::vec3 centre(0.0f);
+      for (const glm::vec3& c : sc) centre += c / 8.0f;
+      float r = 0.0f;
+      for (const glm::vec3& c : sc) r = std::max(r, glm::length(c - centre));
+      r = std::exp2(std::ceil(std::log2(std::max(r, 1e-6f)) * 8.0f) / 8.0f);
+      // Texel snapping: the centre moves in whole texels of the light's fixed grid, so the
+      // rasterized edges stay put as the camera moves.
+      const float texel = 2.0f * r / float(size);
+      glm::vec3 cl(view * glm::vec4(centre, 1.0f));
+      cl.x = std::floor(cl.x / texel) * texel;
+      cl.y = std::floor(cl.y / texel) * texel;
+      glm::mat4 proj(1.0f);
+      proj[0][0] = 1.0f / r;
+      proj[1][1] = 1.0f / r;
+      proj[3][0] = -cl.x / r;
+      proj[3][1] = -cl.y / r;
+      // Reversed-Z orthographic: d = (tMax - t) / (tMax - tMin), 1 nearest the light.
+      proj[2][2] = 1.0f / (tMax - tMin);
+      proj[3][2] = tMax / (tMax - tMin);
+      shared::GpuShadowMap& m = out.maps[next];
+      m.viewProj = proj * view;
+      m.rect = tile(next);
+      m.params = glm::vec4(texel, 0.0f, t1, 0.0f);
+      m.axis = glm::vec4(dir, 0.0f);
+      ++next;
+      splits += (k ? ", " : "") + number(t1);
+      t0 = t1;
+    }
+    light.spot.z = 0.0f;
+    light.spot.w = float(plan.shadowCascades);
+    out.notes.push_back("shadow: " + name(best) + " (directional, the brightest of " +
+                        std::to_string(packed.directionalCount) + "): " +
+                        std::to_string(plan.shadowCascades) + " cascades to " + splits);
+  }
+
+  if (plan.shadowSpotMaps > 0) {
+    // Importance to the view: peak intensity x the distance falloff at the camera, 0 for a
+    // light whose reach misses the sphere around the shadowed range of the view.
+    const std::array<glm::vec3, 8> view = sliceCorners(camera, aspect, zNear, zFar);
+    glm::vec3 vc(0.0f);
+    for (const glm::vec3& c : view) vc += c / 8.0f;
+    float vr = 0.0f;
+    for (const glm::vec3& c : view) vr = std::max(vr, glm::length(c - vc));
+    std::vector<std::pair<float, uint32_t>> scored;
+    uint32_t spots = 0;
+    for (uint32_t i = packed.directionalCount; i < packed.lights.size(); ++i) {
+      const shared::GpuLight& l = packed.lights[i];
+      if (l.directionType.w < 0.5f || l.directionType.w > 1.5f) continue;  // spot only
+      ++spots;
+      const glm::vec4 sphere = l.cullSphere;
+      if (glm::length(glm::vec3(sphere) - vc) > sphere.w + vr) continue;
+      const glm::vec3 d = glm::vec3(l.positionRange) - camPos;
+      const float score = peak(l) / std::max(glm::dot(d, d), 1e-4f);
+      if (score > 0.0f) scored.push_back({score, i});
+    }
+    std::stable_sort(scored.begin(), scored.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    const size_t keep = std::min<size_t>(plan.shadowSpotMaps, scored.size());
+    for (size_t j = 0; j < keep; ++j) {
+      shared::GpuLight& l = packed.lights[scored[j].second];
+      const glm::vec3 pos(l.positionRange), dir = glm::normalize(glm::vec3(l.directionType));
+      const float range = std::max(l.positionRange.w, 1e-4f);
+      // The cone's half angle from its packed offset (-cos(outer) x scale) and scale.
+      const float cosOuter = l.spot.x > 0.0f ? -l.spot.y / l.spot.x : 0.0f;
+      const float outer = std::acos(std::clamp(cosOuter, -1.0f, 1.0f));
+      const float half = std::min(outer * 1.05f + 0.01f, 1.40f);  // 80 degrees at most
+      const float f = 1.0f / std::tan(half);
+      const float zn = range * 1e-3f;
+      const glm::vec2 ab = shared::reversedZTerms(zn, range);
+      glm::mat4 proj(0.0f);
+      proj[0][0] = f;
+      proj[1][1] = f;
+      proj[2][2] = -ab.x;
+      proj[3][2] = ab.y;
+      proj[2][3] = -1.0f;
+      shared::GpuShadowMap& m = out.maps[next];
+      m.viewProj = proj * lightView(pos, dir);
+      m.rect = tile(next);
+      m.params = glm::vec4(2.0f * std::tan(half) / float(size), 1.0f, 1e30f, 0.0f);
+      m.axis = glm::vec4(dir, 0.0f);
+      l.spot.z = float(next);
+      l.spot.w = 1.0f;
+      ++next;
+      out.notes.push_back("shadow: " + name(scored[j].second) + " (spot, " +
+                          std::to_string(j + 1) + " of " + std::to_string(spots) +
+                          " by importance to the view, " + number(scored[j].first) + ")");
+    }
+    if (spots > keep)
+      out.notes.push_back("shadow: " + std::to_string(spots - keep) +
+                          " spot lights unshadowed (ShadowSettings::localLights " +
+                          std::to_string(s.localLights) + ", or out of view)");
+  }
+  out.count = next;
+  return out;
+}
+
+}  // namespace gloam

@@ -1,0 +1,38 @@
+#pragma once
+// Which lights get shadow maps this frame, and each map's matrix (docs/shadows.md). Pure: the
+// renderer calls it per frame with the packed lights, the camera and the drawn bounds; unit
+// tests call it directly.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "frame/lights.h"
+#include "gloam/frame_plan.hpp"
+#include "gloam/scene.hpp"
+#include "gloam/settings.hpp"
+#include "shared/gpu_types.h"
+
+namespace gloam {
+
+struct ShadowSetup {
+  std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS> maps{};
+  uint32_t count = 0;              // maps in use (the plan's shadowMaps, or fewer)
+  std::vector<float> splits;       // the cascades' far view distances
+  std::vector<std::string> notes;  // which lights got maps, and why (Stats::notes)
+};
+
+// Fills the plan's maps: `plan.shadowCascades` cascades for the brightest directional light,
+// then one map for each of the `plan.shadowSpotMaps` spot lights that matter most to the view
+// (peak intensity x distance falloff from the camera, zero when its cull sphere misses the
+// view's shadowed range). Writes spot.z (first map) and spot.w (map count) of the chosen
+// packed lights. `sceneLights` gives the lights' scene indices for the notes; `bounds` the
+// drawn geometry (every caster inside), `aspect` the image's.
+ShadowSetup planShadows(PackedLights& lights, const std::vector<Light>& sceneLights,
+                        const Camera& camera, float aspect, const Bounds& bounds,
+                        const ShadowSettings& s, const FramePlan& plan);
+
+// The cascades' far view distances over [zNear, zFar]: the practical split scheme, a blend of
+// logarithmic and uniform splits (Zhang et al. 2006, "Parallel-split shadow maps"), lambda 0.75.
+std::vector<float> cascadeSplits(float zNear, float zFar, uint32_t cascades);
+
+}  // namespace gloam

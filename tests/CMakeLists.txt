@@ -23,6 +23,7 @@ add_executable(gloam_unit_tests
   unit/depth_test.cpp
   unit/sync_test.cpp
   unit/frame_plan_test.cpp
+  unit/shadow_plan_test.cpp
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp
@@ -76,7 +77,8 @@ add_executable(gloam_gpu_tests
   gpu/frame_graph_test.cpp
   gpu/host_target_test.cpp
   gpu/moving_scene_test.cpp
-  gpu/hostile_render_test.cpp)
+  gpu/hostile_render_test.cpp
+  gpu/shadow_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

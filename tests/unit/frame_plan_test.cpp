@@ -4,6 +4,9 @@
 // (describeFrame): what a frame allocates is what its graph declares.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "frame/frame_builder.h"
 #include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
@@ -293,4 +296,51 @@ TEST(FramePlan, ReflectionsOnlyForSmoothSurfacesAndWithTheFullPyramid) {
   s.ssr.enabled = true;
   s.mode = LightingMode::Forward;
   EXPECT_FALSE(plan(smooth, s).has(PassId::Reflections));
+}
+
+// Shadow maps are planned only when shadows are on, a light casts them (a directional light,
+// or spot lights with K > 0) and there are surfaces to receive them.
+TEST(FramePlan, ShadowMapsOnlyForShadowedLightsOnSurfaces) {
+  Settings s;
+  s.width = 320, s.height = 180;
+  SceneFeatures f = opaqueOnly(4);
+  f.directionalLights = 1, f.spotLights = 2;
+  EXPECT_FALSE(plan(f, s).has(PassId::Shadows));  // off by default
+  s.shadows.enabled = true;
+  FramePlan p = plan(f, s);
+  EXPECT_TRUE(p.has(PassId::Shadows));
+  EXPECT_EQ(p.shadowCascades, s.shadows.cascades);
+  EXPECT_EQ(p.shadowSpotMaps, 1u);  // K = 1 by default
+  EXPECT_EQ(p.shadowMaps, s.shadows.cascades + 1);
+  EXPECT_EQ(frame(f, s).image("frame.shadow_atlas")->image.width, 4 * s.shadows.mapSize);
+  // 0 shadowed lights: only point lights, or K = 0 without a directional light.
+  SceneFeatures points = opaqueOnly(4);
+  EXPECT_FALSE(plan(points, s).has(PassId::Shadows));
+  SceneFeatures spots = opaqueOnly(4);
+  spots.spotLights = 2;
+  s.shadows.localLights = 0;
+  EXPECT_FALSE(plan(spots, s).has(PassId::Shadows));
+  // No surface to receive them.
+  SceneFeatures empty = f;
+  empty.opaqueDraws = empty.maskDraws = 0;
+  EXPECT_FALSE(plan(empty, s).has(PassId::Shadows));
+  // The forward mode has none, and says so.
+  s.mode = LightingMode::Forward;
+  const FramePlan fwd = plan(f, s);
+  EXPECT_FALSE(fwd.has(PassId::Shadows));
+  EXPECT_TRUE(std::any_of(fwd.notes.begin(), fwd.notes.end(), [](const std::string& n) {
+    return n.find("shadows: not in the forward mode") != std::string::npos;
+  }));
+}
+
+TEST(FramePlan, ShadowSettingsOutOfRangeAreErrors) {
+  for (auto edit : std::vector<void (*)(Settings&)>{
+           [](Settings& s) { s.shadows.mapSize = 1000; }, [](Settings& s) { s.shadows.cascades = 5; },
+           [](Settings& s) { s.shadows.pcf = 0; }, [](Settings& s) { s.shadows.localLights = 9; },
+           [](Settings& s) { s.shadows.normalBias = -1.0f; },
+           [](Settings& s) { s.shadows.distance = std::nanf(""); }}) {
+    Settings s;
+    edit(s);
+    EXPECT_THROW(validate(s, 16384), Error);
+  }
 }

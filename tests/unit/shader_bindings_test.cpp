@@ -85,6 +85,7 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.mode = LightingMode::Forward; });
   add([](Settings& s) { s.view = View::Emissive; });
   add([](Settings& s) { s.gbuffer = GBufferPrecision::High; });
+  add([](Settings& s) { s.shadows.enabled = true; });
   return out;
 }
 
@@ -94,6 +95,7 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
   SceneFeatures f;
   f.opaqueDraws = 4, f.maskDraws = 1, f.blendDraws = 1, f.lights = f.localLights = 8;
   f.minRoughness = 0.1f;
+  f.directionalLights = 1, f.spotLights = 2;  // with ShadowSettings::enabled: the shadow pass
   std::set<std::string> checked;
   for (const Settings& s : everyVariant()) {
     const PureFrame frame = describeFrame(f, s, test::lavapipeLimits());
@@ -120,6 +122,6 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
        {"gbuffer.opaque", "gbuffer.mask", "gbuffer.opaque.high", "forward.opaque", "forward.mask",
         "depth_pyramid", "light_culling.tile16", "ssao.4x3", "ssao.half.4x3", "ssao_blur",
         "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
-        "ssr_composite", "translucent", "tonemap", "debug_view"})
+        "ssr_composite", "translucent", "tonemap", "debug_view", "shadows.depth"})
     EXPECT_TRUE(checked.count(name)) << name << " was not checked";
 }

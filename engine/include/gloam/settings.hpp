@@ -132,8 +132,12 @@ struct ShadowSettings {
   uint32_t cascades = 3;    // 1..4 maps for the directional light, split over the view
   uint32_t pcf = 2;         // PCF box filter width in texels (1..7): (pcf + 1)^2 taps
   uint32_t localLights = 1; // K: spot lights with a map (0..4), the most important to the view
-  float normalBias = 1.0f;  // receiver offset along its normal, in texels of its map
-  float slopeBias = 1.0f;   // receiver offset towards the light, texels x tan(angle)
+  // Receiver offsets in texels of its map, over the PCF footprint's half width: along its
+  // normal, and towards the light x tan(angle to the light). Chosen by measurement
+  // (tests/gpu/shadow_test.cpp, docs/shadows.md): the smallest that leave no acne from 0 to
+  // 85 degrees; a larger normal offset moves grazing outlines (peter-panning).
+  float normalBias = 0.25f;
+  float slopeBias = 1.0f;
   // How far from the camera cascades reach (world units); 0: the farthest drawn point.
   float distance = 0.0f;
   bool operator==(const ShadowSettings&) const = default;

@@ -1,0 +1,299 @@
+// Shadow maps against analytic visibility: a box and a thin wall on a plane under a
+// directional or spot light (the outline where the light's projection of the occluder puts
+// it, within a stated number of pixels), no acne on a lit plane from 0 to 85 degrees, and the
+// extremes (no shadowed light, K of N spots, a light along the view, near 1e-3 / far 1e5).
+// Each shadowed pixel is found by the ratio of the shadowed to the unshadowed beauty, so the
+// light's falloff and the BRDF cancel out.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "gpu_fixture.h"
+#include "scene/mesh_builders.h"
+
+using namespace gloam;
+using gloam::test::GpuTest;
+
+namespace {
+
+constexpr uint32_t kW = 320, kH = 180;
+
+struct Box {
+  glm::vec3 lo, hi;
+};
+
+Scene groundScene(const std::vector<Box>& boxes) {
+  Scene s;
+  s.name = "shadow_ground";
+  Material m;
+  m.metallic = 0.0f;
+  m.roughness = 1.0f;
+  m.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+  s.materials.push_back(m);
+  gloam::test::addQuad(s, {-12, 0, 12}, {24, 0, 0}, {0, 0, -24}, 0);  // y = 0, facing +y
+  for (const Box& b : boxes) {
+    Mesh mesh;
+    mesh.name = "box" + std::to_string(s.meshes.size());
+    scene::addBox(mesh, 0.5f * (b.lo + b.hi), 0.5f * (b.hi - b.lo));
+    s.meshes.push_back(mesh);
+    s.draws.push_back({uint32_t(s.meshes.size() - 1), 0, glm::mat4(1.0f)});
+  }
+  return s;
+}
+
+Settings shadowSettings(bool shadows, uint32_t w = kW, uint32_t h = kH) {
+  Settings s;
+  s.width = w, s.height = h;
+  s.ssao.enabled = false;
+  s.ssr.enabled = false;
+  s.ambientSky[0] = s.ambientSky[1] = s.ambientSky[2] = 0.0f;
+  s.ambientGround[0] = s.ambientGround[1] = s.ambientGround[2] = 0.0f;
+  s.shadows.enabled = shadows;
+  return s;
+}
+
+// Slab test: the ray o + t d (t > eps) hits the box before tMax.
+bool rayHitsBox(glm::vec3 o, glm::vec3 d, const Box& b, float tMax) {
+  float t0 = 1e-4f, t1 = tMax;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12f) {
+      if (o[a] < b.lo[a] || o[a] > b.hi[a]) return false;
+      continue;
+    }
+    float ta = (b.lo[a] - o[a]) / d[a], tb = (b.hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Per pixel: -1 not the ground plane (sky, an occluder, outside the light), 0 lit, 1 shadowed.
+struct Masks {
+  std::vector<int> analytic, rendered;
+};
+
+Masks shadowMasks(const std::shared_ptr<Context>& ctx, const Scene& scene, const Camera& cam,
+                  const std::vector<Box>& boxes, const Light& light, const Settings& on) {
+  Settings off = on;
+  off.shadows.enabled = false;
+  const Frame lit = Renderer(ctx, off).render(scene, cam);
+  const Frame sh = Renderer(ctx, on).render(scene, cam);
+  const float aspect = float(on.width) / float(on.height);
+  const glm::mat4 inv = glm::inverse(cam.projection(aspect) * cam.view());
+  const glm::vec3 eye(cam.world[3]);
+  Masks m;
+  m.analytic.assign(size_t(on.width) * on.height, -1);
+  m.rendered = m.analytic;
+  for (uint32_t y = 0; y < on.height; ++y)
+    for (uint32_t x = 0; x < on.width; ++x) {
+      const size_t i = size_t(y) * on.width + x;
+      const glm::vec2 ndc((x + 0.5f) / on.width * 2.0f - 1.0f, (y + 0.5f) / on.height * 2.0f - 1.0f);
+      glm::vec4 far = inv * glm::vec4(ndc, 0.5f, 1.0f);
+      const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - eye);
+      if (!(dir.y < 0.0f)) continue;
+      const float t = -eye.y / dir.y;
+      const glm::vec3 p = eye + dir * t;
+      bool hidden = false;
+      for (const Box& b : boxes) hidden = hidden || rayHitsBox(eye, dir, b, t * 0.9999f);
+      if (hidden || std::abs(p.x) > 11.5f || std::abs(p.z) > 11.5f) continue;
+      const float base = lit.beauty.pixels[i * 4 + 1];
+      if (!(base > 1e-4f)) continue;  // outside a spot light's cone or range
+      glm::vec3 toLight;
+      float tLight = 1e30f;
+      if (light.type == LightType::Directional) {
+        toLight = -glm::normalize(light.direction);
+      } else {
+        toLight = light.position - p;
+        tLight = glm::length(toLight);
+        toLight /= tLight;
+      }
+      bool occluded = false;
+      for (const Box& b : boxes) occluded = occluded || rayHitsBox(p, toLight, b, tLight);
+      m.analytic[i] = occluded ? 1 : 0;
+      m.rendered[i] = sh.beauty.pixels[i * 4 + 1] < 0.5f * base ? 1 : 0;
+    }
+  return m;
+}
+
+// The largest distance (pixels) from a pixel whose rendered visibility is wrong to the nearest
+// pixel of another analytic state (the true outline, or where the occluder meets the ground
+// in the image); counts the wrong pixels.
+float outlineError(const Masks& m, uint32_t w, uint32_t h, uint32_t* wrong) {
+  float worst = 0.0f;
+  *wrong = 0;
+  constexpr int kSearch = 24;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
+      if (m.analytic[i] < 0 || m.analytic[i] == m.rendered[i]) continue;
+      ++*wrong;
+      float best = float(kSearch + 1);
+      for (int dy = -kSearch; dy <= kSearch; ++dy)
+        for (int dx = -kSearch; dx <= kSearch; ++dx) {
+          const int xx = int(x) + dx, yy = int(y) + dy;
+          if (xx < 0 || yy < 0 || xx >= int(w) || yy >= int(h)) continue;
+          const int a = m.analytic[size_t(yy) * w + size_t(xx)];
+          if (a != m.analytic[i]) best = std::min(best, std::hypot(float(dx), float(dy)));
+        }
+      worst = std::max(worst, best);
+    }
+  return worst;
+}
+
+size_t count(const std::vector<int>& v, int value) {
+  return size_t(std::count(v.begin(), v.end(), value));
+}
+
+Light sun(float elevationDeg) {
+  Light l;
+  l.type = LightType::Directional;
+  const float e = glm::radians(elevationDeg);
+  l.direction = glm::vec3(std::cos(e), -std::sin(e), 0.3f * std::cos(e));  // mostly towards +x
+  l.intensity = 2.0f;
+  return l;
+}
+
+// Above the ground, looking down at the occluders' side where their shadows fall.
+Camera overhead() {
+  return Camera::lookAt({1.5f, 11.0f, 7.0f}, {1.5f, 0.0f, 0.0f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+}
+
+}  // namespace
+
+// The box's shadow outline is where the analytic projection puts it, from steep to grazing
+// light. Bound: 2 px at 20 degrees and above, 4 px at 10 degrees (the normal offset moves a
+// grazing outline by about its offset / tan(elevation)). Measured with the default biases:
+// 1, 1, 1.4 and 2.8 px at 60, 35, 20 and 10 degrees.
+TEST_F(GpuTest, BoxShadowOutlineMatchesTheAnalyticProjection) {
+  const std::vector<Box> boxes = {{{-3.0f, 0.0f, -0.5f}, {-2.0f, 1.0f, 0.5f}}};
+  Scene scene = groundScene(boxes);
+  const Camera cam = overhead();
+  for (const float elevation : {60.0f, 35.0f, 20.0f, 10.0f}) {
+    SCOPED_TRACE("elevation " + std::to_string(elevation));
+    scene.lights = {sun(elevation)};
+    const Masks m = shadowMasks(ctx, scene, cam, boxes, scene.lights[0], shadowSettings(true));
+    uint32_t wrong = 0;
+    const float err = outlineError(m, kW, kH, &wrong);
+    std::printf("elevation %4.0f: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
+                double(elevation), count(m.analytic, 1), wrong, double(err));
+    ASSERT_GT(count(m.analytic, 1), 50u);  // the shadow is in view
+    EXPECT_LE(err, elevation >= 20.0f ? 2.0f : 4.0f);
+  }
+}
+
+// A spot light's shadow of the same box: its map is perspective.
+TEST_F(GpuTest, SpotShadowOutlineMatchesTheAnalyticProjection) {
+  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}}};
+  Scene scene = groundScene(boxes);
+  Light spot;
+  spot.type = LightType::Spot;
+  spot.position = {-3.0f, 3.0f, 0.0f};
+  spot.direction = glm::normalize(glm::vec3(1.0f, -0.8f, 0.0f));
+  spot.intensity = 60.0f;
+  spot.innerConeAngle = 0.6f;
+  spot.outerConeAngle = 0.9f;
+  spot.range = 20.0f;
+  scene.lights = {spot};
+  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, spot, shadowSettings(true));
+  uint32_t wrong = 0;
+  const float err = outlineError(m, kW, kH, &wrong);
+  std::printf("spot: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
+              count(m.analytic, 1), wrong, double(err));
+  ASSERT_GT(count(m.analytic, 1), 50u);
+  EXPECT_LE(err, 2.0f);
+}
+
+// No acne: a plane with nothing above it is lit everywhere, for light from its normal to 85
+// degrees off it; every ground pixel keeps at least 99 % of its unshadowed value.
+TEST_F(GpuTest, NoShadowAcneOnALitPlaneUpTo85Degrees) {
+  Scene scene = groundScene({});
+  const Camera cam = Camera::lookAt({0.0f, 3.0f, 9.0f}, {0.0f, 0.0f, -2.0f});
+  for (const float fromNormal : {0.0f, 30.0f, 60.0f, 75.0f, 85.0f}) {
+    SCOPED_TRACE("angle " + std::to_string(fromNormal));
+    scene.lights = {sun(90.0f - fromNormal)};
+    const Masks m = shadowMasks(ctx, scene, cam, {}, scene.lights[0], shadowSettings(true));
+    EXPECT_EQ(count(m.rendered, 1), 0u);
+    ASSERT_GT(count(m.rendered, 0), size_t(kW) * kH / 4);
+  }
+  // The stricter 99 % bound on the same frames.
+  for (const float fromNormal : {0.0f, 60.0f, 85.0f}) {
+    scene.lights = {sun(90.0f - fromNormal)};
+    Settings on = shadowSettings(true), off = shadowSettings(false);
+    const Frame a = Renderer(ctx, on).render(scene, cam);
+    const Frame b = Renderer(ctx, off).render(scene, cam);
+    size_t dark = 0;
+    for (size_t i = 0; i < a.beauty.pixels.size(); i += 4)
+      dark += a.beauty.pixels[i + 1] < 0.99f * b.beauty.pixels[i + 1];
+    EXPECT_EQ(dark, 0u) << "angle " << fromNormal;
+  }
+}
+
+// No light leaks through a 2 cm wall: the ground behind it is dark away from the outline.
+TEST_F(GpuTest, NoLightLeakThroughAThinWall) {
+  const std::vector<Box> boxes = {{{-0.01f, 0.0f, -3.0f}, {0.01f, 2.0f, 3.0f}}};
+  Scene scene = groundScene(boxes);
+  scene.lights = {sun(40.0f)};
+  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, scene.lights[0], shadowSettings(true));
+  uint32_t wrong = 0;
+  const float err = outlineError(m, kW, kH, &wrong);
+  std::printf("thin wall: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
+              count(m.analytic, 1), wrong, double(err));
+  ASSERT_GT(count(m.analytic, 1), 500u);
+  EXPECT_LE(err, 2.0f);
+}
+
+// Extremes: shadows asked for but no light casts them (no pass, the same image); K of N spot
+// lights (the notes say which); a light along the view with near 1e-3 / far 1e5: no NaN.
+TEST_F(GpuTest, ShadowExtremes) {
+  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -1.0f}, {1.0f, 1.0f, 1.0f}}};
+  Scene scene = groundScene(boxes);
+  Light point;
+  point.position = {2.0f, 3.0f, 0.0f};
+  point.intensity = 30.0f;
+  scene.lights = {point};
+  const Camera cam = overhead();
+  {
+    Renderer on(ctx, shadowSettings(true, 160, 90));
+    const Frame a = on.render(scene, cam);
+    EXPECT_FALSE(on.plan().has(PassId::Shadows));
+    const Frame b = Renderer(ctx, shadowSettings(false, 160, 90)).render(scene, cam);
+    EXPECT_EQ(a.beauty.pixels, b.beauty.pixels);
+  }
+  {
+    for (int i = 0; i < 3; ++i) {
+      Light s;
+      s.type = LightType::Spot;
+      s.position = {-4.0f + 4.0f * i, 4.0f, 2.0f};
+      s.direction = {0.0f, -1.0f, 0.0f};
+      s.intensity = 20.0f * float(i + 1);
+      scene.lights.push_back(s);
+    }
+    Settings st = shadowSettings(true, 160, 90);
+    st.shadows.localLights = 2;
+    Renderer r(ctx, st);
+    const Frame f = r.render(scene, cam);
+    EXPECT_EQ(r.plan().shadowSpotMaps, 2u);
+    size_t spotNotes = 0;
+    for (const std::string& n : f.stats.notes) spotNotes += n.find("(spot,") != std::string::npos;
+    EXPECT_EQ(spotNotes, 2u);
+    for (float v : f.beauty.pixels) ASSERT_TRUE(std::isfinite(v));
+  }
+  {
+    // Looking straight along the light, through near 1e-3 and far 1e5.
+    scene.lights = {sun(90.0f)};
+    scene.lights[0].direction = {0.0f, -1.0f, 0.0f};
+    const Camera down =
+        Camera::lookAt({0.0f, 20.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0, 0, -1}, 0.8f, 1e-3f, 1e5f);
+    Settings st = shadowSettings(true, 160, 90);
+    st.shadows.cascades = 4;
+    const Frame f = Renderer(ctx, st).render(scene, down);
+    size_t lit = 0;
+    for (size_t i = 0; i < f.beauty.pixels.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(f.beauty.pixels[i]));
+      lit += i % 4 == 1 && f.beauty.pixels[i] > 0.01f;
+    }
+    EXPECT_GT(lit, 0u);
+  }
+}

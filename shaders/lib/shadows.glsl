@@ -50,6 +50,14 @@ float shadowVisibility(GpuLight L, vec3 pos, vec3 n) {
     while (k < count && t > camera.shadowMaps[first + k].params.z) ++k;
     if (k == count) return 1.0;
     index = first + k;
+  } else if (count == 6u) {
+    // A point light's cube: the face of the major axis of the light-to-point direction.
+    vec3 d = pos - L.positionRange.xyz;
+    vec3 ad = abs(d);
+    uint face = ad.x >= ad.y && ad.x >= ad.z ? (d.x >= 0.0 ? 0u : 1u)
+                : ad.y >= ad.z              ? (d.y >= 0.0 ? 2u : 3u)
+                                            : (d.z >= 0.0 ? 4u : 5u);
+    index = first + face;
   }
   GpuShadowMap m = camera.shadowMaps[index];
   vec3 l = directional ? -L.directionType.xyz : normalize(L.positionRange.xyz - pos);

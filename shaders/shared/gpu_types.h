@@ -19,12 +19,13 @@ GLOAM_STRUCT(GpuVertex) {
 GLOAM_ASSERT_SIZE(GpuVertex, 64)
 
 // One shadow map, a tile of the shadow atlas (ShadowPass, shaders/lib/shadows.glsl).
-#define GLOAM_MAX_SHADOW_MAPS 8
+// 4 cascades + 4 local lights x 6 cube faces (a point light takes one map per face).
+#define GLOAM_MAX_SHADOW_MAPS 28
 GLOAM_STRUCT(GpuShadowMap) {
   mat4 viewProj;  // world -> the map's clip space (reversed-Z: depth 1 nearest the light)
   vec4 rect;      // xy the tile's first texel in the atlas, z its size in texels, w unused
   // x world size of one texel (orthographic) or of one texel at unit distance along the axis
-  // (perspective), y 1 perspective (spot) / 0 orthographic, z the cascade's far view distance
+  // (perspective), y 1 perspective (spot, point-light cube face) / 0 orthographic, z the cascade's far view distance
   // (directional; the last cascade's ends the shadowed range), w unused
   vec4 params;
   vec4 axis;      // xyz the map's view axis (the direction light travels), w unused

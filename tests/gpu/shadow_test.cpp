@@ -244,6 +244,25 @@ TEST_F(GpuTest, NoLightLeakThroughAThinWall) {
   EXPECT_LE(err, 2.0f);
 }
 
+// A point light's cube of maps: the same box from the same place, in all directions.
+TEST_F(GpuTest, PointShadowOutlineMatchesTheAnalyticProjection) {
+  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}},
+                                  {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}};
+  Scene scene = groundScene(boxes);
+  Light point;
+  point.position = {-3.0f, 3.0f, 0.0f};
+  point.intensity = 60.0f;
+  point.range = 20.0f;
+  scene.lights = {point};
+  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, point, shadowSettings(true));
+  uint32_t wrong = 0;
+  const float err = outlineError(m, kW, kH, &wrong);
+  std::printf("point: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
+              count(m.analytic, 1), wrong, double(err));
+  ASSERT_GT(count(m.analytic, 1), 50u);
+  EXPECT_LE(err, 2.0f);
+}
+
 // Extremes: shadows asked for but no light casts them (no pass, the same image); K of N spot
 // lights (the notes say which); a light along the view with near 1e-3 / far 1e5: no NaN.
 TEST_F(GpuTest, ShadowExtremes) {
@@ -255,7 +274,9 @@ TEST_F(GpuTest, ShadowExtremes) {
   scene.lights = {point};
   const Camera cam = overhead();
   {
-    Renderer on(ctx, shadowSettings(true, 160, 90));
+    Settings st = shadowSettings(true, 160, 90);
+    st.shadows.localLights = 0;  // the point light may not have a map
+    Renderer on(ctx, st);
     const Frame a = on.render(scene, cam);
     EXPECT_FALSE(on.plan().has(PassId::Shadows));
     const Frame b = Renderer(ctx, shadowSettings(false, 160, 90)).render(scene, cam);
@@ -274,7 +295,7 @@ TEST_F(GpuTest, ShadowExtremes) {
     st.shadows.localLights = 2;
     Renderer r(ctx, st);
     const Frame f = r.render(scene, cam);
-    EXPECT_EQ(r.plan().shadowSpotMaps, 2u);
+    EXPECT_EQ(r.plan().shadowLocalLights, 2u);
     size_t spotNotes = 0;
     for (const std::string& n : f.stats.notes) spotNotes += n.find("(spot,") != std::string::npos;
     EXPECT_EQ(spotNotes, 2u);

@@ -310,12 +310,14 @@ TEST(FramePlan, ShadowMapsOnlyForShadowedLightsOnSurfaces) {
   FramePlan p = plan(f, s);
   EXPECT_TRUE(p.has(PassId::Shadows));
   EXPECT_EQ(p.shadowCascades, s.shadows.cascades);
-  EXPECT_EQ(p.shadowSpotMaps, 1u);  // K = 1 by default
-  EXPECT_EQ(p.shadowMaps, s.shadows.cascades + 1);
+  EXPECT_EQ(p.shadowLocalLights, 1u);  // K = 1 by default
+  EXPECT_EQ(p.shadowMapsPerLocal, 6u);  // 2 of the 4 local lights are points: a cube
+  EXPECT_EQ(p.shadowMaps, s.shadows.cascades + 6);
+  // 9 maps: a 4 x 3 grid of tiles.
   EXPECT_EQ(frame(f, s).image("frame.shadow_atlas")->image.width, 4 * s.shadows.mapSize);
-  // 0 shadowed lights: only point lights, or K = 0 without a directional light.
-  SceneFeatures points = opaqueOnly(4);
-  EXPECT_FALSE(plan(points, s).has(PassId::Shadows));
+  EXPECT_EQ(frame(f, s).image("frame.shadow_atlas")->image.height, 3 * s.shadows.mapSize);
+  // 0 shadowed lights: no light, or K = 0 without a directional light.
+  EXPECT_FALSE(plan(opaqueOnly(0), s).has(PassId::Shadows));
   SceneFeatures spots = opaqueOnly(4);
   spots.spotLights = 2;
   s.shadows.localLights = 0;

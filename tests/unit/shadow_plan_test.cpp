@@ -23,7 +23,8 @@ Bounds groundBounds() {
 FramePlan shadowPlan(uint32_t cascades, uint32_t spots) {
   FramePlan p;
   p.shadowCascades = cascades;
-  p.shadowSpotMaps = spots;
+  p.shadowLocalLights = spots;
+  p.shadowMapsPerLocal = 1;
   p.shadowMaps = cascades + spots;
   return p;
 }

@@ -46,9 +46,11 @@ struct FramePlan {
   uint32_t pyramidLevels = 0;      // mips of the depth pyramid; 0: no pyramid
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
   AovSet aovs;                     // what will be read back
-  // Shadows: maps in the atlas (cascades of the directional light + spot maps), the
-  // cascades of the one directional light with maps (0: none), and the atlas in texels.
-  uint32_t shadowMaps = 0, shadowCascades = 0, shadowSpotMaps = 0;
+  // Shadows: maps in the atlas (cascades of the directional light + local lights' maps), the
+  // cascades of the one directional light with maps (0: none), the spot/point lights with
+  // maps (each reserves 6 maps, a cube, when the scene has a point light, else 1), and the
+  // atlas in texels.
+  uint32_t shadowMaps = 0, shadowCascades = 0, shadowLocalLights = 0, shadowMapsPerLocal = 0;
   uint32_t shadowAtlasWidth = 0, shadowAtlasHeight = 0;
   uint32_t skippedDraws = 0;       // draws no planned pass renders (reported, never silent)
   std::vector<std::string> notes;  // why a pass is in or out

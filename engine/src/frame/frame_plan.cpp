@@ -204,15 +204,18 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     const uint32_t surfaces = f.opaqueDraws + f.maskDraws;
     if (sh.enabled) {
       const uint32_t cascades = f.directionalLights > 0 ? sh.cascades : 0;
-      const uint32_t spots = std::min(sh.localLights, f.spotLights);
-      const uint32_t maps = cascades + spots;
+      // Spot or point lights, chosen per frame: each slot reserves a cube's 6 maps when a
+      // point light could take it.
+      const uint32_t locals = std::min(sh.localLights, f.localLights);
+      const uint32_t perLocal = f.localLights > f.spotLights ? 6u : 1u;
+      const uint32_t maps = cascades + locals * perLocal;
       if (surfaces == 0) {
         plan.notes.push_back("shadows: no opaque or masked surface to receive them: no maps");
       } else if (maps == 0) {
         plan.notes.push_back(
-            f.spotLights > 0 ? "shadows: 0 spot lights asked for (ShadowSettings::localLights) "
-                               "and no directional light: no maps"
-                             : "shadows: no directional or spot light: no maps");
+            f.localLights > 0 ? "shadows: 0 spot/point lights asked for "
+                                "(ShadowSettings::localLights) and no directional light: no maps"
+                              : "shadows: no light: no maps");
       } else {
         const uint32_t cols = std::min(maps, 4u), rows = (maps + 3) / 4;
         if (uint64_t(cols) * sh.mapSize > limits.maxImageDimension2D)
@@ -222,7 +225,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                       " per side: use a smaller shadow map size");
         plan.shadowMaps = maps;
         plan.shadowCascades = cascades;
-        plan.shadowSpotMaps = spots;
+        plan.shadowLocalLights = locals;
+        plan.shadowMapsPerLocal = perLocal;
         plan.shadowAtlasWidth = cols * sh.mapSize;
         plan.shadowAtlasHeight = rows * sh.mapSize;
         plan.passes.push_back(PassId::Shadows);
@@ -230,9 +234,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
             "shadows: " + std::to_string(maps) + " maps of " + std::to_string(sh.mapSize) +
             "^2 (" + std::to_string(cascades) + " cascades for the brightest of " +
             std::to_string(f.directionalLights) + " directional lights, " +
-            std::to_string(spots) + " of " + std::to_string(f.spotLights) +
-            " spot lights), PCF " + std::to_string(sh.pcf) + " texels" +
-            (f.localLights > f.spotLights ? ", point lights unshadowed (no cube maps)" : ""));
+            std::to_string(locals) + " of " + std::to_string(f.localLights) +
+            " spot/point lights" + (perLocal == 6 ? " at 6 cube faces each" : "") + "), PCF " +
+            std::to_string(sh.pcf) + " texels");
       }
     }
     plan.passes.push_back(PassId::Shading);

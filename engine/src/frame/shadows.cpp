@@ -165,7 +165,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
                         std::to_string(plan.shadowCascades) + " cascades to " + splits);
   }
 
-  if (plan.shadowSpotMaps > 0) {
+  if (plan.shadowLocalLights > 0) {
     // Importance to the view: peak intensity x the distance falloff at the camera, 0 for a
     // light whose reach misses the sphere around the shadowed range of the view.
     const std::array<glm::vec3, 8> view = sliceCorners(camera, aspect, zNear, zFar);
@@ -174,11 +174,9 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     float vr = 0.0f;
     for (const glm::vec3& c : view) vr = std::max(vr, glm::length(c - vc));
     std::vector<std::pair<float, uint32_t>> scored;
-    uint32_t spots = 0;
+    const uint32_t locals = packed.localCount();
     for (uint32_t i = packed.directionalCount; i < packed.lights.size(); ++i) {
       const shared::GpuLight& l = packed.lights[i];
-      if (l.directionType.w < 0.5f || l.directionType.w > 1.5f) continue;  // spot only
-      ++spots;
       const glm::vec4 sphere = l.cullSphere;
       if (glm::length(glm::vec3(sphere) - vc) > sphere.w + vr) continue;
       const glm::vec3 d = glm::vec3(l.positionRange) - camPos;
@@ -187,18 +185,11 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     }
     std::stable_sort(scored.begin(), scored.end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });
-    const size_t keep = std::min<size_t>(plan.shadowSpotMaps, scored.size());
-    for (size_t j = 0; j < keep; ++j) {
-      shared::GpuLight& l = packed.lights[scored[j].second];
-      const glm::vec3 pos(l.positionRange), dir = glm::normalize(glm::vec3(l.directionType));
-      const float range = std::max(l.positionRange.w, 1e-4f);
-      // The cone's half angle from its packed offset (-cos(outer) x scale) and scale.
-      const float cosOuter = l.spot.x > 0.0f ? -l.spot.y / l.spot.x : 0.0f;
-      const float outer = std::acos(std::clamp(cosOuter, -1.0f, 1.0f));
-      const float half = std::min(outer * 1.05f + 0.01f, 1.40f);  // 80 degrees at most
+    const size_t keep = std::min<size_t>(plan.shadowLocalLights, scored.size());
+    // One perspective map: from `pos` along `dir`, half angle `half`, reversed-Z to `range`.
+    auto perspective = [&](glm::vec3 pos, glm::vec3 dir, float half, float range) {
       const float f = 1.0f / std::tan(half);
-      const float zn = range * 1e-3f;
-      const glm::vec2 ab = shared::reversedZTerms(zn, range);
+      const glm::vec2 ab = shared::reversedZTerms(range * 1e-3f, range);
       glm::mat4 proj(0.0f);
       proj[0][0] = f;
       proj[1][1] = f;
@@ -210,16 +201,35 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       m.rect = tile(next);
       m.params = glm::vec4(2.0f * std::tan(half) / float(size), 1.0f, 1e30f, 0.0f);
       m.axis = glm::vec4(dir, 0.0f);
-      l.spot.z = float(next);
-      l.spot.w = 1.0f;
       ++next;
-      out.notes.push_back("shadow: " + name(scored[j].second) + " (spot, " +
-                          std::to_string(j + 1) + " of " + std::to_string(spots) +
-                          " by importance to the view, " + number(scored[j].first) + ")");
+    };
+    for (size_t j = 0; j < keep; ++j) {
+      shared::GpuLight& l = packed.lights[scored[j].second];
+      const glm::vec3 pos(l.positionRange), dir = glm::normalize(glm::vec3(l.directionType));
+      const float range = std::max(l.positionRange.w, 1e-4f);
+      const bool spot = l.directionType.w > 0.5f;
+      l.spot.z = float(next);
+      if (spot) {
+        // The cone's half angle from its packed offset (-cos(outer) x scale) and scale.
+        const float cosOuter = l.spot.x > 0.0f ? -l.spot.y / l.spot.x : 0.0f;
+        const float outer = std::acos(std::clamp(cosOuter, -1.0f, 1.0f));
+        perspective(pos, dir, std::min(outer * 1.05f + 0.01f, 1.40f), range);  // 80 deg at most
+        l.spot.w = 1.0f;
+      } else {
+        // A cube: +x, -x, +y, -y, +z, -z faces (shaders/lib/shadows.glsl picks one by the
+        // major axis), each a little over 45 degrees so a face's PCF footprint stays inside.
+        const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        for (const glm::vec3& a : axes) perspective(pos, a, 0.7854f * 1.04f, range);
+        l.spot.w = 6.0f;
+      }
+      out.notes.push_back("shadow: " + name(scored[j].second) + (spot ? " (spot, " : " (point, cube, ") +
+                          std::to_string(j + 1) + " of " + std::to_string(locals) +
+                          " spot/point lights by importance to the view, " +
+                          number(scored[j].first) + ")");
     }
-    if (spots > keep)
-      out.notes.push_back("shadow: " + std::to_string(spots - keep) +
-                          " spot lights unshadowed (ShadowSettings::localLights " +
+    if (locals > keep)
+      out.notes.push_back("shadow: " + std::to_string(locals - keep) +
+                          " spot/point lights unshadowed (ShadowSettings::localLights " +
                           std::to_string(s.localLights) + ", or out of view)");
   }
   out.count = next;

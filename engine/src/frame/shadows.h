@@ -22,9 +22,9 @@ struct ShadowSetup {
 };
 
 // Fills the plan's maps: `plan.shadowCascades` cascades for the brightest directional light,
-// then one map for each of the `plan.shadowSpotMaps` spot lights that matter most to the view
-// (peak intensity x distance falloff from the camera, zero when its cull sphere misses the
-// view's shadowed range). Writes spot.z (first map) and spot.w (map count) of the chosen
+// then maps for the `plan.shadowLocalLights` spot or point lights that matter most to the
+// view (peak intensity x distance falloff from the camera, zero when its cull sphere misses
+// the view's shadowed range): one for a spot light, six (a cube) for a point light. Writes spot.z (first map) and spot.w (map count) of the chosen
 // packed lights. `sceneLights` gives the lights' scene indices for the notes; `bounds` the
 // drawn geometry (every caster inside), `aspect` the image's.
 ShadowSetup planShadows(PackedLights& lights, const std::vector<Light>& sceneLights,

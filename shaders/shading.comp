@@ -14,6 +14,7 @@
 layout(constant_id = 0) const uint kTileSize = 16;
 layout(constant_id = 1) const bool kTiled = true;
 layout(constant_id = 2) const bool kWriteDiffuse = false;
+layout(constant_id = 3) const uint kContactSteps = 0;  // contact shadows (0: off)
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -32,15 +33,54 @@ layout(set = 0, binding = 8, rgba16f) uniform image2D hdr;
 #endif
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D diffuse;
 layout(set = 0, binding = 10) uniform texture2D shadowAtlas;  // 1x1 unused without shadows
+layout(set = 0, binding = 11) uniform texture2D noiseTile;
 #include "lib/shadows.glsl"
+
+// Screen-space contact shadow: march from pos towards the light (l, at most `maxT` away)
+// through the depth buffer, kContactSteps steps over camera.contactParams.x, the start jittered
+// by the 4x4 noise tile. A step that lands behind the depth buffer by less than the thickness
+// (contactParams.y) is occluded; one that leaves the image stops the march (lit), like SSAO
+// and SSR at the border.
+float contactShadow(vec3 pos, vec3 l, float maxT, ivec2 p, float NoV) {
+  float len = min(camera.contactParams.x, maxT);
+  float jitter = texelFetch(noiseTile, p & 3, 0).g;  // the SSAO tile's offsets, 0.05..0.95
+  float t0 = viewDistance(texelFetch(depthImage, p, 0).r);
+  for (uint i = 0u; i < kContactSteps; ++i) {
+    vec3 q = pos + l * (len * (float(i) + jitter) / float(kContactSteps));
+    vec4 clip = camera.viewProj * vec4(q, 1.0);
+    if (!(clip.w > 0.0)) break;
+    vec3 ndc = clip.xyz / clip.w;
+    if (any(greaterThan(abs(ndc.xy), vec2(1.0)))) break;
+    ivec2 size = textureSize(depthImage, 0);
+    ivec2 s = clamp(ivec2((ndc.xy * 0.5 + 0.5) * vec2(size)), ivec2(0), size - 1);
+    float d = texelFetch(depthImage, s, 0).r;
+    if (!(d > 0.0)) continue;  // sky
+    float tq = clipViewDistance(clip), ts = viewDistance(d);
+    // Behind the depth buffer by more than a margin (depth precision, and the receiver's own
+    // depth change across one pixel at its slope to the view) and by less than the thickness.
+    float pixel = (cameraOrtho() ? 1.0 : t0) * 2.0 / (abs(camera.proj[1][1]) * float(size.y));
+    float slope = min(sqrt(max(1.0 - NoV * NoV, 0.0)) / max(NoV, 1e-3), 20.0);
+    float margin = max(2e-3 * t0, 1.5 * pixel * slope);
+    if (tq > ts + margin && tq - ts < camera.contactParams.y) return 0.0;
+  }
+  return 1.0;
+}
 layout(push_constant, std430) uniform Push { GpuShadingPush pc; };
 
 vec3 color;       // the lit colour, accumulated
 vec3 diffuseSum;  // its diffuse part (kWriteDiffuse)
 
-void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm) {
+void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm, ivec2 p) {
   BrdfLobes lobes = evalPackedLightLobes(light, pos, n, v, baseColor, rm.y, rm.x);
   float visible = shadowVisibility(light, pos, n);
+  if (kContactSteps > 0u && light.spot.w > 0.5 && visible > 0.0 &&
+      any(greaterThan(lobes.diffuse + lobes.specular, vec3(0.0)))) {
+    bool directional = light.directionType.w > 1.5;
+    vec3 toLight = light.positionRange.xyz - pos;
+    vec3 l = directional ? -light.directionType.xyz : normalize(toLight);
+    visible *= contactShadow(pos, l, directional ? 1e30 : length(toLight), p,
+                             clamp(dot(n, v), 0.0, 1.0));
+  }
   color += (lobes.diffuse + lobes.specular) * visible;
   if (kWriteDiffuse) diffuseSum += lobes.diffuse * visible;
 }
@@ -72,16 +112,16 @@ void main() {
   if (kWriteDiffuse)
     diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
                                            camera.ambientGround.rgb, ao);
-  for (uint i = 0u; i < pc.lights.x; ++i) addLight(lights[i], pos, n, v, baseColor, rm);
+  for (uint i = 0u; i < pc.lights.x; ++i) addLight(lights[i], pos, n, v, baseColor, rm, p);
   if (kTiled) {
     uvec2 tile = uvec2(p) / kTileSize;
     uint tileIndex = tile.y * pc.extent.z + tile.x;
     uint tiles = pc.extent.z * pc.extent.w;
     uint count = data[tileIndex];
     uint base = tiles + tileIndex * pc.lights.z;
-    for (uint i = 0u; i < count; ++i) addLight(lights[data[base + i]], pos, n, v, baseColor, rm);
+    for (uint i = 0u; i < count; ++i) addLight(lights[data[base + i]], pos, n, v, baseColor, rm, p);
   } else {
-    for (uint i = pc.lights.x; i < pc.lights.y; ++i) addLight(lights[i], pos, n, v, baseColor, rm);
+    for (uint i = pc.lights.x; i < pc.lights.y; ++i) addLight(lights[i], pos, n, v, baseColor, rm, p);
   }
   imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
   if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));

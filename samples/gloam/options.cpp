@@ -54,6 +54,8 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.shadowCascades) s.shadows.cascades = *l.shadowCascades;
   if (l.shadowPcf) s.shadows.pcf = *l.shadowPcf;
   if (l.shadowLights) s.shadows.localLights = *l.shadowLights;
+  checkRange("--contact-steps", l.contactSteps, 0, 32);
+  s.shadows.contactSteps = l.contactSteps;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -122,6 +124,8 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l) {
   cmd->add_option_function<uint32_t>(
       "--shadow-lights", [&l](const uint32_t& v) { l.shadowLights = v; },
       "spot lights with a shadow map, the most important to the view, 0..4 (default 1)");
+  cmd->add_option("--contact-steps", l.contactSteps,
+                  "screen-space contact shadows for the lights with maps: steps, 0..32 (0: off)");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
 }
 

@@ -48,9 +48,10 @@ GLOAM_STRUCT(GpuCamera) {
   // A light with a map holds its first map in GpuLight::spot.z and its count in spot.w.
   vec4 shadowParams;
   uvec4 shadowCounts;  // x maps in use
+  vec4 contactParams;  // contact shadows: x length, y thickness (world units)
   GpuShadowMap shadowMaps[GLOAM_MAX_SHADOW_MAPS];
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 8 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
+GLOAM_ASSERT_SIZE(GpuCamera, 4 * 64 + 9 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
 
 // ShadowPass (push constants): the map's matrix and the draw's placement.
 GLOAM_STRUCT(GpuShadowPush) {

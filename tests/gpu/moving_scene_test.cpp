@@ -23,7 +23,8 @@ namespace {
 
 constexpr uint64_t kInstance = sizeof(shared::GpuInstance);
 constexpr uint64_t kMaterial = sizeof(shared::GpuMaterial);
-constexpr uint64_t kCamera = sizeof(shared::GpuCamera);
+// The camera block as written without shadows: up to its shadow maps (only those in use are).
+constexpr uint64_t kCamera = offsetof(shared::GpuCamera, shadowMaps);
 
 Settings smallSettings() {
   Settings s;

@@ -58,7 +58,7 @@ struct Stats {
   uint64_t sceneBytes = 0;  // device memory held for the scene
   // Host bytes written for this frame: the scene's upload when it was first drawn (or its
   // structure changed), then only what changed since the last frame: moved draws, edited
-  // materials, camera, lights and translucent light lists (a camera-only change: 416 bytes).
+  // materials, camera, lights and translucent light lists (a camera-only change: the camera block up to its shadow maps in use, a few hundred bytes).
   uint64_t bytesUploaded = 0;
   uint64_t triangles = 0;
   uint32_t drawsSkipped = 0;       // draws no planned pass can render yet

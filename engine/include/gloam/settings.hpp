@@ -140,6 +140,13 @@ struct ShadowSettings {
   float slopeBias = 1.0f;
   // How far from the camera cascades reach (world units); 0: the farthest drawn point.
   float distance = 0.0f;
+  // Screen-space contact shadows for the lights with maps (the shading pass): a march of
+  // `contactSteps` steps (0: off, 1..32) over `contactLength` towards the light through the
+  // depth buffer, jittered by the 4x4 noise tile; a step behind the depth buffer by less
+  // than `contactThickness` is occluded. World units, scaled by scaleToScene.
+  uint32_t contactSteps = 0;
+  float contactLength = 0.3f;
+  float contactThickness = 0.1f;
   bool operator==(const ShadowSettings&) const = default;
 };
 

@@ -165,9 +165,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     out.diffuse =
         ShadingPass::add(g,
                          {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
-                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas},
+                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas, in.noise},
                          {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
-                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights});
+                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
+                          out.shadowAtlas ? s.shadows.contactSteps : 0u});
   }
 
   // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces, then

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstring>
 
 #include "frame/frame_builder.h"
@@ -327,8 +328,11 @@ struct Renderer::Impl {
     const ShadowSettings& sh = settings.shadows;
     c.shadowParams = glm::vec4(sh.normalBias, sh.slopeBias, float(sh.pcf), 0.0f);
     c.shadowCounts = glm::uvec4(shadows.count, 0, 0, 0);
+    c.contactParams = glm::vec4(sh.contactLength, sh.contactThickness, 0.0f, 0.0f);
     for (uint32_t i = 0; i < shadows.count; ++i) c.shadowMaps[i] = shadows.maps[i];
-    write(slot, slot.camera, slot.cameraShadow, &c, sizeof(c));
+    // Only the maps in use: no shader reads past them (a light names maps below the count).
+    write(slot, slot.camera, slot.cameraShadow, &c,
+          offsetof(shared::GpuCamera, shadowMaps) + shadows.count * sizeof(shared::GpuShadowMap));
   }
 
   FrameImports imports(graph::FrameGraph& g, Slot& slot) {

@@ -215,7 +215,9 @@ void applyPreset(Settings& s, Preset p) {
 }
 
 void scaleToScene(Settings& s, float sceneSize) {
-  // ShadowSettings are in texels (biases) or scene-derived (distance 0): nothing to scale.
+  // Shadow biases are in texels and the distance scene-derived; contact shadows are not.
+  s.shadows.contactLength *= sceneSize / kReferenceSceneSize;
+  s.shadows.contactThickness *= sceneSize / kReferenceSceneSize;
   if (!(sceneSize > 0.0f) || !(sceneSize < 1e30f)) return;
   // Scene bounds rather than per-pixel view depth: AO and its ray-traced reference need one
   // radius in world units, and a bound fixed per scene keeps every camera and frame alike.
@@ -267,6 +269,9 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (!(sh.normalBias >= 0.0f && sh.normalBias <= 64.0f) ||
       !(sh.slopeBias >= 0.0f && sh.slopeBias <= 64.0f))
     throw Error("shadow normal and slope biases must be in [0, 64] texels");
+  if (sh.contactSteps > 32 || !(sh.contactLength > 0.0f && sh.contactLength < 1e30f) ||
+      !(sh.contactThickness > 0.0f && sh.contactThickness < 1e30f))
+    throw Error("contact shadows: steps must be 0..32, length and thickness positive and finite");
   if (!(sh.distance >= 0.0f && sh.distance < 1e30f))
     throw Error("shadow distance must be finite and >= 0 (0: the scene's extent)");
 }

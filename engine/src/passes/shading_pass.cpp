@@ -22,10 +22,15 @@ graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const S
     b.storage(8, in.hdr, vk::Use::StorageReadWriteCompute);
     b.storage(9, s.writeDiffuse ? diffuse : in.unusedDiffuse, vk::Use::StorageWriteCompute);
     b.sampled(10, in.shadowAtlas);
+    b.sampled(11, in.noise);
     const graph::ProgramRef prog =
-        b.program({s.tiled ? "shading.tiled" : "shading.deferred",
+        b.program({std::string(s.tiled ? "shading.tiled" : "shading.deferred") +
+                       (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : ""),
                    s.hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp,
-                   {{0, s.tileSize}, {1, s.tiled ? 1u : 0u}, {2, s.writeDiffuse ? 1u : 0u}},
+                   {{0, s.tileSize},
+                    {1, s.tiled ? 1u : 0u},
+                    {2, s.writeDiffuse ? 1u : 0u},
+                    {3, s.contactSteps}},
                    sizeof(shared::GpuShadingPush)});
     shared::GpuShadingPush push{};
     push.extent = glm::uvec4(s.width, s.height, (s.width + s.tileSize - 1) / s.tileSize,

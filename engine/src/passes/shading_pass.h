@@ -15,6 +15,7 @@ struct ShadingPass {
     graph::ImageRef hdr;            // emissive on entry, lit colour on exit
     graph::ImageRef unusedDiffuse;  // any RGBA16F storage image, bound when no diffuse is written
     graph::ImageRef shadowAtlas;    // the shadow maps (ShadowPass), or any 1x1 sampled image
+    graph::ImageRef noise;          // the 4x4 noise tile (contact shadows' jitter)
   };
   struct Settings {
     uint32_t width = 1, height = 1;
@@ -24,6 +25,7 @@ struct ShadingPass {
     // Also write the view-independent part of the lit colour (SSR's diffuse-only option).
     bool writeDiffuse = false;
     uint32_t directionalCount = 0, lightCount = 0;
+    uint32_t contactSteps = 0;  // screen-space contact shadows for lights with maps (0: off)
   };
   // Returns the diffuse image (writeDiffuse) or an empty ref.
   static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Settings& s);

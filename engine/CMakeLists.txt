@@ -18,6 +18,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.vert
+    ${PROJECT_SOURCE_DIR}/shaders/shadow.frag
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR
@@ -40,6 +42,7 @@ add_library(gloam STATIC
   src/graph/graph_dot.cpp
   src/passes/gbuffer_pass.cpp
   src/passes/scene_raster.cpp
+  src/passes/shadow_pass.cpp
   src/passes/forward_pass.cpp
   src/passes/depth_pyramid_pass.cpp
   src/passes/light_culling_pass.cpp
@@ -56,6 +59,7 @@ add_library(gloam STATIC
   src/frame/frame_decode.cpp
   src/frame/host_target.cpp
   src/frame/lights.cpp
+  src/frame/shadows.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp
   src/frame/settings.cpp

@@ -24,6 +24,7 @@ add_executable(gloam_unit_tests
   unit/sync_test.cpp
   unit/frame_plan_test.cpp
   unit/temporal_plan_test.cpp
+  unit/shadow_plan_test.cpp
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp
@@ -80,7 +81,8 @@ add_executable(gloam_gpu_tests
   gpu/moving_scene_test.cpp
   gpu/temporal_test.cpp
   gpu/hostile_render_test.cpp
-  gpu/minification_test.cpp)
+  gpu/minification_test.cpp
+  gpu/shadow_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

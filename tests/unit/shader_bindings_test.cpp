@@ -95,6 +95,7 @@ std::vector<Settings> everyVariant() {
     s.temporal.velocity = VelocitySource::Depth;
     s.temporal.aoBeforeBlur = false;
   });
+  add([](Settings& s) { s.shadows.enabled = true; });
   return out;
 }
 
@@ -104,6 +105,7 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
   SceneFeatures f;
   f.opaqueDraws = 4, f.maskDraws = 1, f.blendDraws = 1, f.lights = f.localLights = 8;
   f.minRoughness = 0.1f;
+  f.directionalLights = 1, f.spotLights = 2;  // with ShadowSettings::enabled: the shadow pass
   std::set<std::string> checked;
   for (const Settings& s : everyVariant()) {
     const PureFrame frame = describeFrame(f, s, test::lavapipeLimits());
@@ -133,6 +135,6 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "ssr_composite", "translucent", "tonemap", "debug_view", "gbuffer.opaque.velocity",
         "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
         "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp", "ssao_blur.shrink8",
-        "history.geometry"})
+        "history.geometry", "shadows.depth"})
     EXPECT_TRUE(checked.count(name)) << name << " was not checked";
 }

@@ -23,6 +23,7 @@ enum class PassId {
   Ssao,
   SsaoBlur,
   AoTemporal,   // AO accumulated over frames (Settings::temporal.ao)
+  Shadows,  // depth-only shadow maps into one atlas (ShadowSettings)
   Shading,
   Reflections,
   SsrTemporal,  // reflections accumulated over frames (Settings::temporal.ssr)
@@ -49,6 +50,12 @@ struct FramePlan {
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
   bool velocityTarget = false;     // the G-buffer pass writes motion vectors (docs/temporal.md)
   AovSet aovs;                     // what will be read back
+  // Shadows: maps in the atlas (cascades of the directional light + local lights' maps), the
+  // cascades of the one directional light with maps (0: none), the spot/point lights with
+  // maps (each reserves 6 maps, a cube, when the scene has a point light, else 1), and the
+  // atlas in texels.
+  uint32_t shadowMaps = 0, shadowCascades = 0, shadowLocalLights = 0, shadowMapsPerLocal = 0;
+  uint32_t shadowAtlasWidth = 0, shadowAtlasHeight = 0;
   uint32_t skippedDraws = 0;       // draws no planned pass renders (reported, never silent)
   std::vector<std::string> notes;  // why a pass is in or out
 

@@ -175,6 +175,35 @@ struct TemporalSettings {
   bool operator==(const TemporalSettings&) const = default;
 };
 
+// Shadow maps for the lights that need them (docs/shadows.md): cascaded maps for the brightest
+// directional light, one perspective map each for the `localLights` spot lights that
+// contribute most to the view, all tiles of one depth atlas read by the shading and
+// translucent passes. Point lights stay unshadowed (no cube maps yet). Off by default: the
+// lighting tests and goldens compare against unshadowed references.
+struct ShadowSettings {
+  bool enabled = false;
+  uint32_t mapSize = 1024;  // texels per side of each map (a power of two, 64..4096)
+  uint32_t cascades = 3;    // 1..4 maps for the directional light, split over the view
+  uint32_t pcf = 2;         // PCF box filter width in texels (1..7): (pcf + 1)^2 taps
+  uint32_t localLights = 1; // K: spot lights with a map (0..4), the most important to the view
+  // Receiver offsets in texels of its map, over the PCF footprint's half width: along its
+  // normal, and towards the light x tan(angle to the light). Chosen by measurement
+  // (tests/gpu/shadow_test.cpp, docs/shadows.md): the smallest that leave no acne from 0 to
+  // 85 degrees; a larger normal offset moves grazing outlines (peter-panning).
+  float normalBias = 0.25f;
+  float slopeBias = 1.0f;
+  // How far from the camera cascades reach (world units); 0: the farthest drawn point.
+  float distance = 0.0f;
+  // Screen-space contact shadows for the lights with maps (the shading pass): a march of
+  // `contactSteps` steps (0: off, 1..32) over `contactLength` towards the light through the
+  // depth buffer, jittered by the 4x4 noise tile; a step behind the depth buffer by less
+  // than `contactThickness` is occluded. World units, scaled by scaleToScene.
+  uint32_t contactSteps = 0;
+  float contactLength = 0.3f;
+  float contactThickness = 0.1f;
+  bool operator==(const ShadowSettings&) const = default;
+};
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -201,6 +230,7 @@ struct Settings {
   SsrSettings ssr;
   TemporalSettings temporal;
   TextureSettings textures;
+  ShadowSettings shadows;
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;

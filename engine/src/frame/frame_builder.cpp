@@ -9,6 +9,7 @@
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
 #include "passes/shading_pass.h"
+#include "passes/shadow_pass.h"
 #include "passes/ssao_pass.h"
 #include "passes/ssr_pass.h"
 #include "passes/tonemap_pass.h"
@@ -182,6 +183,14 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
 
   out.aoFinal = aoFinal == in.aoWhite ? graph::ImageRef{} : aoFinal;
 
+  // Shadows: depth from each shadowed light into its tile of one atlas, so shading can tell
+  // which surfaces a light reaches (planned only for lights that cast onto surfaces).
+  if (plan.has(PassId::Shadows))
+    out.shadowAtlas = ShadowPass::add(g, {in.scene, p.shadowMaps, p.shadowMapCount},
+                                      {plan.shadowAtlasWidth, plan.shadowAtlasHeight,
+                                       s.shadows.mapSize});
+  const graph::ImageRef shadowAtlas = out.shadowAtlas ? out.shadowAtlas : in.aoWhite;
+
   // Shading: every pixel loops over its tile's lights (or every light, untiled).
   const bool reflections = plan.has(PassId::Reflections);
   if (plan.has(PassId::Shading)) {
@@ -189,9 +198,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     out.diffuse =
         ShadingPass::add(g,
                          {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
-                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse},
+                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas, in.noise},
                          {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
-                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights});
+                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
+                          out.shadowAtlas ? s.shadows.contactSteps : 0u});
   }
 
   // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces, then
@@ -226,7 +236,8 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // opaque image, depth-tested against it.
   if (plan.has(PassId::Translucent))
     TranslucentPass::add(
-        g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder});
+        g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder,
+            shadowAtlas});
 
   // Tonemap: the display image (PNG, host target); the EXR keeps linear HDR. A debug view
   // shows one AOV in its place.
@@ -373,7 +384,11 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
     in.unusedVelocity =
         g.importImage({"unused_velocity", TemporalPass::kVelocityFormat, 1, 1}, {});
   }
+  static const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS> noMaps{};
+  static const uint32_t noMapCount = 0;
   FrameParams p;
+  p.shadowMaps = &noMaps;
+  p.shadowMapCount = &noMapCount;
   p.lights = features.lights;
   p.maskDraws = features.maskDraws > 0;
   f.outputs = buildFrame(g, f.plan, settings, in, p);

@@ -2,6 +2,7 @@
 // The frame function: the planned passes declared into a frame graph, in pipeline order
 // (DESIGN.md §1). This is the one place where the order of the pipeline is written down;
 // docs/architecture.md shows the compiled graph and what adding a pass takes.
+#include <array>
 #include <vector>
 
 #include "gloam/frame_plan.hpp"
@@ -38,6 +39,9 @@ struct FrameParams {
   bool ortho = false;  // Camera::orthographic
   bool maskDraws = false;
   const std::vector<TranslucentPass::DrawOrder>* translucentOrder = nullptr;
+  // This frame's shadow maps (frame/shadows.cpp), read when the frame is recorded.
+  const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS>* shadowMaps = nullptr;
+  const uint32_t* shadowMapCount = nullptr;
 };
 
 // What the frame produced, for read-back, the host target and debug views.
@@ -47,6 +51,7 @@ struct FrameOutputs {
   graph::ImageRef reflection, reflectionHits;
   graph::ImageRef velocity, aoTemporal, reflectionTemporal, reflectionAge;
   graph::ImageRef aoFinal;  // the AO shading reads (the AO AOV and view): one of the above
+  graph::ImageRef shadowAtlas;
   graph::BufferRef tiles;
 };
 

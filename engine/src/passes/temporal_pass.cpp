@@ -16,11 +16,18 @@ shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
   return p;
 }
 
-void commonInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in) {
+// Bindings 0-7 both resolves share (shaders/temporal.comp): the frame's geometry and motion,
+// the new frame's value, its history, the history's geometry, and the resolved output.
+void resolveInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in, graph::ImageRef current,
+                   graph::ImageRef history, graph::ImageRef geometry, graph::ImageRef out) {
   b.uniform(0, in.camera);
   b.sampled(1, in.depth);
   b.sampled(2, in.gbuffer1);
   b.sampled(3, in.velocity);
+  b.sampled(4, current);
+  b.sampled(5, history);
+  b.sampled(6, geometry);
+  b.storage(7, out, vk::Use::StorageWriteCompute);
 }
 
 // Whole-image copies from this frame's resolve into the history the next frame reads.
@@ -52,11 +59,7 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
   graph::ImageRef out;
   g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});
-    commonInputs(b, in);
-    b.sampled(4, ao);
-    b.sampled(5, h.ao);
-    b.sampled(6, h.geometry);
-    b.storage(7, out, vk::Use::StorageWriteCompute);
+    resolveInputs(b, in, ao, h.ao, h.geometry, out);
     const graph::ProgramRef prog =
         b.program({s.velocityTarget ? "temporal.ao.velocity" : "temporal.ao.depth",
                    spv::temporal_comp,
@@ -75,11 +78,7 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
   g.addPass("ssr_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
     age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
-    commonInputs(b, in);
-    b.sampled(4, reflection);
-    b.sampled(5, h.ssr);
-    b.sampled(6, h.geometry);
-    b.storage(7, out, vk::Use::StorageWriteCompute);
+    resolveInputs(b, in, reflection, h.ssr, h.geometry, out);
     b.sampled(8, h.ssrAge);
     b.storage(9, age, vk::Use::StorageWriteCompute);
     const bool clamp = s.temporal.clampSsr;

@@ -10,7 +10,7 @@ mkdir -p out/goldens
 ./build/release/samples/gloam/gloam render --width 320 --height 180 --lights 64 --aov all \
   --out tests/golden/courtyard_320x180.exr --png out/goldens/courtyard_320x180.png
 for model in MetalRoughSpheresNoTextures AlphaBlendModeTest NormalTangentTest OrientationTest \
-             TextureCoordinateTest WaterBottle; do
+             TextureCoordinateTest WaterBottle ToyCar LightsPunctualLamp; do
   ./build/release/samples/gloam/gloam render --width 160 --height 90 --aov all \
     --scene ../shared/assets/gltf/$model/glTF/$model.gltf \
     --out tests/golden/${model}_160x90.exr --png out/goldens/${model}_160x90.png

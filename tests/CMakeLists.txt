@@ -72,6 +72,7 @@ add_executable(gloam_gpu_tests
   gpu/ssao_test.cpp
   gpu/ssao_nan_test.cpp
   gpu/translucent_test.cpp
+  gpu/transmission_test.cpp
   gpu/shared_scenes_test.cpp
   gpu/ssr_test.cpp
   gpu/view_test.cpp
@@ -307,7 +308,7 @@ if(GLOAM_IDIFF)
   # Shared glTF scenes (CC0 / CC-BY 4.0, tests/golden/README.md), 160x90, default camera.
   set(GLOAM_SHARED_GLTF ${PROJECT_SOURCE_DIR}/../shared/assets/gltf)
   foreach(model MetalRoughSpheresNoTextures AlphaBlendModeTest NormalTangentTest OrientationTest
-                TextureCoordinateTest WaterBottle)
+                TextureCoordinateTest WaterBottle ToyCar LightsPunctualLamp)
     add_test(NAME golden.${model}
       COMMAND ${CMAKE_COMMAND} -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
               -DNAME=${model} -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/golden

@@ -39,7 +39,7 @@ TranslucentReference translucentReference(const std::shared_ptr<Context>& ctx, c
   r.full = Renderer(ctx, all).render(scene, camera).beauty;
   Scene opaque = scene;
   std::erase_if(opaque.draws, [&](const Draw& d) {
-    return scene.materials[d.material].alphaMode == AlphaMode::Blend;
+    return scene.materials[d.material].alphaMode == AlphaMode::Blend || scene.transmits(d.material);
   });
   opaque.touchGeometry();
   const Frame bare = Renderer(ctx, all).render(opaque, camera);

@@ -78,6 +78,8 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (l.shadowLights) s.shadows.localLights = *l.shadowLights;
   checkRange("--contact-steps", l.contactSteps, 0, 32);
   s.shadows.contactSteps = l.contactSteps;
+  checkRange("--refraction-levels", l.refractionLevels, 0, 12);
+  s.refractionLevels = l.refractionLevels;
   s.tileSize = l.tileSize;
   s.tileCapacity = l.tileCapacity;
   s.exposure = l.exposure;
@@ -148,6 +150,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
       "spot lights with a shadow map, the most important to the view, 0..4 (default 1)");
   cmd->add_option("--contact-steps", l.contactSteps,
                   "screen-space contact shadows for the lights with maps: steps, 0..32 (0: off)");
+  cmd->add_option("--refraction-levels", l.refractionLevels,
+                  "transmission: blur levels of the refracted image, 1..12 (0: glass drawn "
+                  "opaque, as its base layer; default 7)");
   cmd->add_option("--gbuffer", l.gbuffer, "G-buffer layout: compact (16 B/px) or high (28 B/px)");
   if (temporal)
     cmd->add_option("--temporal", l.temporal,

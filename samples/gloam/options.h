@@ -22,6 +22,7 @@ struct LightingArgs {
   bool shadows = false;
   std::optional<uint32_t> shadowSize, shadowCascades, shadowPcf, shadowLights;  // preset's
   uint32_t contactSteps = 0;
+  uint32_t refractionLevels = 7;
   bool ssrDiffuseOnly = false;
   std::optional<float> aoRadius;      // absent: the default, scaled to the scene
   std::optional<float> ssrThickness;  // absent: the default, scaled to the scene

@@ -1,5 +1,5 @@
 // GLSL-only: a glTF metallic-roughness material as the raster passes sample it (set 1:
-// base colour, metallic-roughness, normal, occlusion, emissive; each on TEXCOORD_0 or _1 through its KHR_texture_transform). Shared by
+// base colour, metallic-roughness, normal, occlusion, emissive, transmission; each on TEXCOORD_0 or _1 through its KHR_texture_transform). Shared by
 // GBufferPass, ForwardPass and TranslucentPass so all see the same surface.
 #ifndef GLOAM_LIB_MATERIAL_GLSL
 #define GLOAM_LIB_MATERIAL_GLSL
@@ -10,6 +10,7 @@ layout(set = 1, binding = 1) uniform sampler2D metallicRoughnessTexture;
 layout(set = 1, binding = 2) uniform sampler2D normalTexture;
 layout(set = 1, binding = 3) uniform sampler2D occlusionTexture;
 layout(set = 1, binding = 4) uniform sampler2D emissiveTexture;
+layout(set = 1, binding = 5) uniform sampler2D transmissionTexture;
 
 // gloam::TextureSlot
 const uint kSlotBaseColor = 0u;
@@ -17,6 +18,7 @@ const uint kSlotMetallicRoughness = 1u;
 const uint kSlotNormal = 2u;
 const uint kSlotOcclusion = 3u;
 const uint kSlotEmissive = 4u;
+const uint kSlotTransmission = 5u;
 
 struct SurfaceSample {
   vec4 baseColor;  // linear, alpha in a (vertex colour included)
@@ -25,6 +27,7 @@ struct SurfaceSample {
   vec3 normal;     // world space, unit, facing the viewer for double-sided back faces
   float occlusion; // material AO (glTF occlusion texture), 1 without one
   vec3 emissive;
+  float transmission;  // KHR_materials_transmission: factor x texture R (0 for most surfaces)
 };
 
 // Both UV sets and their screen-space derivatives, taken once at the top of sampleMaterial
@@ -110,6 +113,9 @@ SurfaceSample sampleMaterial(GpuMaterial m, vec2 uv0, vec2 uv1, vec4 color, vec3
   s.emissive = m.emissive.rgb;
   if ((m.flags & GLOAM_MATERIAL_EMISSIVE_TEXTURE) != 0u)
     s.emissive *= sampleSlot(emissiveTexture, m, kSlotEmissive, u).rgb;
+  s.transmission = m.transmission.x;
+  if ((m.flags & GLOAM_MATERIAL_TRANSMISSION_TEXTURE) != 0u)
+    s.transmission *= sampleSlot(transmissionTexture, m, kSlotTransmission, u).r;
   return s;
 }
 #endif

@@ -72,7 +72,7 @@ GLOAM_ASSERT_SIZE(GpuShadowPush, 80)
 #define GLOAM_ALPHA_OPAQUE 0u
 #define GLOAM_ALPHA_MASK 1u
 #define GLOAM_ALPHA_BLEND 2u
-#define GLOAM_TEXTURE_SLOTS 5
+#define GLOAM_TEXTURE_SLOTS 6
 GLOAM_STRUCT(GpuMaterial) {
   vec4 baseColorFactor;
   vec4 emissive;        // rgb = emissive factor * strength, a unused
@@ -84,6 +84,11 @@ GLOAM_STRUCT(GpuMaterial) {
   float normalScale;       // glTF normalTexture.scale
   float occlusionStrength; // glTF occlusionTexture.strength
   uint pad0;
+  // KHR_materials_transmission / _ior / _volume (docs/transmission.md): x transmission
+  // factor, y ior, z thickness (mesh units), w attenuation distance (0: none); attenuation.rgb
+  // the colour light inside turns to after that distance.
+  vec4 transmission;
+  vec4 attenuation;
   // Per texture slot s (gloam::TextureSlot order): rows 2s and 2s + 1 of its 2x3 UV matrix
   // (KHR_texture_transform: offset + rotation x scale); [2s].w = the UV set (0 or 1).
   vec4 uvTransform[2 * GLOAM_TEXTURE_SLOTS];
@@ -95,7 +100,8 @@ GLOAM_STRUCT(GpuMaterial) {
 #define GLOAM_MATERIAL_EMISSIVE_TEXTURE 16u
 // The normal texture's alpha holds each mip's mean normal length (TextureSettings::specularAa).
 #define GLOAM_MATERIAL_NORMAL_LENGTH 32u
-GLOAM_ASSERT_SIZE(GpuMaterial, 64 + 32 * GLOAM_TEXTURE_SLOTS)
+#define GLOAM_MATERIAL_TRANSMISSION_TEXTURE 64u
+GLOAM_ASSERT_SIZE(GpuMaterial, 96 + 32 * GLOAM_TEXTURE_SLOTS)
 
 // One draw's placement (std430, set 0 binding GLOAM_BINDING_INSTANCES of the raster passes),
 // indexed by the draw's position in Scene::draws. prevModel is the transform of the previous

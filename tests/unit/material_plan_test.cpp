@@ -3,8 +3,10 @@
 // needed, and the plan's notes name the material that made a pass necessary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
+#include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
 #include "gloam/scene.hpp"
 #include "test_limits.h"
@@ -167,4 +169,51 @@ TEST(MaterialPlan, MaskWithoutAnyTexelBelowTheCutoffIsDrawnOpaque) {
   Scene coloured = quad(m, {texture({255, 255, 255, 255}, {255, 255, 255, 255})});
   coloured.meshes[0].vertexColors = true;
   EXPECT_TRUE(coloured.alphaTested(coloured.draws[0]));
+}
+
+TEST(MaterialPlan, TransmissionPlansRefractionOnlyWhereLightPassesThrough) {
+  // A transmitting material leaves the G-buffer for the translucent pass and plans the
+  // refraction source; the note names the material.
+  Material m;
+  m.name = "Glass";
+  m.roughness = 0.0f;
+  m.transmission = 1.0f;
+  const Scene glass = quad(m, {});
+  const SceneFeatures f = glass.features();
+  EXPECT_TRUE(glass.transmits(0));
+  EXPECT_EQ(f.transmissionDraws, 1u);
+  EXPECT_EQ(f.blendDraws, 1u);
+  EXPECT_EQ(f.opaqueDraws, 0u);
+  EXPECT_FLOAT_EQ(f.minRoughness, 1.0f) << "glass is not in the G-buffer: it plans no SSR";
+  const FramePlan p = planOf(glass);
+  EXPECT_TRUE(p.has(PassId::Refraction));
+  EXPECT_TRUE(p.has(PassId::Translucent));
+  EXPECT_TRUE(hasNote(p, "material 0 'Glass'"));
+  const auto at = [&](PassId id) {
+    return std::find(p.passes.begin(), p.passes.end(), id) - p.passes.begin();
+  };
+  EXPECT_LT(at(PassId::Refraction), at(PassId::Translucent));
+
+  // Off: the pane is still drawn (as its base layer) by the translucent pass, no source.
+  Settings off;
+  off.refractionLevels = 0;
+  const FramePlan q = planOf(glass, off);
+  EXPECT_FALSE(q.has(PassId::Refraction));
+  EXPECT_TRUE(q.has(PassId::Translucent));
+  EXPECT_TRUE(hasNote(q, "refraction off"));
+  Settings absurd;
+  absurd.refractionLevels = 13;
+  EXPECT_THROW(planOf(glass, absurd), Error);
+
+  // A transmission texture that is black everywhere lets nothing through: an opaque draw.
+  m.transmissionTexture = 0;
+  const Scene black = quad(m, {texture({0, 255, 255, 255}, {0, 0, 0, 255})});
+  EXPECT_FALSE(black.transmits(0));
+  EXPECT_EQ(black.features().transmissionDraws, 0u);
+  EXPECT_FALSE(planOf(black).has(PassId::Refraction));
+  // One texel that lets light through is enough.
+  EXPECT_TRUE(quad(m, {texture({0, 0, 0, 255}, {1, 0, 0, 255})}).transmits(0));
+  // Factor 0 (the glTF default) transmits nothing, whatever the texture.
+  m.transmission = 0.0f;
+  EXPECT_FALSE(quad(m, {texture({255, 0, 0, 255}, {255, 0, 0, 255})}).transmits(0));
 }

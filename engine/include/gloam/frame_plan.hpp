@@ -29,6 +29,7 @@ enum class PassId {
   SsrTemporal,  // reflections accumulated over frames (Settings::temporal.ssr)
   Composite,
   History,      // the depth and normals the next frame's temporal passes test against
+  Refraction,   // the lit opaque image and its blurred levels, for transmitting surfaces
   Translucent,
   Tonemap,
   View  // a debug view of one AOV into the LDR image, instead of Tonemap (Settings::view)

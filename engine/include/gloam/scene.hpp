@@ -78,8 +78,9 @@ struct Material {
   // Per slot: which UV set and transform it is sampled with (identity on TEXCOORD_0).
   std::array<TextureTransform, size_t(TextureSlot::Count)> uvTransforms{};
   // KHR_materials_transmission: the share of light that passes through the (dielectric)
-  // surface, x the transmission texture's R. Read and validated, not drawn yet: the surface
-  // renders as its base layer (the loader warns; docs/gltf.md).
+  // surface, x the transmission texture's R. A material that transmits (Scene::transmits)
+  // is drawn by the translucent pass, refracting the lit opaque image behind it
+  // (screen-space refraction, docs/transmission.md); it is not in the G-buffer.
   float transmission = 0.0f;
   int32_t transmissionTexture = -1;
   float ior = 1.5f;  // KHR_materials_ior
@@ -184,7 +185,8 @@ struct Bounds {
 struct SceneFeatures {
   uint32_t opaqueDraws = 0;
   uint32_t maskDraws = 0;
-  uint32_t blendDraws = 0;
+  uint32_t blendDraws = 0;  // the translucent pass's: BLEND and transmitting draws
+  uint32_t transmissionDraws = 0;  // of blendDraws, those that refract (Scene::transmits)
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t directionalLights = 0, spotLights = 0;  // the kinds shadow maps are planned for
@@ -203,7 +205,7 @@ struct SceneFeatures {
   // Which drawn material decided minRoughness, emissive and maskDraws, for
   // the plan's notes (e.g. "material 0 'BottleMat': roughness down to 0.04 (factor 1 x
   // metallicRoughnessTexture G >= 10/255)"); empty when none did.
-  std::string smoothestMaterial, emissiveMaterial, maskMaterial;
+  std::string smoothestMaterial, emissiveMaterial, maskMaterial, transmissionMaterial;
   bool operator==(const SceneFeatures&) const = default;
 };
 
@@ -298,6 +300,10 @@ class Scene {
   // base colour texture's smallest alpha x vertex colour) can fall below its cutoff. A MASK
   // draw that cannot is drawn as opaque.
   bool alphaTested(const Draw& draw) const;
+  // Whether a material lets light through (KHR_materials_transmission): its factor x the
+  // transmission texture's largest R is above 0. Such draws leave the G-buffer for the
+  // translucent pass, which refracts the opaque image behind them.
+  bool transmits(uint32_t material) const;
   size_t triangleCount() const;
   // Checks indices, material/texture references and finite positions; throws gloam::Error
   // naming the first bad element.

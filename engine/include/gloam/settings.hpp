@@ -234,6 +234,11 @@ struct Settings {
   // TranslucentPass: each blended draw is lit by at most this many lights (the ones that
   // contribute most to its bounds) plus ambient. 0: ambient only.
   uint32_t translucentLights = 8;
+  // Transmission (screen-space refraction, docs/transmission.md): levels of the blurred
+  // refraction source, 1..12 (level k blurs over ~2^k pixels: rough glass reads the higher
+  // ones; 1 keeps only the sharp image). 0 turns refraction off: transmitting surfaces are
+  // drawn as their base layer (opaque, still by the translucent pass).
+  uint32_t refractionLevels = 7;
   bool operator==(const Settings&) const = default;
 };
 

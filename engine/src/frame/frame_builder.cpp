@@ -8,6 +8,7 @@
 #include "passes/forward_pass.h"
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
+#include "passes/refraction_pass.h"
 #include "passes/shading_pass.h"
 #include "passes/shadow_pass.h"
 #include "passes/ssao_pass.h"
@@ -234,10 +235,18 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
 
   // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the lit
   // opaque image, depth-tested against it.
+  // Refraction: the lit opaque image (with its view distances) and blurred levels of it, what
+  // transmitting surfaces see through themselves, taken before they are drawn over it.
+  uint32_t refractionLevels = 0;
+  if (plan.has(PassId::Refraction)) {
+    refractionLevels = RefractionPass::levels(w, h, s.refractionLevels);
+    out.refraction =
+        RefractionPass::add(g, {in.camera, out.hdr, out.depth}, w, h, refractionLevels);
+  }
   if (plan.has(PassId::Translucent))
     TranslucentPass::add(
         g, {in.camera, in.lights, in.drawLights, in.scene, out.depth, out.hdr, p.translucentOrder,
-            shadowAtlas});
+            shadowAtlas, out.refraction ? out.refraction : in.aoWhite, refractionLevels});
 
   // Tonemap: the display image (PNG, host target); the EXR keeps linear HDR. A debug view
   // shows one AOV in its place.

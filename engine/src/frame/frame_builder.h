@@ -52,6 +52,7 @@ struct FrameOutputs {
   graph::ImageRef velocity, aoTemporal, reflectionTemporal, reflectionAge;
   graph::ImageRef aoFinal;  // the AO shading reads (the AO AOV and view): one of the above
   graph::ImageRef shadowAtlas;
+  graph::ImageRef refraction;  // RefractionPass: what transmitting surfaces see behind them
   graph::BufferRef tiles;
 };
 

@@ -42,6 +42,8 @@ std::string_view toString(PassId p) {
       return "reflections";
     case PassId::Composite:
       return "composite";
+    case PassId::Refraction:
+      return "refraction";
     case PassId::Translucent:
       return "translucent";
     case PassId::Tonemap:
@@ -100,6 +102,9 @@ void checkLightingSettings(const Settings& s) {
     throw Error("tile capacity " + std::to_string(s.tileCapacity) + " is out of range (1..65536)");
   if (!(s.exposure > 0.0f) || !(s.exposure < 1e30f))
     throw Error("exposure must be a positive finite number");
+  if (s.refractionLevels > 12)
+    throw Error("refraction levels " + std::to_string(s.refractionLevels) +
+                " is out of range (0 off, 1..12)");
   if (s.translucentLights > 1024)
     throw Error("translucent light count " + std::to_string(s.translucentLights) +
                 " is out of range (0..1024)");
@@ -297,8 +302,21 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
   }
   // Translucency: blended surfaces over the lit opaque image (no BLEND material: no pass).
   if (f.blendDraws > 0) {
+    if (f.transmissionDraws > 0 && s.refractionLevels > 0) {
+      plan.passes.push_back(PassId::Refraction);
+      plan.notes.push_back("refraction: " + std::to_string(f.transmissionDraws) +
+                           " transmitting draws read the lit opaque image, " +
+                           std::to_string(s.refractionLevels) + " blur levels" +
+                           because(f.transmissionMaterial));
+    } else if (f.transmissionDraws > 0) {
+      plan.notes.push_back("refraction off (Settings::refractionLevels 0): " +
+                           std::to_string(f.transmissionDraws) +
+                           " transmitting draws are drawn as their base layer");
+    }
     plan.passes.push_back(PassId::Translucent);
-    plan.notes.push_back(std::to_string(f.blendDraws) + " BLEND draws: translucent pass, at most " +
+    plan.notes.push_back(std::to_string(f.blendDraws) +
+                         (f.transmissionDraws ? " BLEND or transmitting" : " BLEND") +
+                         " draws: translucent pass, at most " +
                          std::to_string(s.translucentLights) + " lights each");
   }
   // The LDR output: the tonemapped beauty, or a debug view of one AOV in its place (the

@@ -65,10 +65,11 @@ void TranslucentPass::add(graph::FrameGraph& g, const Inputs& in) {
     b.storage(2, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(3, in.drawLights, vk::Use::StorageBufferReadCompute);
     b.sampled(4, in.shadowAtlas);
+    b.sampled(5, in.refraction);
     useSceneGeometry(b, in.scene);
     graph::GraphicsProgram p = sceneRasterProgram("translucent", spv::translucent_frag);
     p.premultipliedBlend = true;
-    p.fragmentSpec = {};
+    p.fragmentSpec = {{0, in.refractionLevels}};
     const graph::ProgramRef prog = b.program(p);
     const graph::Resource& hdr = g.resource(in.hdr);
     const uint32_t w = hdr.image.width, h = hdr.image.height;

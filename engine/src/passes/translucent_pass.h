@@ -7,7 +7,8 @@
 
 namespace gloam {
 
-// Raster forward pass for BLEND materials over the shaded opaque image: sorted back to
+// Raster forward pass for BLEND and transmitting materials over the shaded opaque image
+// (transmission: screen-space refraction, docs/transmission.md): sorted back to
 // front by the distance of each draw's bounds centre, depth-tested against the opaque
 // depth without writing it, premultiplied-alpha blended into HDR, each draw lit by at most
 // K lights chosen on the CPU (the restricted light set) plus ambient.
@@ -26,6 +27,10 @@ struct TranslucentPass {
     graph::ImageRef hdr;                            // shaded opaque colour, blended onto
     const std::vector<DrawOrder>* order = nullptr;  // read by the execute step
     graph::ImageRef shadowAtlas;  // the shadow maps (ShadowPass), or any 1x1 sampled image
+    // Transmitting draws refract this (RefractionPass: the lit opaque image and its blurred
+    // levels), or any 1x1 sampled image when refractionLevels is 0.
+    graph::ImageRef refraction;
+    uint32_t refractionLevels = 0;  // 0: transmitting draws are drawn as their base layer
   };
 
   // Back-to-front order of the BLEND draws and each one's lights (appended to `lightList`):

@@ -113,10 +113,10 @@ EmbreeScene::EmbreeScene(const Scene& scene, Options options) : options_(std::mo
     const Draw& draw = scene.draws[di];
     const Material& mat = scene.materials[draw.material];
     const Mesh& mesh = scene.meshes[draw.mesh];
-    // BLEND draws are not in the G-buffer or the depth buffer (scene_raster.cpp leaves them
-    // to a translucent pass), so neither SSAO nor SSR can see them; left out, the references
-    // estimate the same thing.
-    if (mat.alphaMode == AlphaMode::Blend) continue;
+    // BLEND and transmitting draws are not in the G-buffer or the depth buffer
+    // (scene_raster.cpp leaves them to the translucent pass), so neither SSAO nor SSR can see
+    // them; left out, the references estimate the same thing.
+    if (mat.alphaMode == AlphaMode::Blend || scene.transmits(draw.material)) continue;
     if (mesh.indices.empty()) continue;
     const bool textured = mat.baseColorTexture >= 0;
     // Untextured MASK: the alpha test has the same outcome everywhere, so the draw is either

@@ -9,7 +9,8 @@
 // TEXCOORD_0 and _1; the core metallic-roughness material with KHR_materials_emissive_strength
 // and KHR_texture_transform; KHR_mesh_quantization; KHR_lights_punctual; perspective and
 // orthographic cameras.
-// KHR_materials_transmission, _ior and _volume are read into Material but not drawn (noted).
+// KHR_materials_transmission and _volume are drawn by screen-space refraction
+// (docs/transmission.md); KHR_materials_ior bends the refraction (reflection keeps F0 0.04).
 // Skipped with a note in Scene::warnings: points and lines, textures on
 // TEXCOORD_n with n > 1, animations, skins, morph targets, other extensions (docs/gltf.md lists
 // each with its note).

@@ -24,7 +24,8 @@ using std::to_string;
 
 bool supportedExtension(const std::string& extension) {
   for (const char* e : {"KHR_lights_punctual", "KHR_materials_emissive_strength",
-                        "KHR_texture_transform", "KHR_mesh_quantization"})
+                        "KHR_texture_transform", "KHR_mesh_quantization",
+                        "KHR_materials_transmission", "KHR_materials_volume"})
     if (extension == e) return true;
   return false;
 }
@@ -33,11 +34,9 @@ std::string ignoredExtensionNote(const std::string& e) {
   // What an ignored extension costs the picture, for the ones the Khronos sample assets use
   // (docs/gltf.md has the whole table).
   static const std::map<std::string, std::string> why{
-      // Read into Material (validated) for a later refraction pass, but not drawn yet.
-      {"KHR_materials_transmission",
-       "the surface is drawn opaque, as its base layer: no light passes through"},
-      {"KHR_materials_ior", "the dielectric specular stays F0 = 0.04 (ior 1.5)"},
-      {"KHR_materials_volume", "no refraction or attenuation inside the volume"},
+      // The ior bends refracted light (docs/transmission.md); reflection keeps F0 = 0.04.
+      {"KHR_materials_ior",
+       "the ior bends refracted light, but the dielectric specular stays F0 = 0.04 (ior 1.5)"},
       {"KHR_materials_clearcoat", "the clear coat layer is not drawn (the base layer is)"},
       {"KHR_materials_sheen", "no sheen lobe (the base layer is drawn)"},
       {"KHR_materials_specular", "the dielectric specular stays F0 = 0.04, white"},

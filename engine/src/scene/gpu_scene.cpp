@@ -136,7 +136,10 @@ shared::GpuMaterial packMaterial(const Material& m, uint32_t extraFlags) {
             (m.metallicRoughnessTexture >= 0 ? GLOAM_MATERIAL_METALLIC_ROUGHNESS_TEXTURE : 0u) |
             (m.normalTexture >= 0 ? GLOAM_MATERIAL_NORMAL_TEXTURE : 0u) |
             (m.occlusionTexture >= 0 ? GLOAM_MATERIAL_OCCLUSION_TEXTURE : 0u) |
-            (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u) | extraFlags;
+            (m.emissiveTexture >= 0 ? GLOAM_MATERIAL_EMISSIVE_TEXTURE : 0u) |
+            (m.transmissionTexture >= 0 ? GLOAM_MATERIAL_TRANSMISSION_TEXTURE : 0u) | extraFlags;
+  g.transmission = glm::vec4(m.transmission, m.ior, m.thickness, m.attenuationDistance);
+  g.attenuation = glm::vec4(m.attenuationColor, 0.0f);
   g.normalScale = m.normalScale;
   g.occlusionStrength = m.occlusionStrength;
   for (uint32_t slot = 0; slot < GLOAM_TEXTURE_SLOTS; ++slot)
@@ -180,7 +183,7 @@ uint64_t drawKey(const Draw& d) {
 std::array<int32_t, 8> materialKey(const Material& m) {
   return {int32_t(m.alphaMode),      int32_t(m.doubleSided),     m.baseColorTexture,
           m.metallicRoughnessTexture, m.normalTexture,            m.occlusionTexture,
-          m.emissiveTexture,          0};
+          m.emissiveTexture,          m.transmissionTexture};
 }
 
 }  // namespace
@@ -192,6 +195,8 @@ GpuScene::Shape GpuScene::shapeOf(const Scene& scene) {
     s.draws.push_back(drawKey(d));
     s.alphaTested.push_back(scene.alphaTested(d));  // decides the draw's pipeline and order
   }
+  for (uint32_t i = 0; i < scene.materials.size(); ++i)
+    s.transmits.push_back(scene.transmits(i));  // G-buffer or translucent pass
   for (const Material& m : scene.materials) s.materials.push_back(materialKey(m));
   s.textures = scene.textures.size();
   return s;
@@ -206,7 +211,9 @@ bool GpuScene::matches(const Scene& scene) const {
   for (size_t i = 0; i < scene.meshes.size(); ++i)
     if (meshKey(scene.meshes[i]) != shape_.meshes[i]) return false;
   for (size_t i = 0; i < scene.materials.size(); ++i)
-    if (materialKey(scene.materials[i]) != shape_.materials[i]) return false;
+    if (materialKey(scene.materials[i]) != shape_.materials[i] ||
+        scene.transmits(uint32_t(i)) != shape_.transmits[i])
+      return false;
   for (size_t i = 0; i < scene.draws.size(); ++i)
     if (drawKey(scene.draws[i]) != shape_.draws[i] ||
         scene.alphaTested(scene.draws[i]) != shape_.alphaTested[i])
@@ -348,7 +355,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
   auto slots = [](const Material& m) {
     return std::array<int32_t, GLOAM_TEXTURE_SLOTS>{m.baseColorTexture, m.metallicRoughnessTexture,
                                                     m.normalTexture, m.occlusionTexture,
-                                                    m.emissiveTexture};
+                                                    m.emissiveTexture, m.transmissionTexture};
   };
   for (const Material& m : scene.materials) {
     const std::array<int32_t, GLOAM_TEXTURE_SLOTS> used = slots(m);
@@ -476,6 +483,9 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
     // opaque (Scene::features plans no alpha-mask pipeline for it).
     r.alphaMode = mat.alphaMode == AlphaMode::Mask && !scene.alphaTested(d) ? AlphaMode::Opaque
                                                                             : mat.alphaMode;
+    // A transmitting surface refracts the lit opaque image: drawn with the blended ones.
+    r.transmits = scene.transmits(d.material);
+    if (r.transmits) r.alphaMode = AlphaMode::Blend;
     r.doubleSided = mat.doubleSided;
     gs->place(r, d.transform);
     gs->draws.push_back(r);

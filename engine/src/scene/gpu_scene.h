@@ -27,6 +27,7 @@ struct GpuScene {
     AlphaMode alphaMode = AlphaMode::Opaque;
     bool doubleSided = false;
     bool mirrored = false;  // negative-determinant transform: the winding flips
+    bool transmits = false;  // Scene::transmits: drawn (as Blend) by the translucent pass
     // World space (translucent sorting): the mesh's bounds box through the transform.
     glm::vec3 boundsMin{0.0f}, boundsMax{0.0f};
   };
@@ -112,6 +113,7 @@ struct GpuScene {
     std::vector<uint64_t> meshes;     // vertex count << 32 | index count
     std::vector<uint64_t> draws;      // mesh << 32 | material
     std::vector<bool> alphaTested;    // Scene::alphaTested per draw
+    std::vector<bool> transmits;      // Scene::transmits per material
     std::vector<std::array<int32_t, 8>> materials;  // alpha mode, sidedness, texture slots
     size_t textures = 0;
     bool operator==(const Shape&) const = default;

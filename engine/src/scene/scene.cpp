@@ -168,6 +168,13 @@ bool Scene::alphaTested(const Draw& d) const {
   return lowestAlpha(*this, m, meshes[d.mesh]) < m.alphaCutoff + 1.0f / 512.0f;
 }
 
+bool Scene::transmits(uint32_t material) const {
+  if (material >= materials.size()) return false;
+  const Material& m = materials[material];
+  const Texture* t = textureAt(*this, m.transmissionTexture);
+  return m.transmission > 0.0f && (!t || t->range.max[0] > 0);
+}
+
 SceneFeatures Scene::features() const {
   SceneFeatures f;
   std::vector<bool> used(materials.size(), false), inGBuffer(materials.size(), false);
@@ -176,6 +183,14 @@ SceneFeatures Scene::features() const {
     const Material& m = materials[d.material];
     const auto who = [&] { return label("material", d.material, m.name); };
     used[d.material] = true;
+    if (transmits(d.material)) {
+      ++f.blendDraws;  // drawn by the translucent pass, refracting what lies behind
+      if (f.transmissionDraws++ == 0)
+        f.transmissionMaterial = who() + ": transmission " + number(m.transmission) +
+                                 (m.transmissionTexture >= 0 ? " x transmissionTexture" : "") +
+                                 ", ior " + number(m.ior) + ", thickness " + number(m.thickness);
+      continue;
+    }
     if (m.alphaMode == AlphaMode::Blend) {
       ++f.blendDraws;  // the translucent pass's: never in the G-buffer
       continue;

@@ -258,7 +258,7 @@ DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t
   VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, maxSets * 2},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, maxSets * 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 5},
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 8},  // a material set: 6 slots
       {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, maxSets * 8},
       {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
   };

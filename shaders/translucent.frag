@@ -11,7 +11,7 @@
 // colour and attenuated inside the volume. A thin-walled surface (thickness 0) does not bend
 // the view ray; a volume refracts it at this surface (ior) and treats the volume as a slab of
 // its thickness: the ray leaves the slab at p + r x thickness / cos(theta_t), parallel to the
-// view ray, and the image is read where that exit point projects. Roughness (scaled by
+// view ray, and the image is read where that ray reaches the depth of the surface behind. Roughness (scaled by
 // clamp(2 ior - 2, 0, 1), as the Khronos glTF Sample Viewer does, so ior 1 does not blur)
 // widens the transmitted lobe to a footprint of alpha x the distance to the surface behind,
 // read from the level of the blurred chain of that width in pixels. What screen space cannot
@@ -108,9 +108,23 @@ vec3 transmitted(GpuMaterial m, vec3 n, vec3 v, float roughness, out float insid
   vec4 clipSelf = camera.viewProj * vec4(inWorld, 1.0);
   vec4 clipExit = camera.viewProj * vec4(exitP, 1.0);
   vec2 uvSelf = gl_FragCoord.xy * camera.viewport.zw;
-  vec2 uvExit = uvSelf + (toUv(clipExit) - toUv(clipSelf));
   float exitDistance = clipViewDistance(clipExit);
   float selfDistance = clipViewDistance(clipSelf);
+  // The ray leaves the slab parallel to the view ray: follow it from the exit point to the
+  // view distance of the surface behind (read where the exit point projects), and read the
+  // image where that point projects (one step of a screen-space march; projecting the exit
+  // point itself overstates the shift by the ratio of the two distances).
+  vec2 uvExit = uvSelf + (toUv(clipExit) - toUv(clipSelf));
+  if (thickness > 0.0) {
+    vec3 forward = -vec3(camera.view[0][2], camera.view[1][2], camera.view[2][2]);
+    float along = dot(dir, forward);
+    float behindExit = sourceDistance(clamp(uvExit, vec2(0.0), vec2(1.0)));
+    float s = behindExit < GLOAM_HDR_MAX && along > 1e-3
+                  ? max(behindExit - exitDistance, 0.0) / along
+                  : 0.0;
+    vec4 clipFar = camera.viewProj * vec4(exitP + dir * s, 1.0);
+    if (clipFar.w > 0.0) uvExit = uvSelf + (toUv(clipFar) - toUv(clipSelf));
+  }
   // Screen border (the band SSR fades over) and occlusion: a point behind the image edge, or
   // a surface in front of the exit point at its pixel, is not what the ray reaches.
   vec2 border = min(uvExit, 1.0 - uvExit);

@@ -34,6 +34,7 @@ add_executable(gloam_unit_tests
   unit/brdf_test.cpp
   unit/ao_reference_test.cpp
   unit/reflection_reference_test.cpp
+  unit/refraction_reference_test.cpp
   unit/gltf_test.cpp
   unit/gltf_hostile_test.cpp
   unit/animation_test.cpp

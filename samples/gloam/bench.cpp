@@ -10,6 +10,7 @@
 #include "frame/lights.h"
 #include "json.h"
 #include "metrics.h"
+#include "refraction_report.h"
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
 #include "reference/reflection_reference.h"
@@ -180,6 +181,19 @@ int runBench(const BenchArgs& a) {
                     scene.name.c_str(), m.material.c_str(), m.level0, m.driftPlain, m.driftKept,
                     m.buildMs);
     }
+    RefractionReport refraction;
+    if (a.reference) {
+      refraction = refractionReport(ctx, scene, camera, base, *depthFrame.find(Aov::Depth));
+      if (refraction.measured)
+        std::printf("%-10s refraction (slab model vs rays traced through the glass, %u px): "
+                    "visible %.3f hidden %.3f off-screen %.3f miss %.3f internal %.3f; where "
+                    "visible, shift %.2f px mean (p95 %.2f), colour RMSE %.4f; sphere chord "
+                    "%.2f px, %.4f\n",
+                    scene.name.c_str(), refraction.pixels, refraction.visible, refraction.hidden,
+                    refraction.offScreen, refraction.miss, refraction.internal,
+                    refraction.meanShiftPx, refraction.p95ShiftPx, refraction.colorRmse,
+                    refraction.chordMeanShiftPx, refraction.chordColorRmse);
+    }
     reference::ReflectionReference reflectionRef;
     if (a.reference && base.ssr.enabled)
       reflectionRef = reference::ReflectionTracer(scene).trace(
@@ -251,6 +265,7 @@ int runBench(const BenchArgs& a) {
                     : relativeRmse(last.beauty, forwardFrame.beauty, *depthFrame.find(Aov::Depth));
             j.beginObject("error").value("rgb_rmse_vs_forward", rmse);
             writeMinification(j, minification);
+            writeRefraction(j, refraction);
             char buf[160];
             std::snprintf(buf, sizeof buf, "rgb_rmse_vs_forward %.2e", rmse);
             table += buf;

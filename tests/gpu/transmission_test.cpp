@@ -4,7 +4,8 @@
 // (1 - F(n.v)) c x what lies behind it, F Schlick's with F0 0.04. What lies behind is read
 // from a render of the same scene without the pane, at the point the CPU's refraction puts
 // it: the pane's plane hit by the pixel's view ray, Snell's law into a slab of the pane's
-// thickness, the exit point projected back onto the image.
+// thickness, and from the exit point parallel to the view ray on to the wall, projected back
+// onto the image.
 #include <algorithm>
 #include <cmath>
 
@@ -126,8 +127,8 @@ Prediction predict(int x, int y, glm::dvec3 c, glm::dvec3 n, double t, double io
       glm::dmat4(cam.projection(float(kW) / float(kH))) * glm::dmat4(cam.view());
   const glm::dmat4 inv = glm::inverse(vp);
   const glm::dvec2 ndc((x + 0.5) / kW * 2.0 - 1.0, (y + 0.5) / kH * 2.0 - 1.0);
-  glm::dvec4 far = inv * glm::dvec4(ndc, 0.5, 1.0);
-  const glm::dvec3 d = glm::normalize(glm::dvec3(far) / far.w);  // camera at the origin
+  const glm::dvec4 onRay = inv * glm::dvec4(ndc, 0.5, 1.0);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(onRay) / onRay.w);  // camera at the origin
   Prediction p;
   const double along = glm::dot(c, n) / glm::dot(d, n);
   const glm::dvec3 hit = d * along;
@@ -141,7 +142,9 @@ Prediction predict(int x, int y, glm::dvec3 c, glm::dvec3 n, double t, double io
   const double k = 1.0 - eta * eta * (1.0 - cosI * cosI);
   const glm::dvec3 r = eta * d + (eta * cosI - std::sqrt(k)) * n;
   const glm::dvec3 exit = hit + r * (t / std::max(-glm::dot(r, n), 0.05));
-  const glm::dvec4 clip = vp * glm::dvec4(exit, 1.0);
+  // The slab's ray leaves parallel to d and reaches the wall at view depth 8.
+  const glm::dvec3 far = t > 0.0 ? exit + d * ((8.0 + exit.z) / -d.z) : exit;
+  const glm::dvec4 clip = vp * glm::dvec4(far, 1.0);
   p.behind = {(clip.x / clip.w * 0.5 + 0.5) * kW, (clip.y / clip.w * 0.5 + 0.5) * kH};
   const double m = 1.0 - cosI;
   p.fresnel = 0.04 + 0.96 * m * m * m * m * m;
@@ -187,13 +190,13 @@ TEST_F(GpuTest, SlabPaneRefractsByIorAndThickness) {
   for (float ior : {1.5f, 1.0f}) {
     Scene s = bare;
     s.name = "slab";
-    addPane(s, glass(1.0f, ior, 0.4f), glm::vec3(c), 1.0f, yaw);
+    addPane(s, glass(1.0f, ior, 0.8f), glm::vec3(c), 1.0f, yaw);
     const Frame f = render(ctx, s);
     double maxShift = 0.0;
     int checked = 0;
     for (int y = 35; y < 56; y += 5)
       for (int x = 66; x < 95; x += 3) {
-        const Prediction p = predict(x, y, c, n, 0.4, ior, 0.9);
+        const Prediction p = predict(x, y, c, n, 0.8, ior, 0.9);
         if (!p.onPane) continue;
         maxShift = std::max(maxShift, std::abs(p.behind.x - (x + 0.5)));
         const glm::vec3 want = float(1.0 - p.fresnel) * bilinear(wall, p.behind.x, p.behind.y);
@@ -289,11 +292,11 @@ TEST_F(GpuTest, RefractionLeavingTheScreenFadesToStraightBehind) {
   const glm::dvec3 c(2.1, 0, -3), n(std::sin(yaw), 0, std::cos(yaw));
   Scene s = bare;
   s.name = "edge_pane";
-  addPane(s, glass(1.0f, 1.5f, 1.5f), glm::vec3(c), 1.0f, yaw);
+  addPane(s, glass(1.0f, 1.5f, 3.0f), glm::vec3(c), 1.0f, yaw);
   const Frame f = render(ctx, s);
   int off = 0;
   for (int x = 110; x < int(kW); ++x) {
-    const Prediction p = predict(x, 45, c, n, 1.5, 1.5, 0.95);
+    const Prediction p = predict(x, 45, c, n, 3.0, 1.5, 0.95);
     if (!p.onPane || p.behind.x < kW + 1.0) continue;
     const glm::vec3 want = float(1.0 - p.fresnel) * pixel(wall, x, 45);
     const glm::vec3 got = pixel(f, x, 45);

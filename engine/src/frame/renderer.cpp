@@ -549,6 +549,9 @@ struct Renderer::Impl {
       prepareGraph(slot, sc, camera, target, how, features, frame);
     } catch (...) {
       scene->invalidate();
+      // The temporal state already names this frame as the history's source; the frame
+      // will not write it, so the next frame must not reproject from it.
+      historyValid = false;
       throw;
     }
   }

@@ -116,7 +116,11 @@ EmbreeScene::EmbreeScene(const Scene& scene, Options options) : options_(std::mo
     // BLEND and transmitting draws are not in the G-buffer or the depth buffer
     // (scene_raster.cpp leaves them to the translucent pass), so neither SSAO nor SSR can see
     // them; left out, the references estimate the same thing.
-    if (mat.alphaMode == AlphaMode::Blend || scene.transmits(draw.material)) continue;
+    if (options_.transmittingOnly) {
+      if (!scene.transmits(draw.material)) continue;
+    } else if (mat.alphaMode == AlphaMode::Blend || scene.transmits(draw.material)) {
+      continue;
+    }
     if (mesh.indices.empty()) continue;
     const bool textured = mat.baseColorTexture >= 0;
     // Untextured MASK: the alpha test has the same outcome everywhere, so the draw is either

@@ -39,6 +39,9 @@ class EmbreeScene {
     // Keep world-space normals and UVs per triangle corner for every geometry (for shading
     // hits); without it only alpha-tested geometry keeps UVs, and none keeps normals.
     bool cornerAttributes = false;
+    // Only the transmitting draws (Scene::transmits; RefractionTracer), instead of the ones
+    // the G-buffer holds.
+    bool transmittingOnly = false;
   };
 
   // What a user of a hit needs of one Embree geometry (one draw).

@@ -277,6 +277,40 @@ void buildCutoutAndGlass(Scene& s, CourtyardBuilder& b) {
          translate({5.0f, 0.0f, 5.5f}) * rotateY(-0.5f));
 }
 
+// "glass": transmitting objects in front of the dielectric spheres (docs/transmission.md) - a
+// clear block (a closed box of ior 1.5, 0.3 m deep), a solid glass sphere (its diameter as
+// thickness), a pale-blue tinted slab that absorbs, and a frosted thin pane (rough, no volume).
+void buildTransmission(CourtyardBuilder& b) {
+  auto clear = [](const char* name, glm::vec3 tint, float roughness, float thickness) {
+    Material m = material(name, glm::vec4(tint, 1.0f), 0.0f, roughness);
+    m.transmission = 1.0f;
+    m.ior = 1.5f;
+    m.thickness = thickness;
+    return m;
+  };
+  Mesh block = named("glass_block");
+  addBox(block, glm::vec3(0.0f), {0.4f, 0.45f, 0.15f});
+  b.draw(b.add(std::move(block)), b.add(clear("glass_clear", glm::vec3(1.0f), 0.0f, 0.3f)),
+         translate({-2.3f, 0.45f, 4.3f}) * rotateY(0.5f));
+  Mesh ball = named("glass_ball");
+  addUvSphere(ball, glm::vec3(0.0f), 0.42f, 32, 64);
+  b.draw(b.add(std::move(ball)), b.add(clear("glass_ball", glm::vec3(1.0f), 0.0f, 0.84f)),
+         translate({-0.5f, 0.42f, 4.4f}));
+  Mesh slab = named("glass_slab");
+  addBox(slab, glm::vec3(0.0f), {0.35f, 0.5f, 0.1f});
+  Material tinted = clear("glass_tinted", glm::vec3(1.0f), 0.02f, 0.2f);
+  tinted.attenuationColor = {0.45f, 0.7f, 0.95f};
+  tinted.attenuationDistance = 0.25f;
+  b.draw(b.add(std::move(slab)), b.add(std::move(tinted)),
+         translate({1.3f, 0.5f, 4.3f}) * rotateY(-0.35f));
+  Mesh pane = named("frosted_pane");
+  addQuad(pane, {-0.45f, 0.0f, 0.0f}, {0.9f, 0.0f, 0.0f}, {0.0f, 1.3f, 0.0f});
+  Material frosted = clear("glass_frosted", glm::vec3(0.95f), 0.35f, 0.0f);
+  frosted.doubleSided = true;
+  b.draw(b.add(std::move(pane)), b.add(std::move(frosted)),
+         translate({2.9f, 0.0f, 4.2f}) * rotateY(-0.2f));
+}
+
 void buildLights(Scene& s, const DemoOptions& options) {
   Light sun;
   sun.type = LightType::Directional;
@@ -310,14 +344,22 @@ void buildLights(Scene& s, const DemoOptions& options) {
   }
 }
 
-Scene courtyard(const DemoOptions& options) {
+Scene courtyard(const DemoOptions& options, bool glass = false) {
   Scene s;
-  s.name = "courtyard";
+  s.name = glass ? "glass" : "courtyard";
   CourtyardBuilder b(s);
   buildArchitecture(b);
   buildProps(b);
   buildCutoutAndGlass(s, b);
+  if (glass) buildTransmission(b);
   buildLights(s, options);
+  if (glass) {
+    // First, so it is the scene's camera: the glass objects against the spheres behind.
+    Camera close =
+        Camera::lookAt({0.6f, 1.5f, 8.0f}, {0.2f, 0.5f, 3.2f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+    close.name = "glass";
+    s.cameras.push_back(close);
+  }
 
   Camera overview =
       Camera::lookAt({11.0f, 7.5f, 13.0f}, {-2.0f, 1.0f, -3.0f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
@@ -405,11 +447,12 @@ Scene Scene::demo(std::string_view name, const DemoOptions& options) {
                 std::to_string(kMaxCrowd));
   if (name == "courtyard") return courtyard(options);
   if (name == "crowd") return crowd(options);
-  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard, crowd)");
+  if (name == "glass") return courtyard(options, true);
+  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard, crowd, glass)");
 }
 
 std::vector<std::string> Scene::demoNames() {
-  return {"courtyard", "crowd"};
+  return {"courtyard", "crowd", "glass"};
 }
 
 }  // namespace gloam

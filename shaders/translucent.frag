@@ -8,7 +8,7 @@
 // Transmission (KHR_materials_transmission, _volume, _ior; docs/transmission.md) is
 // screen-space refraction: the share t of the dielectric's diffuse lobe that passes through
 // is replaced by the lit opaque image behind the surface (RefractionPass), tinted by the base
-// colour and attenuated inside the volume. A thin-walled surface (thickness 0) does not bend
+// colour and attenuated inside the volume, x (1 - F); the share F reflects the ambient sky. A thin-walled surface (thickness 0) does not bend
 // the view ray; a volume refracts it at this surface (ior) and treats the volume as a slab of
 // its thickness: the ray leaves the slab at p + r x thickness / cos(theta_t), parallel to the
 // view ray, and the image is read where that ray reaches the depth of the surface behind. Roughness (scaled by
@@ -174,6 +174,13 @@ void main() {
     if (m.transmission.w > 0.0 && inside > 0.0)
       tint *= pow(max(m.attenuation.rgb, vec3(1e-6)), vec3(inside / m.transmission.w));
     color += t * (vec3(1.0) - f) * tint * behind;
+    // What the surface reflects instead: the hemispherical ambient in the mirror direction,
+    // x F (the ambient model folds a dielectric's specular into its diffuse, which the
+    // transmitted share no longer has).
+    vec3 mirror = reflect(-v, s.normal);
+    vec3 env = mix(camera.ambientGround.rgb, camera.ambientSky.rgb,
+                   clamp(mirror.y * 0.5 + 0.5, 0.0, 1.0));
+    color += t * f * env * s.occlusion;
   }
   // Emission is not covered by alpha (glTF: emissive adds light regardless of opacity).
   outHdr = vec4(sanitizeHdr(color * alpha + s.emissive), alpha);

@@ -184,15 +184,18 @@ int runBench(const BenchArgs& a) {
     RefractionReport refraction;
     if (a.reference) {
       refraction = refractionReport(ctx, scene, camera, base, *depthFrame.find(Aov::Depth));
-      if (refraction.measured)
-        std::printf("%-10s refraction (slab model vs rays traced through the glass, %u px): "
+      auto print = [&](const RefractionReport& r, const std::string& what) {
+        std::printf("%-10s refraction%s (slab model vs rays traced through the glass, %u px): "
                     "visible %.3f hidden %.3f off-screen %.3f miss %.3f internal %.3f; where "
                     "visible, shift %.2f px mean (p95 %.2f), colour RMSE %.4f; sphere chord "
                     "%.2f px, %.4f\n",
-                    scene.name.c_str(), refraction.pixels, refraction.visible, refraction.hidden,
-                    refraction.offScreen, refraction.miss, refraction.internal,
-                    refraction.meanShiftPx, refraction.p95ShiftPx, refraction.colorRmse,
-                    refraction.chordMeanShiftPx, refraction.chordColorRmse);
+                    scene.name.c_str(), what.c_str(), r.pixels, r.visible, r.hidden, r.offScreen,
+                    r.miss, r.internal, r.meanShiftPx, r.p95ShiftPx, r.colorRmse,
+                    r.chordMeanShiftPx, r.chordColorRmse);
+      };
+      if (refraction.measured) print(refraction, "");
+      if (refraction.perMaterial.size() > 1)
+        for (const RefractionReport& m : refraction.perMaterial) print(m, " '" + m.material + "'");
     }
     reference::ReflectionReference reflectionRef;
     if (a.reference && base.ssr.enabled)

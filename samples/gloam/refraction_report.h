@@ -3,6 +3,8 @@
 // engine's slab model of screen-space refraction against rays traced through the real glass.
 #include <array>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "gloam/gloam.hpp"
 #include "json.h"
@@ -10,6 +12,7 @@
 namespace gloam::cli {
 
 struct RefractionReport {
+  std::string material;  // the whole scene's figures when empty; else one material's
   bool measured = false;
   uint32_t pixels = 0;  // transmitting pixels
   // Shares of those by reference::RefractionClass (Visible .. Internal): what screen space can
@@ -20,6 +23,7 @@ struct RefractionReport {
   // its tint); the same for the sphere-chord alternative.
   double meanShiftPx = 0, p95ShiftPx = 0, colorRmse = 0;
   double chordMeanShiftPx = 0, chordColorRmse = 0;
+  std::vector<RefractionReport> perMaterial;  // the same figures, one per glass material
 };
 
 // `depth`: the frame's depth AOV (linear view depth; transmitting surfaces write none).

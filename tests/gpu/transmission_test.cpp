@@ -1,7 +1,7 @@
 // Transmission as screen-space refraction (docs/transmission.md) against analytic optics. With
-// ambient 1 from every direction and no lights a dielectric shades to its base colour times
-// nothing specular, so a fully transmitting pane of base colour c shows exactly
-// (1 - F(n.v)) c x what lies behind it, F Schlick's with F0 0.04. What lies behind is read
+// ambient 1 from every direction and no lights, a fully transmitting pane of base colour c
+// shows exactly (1 - F(n.v)) c x what lies behind it + F x the ambient it reflects (1), F
+// Schlick's with F0 0.04. What lies behind is read
 // from a render of the same scene without the pane, at the point the CPU's refraction puts
 // it: the pane's plane hit by the pixel's view ray, Snell's law into a slab of the pane's
 // thickness, and from the exit point parallel to the view ray on to the wall, projected back
@@ -169,7 +169,7 @@ TEST_F(GpuTest, ThinPaneShowsWhatIsStraightBehind) {
     for (int x = 60; x < 100; x += 5) {
       const Prediction p = predict(x, y, {0, 0, -3}, {0, 0, 1}, 0.0, 1.5, 1.0);
       ASSERT_TRUE(p.onPane) << x << "," << y;
-      const glm::vec3 want = float(1.0 - p.fresnel) * pixel(wall, x, y);
+      const glm::vec3 want = float(1.0 - p.fresnel) * pixel(wall, x, y) + float(p.fresnel);
       const glm::vec3 got = pixel(f, x, y);
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2e-3f) << x << "," << y;
       ++checked;
@@ -199,7 +199,8 @@ TEST_F(GpuTest, SlabPaneRefractsByIorAndThickness) {
         const Prediction p = predict(x, y, c, n, 0.8, ior, 0.9);
         if (!p.onPane) continue;
         maxShift = std::max(maxShift, std::abs(p.behind.x - (x + 0.5)));
-        const glm::vec3 want = float(1.0 - p.fresnel) * bilinear(wall, p.behind.x, p.behind.y);
+        const glm::vec3 want =
+            float(1.0 - p.fresnel) * bilinear(wall, p.behind.x, p.behind.y) + float(p.fresnel);
         const glm::vec3 got = pixel(f, x, y);
         // Red and green encode x: 1e-2 is about a tenth of a pixel of the ramp at 160 px.
         for (int ch = 0; ch < 3; ++ch)
@@ -237,7 +238,8 @@ TEST_F(GpuTest, VolumeAttenuatesByBeerLambert) {
     const glm::vec3 behind = pixel(wall, x, 45);
     for (int ch = 0; ch < 3; ++ch) {
       const double want = (1.0 - p.fresnel) * std::pow(double(m.attenuationColor[ch]),
-                                                        inside / 0.25) * behind[ch];
+                                                        inside / 0.25) * behind[ch] +
+                          p.fresnel;
       EXPECT_NEAR(pixel(f, x, 45)[ch], want, 2e-3) << "x " << x << " channel " << ch;
     }
   }
@@ -250,8 +252,8 @@ TEST_F(GpuTest, RoughPaneBlursWhatIsBehind) {
   Scene bare;
   bare.name = "edge";
   addWall(bare, true);
-  // The white side seen through a smooth pane: (1 - F) x 1 straight on.
-  const float white = 1.0f - 0.04f;
+  // The white and black sides seen through a smooth pane straight on: (1 - F) x wall + F.
+  const float black = 0.04f, white = 1.0f;
   auto width = [&](float roughness, uint32_t levels, double* mean) {
     Scene s = bare;
     s.name = "rough";
@@ -262,7 +264,7 @@ TEST_F(GpuTest, RoughPaneBlursWhatIsBehind) {
     double sum = 0.0;
     for (int x = 50; x < 110; ++x) {
       const float v = pixel(f, x, 45).r;
-      between += v > 0.1f * white && v < 0.9f * white;
+      between += v > black + 0.1f * (white - black) && v < black + 0.9f * (white - black);
       sum += v;
     }
     *mean = sum / 60.0;
@@ -298,7 +300,7 @@ TEST_F(GpuTest, RefractionLeavingTheScreenFadesToStraightBehind) {
   for (int x = 110; x < int(kW); ++x) {
     const Prediction p = predict(x, 45, c, n, 3.0, 1.5, 0.95);
     if (!p.onPane || p.behind.x < kW + 1.0) continue;
-    const glm::vec3 want = float(1.0 - p.fresnel) * pixel(wall, x, 45);
+    const glm::vec3 want = float(1.0 - p.fresnel) * pixel(wall, x, 45) + float(p.fresnel);
     const glm::vec3 got = pixel(f, x, 45);
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(got[ch], want[ch], 3e-3f) << "x " << x;
     ++off;

@@ -115,6 +115,7 @@ RefractionReference RefractionTracer::trace(const Camera& cam, const ImageData& 
   out.truePixel.assign(n, glm::vec2(-1.0f));
   out.modelPixel.assign(n, glm::vec2(-1.0f));
   out.chordPixel.assign(n, glm::vec2(-1.0f));
+  out.material.assign(n, 0u);
   if (n == 0) return out;
   const Impl& im = *impl_;
   const double aspect = double(w) / double(h);
@@ -153,6 +154,7 @@ RefractionReference RefractionTracer::trace(const Camera& cam, const ImageData& 
     const double thickness = std::max(double(m.thickness), 0.0) * scale;
     const double ior = std::max(double(m.ior), 1.0);
     out.cls[i] = RefractionClass::Miss;
+    out.material[i] = g.material;
     const double eps = 1e-5 * std::max(g.t, glm::length(p));
 
     // The engine's model: a slab of `thickness` left parallel to the view ray.

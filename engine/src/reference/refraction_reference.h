@@ -38,7 +38,8 @@ struct RefractionReference {
   // thickness x cos(theta_t) into the glass (the chord of a sphere of that diameter) instead
   // of the slab's thickness / cos(theta_t); measured against the slab by the bench.
   std::vector<glm::vec2> chordPixel;
-  uint32_t transmitting = 0;  // pixels not NotTransmitting
+  std::vector<uint32_t> material;  // per pixel: the transmitting surface's material index
+  uint32_t transmitting = 0;       // pixels not NotTransmitting
 };
 
 class RefractionTracer {

@@ -32,6 +32,9 @@ layout(constant_id = 2) const uint kSteps = 32;
 layout(constant_id = 3) const uint kRecover = 0;
 // Tests and the bench read where each ray hit and how many iterations it took.
 layout(constant_id = 4) const bool kWriteHits = false;
+// Environment fallback (SsrSettings::skyFallback): what the screen cannot answer reflects the
+// sky, blended by the hit's own weight; the roughness fade still applies to the whole.
+layout(constant_id = 5) const bool kSkyFallback = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -45,6 +48,20 @@ layout(set = 0, binding = 6) uniform texture2D noiseTile;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D reflection;
 layout(set = 0, binding = 8, rgba32f) uniform writeonly image2D hits;  // x, y, iterations
 layout(push_constant, std430) uniform Push { GpuSsrPush pc; };
+
+// The hemispherical ambient (sky above, ground below) in direction r: the environment a ray
+// that leaves the screen reflects with the fallback on.
+vec3 environment(vec3 r) {
+  return mix(camera.ambientGround.rgb, camera.ambientSky.rgb, clamp(r.y * 0.5 + 0.5, 0.0, 1.0));
+}
+
+// With the fallback, every reflective pixel writes: the hit's colour blended with the sky by
+// the hit's weight (0 without a hit), at the roughness fade.
+void writeFallback(ivec2 p, vec3 r, vec3 hitColor, float hitWeight, float wRough) {
+  vec3 c = mix(environment(r), hitColor, clamp(hitWeight, 0.0, 1.0));
+  if (!(wRough > 0.0) || any(isnan(c))) return;
+  imageStore(reflection, p, vec4(clamp(c, vec3(0.0), vec3(GLOAM_HDR_MAX)), wRough));
+}
 
 vec3 worldAt(vec2 pix, float d) {
   vec2 ndc = pix * camera.viewport.zw * 2.0 - 1.0;
@@ -83,6 +100,7 @@ void main() {
     R = normalize(R + roughness * roughness * (T * noise.x + B * noise.y));
   }
   if (dot(R, N) <= 0.0) return;
+  float wRough = 1.0 - clamp(roughness / pc.params.z, 0.0, 1.0);
 
   // End point, clipped in front of the near plane (rays towards the camera).
   float len = pc.params.x;
@@ -100,7 +118,10 @@ void main() {
   float d0 = c0.z / c0.w, d1 = c1.z / c1.w;
   vec2 delta = s1 - s0;
   float L = length(delta);
-  if (!(L > 0.5)) return;  // the ray stays within the pixel (straight at the camera)
+  if (!(L > 0.5)) {  // the ray stays within the pixel (straight at the camera)
+    if (kSkyFallback) writeFallback(p, R, vec3(0.0), 0.0, wRough);
+    return;
+  }
   vec2 dir = delta / L;
   float dd = (d1 - d0) / L;  // reversed-Z depth per pixel of travel
 
@@ -181,7 +202,10 @@ void main() {
     if (kHiZ) level = min(level + 1, maxLevel);
   }
   if (kWriteHits) imageStore(hits, p, vec4(bestPix, float(iterations), 0.0));
-  if (bestPix.x < 0.0) return;
+  if (bestPix.x < 0.0) {
+    if (kSkyFallback) writeFallback(p, R, vec3(0.0), 0.0, wRough);
+    return;
+  }
 
   ivec2 hit = ivec2(bestPix);
   vec3 color = texelFetch(hdr, hit, 0).rgb;
@@ -191,8 +215,15 @@ void main() {
   float wBorder = smoothstep(0.0, 0.08, min(border.x, border.y));
   float wError = 1.0 - clamp(bestError / thickness, 0.0, 1.0);
   float wFacing = smoothstep(0.0, 0.25, -dot(nh, R));
-  float wRough = 1.0 - clamp(roughness / pc.params.z, 0.0, 1.0);
   float wLength = 1.0 - smoothstep(0.7, 1.0, t / L);
+  if (kSkyFallback) {
+    // Where the screen runs out (the border band) the sky takes over; a doubtful hit (depth
+    // error, grazing, the end of the ray) still fades the whole reflection, as without it.
+    bool bad = any(isnan(color));
+    writeFallback(p, R, bad ? vec3(0.0) : color, bad ? 0.0 : wBorder,
+                  wRough * (bad ? 1.0 : wError * wFacing * wLength));
+    return;
+  }
   float weight = wBorder * wError * wFacing * wRough * wLength;
   if (any(isnan(color)) || !(weight > 0.0)) return;  // faded out: leave the cleared 0
   imageStore(reflection, p, vec4(clamp(color, vec3(0.0), vec3(GLOAM_HDR_MAX)), weight));

@@ -202,7 +202,7 @@ int runBench(const BenchArgs& a) {
       reflectionRef = reference::ReflectionTracer(scene).trace(
           camera, *depthFrame.find(Aov::Depth), *depthFrame.find(Aov::Normal),
           *depthFrame.find(Aov::Roughness), base.ssr.roughnessCutoff,
-          packLights(scene.lights, base.lightCutoff), {});
+          packLights(scene.lights, base.lightCutoff), referenceAmbient(base));
     for (bool hiz : ssrModes)
       for (Preset preset : presets)
         for (LightingMode mode : modes) {
@@ -276,11 +276,22 @@ int runBench(const BenchArgs& a) {
               const SsrError e = ssrError(last, reflectionRef, *depthFrame.find(Aov::Roughness));
               j.value("ssr_recall", e.recall).value("ssr_precision", e.precision);
               j.value("ssr_color_rmse", e.colorRmse).value("ssr_mean_iterations", e.meanIterations);
+              j.beginObject("ssr_within_0.1");
+              for (int c = 0; c < SsrError::kCases; ++c)
+                j.beginObject(caseName(c)).value("share", e.within[c])
+                    .value("pixels", uint64_t(e.pixels[c])).endObject();
+              j.endObject();
               std::snprintf(
                   buf, sizeof buf,
                   "  ssr_recall %.3f ssr_precision %.3f ssr_color_rmse %.3f iterations %.1f",
                   e.recall, e.precision, e.colorRmse, e.meanIterations);
               table += buf;
+              table += "  within 0.1:";
+              for (int c = 0; c < SsrError::kCases; ++c) {
+                std::snprintf(buf, sizeof buf, " %s %.2f (%zu)", caseName(c), e.within[c],
+                              e.pixels[c]);
+                table += buf;
+              }
             }
             const double translucent = translucentRmse(ctx, scene, camera, settings, last);
             if (translucent >= 0.0) {

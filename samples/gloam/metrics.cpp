@@ -73,9 +73,24 @@ double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
 // hit positions are compared only where the two coincide.
 constexpr float kMirrorRoughness = 0.1f;
 
+reference::Ambient referenceAmbient(const Settings& s) {
+  reference::Ambient a;
+  for (int c = 0; c < 3; ++c) {
+    a.sky[c] = s.ambientSky[c];
+    a.ground[c] = s.ambientGround[c];
+  }
+  return a;
+}
+
+const char* caseName(int c) {
+  static const char* names[SsrError::kCases] = {"visible", "occluded", "off_screen", "miss"};
+  return c >= 0 && c < SsrError::kCases ? names[c] : "?";
+}
+
 SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
                   const ImageData& roughness) {
   SsrError e;
+  size_t within[SsrError::kCases] = {};
   size_t visible = 0, found = 0, hits = 0, rays = 0;
   double err = 0, norm = 0, iterations = 0;
   const ImageData& h = f.reflectionHits;
@@ -92,6 +107,23 @@ SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
     visible += isVisible;
     hits += ssrHit;
     found += ok;
+    const int kase = isVisible ? SsrError::kVisible
+                     : ref.cls[i] == reference::ReflectionClass::Miss
+                         ? SsrError::kMiss
+                         : ref.cls[i] == reference::ReflectionClass::HiddenHit
+                               ? (ref.offScreen[i] ? SsrError::kOffScreen : SsrError::kOccluded)
+                               : -1;
+    if (kase >= 0 && refl) {
+      const bool kept = refl->pixels[i * 4 + 3] > 0.0f;
+      double top = 0.1, worst = 0.0;
+      for (size_t c = 0; c < 3; ++c) top = std::max(top, double(ref.color.pixels[i * 3 + c]));
+      for (size_t c = 0; c < 3; ++c) {
+        const double got = kept ? double(refl->pixels[i * 4 + c]) : 0.0;
+        worst = std::max(worst, std::abs(got - ref.color.pixels[i * 3 + c]));
+      }
+      ++e.pixels[kase];
+      within[kase] += worst <= 0.1 * top;
+    }
     // Colour where both hit and the hit was kept (a faded-out hit, weight 0, stores no colour).
     if (ok && refl && refl->pixels[i * 4 + 3] > 0.0f)
       for (size_t c = 0; c < 3; ++c) {
@@ -104,6 +136,8 @@ SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
   e.precision = hits ? double(found) / double(hits) : 1.0;
   e.colorRmse = norm > 0 ? std::sqrt(err / norm) : 0.0;
   e.meanIterations = rays ? iterations / double(rays) : 0.0;
+  for (int c = 0; c < SsrError::kCases; ++c)
+    e.within[c] = e.pixels[c] ? double(within[c]) / double(e.pixels[c]) : 0.0;
   return e;
 }
 

@@ -38,7 +38,18 @@ double translucentRmse(const std::shared_ptr<Context>& ctx, const Scene& scene,
 // reference's), colour RMSE where both hit (relative), and iterations per ray.
 struct SsrError {
   double recall = 0, precision = 0, colorRmse = 0, meanIterations = 0;
+  // The seed's cases (docs/ssr.md, "What the screen lacks"): by where the reference's mirror
+  // ray goes - a hit visible on screen, one occluded on screen, one off screen, or a miss
+  // (the environment) - the share of mirror pixels whose reflected colour (the reflection
+  // AOV's RGB where its weight is > 0, else 0) is within 10 % of the reference's (per
+  // channel, relative to the reference's brightest channel, at least 0.1), and the pixels.
+  enum Case { kVisible, kOccluded, kOffScreen, kMiss, kCases };
+  double within[kCases] = {};
+  size_t pixels[kCases] = {};
 };
+// The reference's ambient hemisphere (shading of hits, the environment of misses).
+reference::Ambient referenceAmbient(const Settings& s);
+const char* caseName(int c);
 SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
                   const ImageData& roughness);
 

@@ -37,6 +37,10 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssao.enabled = !l.noSsao;
   s.ssr.enabled = !l.noSsr;
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
+  if (l.ssrFallback != "none" && l.ssrFallback != "sky")
+    throw Error("unknown --ssr-fallback '" + l.ssrFallback +
+                "' (none or sky; a probe rendered from a point is not built)");
+  s.ssr.skyFallback = l.ssrFallback == "sky";
   if (l.aoRadius) s.ssao.radius = s.ssao.range = *l.aoRadius;
   if (l.ssrThickness) s.ssr.thickness = *l.ssrThickness;
   auto res = parseSsaoResolution(l.ssaoResolution);
@@ -113,6 +117,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_option("--exposure", l.exposure, "linear exposure before the tonemap curve");
   cmd->add_flag("--no-ssao", l.noSsao, "switch SSAO off (the AO input is 1)");
   cmd->add_flag("--no-ssr", l.noSsr, "switch screen-space reflections off");
+  cmd->add_option("--ssr-fallback", l.ssrFallback,
+                  "where SSR finds nothing on screen: none (fade out) or sky (the ambient "
+                  "environment in the ray's direction; docs/ssr.md)");
   cmd->add_flag("--ssr-diffuse-only", l.ssrDiffuseOnly,
                 "reflect only the diffuse (view-independent) part of the lit colour");
   cmd->add_option_function<float>(

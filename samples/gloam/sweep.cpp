@@ -270,7 +270,7 @@ int runSweep(const SweepArgs& a) {
     if (ssrRun && !st.mirrors.count(lightKey)) {
       st.mirrors[lightKey] = reference::ReflectionTracer(scene).trace(
           camera, depth, *st.geometry.find(Aov::Normal), *st.geometry.find(Aov::Roughness),
-          s.ssr.roughnessCutoff, packLights(scene.lights, s.lightCutoff), {});
+          s.ssr.roughnessCutoff, packLights(scene.lights, s.lightCutoff), referenceAmbient(s));
       if (!a.images.empty()) {
         ImageData c = st.mirrors[lightKey].color;
         c.layer = "reflection";

@@ -102,6 +102,7 @@ const std::vector<std::string>& knobNames() {
                                                  "ssr.steps",
                                                  "ssr.recover",
                                                  "ssr.thickness",
+                                                 "ssr.sky_fallback",
                                                  "tile_size",
                                                  "tile_capacity",
                                                  "gbuffer",
@@ -146,6 +147,8 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     s.ssr.steps = asUint(k, v);
   else if (k == "ssr.recover")
     s.ssr.recover = asUint(k, v);
+  else if (k == "ssr.sky_fallback")
+    s.ssr.skyFallback = asBool(k, v);
   else if (k == "ssr.thickness")
     s.ssr.thickness = asFloat(k, v);
   else if (k == "tile_size")
@@ -195,6 +198,7 @@ std::vector<std::pair<std::string, std::string>> knobValues(const RunConfig& run
           {"ssr.steps", std::to_string(s.ssr.steps)},
           {"ssr.recover", std::to_string(s.ssr.recover)},
           {"ssr.thickness", fmt(s.ssr.thickness)},
+          {"ssr.sky_fallback", b(s.ssr.skyFallback)},
           {"tile_size", std::to_string(s.tileSize)},
           {"tile_capacity", std::to_string(s.tileCapacity)},
           {"gbuffer", std::string(toString(s.gbuffer))},

@@ -513,3 +513,74 @@ TEST_F(GpuTest, DefaultSsaoAndSsrGiveTheSamePictureAtEveryScale) {
     EXPECT_LE(rOff, n / 100) << "scale " << k;
   }
 }
+
+// The sky fallback (SsrSettings::skyFallback) on the mirror floor looking at the box and the
+// sky beyond it: where SSR finds nothing the reflection is the ambient hemisphere in the mirror
+// direction; where it hits inside the image it is exactly the hit (the sky is not added on top:
+// same colour, same weight); in the border band it blends from the hit to the sky by the
+// border fade; everything stays finite.
+TEST_F(GpuTest, SsrSkyFallbackFillsMissesAndNeverDoubleCountsHits) {
+  Scene s = mirrorFloorAndBox();
+  // The box at the left edge of the image, so some of its reflection lies in the border band.
+  const Camera c = Camera::lookAt({0, 1, 4}, {1.9f, 0.3f, 0});
+  auto render = [&](bool sky) {
+    Settings st;
+    st.width = kW;
+    st.height = kH;
+    st.ssao.enabled = false;
+    st.ssr.readHits = true;
+    st.ssr.skyFallback = sky;
+    st.ambientSky[0] = 0.2f, st.ambientSky[1] = 0.4f, st.ambientSky[2] = 0.8f;
+    st.ambientGround[0] = st.ambientGround[1] = st.ambientGround[2] = 0.05f;
+    st.aovs = AovSet::of({Aov::Reflection, Aov::Depth});
+    return Renderer(ctx, st).render(s, c);
+  };
+  const Frame off = render(false), on = render(true);
+  const ImageData& ro = *off.find(Aov::Reflection);
+  const ImageData& rn = *on.find(Aov::Reflection);
+  const ImageData& depth = *off.find(Aov::Depth);
+  const glm::dvec3 sky(0.2, 0.4, 0.8), ground(0.05);
+  const glm::dvec3 eye = glm::dvec3(c.position());
+  size_t misses = 0, inside = 0, band = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const size_t i = size_t(y) * kW + x;
+      for (size_t k = 0; k < 4; ++k) ASSERT_TRUE(std::isfinite(rn.pixels[i * 4 + k]));
+      if (!(depth.pixels[i] > 0.0f)) continue;
+      const glm::dvec3 p = reference::worldPosition(c, kW, kH, x, y, depth.pixels[i]);
+      if (p.y > 1e-3) continue;  // the box, not the mirror
+      const glm::dvec3 r = glm::reflect(glm::normalize(p - eye), glm::dvec3(0, 1, 0));
+      const glm::dvec3 env = glm::mix(ground, sky, std::clamp(r.y * 0.5 + 0.5, 0.0, 1.0));
+      const glm::vec2 hit(off.reflectionHits.pixels[i * 3], off.reflectionHits.pixels[i * 3 + 1]);
+      if (hit.x < 0.0f) {
+        ++misses;
+        EXPECT_FLOAT_EQ(ro.pixels[i * 4 + 3], 0.0f) << "no fallback: nothing";
+        EXPECT_NEAR(rn.pixels[i * 4 + 3], 1.0f, 1e-6f) << x << "," << y;
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(rn.pixels[i * 4 + k], env[k], 2e-3 * env[k] + 1e-4) << x << "," << y;
+        continue;
+      }
+      const glm::vec2 uv = hit / glm::vec2(kW, kH);
+      const float edge = std::min(std::min(uv.x, 1.0f - uv.x), std::min(uv.y, 1.0f - uv.y));
+      const float t = std::clamp(edge / 0.08f, 0.0f, 1.0f);
+      const float wBorder = t * t * (3.0f - 2.0f * t);
+      if (!(ro.pixels[i * 4 + 3] > 0.0f)) continue;  // faded out by error or facing
+      if (wBorder >= 1.0f) {
+        ++inside;
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(rn.pixels[i * 4 + k], ro.pixels[i * 4 + k]);
+        EXPECT_EQ(rn.pixels[i * 4 + 3], ro.pixels[i * 4 + 3]);
+      } else {
+        ++band;
+        // Without the fallback the border fade is in the weight; with it, in the colour.
+        const float hitWeight = ro.pixels[i * 4 + 3] / wBorder;
+        EXPECT_NEAR(rn.pixels[i * 4 + 3], hitWeight, 2e-3f) << x << "," << y;
+        for (int k = 0; k < 3; ++k) {
+          const double want = env[k] + (ro.pixels[i * 4 + k] - env[k]) * wBorder;
+          EXPECT_NEAR(rn.pixels[i * 4 + k], want, 2e-3 * std::abs(want) + 2e-3) << x << "," << y;
+        }
+      }
+    }
+  EXPECT_GT(misses, 500u);
+  EXPECT_GT(inside, 100u);
+  EXPECT_GT(band, 0u);
+}

@@ -139,6 +139,11 @@ struct SsrSettings {
   // ambient): the specular part at the hit was shaded for the camera's view direction, not
   // the reflected ray's (docs/ssr.md). Costs one RGBA16F image written by shading.
   bool diffuseOnly = false;
+  // Where a ray finds nothing on screen (it leaves the image, stops at an occluder or misses):
+  // nothing (the reflection fades out), or the sky - the hemispherical ambient looked up in
+  // the ray's direction, blended in by how little the screen-space hit is trusted
+  // (docs/ssr.md, "Environment fallback").
+  bool skyFallback = false;
   bool readHits = false;  // read back each ray's hit pixel and iterations (bench, tests)
   bool operator==(const SsrSettings&) const = default;
 };

@@ -291,7 +291,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
           std::string("ssr: ") +
           (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
                      : "linear, " + std::to_string(s.ssr.steps) + " steps") +
-          (s.ssr.diffuseOnly ? ", diffuse only" : "") + because(f.smoothestMaterial));
+          (s.ssr.diffuseOnly ? ", diffuse only" : "") +
+          (s.ssr.skyFallback ? ", sky where the screen has no hit" : "") +
+          because(f.smoothestMaterial));
     } else if (s.ssr.enabled) {
       char cutoff[64];
       std::snprintf(cutoff, sizeof cutoff, "no surface below the reflection roughness cutoff %g",

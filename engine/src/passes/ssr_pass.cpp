@@ -56,7 +56,8 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
                                                {1, s.hiz ? s.maxIterations : s.steps},
                                                {2, s.steps},
                                                {3, s.recover},
-                                               {4, s.readHits ? 1u : 0u}},
+                                               {4, s.readHits ? 1u : 0u},
+                                               {5, s.skyFallback ? 1u : 0u}},
                                               sizeof(shared::GpuSsrPush)});
     const shared::GpuSsrPush p = push(w, h, g.resource(in.pyramidClosest).image.mips, s);
     graph::dispatch8x8(b, prog, p, w, h);

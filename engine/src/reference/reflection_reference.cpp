@@ -93,6 +93,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const size_t n = size_t(w) * h;
   out.cls.assign(n, ReflectionClass::NotReflective);
   out.hitPixel.assign(n, glm::vec2(-1.0f));
+  out.offScreen.assign(n, 0);
   out.color.layer = "reflection_reference";
   out.color.width = w;
   out.color.height = h;
@@ -149,6 +150,9 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     rtcIntersect1(im.embree.scene(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       out.cls[i] = ReflectionClass::Miss;
+      const double up = std::clamp(r.y * 0.5 + 0.5, 0.0, 1.0);
+      const glm::dvec3 env = glm::mix(ambient.ground, ambient.sky, up);
+      for (int k = 0; k < 3; ++k) out.color.pixels[i * 3 + k] = float(env[k]);
       return;
     }
     const glm::dvec3 hp = o + r * double(rh.ray.tfar);
@@ -158,10 +162,12 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     // The view depth -z_view (clip.w for a perspective camera; an orthographic one has w = 1).
     const double tH = -(view * glm::dvec4(hp, 1.0)).z;
     ReflectionClass c = ReflectionClass::HiddenHit;
+    out.offScreen[i] = 1;
     glm::dvec2 px(-1.0);
     if (tH > 0.0 && clip.w > 0.0) {
       px = glm::dvec2((clip.x / clip.w + 1.0) * 0.5 * w, (clip.y / clip.w + 1.0) * 0.5 * h);
       if (px.x >= 0.0 && px.x < double(w) && px.y >= 0.0 && px.y < double(h)) {
+        out.offScreen[i] = 0;
         const uint32_t hx = std::min(uint32_t(px.x), w - 1);
         const uint32_t hy = std::min(uint32_t(px.y), h - 1);
         const double d = depthAov.pixels[size_t(hy) * w + hx];

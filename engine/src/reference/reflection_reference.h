@@ -30,8 +30,13 @@ struct ReflectionReference {
   // VisibleHit; (-1, -1) otherwise.
   std::vector<glm::vec2> hitPixel;
   // Layer "reflection_reference", channels R, G, B, PixelType::Float: the hit's shaded colour
-  // (VisibleHit and HiddenHit), 0 elsewhere.
+  // (VisibleHit and HiddenHit); for a Miss, the environment in the mirror direction (the
+  // `ambient` hemisphere: sky above, ground below, what the SSR sky fallback reflects); 0
+  // elsewhere.
   ImageData color;
+  // Per pixel: 1 for a HiddenHit whose hit lies off the image or behind the camera (0 for
+  // one occluded on screen, and for every other class).
+  std::vector<uint8_t> offScreen;
 };
 
 class ReflectionTracer {

@@ -97,6 +97,8 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     c |= sliderU("recover", s.ssr.recover, 0, 8);
     c |= ImGui::SliderFloat("thickness", &s.ssr.thickness, 0.01f, 1.0f);
     c |= ImGui::Checkbox("diffuse only", &s.ssr.diffuseOnly);
+    ImGui::SameLine();
+    c |= ImGui::Checkbox("sky fallback", &s.ssr.skyFallback);
   }
   // Temporal reuse (docs/temporal.md); the "history" view shows each pixel's age: dark blue
   // where history was just rejected (fly fast past a column to see disocclusion and ghosts).
@@ -116,7 +118,11 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
       c = true;
     }
   }
-  if (ImGui::CollapsingHeader("Translucency")) c |= sliderU("lights K", s.translucentLights, 0, 64);
+  if (ImGui::CollapsingHeader("Translucency")) {
+    c |= sliderU("lights K", s.translucentLights, 0, 64);
+    // Screen-space refraction of transmitting materials (docs/transmission.md); 0: opaque.
+    c |= sliderU("refraction levels", s.refractionLevels, 0, 12);
+  }
   st.changed |= c;
 }
 

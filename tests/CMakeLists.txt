@@ -144,6 +144,9 @@ gloam_cli_fail(bad_out_pattern_conversion "only %d, %0Nd (N 1..9) and %% are all
                render;--frames;2;--out-pattern;/tmp/gloam_%s.exr)
 gloam_cli_fail(unknown_specular_aa "unknown --specular-aa 'lean'" render;--specular-aa;lean)
 gloam_cli_fail(unknown_coverage_mips "unknown --coverage-mips 'yes'" render;--coverage-mips;yes)
+gloam_cli_fail(unknown_ssr_fallback "unknown --ssr-fallback 'probe'" render;--ssr-fallback;probe)
+gloam_cli_fail(bound_refraction_levels "--refraction-levels 13 is outside 0..12"
+               render;--refraction-levels;13)
 gloam_cli_fail(unknown_aov "unknown AOV 'bogus'" render;--aov;albedo,bogus)
 gloam_cli_fail(unavailable_aov "AOV 'reflection' cannot be produced: the forward mode has no SSR"
                render;--mode;forward;--aov;reflection;${small})
@@ -305,6 +308,15 @@ if(GLOAM_IDIFF)
             "-DARGS=--width;320;--height;180;--lights;64;--aov;all"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare.cmake)
   set_tests_properties(golden.courtyard_320x180 PROPERTIES LABELS golden
+    ENVIRONMENT "${GLOAM_GPU_ENV}" FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
+  # Glass (screen-space refraction, docs/transmission.md) with the SSR sky fallback.
+  add_test(NAME golden.glass_160x90
+    COMMAND ${CMAKE_COMMAND} -DGLOAM=$<TARGET_FILE:gloam_cli> -DIDIFF=${GLOAM_IDIFF}
+            -DNAME=glass_160x90 -DOUT_DIR=${GLOAM_TEST_OUTPUT_DIR}/golden
+            -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/golden/glass_160x90.exr
+            "-DARGS=--demo;glass;--width;160;--height;90;--lights;16;--ssr-fallback;sky;--aov;all"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/golden/compare.cmake)
+  set_tests_properties(golden.glass_160x90 PROPERTIES LABELS golden
     ENVIRONMENT "${GLOAM_GPU_ENV}" FAIL_REGULAR_EXPRESSION "VUID;SYNC-HAZARD")
   # Shared glTF scenes (CC0 / CC-BY 4.0, tests/golden/README.md), 160x90, default camera.
   set(GLOAM_SHARED_GLTF ${PROJECT_SOURCE_DIR}/../shared/assets/gltf)

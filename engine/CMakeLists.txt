@@ -97,7 +97,9 @@ add_library(gloam_reference STATIC
   src/reference/embree_scene.cpp
   src/reference/ao_reference.cpp
   src/reference/reflection_reference.cpp
-  src/reference/ao_metrics.cpp)
+  src/reference/ao_metrics.cpp
+  src/reference/shadow_reference.cpp
+  src/reference/shadow_metrics.cpp)
 target_include_directories(gloam_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam_reference PUBLIC gloam PRIVATE embree gloam_warnings)

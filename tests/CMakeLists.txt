@@ -25,6 +25,7 @@ add_executable(gloam_unit_tests
   unit/frame_plan_test.cpp
   unit/temporal_plan_test.cpp
   unit/shadow_plan_test.cpp
+  unit/shadow_reference_test.cpp
   unit/settings_test.cpp
   unit/readback_test.cpp
   unit/scene_test.cpp

@@ -143,6 +143,32 @@ GLOAM_FN BrdfLobes lightEvaluateLobes(real3 p, real3 n, real3 v, real3 baseColor
   return lobes;
 }
 
+// The weight of one light in the `shadow` AOV (docs/shadows.md): the luminance (Rec. 709
+// weights) of the irradiance it brings to p with normal n, unshadowed: colour x intensity x
+// distance and cone falloff x max(n.l, 0). Material-free, so the CPU shadow reference needs
+// only depth and normals to weight its visibility the same way.
+GLOAM_FN real lightShadowWeight(real3 p, real3 n, real3 lightPos, real3 lightDir, real lightType,
+                                real3 colorIntensity, real range, real spotScale,
+                                real spotOffset) {
+  real3 l;
+  real attenuation = real(1.0);
+  if (lightType > real(1.5)) {
+    l = -lightDir;
+  } else {
+    real3 toLight = lightPos - p;
+    real d2 = dot(toLight, toLight);
+    if (!(d2 < range * range) || !(d2 > real(0.0))) return real(0.0);
+    l = toLight / sqrt(d2);
+    attenuation = lightDistanceAttenuation(d2, range);
+    if (lightType > real(0.5))
+      attenuation *= lightSpotAttenuation(dot(lightDir, -l), spotScale, spotOffset);
+  }
+  real NoL = max(dot(n, l), real(0.0));
+  real lum = dot(colorIntensity, real3(real(0.2126), real(0.7152), real(0.0722)));
+  real w = lum * attenuation * NoL;
+  return w > real(0.0) ? w : real(0.0);  // NaN and negative inputs weigh nothing
+}
+
 GLOAM_FN real3 lightEvaluate(real3 p, real3 n, real3 v, real3 baseColor, real metallic,
                              real roughness, real3 lightPos, real3 lightDir, real lightType,
                              real3 colorIntensity, real range, real spotScale, real spotOffset) {

@@ -63,6 +63,9 @@ struct Stats {
   uint64_t triangles = 0;
   uint32_t drawsSkipped = 0;       // draws no planned pass can render yet
   std::vector<std::string> notes;  // human-readable planning decisions
+  // Scene light indices (Scene::lights) that got shadow maps this frame: the lights whose
+  // visibility the `shadow` AOV and the shadow reference (bench --reference) measure.
+  std::vector<uint32_t> shadowedLights;
   std::map<std::string, double> counters;
 };
 

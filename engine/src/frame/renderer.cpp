@@ -596,6 +596,7 @@ struct Renderer::Impl {
     std::erase_if(slot.info.notes,
                   [](const std::string& n) { return n.rfind("shadow: ", 0) == 0; });
     slot.info.notes.insert(slot.info.notes.end(), shadows.notes.begin(), shadows.notes.end());
+    slot.info.shadowedLights = shadows.sceneLights;
   }
 
   void recordInto(VkCommandBuffer cmd) {

@@ -160,6 +160,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     }
     light.spot.z = 0.0f;
     light.spot.w = float(plan.shadowCascades);
+    out.sceneLights.push_back(best < sceneIndex.size() ? sceneIndex[best] : best);
     out.notes.push_back("shadow: " + name(best) + " (directional, the brightest of " +
                         std::to_string(packed.directionalCount) + "): " +
                         std::to_string(plan.shadowCascades) + " cascades to " + splits);
@@ -209,6 +210,8 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       const float range = std::max(l.positionRange.w, 1e-4f);
       const bool spot = l.directionType.w > 0.5f;
       l.spot.z = float(next);
+      out.sceneLights.push_back(scored[j].second < sceneIndex.size() ? sceneIndex[scored[j].second]
+                                                                      : scored[j].second);
       if (spot) {
         // The cone's half angle from its packed offset (-cos(outer) x scale) and scale.
         const float cosOuter = l.spot.x > 0.0f ? -l.spot.y / l.spot.x : 0.0f;

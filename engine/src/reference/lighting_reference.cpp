@@ -57,31 +57,39 @@ namespace {
 // precisions share.
 template <typename Add>
 void forEachLightLobes(const PackedLights& lights, const Surface& s, glm::dvec3 cameraPos,
-                       Add add) {
+                       const std::vector<double>& visibility, Add add) {
   const glm::dvec3 v = glm::normalize(cameraPos - s.position);
-  for (const shared::GpuLight& l : lights.lights)
-    add(shared_d::lightEvaluateLobes(s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
-                                     glm::dvec3(glm::vec3(l.positionRange)),
-                                     glm::dvec3(glm::vec3(l.directionType)), l.directionType.w,
-                                     glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w,
-                                     l.spot.x, l.spot.y));
+  for (size_t i = 0; i < lights.lights.size(); ++i) {
+    const shared::GpuLight& l = lights.lights[i];
+    const double vis = i < visibility.size() ? visibility[i] : 1.0;
+    if (!(vis > 0.0)) continue;
+    shared_d::BrdfLobes b = shared_d::lightEvaluateLobes(
+        s.position, s.normal, v, s.baseColor, s.metallic, s.roughness,
+        glm::dvec3(glm::vec3(l.positionRange)), glm::dvec3(glm::vec3(l.directionType)),
+        l.directionType.w, glm::dvec3(glm::vec3(l.colorIntensity)), l.positionRange.w, l.spot.x,
+        l.spot.y);
+    b.diffuse *= vis;
+    b.specular *= vis;
+    add(b);
+  }
 }
 }  // namespace
 
 glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surface& s,
-                 glm::dvec3 cameraPos, double ao) {
+                 glm::dvec3 cameraPos, double ao, const std::vector<double>& visibility) {
   glm::dvec3 c = s.emissive + shared_d::ambientEvaluate(s.normal, s.baseColor, s.metallic,
                                                         ambient.sky, ambient.ground, ao);
-  forEachLightLobes(lights, s, cameraPos,
+  forEachLightLobes(lights, s, cameraPos, visibility,
                     [&](const shared_d::BrdfLobes& b) { c += b.diffuse + b.specular; });
   return c;
 }
 
 glm::dvec3 shadeDiffuse(const PackedLights& lights, const Ambient& ambient, const Surface& s,
-                        glm::dvec3 cameraPos, double ao) {
+                        glm::dvec3 cameraPos, double ao, const std::vector<double>& visibility) {
   glm::dvec3 c = s.emissive + shared_d::ambientDiffuse(s.normal, s.baseColor, s.metallic,
                                                        ambient.sky, ambient.ground, ao);
-  forEachLightLobes(lights, s, cameraPos, [&](const shared_d::BrdfLobes& b) { c += b.diffuse; });
+  forEachLightLobes(lights, s, cameraPos, visibility,
+                    [&](const shared_d::BrdfLobes& b) { c += b.diffuse; });
   return c;
 }
 

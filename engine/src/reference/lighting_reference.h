@@ -52,13 +52,17 @@ struct Ambient {
 // Outgoing radiance towards cameraPos: emissive + hemispherical ambient x ao + every light's
 // lightEvaluate, the double-precision twin of the GPU shading pass. Lights that do not reach
 // the surface contribute exactly 0, so summing all of them equals summing the culled list.
+// `visibility`: empty, or one factor per packed light (the shadow reference's 0 or 1 for the
+// lights a frame shadows, 1 for the rest) that scales that light's lobes.
 glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surface& surface,
-                 glm::dvec3 cameraPos, double ao = 1.0);
+                 glm::dvec3 cameraPos, double ao = 1.0,
+                 const std::vector<double>& visibility = {});
 
 // The diffuse part of shade() (what ShadingPass writes for SSR's diffuse-only option):
 // emissive + the ambient's diffuse part + every light's diffuse lobe, seen from cameraPos
 // (the lobe's (1 - F) weight depends on the half vector).
 glm::dvec3 shadeDiffuse(const PackedLights& lights, const Ambient& ambient, const Surface& surface,
-                        glm::dvec3 cameraPos, double ao = 1.0);
+                        glm::dvec3 cameraPos, double ao = 1.0,
+                        const std::vector<double>& visibility = {});
 
 }  // namespace gloam::reference

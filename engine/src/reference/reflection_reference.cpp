@@ -10,6 +10,7 @@
 
 #include "gloam/error.hpp"
 #include "reference/embree_scene.h"
+#include "reference/shadow_reference.h"
 #include "reference/parallel_rows.h"
 
 namespace gloam::reference {
@@ -107,6 +108,9 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const glm::dmat4 view = glm::dmat4(cam.view());
   const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * view;
 
+  const bool anyShadowed =
+      std::any_of(lights.lights.begin(), lights.lights.end(),
+                  [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
     const double depth = depthAov.pixels[i];
     if (!(depth > 0.0) || !std::isfinite(depth)) return;
@@ -201,7 +205,17 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     s.metallic = mat.metallic;
     s.roughness = mat.roughness;
     s.emissive = glm::dvec3(mat.emissiveFactor) * double(mat.emissiveStrength);
-    const glm::dvec3 col = shade(lights, ambient, s, p, 1.0);
+    // Shadow rays for the lights the frame shadows (spot.w > 0.5: markShadowedLights), so the
+    // reflected colour is shadowed exactly where the engine's lighting is.
+    std::vector<double> vis;
+    if (anyShadowed) {
+      vis.assign(lights.lights.size(), 1.0);
+      const double heps = 1e-4 * std::max(glm::length(hp), double(rh.ray.tfar) + depth);
+      for (size_t k = 0; k < lights.lights.size(); ++k)
+        if (lights.lights[k].spot.w > 0.5f)
+          vis[k] = detail::shadowRay(im.embree, lights.lights[k], hp, sn, heps, nullptr);
+    }
+    const glm::dvec3 col = shade(lights, ambient, s, p, 1.0, vis);
     for (int k = 0; k < 3; ++k) out.color.pixels[i * 3 + k] = float(col[k]);
   };
 

@@ -46,7 +46,9 @@ class ReflectionTracer {
 
   // depthAov: linear view depth, 1 channel (0 = sky); normalAov: world normal, 3 channels;
   // roughnessAov: 1 channel; all the same size. Pixels with depth > 0 and roughness <
-  // roughnessCutoff are traced. Deterministic and independent of the thread count. Throws
+  // roughnessCutoff are traced. Hits are shaded with every light, shadowed (one shadow ray,
+  // ShadowTracer's) for the lights marked shadowed (spot.w > 0.5: markShadowedLights), so
+  // the colour matches a frame that shadows exactly those. Deterministic and independent of the thread count. Throws
   // gloam::Error when the AOVs do not match.
   ReflectionReference trace(const Camera& cam, const ImageData& depthAov,
                             const ImageData& normalAov, const ImageData& roughnessAov,

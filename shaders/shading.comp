@@ -15,6 +15,7 @@ layout(constant_id = 0) const uint kTileSize = 16;
 layout(constant_id = 1) const bool kTiled = true;
 layout(constant_id = 2) const bool kWriteDiffuse = false;
 layout(constant_id = 3) const uint kContactSteps = 0;  // contact shadows (0: off)
+layout(constant_id = 4) const bool kWriteShadow = false;  // the `shadow` AOV
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -34,6 +35,9 @@ layout(set = 0, binding = 8, rgba16f) uniform image2D hdr;
 layout(set = 0, binding = 9, rgba16f) uniform writeonly image2D diffuse;
 layout(set = 0, binding = 10) uniform texture2D shadowAtlas;  // 1x1 unused without shadows
 layout(set = 0, binding = 11) uniform texture2D noiseTile;
+// The `shadow` AOV (kWriteShadow): the shadowed lights' visibility, weighted by each one's
+// unshadowed irradiance (lightShadowWeight); 1 where no shadowed light reaches.
+layout(set = 0, binding = 12, r16f) uniform writeonly image2D shadowOut;
 #include "lib/shadows.glsl"
 
 // Screen-space contact shadow: march from pos towards the light (l, at most `maxT` away)
@@ -69,6 +73,7 @@ layout(push_constant, std430) uniform Push { GpuShadingPush pc; };
 
 vec3 color;       // the lit colour, accumulated
 vec3 diffuseSum;  // its diffuse part (kWriteDiffuse)
+float shadowWeight, shadowLit;  // kWriteShadow: sum of the weights, and of weight x visibility
 
 void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm, ivec2 p) {
   BrdfLobes lobes = evalPackedLightLobes(light, pos, n, v, baseColor, rm.y, rm.x);
@@ -83,6 +88,15 @@ void addLight(GpuLight light, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm,
   }
   color += (lobes.diffuse + lobes.specular) * visible;
   if (kWriteDiffuse) diffuseSum += lobes.diffuse * visible;
+  if (kWriteShadow && light.spot.w > 0.5) {
+    float wt = lightShadowWeight(pos, n, light.positionRange.xyz, light.directionType.xyz,
+                                 light.directionType.w, light.colorIntensity.rgb,
+                                 light.positionRange.w, light.spot.x, light.spot.y);
+    if (wt > 0.0 && !isinf(wt)) {
+      shadowWeight += wt;
+      shadowLit += wt * visible;
+    }
+  }
 }
 
 void main() {
@@ -92,6 +106,7 @@ void main() {
   if (!(d > 0.0)) {
     imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
     if (kWriteDiffuse) imageStore(diffuse, p, vec4(camera.ambientSky.rgb, 1.0));
+    if (kWriteShadow) imageStore(shadowOut, p, vec4(1.0));
     return;
   }
   vec4 gb0 = texelFetch(gbuffer0, p, 0);
@@ -108,6 +123,8 @@ void main() {
 
   vec3 emissive = imageLoad(hdr, p).rgb;
   color = emissive;
+  shadowWeight = 0.0;
+  shadowLit = 0.0;
   color += ambientEvaluate(n, baseColor, rm.y, camera.ambientSky.rgb, camera.ambientGround.rgb, ao);
   if (kWriteDiffuse)
     diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
@@ -125,4 +142,8 @@ void main() {
   }
   imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
   if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));
+  if (kWriteShadow) {
+    float vis = shadowWeight > 0.0 ? shadowLit / shadowWeight : 1.0;
+    imageStore(shadowOut, p, vec4(isnan(vis) ? 1.0 : clamp(vis, 0.0, 1.0)));
+  }
 }

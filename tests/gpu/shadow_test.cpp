@@ -10,6 +10,8 @@
 #include <optional>
 
 #include "gpu_fixture.h"
+#include "reference/shadow_metrics.h"
+#include "reference/shadow_reference.h"
 #include "scene/mesh_builders.h"
 
 using namespace gloam;
@@ -160,6 +162,40 @@ Camera overhead() {
   return Camera::lookAt({1.5f, 11.0f, 7.0f}, {1.5f, 0.0f, 0.0f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
 }
 
+// A local light's shadow outline against the analytic one: at most `bound` pixels off.
+void expectLocalLightOutline(const std::shared_ptr<Context>& ctx, const std::vector<Box>& boxes,
+                             const Light& light, const char* label, float bound) {
+  Scene scene = groundScene(boxes);
+  scene.lights = {light};
+  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, light, shadowSettings(true));
+  uint32_t wrong = 0;
+  const float err = outlineError(m, kW, kH, &wrong);
+  std::printf("%s: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n", label,
+              count(m.analytic, 1), wrong, double(err));
+  ASSERT_GT(count(m.analytic, 1), 50u);
+  EXPECT_LE(err, bound);
+}
+
+Light spotLight() {
+  Light spot;
+  spot.type = LightType::Spot;
+  spot.position = {-3.0f, 3.0f, 0.0f};
+  spot.direction = glm::normalize(glm::vec3(1.0f, -0.8f, 0.0f));
+  spot.intensity = 60.0f;
+  spot.innerConeAngle = 0.6f;
+  spot.outerConeAngle = 0.9f;
+  spot.range = 20.0f;
+  return spot;
+}
+
+Light pointLight() {
+  Light point;
+  point.position = {-3.0f, 3.0f, 0.0f};
+  point.intensity = 60.0f;
+  point.range = 20.0f;
+  return point;
+}
+
 }  // namespace
 
 // The box's shadow outline is where the analytic projection puts it, from steep to grazing
@@ -183,26 +219,65 @@ TEST_F(GpuTest, BoxShadowOutlineMatchesTheAnalyticProjection) {
   }
 }
 
-// A spot light's shadow of the same box: its map is perspective.
+// A spot light's shadow of a box (its map is perspective), and a point light's cube of maps
+// from the same place, in all directions (a second box on the far side).
 TEST_F(GpuTest, SpotShadowOutlineMatchesTheAnalyticProjection) {
-  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}}};
+  expectLocalLightOutline(ctx, {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}}}, spotLight(), "spot",
+                          2.0f);
+}
+
+TEST_F(GpuTest, PointShadowOutlineMatchesTheAnalyticProjection) {
+  expectLocalLightOutline(ctx,
+                          {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}},
+                           {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}},
+                          pointLight(), "point", 2.0f);
+}
+
+// The `shadow` AOV against the ray-traced visibility (reference::ShadowTracer, one shadow ray
+// per shadowed light per pixel from the frame's own depth and normals) on the box on the
+// plane, under the sun, a spot and a point light (balanced: 1024^2 maps, PCF 2). Bound: MAE
+// <= 0.005 over the pixels a shadowed light reaches, wrong pixels (|engine - ref| > 0.5) at
+// most 6 % of the reference's shadowed pixels, none of them acne. Measured: MAE 0.0009,
+// 0.0013, 0.0001 and 22, 0, 0 wrong pixels (all at edges) of 742, 547, 818 shadowed. The AOV
+// is 1 on the sky.
+TEST_F(GpuTest, ShadowAovMatchesTheRayTracedReference) {
+  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}},
+                                  {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}};
   Scene scene = groundScene(boxes);
-  Light spot;
-  spot.type = LightType::Spot;
-  spot.position = {-3.0f, 3.0f, 0.0f};
-  spot.direction = glm::normalize(glm::vec3(1.0f, -0.8f, 0.0f));
-  spot.intensity = 60.0f;
-  spot.innerConeAngle = 0.6f;
-  spot.outerConeAngle = 0.9f;
-  spot.range = 20.0f;
-  scene.lights = {spot};
-  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, spot, shadowSettings(true));
-  uint32_t wrong = 0;
-  const float err = outlineError(m, kW, kH, &wrong);
-  std::printf("spot: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
-              count(m.analytic, 1), wrong, double(err));
-  ASSERT_GT(count(m.analytic, 1), 50u);
-  EXPECT_LE(err, 2.0f);
+  const Camera cam = overhead();
+  const std::pair<const char*, Light> cases[] = {
+      {"sun", sun(35.0f)}, {"spot", spotLight()}, {"point", pointLight()}};
+  for (const auto& [label, light] : cases) {
+    SCOPED_TRACE(label);
+    scene.lights = {light};
+    Settings st = shadowSettings(true);
+    st.aovs = AovSet::of({Aov::Beauty, Aov::Shadow, Aov::Depth, Aov::Normal});
+    const Frame f = Renderer(ctx, st).render(scene, cam);
+    ASSERT_NE(f.find(Aov::Shadow), nullptr);
+    ASSERT_EQ(f.stats.shadowedLights, std::vector<uint32_t>{0});
+    PackedLights packed = packLights(scene.lights, st.lightCutoff);
+    reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
+    const reference::ShadowVisibility ref = reference::ShadowTracer(scene).image(
+        cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
+    const reference::ShadowError e = reference::shadowError(*f.find(Aov::Shadow), ref);
+    size_t shadowed = 0;
+    for (size_t i = 0; i < ref.measured.size(); ++i)
+      shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
+    std::printf("%s: %zu measured, %zu shadowed (reference); MAE %.4f, wrong %.4f (peter-panning "
+                "%.4f, edge %.4f, acne %.4f, missed %.4f)\n",
+                label, e.pixels, shadowed, e.mae, e.wrong, e.peterPanning, e.edge, e.acne,
+                e.missed);
+    ASSERT_GT(e.pixels, size_t(kW) * kH / 4);
+    ASSERT_GT(shadowed, 200u);
+    EXPECT_LE(e.mae, 0.005);
+    EXPECT_LE(e.wrong * double(e.pixels), 0.06 * double(shadowed));
+    EXPECT_EQ(e.acne, 0.0);
+    const ImageData& depth = *f.find(Aov::Depth);
+    for (size_t i = 0; i < depth.pixels.size(); ++i)
+      if (!(depth.pixels[i] > 0.0f)) {
+        ASSERT_EQ(f.find(Aov::Shadow)->pixels[i], 1.0f);
+      }
+  }
 }
 
 // No acne: a plane with nothing above it is lit everywhere, for light from its normal to 85
@@ -242,25 +317,6 @@ TEST_F(GpuTest, NoLightLeakThroughAThinWall) {
   std::printf("thin wall: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
               count(m.analytic, 1), wrong, double(err));
   ASSERT_GT(count(m.analytic, 1), 500u);
-  EXPECT_LE(err, 2.0f);
-}
-
-// A point light's cube of maps: the same box from the same place, in all directions.
-TEST_F(GpuTest, PointShadowOutlineMatchesTheAnalyticProjection) {
-  const std::vector<Box> boxes = {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}},
-                                  {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}};
-  Scene scene = groundScene(boxes);
-  Light point;
-  point.position = {-3.0f, 3.0f, 0.0f};
-  point.intensity = 60.0f;
-  point.range = 20.0f;
-  scene.lights = {point};
-  const Masks m = shadowMasks(ctx, scene, overhead(), boxes, point, shadowSettings(true));
-  uint32_t wrong = 0;
-  const float err = outlineError(m, kW, kH, &wrong);
-  std::printf("point: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
-              count(m.analytic, 1), wrong, double(err));
-  ASSERT_GT(count(m.analytic, 1), 50u);
   EXPECT_LE(err, 2.0f);
 }
 

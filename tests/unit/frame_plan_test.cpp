@@ -335,6 +335,42 @@ TEST(FramePlan, ShadowMapsOnlyForShadowedLightsOnSurfaces) {
   }));
 }
 
+// The shadow AOV: an R16F image written by the shading pass, planned only when asked for and
+// shadow maps are planned; asked for by name without maps it is an error that says why, and
+// "all" leaves it out with a note.
+TEST(FramePlan, ShadowAovOnlyWhenAskedForWithShadowMaps) {
+  Settings s;
+  s.width = 320, s.height = 180;
+  SceneFeatures f = opaqueOnly(4);
+  f.directionalLights = 1;
+  s.shadows.enabled = true;
+  EXPECT_FALSE(plan(f, s).aovs.has(Aov::Shadow));
+  EXPECT_EQ(frame(f, s).image("frame.shadow"), nullptr);
+  s.aovs = AovSet::of({Aov::Beauty, Aov::Shadow});
+  EXPECT_TRUE(plan(f, s).aovs.has(Aov::Shadow));
+  const auto* img = frame(f, s).image("frame.shadow");
+  ASSERT_NE(img, nullptr);
+  EXPECT_EQ(img->image.format, VK_FORMAT_R16_SFLOAT);
+  EXPECT_EQ(img->image.width, 320u);
+  EXPECT_EQ(parseAov("shadow"), Aov::Shadow);
+  EXPECT_EQ(toString(Aov::Shadow), "shadow");
+  s.shadows.enabled = false;
+  try {
+    plan(f, s);
+    ADD_FAILURE() << "the shadow AOV without shadow maps must be an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("AOV 'shadow' cannot be produced: no shadow maps"),
+              std::string::npos)
+        << e.what();
+  }
+  s.aovs = AovSet::all();
+  const FramePlan all = plan(f, s);
+  EXPECT_FALSE(all.aovs.has(Aov::Shadow));
+  EXPECT_TRUE(std::any_of(all.notes.begin(), all.notes.end(), [](const std::string& n) {
+    return n.find("AOV 'shadow' omitted") != std::string::npos;
+  }));
+}
+
 TEST(FramePlan, ShadowSettingsOutOfRangeAreErrors) {
   for (auto edit : std::vector<void (*)(Settings&)>{
            [](Settings& s) { s.shadows.mapSize = 1000; }, [](Settings& s) { s.shadows.cascades = 5; },

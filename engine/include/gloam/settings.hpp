@@ -25,6 +25,7 @@ enum class Aov : uint32_t {
   Emissive,
   Velocity,  // screen motion to the previous frame (UV units) and previous view depth
   History,   // temporal: frames each pixel's AO and SSR history averages (1: rejected, reset)
+  Shadow,    // visibility of the shadowed lights, weighted by their irradiance (docs/shadows.md)
   Count
 };
 

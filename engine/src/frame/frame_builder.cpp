@@ -195,13 +195,18 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   const bool reflections = plan.has(PassId::Reflections);
   if (plan.has(PassId::Shading)) {
     const graph::ImageRef ao = aoFinal;
-    out.diffuse =
+    // The shadow AOV only when asked for and there are maps (planFrame's check).
+    const ShadingPass::Outputs shaded =
         ShadingPass::add(g,
                          {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
-                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas, in.noise},
+                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas, in.noise,
+                          in.unusedShadow},
                          {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
                           reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
-                          out.shadowAtlas ? s.shadows.contactSteps : 0u});
+                          out.shadowAtlas ? s.shadows.contactSteps : 0u,
+                          out.shadowAtlas && plan.aovs.has(Aov::Shadow)});
+    out.diffuse = shaded.diffuse;
+    out.shadow = shaded.shadow;
   }
 
   // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces, then
@@ -295,6 +300,7 @@ ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
   add(out.aoTemporal, a.has(Aov::History));
   add(out.reflectionAge, a.has(Aov::History));
   add(out.emissive, a.has(Aov::Emissive));
+  add(out.shadow, a.has(Aov::Shadow));
   if (out.tiles) {
     const uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) *
                            ((s.height + s.tileSize - 1) / s.tileSize);
@@ -371,6 +377,7 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   in.aoWhite = g.importImage({"ao_white", VK_FORMAT_R8_UNORM, 1, 1}, {});
   in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});
   in.unusedHits = g.importImage({"unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1}, {});
+  in.unusedShadow = g.importImage({"unused_shadow", VK_FORMAT_R16_SFLOAT, 1, 1}, {});
   if (f.plan.has(PassId::History)) {
     const uint32_t w = settings.width, h = settings.height;
     if (f.plan.has(PassId::AoTemporal))

@@ -21,6 +21,7 @@ struct FrameImports {
   graph::ImageRef aoWhite;        // the AO input when SSAO is off: 1x1, value 1
   graph::ImageRef unusedDiffuse;  // bound when shading writes no diffuse image (RGBA16F)
   graph::ImageRef unusedHits;     // bound when SSR keeps no hits (RGBA32F)
+  graph::ImageRef unusedShadow;   // bound when shading writes no shadow AOV (R16F)
   // A moving scene's world step (GpuScene::step): its staged records in the slot's upload
   // ring, copied into the scene's instances and materials by the scene-update pass. Null
   // while the scene has never changed (no pass). Read when the frame is recorded.
@@ -52,6 +53,7 @@ struct FrameOutputs {
   graph::ImageRef velocity, aoTemporal, reflectionTemporal, reflectionAge;
   graph::ImageRef aoFinal;  // the AO shading reads (the AO AOV and view): one of the above
   graph::ImageRef shadowAtlas;
+  graph::ImageRef shadow;  // the `shadow` AOV (R16F), only when asked for with shadow maps
   graph::BufferRef tiles;
 };
 

@@ -99,6 +99,8 @@ Frame decodeFrame(const DecodeInputs& in) {
       f.aovs[Aov::AoRaw] = std::move(full);
     }
   }
+  if (aovs.has(Aov::Shadow))  // the shadowed lights' weighted visibility (docs/shadows.md)
+    f.aovs[Aov::Shadow] = readback::scalar16f(data(o.shadow), w, h, "shadow");
   if (aovs.has(Aov::Velocity))  // UV motion and previous view distance (docs/temporal.md)
     f.aovs[Aov::Velocity] =
         readback::hdr(data(o.velocity), false, w, h, "velocity", {"U", "V", "Z"});

@@ -80,6 +80,11 @@ std::string missingProducer(Aov a, const FramePlan& p, LightingMode mode) {
       if (!gbuffer) return "the forward mode writes no G-buffer";
       if (!p.has(PassId::EmissiveCopy)) return "no drawn material emits (it would be all 0)";
       return {};
+    case Aov::Shadow:
+      if (!gbuffer) return "the forward mode has no shadow maps";
+      if (!p.has(PassId::Shadows))
+        return "no shadow maps (shadows off: --shadows, or no light casts onto a surface)";
+      return {};
     case Aov::History:
       if (!p.has(PassId::History)) return "temporal reuse is off (or has nothing to accumulate)";
       return {};

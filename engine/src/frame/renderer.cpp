@@ -130,7 +130,7 @@ struct Renderer::Impl {
   Stats completed;  // the newest completed frame's stats (lastStats)
   uint64_t completedFrame = 0;
 
-  vk::Image aoWhite, noise, unusedDiffuse, unusedHits, unusedVelocity;
+  vk::Image aoWhite, noise, unusedDiffuse, unusedHits, unusedVelocity, unusedShadow;
 
   // Temporal reuse (docs/temporal.md): the previous frame's camera, and whether the history
   // images hold that frame (recorded with temporal passes, these settings, no reset since).
@@ -221,6 +221,8 @@ struct Renderer::Impl {
                                        1, 1, VK_IMAGE_USAGE_STORAGE_BIT});
     unusedHits = vk::Image(device, {"ssr.unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1, 1,
                                     VK_IMAGE_USAGE_STORAGE_BIT});
+    unusedShadow = vk::Image(device, {"shading.unused_shadow", VK_FORMAT_R16_SFLOAT, 1, 1, 1,
+                                      VK_IMAGE_USAGE_STORAGE_BIT});
     unusedVelocity = vk::Image(device, {"temporal.unused_velocity", TemporalPass::kVelocityFormat,
                                         1, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT});
     const std::array<uint8_t, 64> tile = SsaoPass::noiseTile();
@@ -418,6 +420,7 @@ struct Renderer::Impl {
     in.aoWhite = g.importImage(aoWhite);
     in.unusedDiffuse = g.importImage(unusedDiffuse);
     in.unusedHits = g.importImage(unusedHits);
+    in.unusedShadow = g.importImage(unusedShadow);
     if (plan.has(PassId::History)) {
       // Persistent: the history survives frames and is shared by every slot (the GPU runs the
       // frames in order, so frame k+1 reads what frame k stored).
@@ -462,7 +465,8 @@ struct Renderer::Impl {
     st.transientBytesAliased = executor.arenaBytes();
     st.readbackBytes = slot.readback.bytes();
     st.bytesAllocated = executor.arenaBytes() + store.bytes() + aoWhite.bytes() + noise.bytes() +
-                        unusedDiffuse.bytes() + unusedHits.bytes() + unusedVelocity.bytes();
+                        unusedDiffuse.bytes() + unusedHits.bytes() + unusedVelocity.bytes() +
+                        unusedShadow.bytes();
     for (const Slot& s : slots)
       st.bytesAllocated += s.camera.bytes() + s.lights.bytes() + s.drawLights.bytes() +
                            s.readback.bytes() + s.upload.bytes();

@@ -6,11 +6,14 @@
 
 namespace gloam {
 
-graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
-  graph::ImageRef diffuse;
+ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
+  Outputs out;
+  graph::ImageRef& diffuse = out.diffuse;
   g.addPass("shading", [&](graph::PassBuilder& b) {
     if (s.writeDiffuse)
       diffuse = b.createImage({"frame.diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height});
+    if (s.writeShadow)
+      out.shadow = b.createImage({"frame.shadow", VK_FORMAT_R16_SFLOAT, s.width, s.height});
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(2, s.tiled ? in.tiles : in.lights, vk::Use::StorageBufferReadCompute);
@@ -23,14 +26,17 @@ graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const S
     b.storage(9, s.writeDiffuse ? diffuse : in.unusedDiffuse, vk::Use::StorageWriteCompute);
     b.sampled(10, in.shadowAtlas);
     b.sampled(11, in.noise);
+    b.storage(12, s.writeShadow ? out.shadow : in.unusedShadow, vk::Use::StorageWriteCompute);
     const graph::ProgramRef prog =
         b.program({std::string(s.tiled ? "shading.tiled" : "shading.deferred") +
-                       (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : ""),
+                       (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : "") +
+                       (s.writeShadow ? ".shadow_aov" : ""),
                    s.hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp,
                    {{0, s.tileSize},
                     {1, s.tiled ? 1u : 0u},
                     {2, s.writeDiffuse ? 1u : 0u},
-                    {3, s.contactSteps}},
+                    {3, s.contactSteps},
+                    {4, s.writeShadow ? 1u : 0u}},
                    sizeof(shared::GpuShadingPush)});
     shared::GpuShadingPush push{};
     push.extent = glm::uvec4(s.width, s.height, (s.width + s.tileSize - 1) / s.tileSize,
@@ -39,7 +45,7 @@ graph::ImageRef ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const S
     const uint32_t w = s.width, h = s.height;
     graph::dispatch8x8(b, prog, push, w, h);
   });
-  return diffuse;
+  return out;
 }
 
 }  // namespace gloam

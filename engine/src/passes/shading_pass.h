@@ -16,6 +16,7 @@ struct ShadingPass {
     graph::ImageRef unusedDiffuse;  // any RGBA16F storage image, bound when no diffuse is written
     graph::ImageRef shadowAtlas;    // the shadow maps (ShadowPass), or any 1x1 sampled image
     graph::ImageRef noise;          // the 4x4 noise tile (contact shadows' jitter)
+    graph::ImageRef unusedShadow;   // any R16F storage image, bound when no shadow AOV is written
   };
   struct Settings {
     uint32_t width = 1, height = 1;
@@ -26,9 +27,14 @@ struct ShadingPass {
     bool writeDiffuse = false;
     uint32_t directionalCount = 0, lightCount = 0;
     uint32_t contactSteps = 0;  // screen-space contact shadows for lights with maps (0: off)
+    // Also write the `shadow` AOV (docs/shadows.md): the shadowed lights' visibility.
+    bool writeShadow = false;
   };
-  // Returns the diffuse image (writeDiffuse) or an empty ref.
-  static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
+  struct Outputs {
+    graph::ImageRef diffuse;  // writeDiffuse, else empty
+    graph::ImageRef shadow;   // writeShadow: "frame.shadow", R16F, else empty
+  };
+  static Outputs add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 
 }  // namespace gloam

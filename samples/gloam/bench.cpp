@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 
 #include "frame/lights.h"
 #include "json.h"
@@ -13,6 +14,8 @@
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
 #include "reference/reflection_reference.h"
+#include "reference/shadow_metrics.h"
+#include "reference/shadow_reference.h"
 #include "scene/texture_mips.h"
 
 namespace gloam::cli {
@@ -158,8 +161,10 @@ int runBench(const BenchArgs& a) {
       ds.ssao.enabled = false;
       ds.ssr.enabled = false;
       ds.aovs = AovSet::of({Aov::Depth, Aov::Normal, Aov::Roughness});
-      Scene unlit = scene;  // depth and normals do not depend on the lights
-      unlit.lights.clear();
+      // Depth and normals do not depend on the lights; with shadows the frame keeps them, for
+      // the lights it shadows (Stats::shadowedLights: the reflection reference's shadow rays).
+      Scene unlit = scene;
+      if (!ds.shadows.enabled) unlit.lights.clear();
       depthFrame = Renderer(ctx, ds).render(unlit, camera);
       if (base.ssao.enabled && base.mode != LightingMode::Forward)
         aoReference = reference::AoReference(scene).aoImage(camera, *depthFrame.find(Aov::Depth),
@@ -181,16 +186,43 @@ int runBench(const BenchArgs& a) {
                     m.buildMs);
     }
     reference::ReflectionReference reflectionRef;
-    if (a.reference && base.ssr.enabled)
+    if (a.reference && base.ssr.enabled) {
+      // The hits are lit like the frame: shadowed for the lights it shadows, only those.
+      PackedLights packed = packLights(scene.lights, base.lightCutoff);
+      reference::markShadowedLights(packed, scene.lights, depthFrame.stats.shadowedLights);
       reflectionRef = reference::ReflectionTracer(scene).trace(
           camera, *depthFrame.find(Aov::Depth), *depthFrame.find(Aov::Normal),
-          *depthFrame.find(Aov::Roughness), base.ssr.roughnessCutoff,
-          packLights(scene.lights, base.lightCutoff), {});
+          *depthFrame.find(Aov::Roughness), base.ssr.roughnessCutoff, packed, {});
+    }
+    // The shadow reference: one shadow ray per shadowed light per pixel, traced once per set
+    // of shadowed lights (the set follows the camera and ShadowSettings::localLights).
+    std::unique_ptr<reference::ShadowTracer> shadowTracer;
+    std::map<std::vector<uint32_t>, reference::ShadowVisibility> shadowRefs;
+    auto shadowReference = [&](const Settings& st,
+                               const std::vector<uint32_t>& shadowed) -> const reference::ShadowVisibility& {
+      auto it = shadowRefs.find(shadowed);
+      if (it != shadowRefs.end()) return it->second;
+      if (!shadowTracer) shadowTracer = std::make_unique<reference::ShadowTracer>(scene);
+      PackedLights packed = packLights(scene.lights, st.lightCutoff);
+      reference::markShadowedLights(packed, scene.lights, shadowed);
+      return shadowRefs
+          .emplace(shadowed, shadowTracer->image(camera, *depthFrame.find(Aov::Depth),
+                                                 *depthFrame.find(Aov::Normal), packed))
+          .first->second;
+    };
     for (bool hiz : ssrModes)
       for (Preset preset : presets)
         for (LightingMode mode : modes) {
           Settings settings = base;
           applyPreset(settings, preset);
+          // The preset sets the defaults; a knob given on the command line still wins (the
+          // preset loop used to reset them, so --shadow-size and friends did nothing here).
+          const LightingArgs& l = a.lighting;
+          if (l.ssaoRays) settings.ssao.rays = *l.ssaoRays;
+          if (l.ssaoSteps) settings.ssao.steps = *l.ssaoSteps;
+          if (l.shadowSize) settings.shadows.mapSize = *l.shadowSize;
+          if (l.shadowCascades) settings.shadows.cascades = *l.shadowCascades;
+          if (l.shadowPcf) settings.shadows.pcf = *l.shadowPcf;
           settings.mode = mode;
           settings.ssr.hiz = hiz;
           const bool ssrMeasured = a.reference && !reflectionRef.cls.empty() &&
@@ -200,6 +232,10 @@ int runBench(const BenchArgs& a) {
                                mode != LightingMode::Forward && settings.ssao.enabled;
           if (aoError) settings.aovs.add(Aov::Ao);
           if (ssrMeasured) settings.aovs.add(Aov::Reflection);
+          // Shadow visibility (omitted, with a note, when no light gets a map).
+          const bool shadowAsked =
+              a.reference && settings.shadows.enabled && mode != LightingMode::Forward;
+          if (shadowAsked) settings.aovs.add(Aov::Shadow);
           settings.aovs.bits |= AovSet::kAllAvailable;  // SSR may not be planned: no error
           Renderer renderer(ctx, settings);
           renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
@@ -268,6 +304,19 @@ int runBench(const BenchArgs& a) {
             if (translucent >= 0.0) {
               j.value("translucent_rmse_vs_all_lights", translucent);
               std::snprintf(buf, sizeof buf, "  translucent_rmse_vs_all_lights %.2e", translucent);
+              table += buf;
+            }
+            if (shadowAsked && last.find(Aov::Shadow)) {
+              const reference::ShadowError e = reference::shadowError(
+                  *last.find(Aov::Shadow), shadowReference(settings, last.stats.shadowedLights));
+              j.value("shadow_mae", e.mae).value("shadow_wrong", e.wrong);
+              j.value("shadow_acne", e.acne).value("shadow_peter_panning", e.peterPanning);
+              j.value("shadow_edge", e.edge).value("shadow_missed", e.missed);
+              j.value("shadow_pixels", uint64_t(e.pixels));
+              std::snprintf(buf, sizeof buf,
+                            "  shadow_mae %.4f wrong %.4f (acne %.4f peter-panning %.4f edge "
+                            "%.4f missed %.4f)",
+                            e.mae, e.wrong, e.acne, e.peterPanning, e.edge, e.missed);
               table += buf;
             }
             if (aoError) {

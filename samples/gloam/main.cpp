@@ -13,6 +13,7 @@
 #include "graph_output.h"
 #include "options.h"
 #include "reference/ao_reference.h"
+#include "reference/shadow_reference.h"
 #include "sweep.h"
 #include "temporal_bench.h"
 
@@ -87,6 +88,7 @@ struct ReferenceArgs {
   SceneArgs scene;
   uint32_t width = 320, height = 180;
   bool ao = false;
+  bool shadows = false;
   uint32_t rays = 256;
   float radius = SsaoSettings{}.radius;
   std::string out = "reference.exr";
@@ -94,7 +96,7 @@ struct ReferenceArgs {
 
 // The ray-traced AO of the surfaces the G-buffer sees, as an EXR layer next to them.
 int runReference(const ReferenceArgs& a) {
-  if (!a.ao) throw Error("gloam reference: say which reference (--ao)");
+  if (!a.ao && !a.shadows) throw Error("gloam reference: say which reference (--ao, --shadows)");
   checkRange("--rays", a.rays, 1, kMaxRays);
   checkPositive("--ao-radius", a.radius);
   checkRange("--width", a.width, 1, kMaxImageSide);
@@ -106,16 +108,35 @@ int runReference(const ReferenceArgs& a) {
   s.mode = LightingMode::Deferred;
   s.ssao.enabled = false;
   s.aovs = AovSet::of({Aov::Depth, Aov::Normal});
+  // --shadows: the lights a shadowed frame (default shadow settings) gives maps to.
+  s.shadows.enabled = a.shadows;
   validate(s, ~0u);
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
   auto ctx = makeContext();
   Frame f = Renderer(ctx, s).render(scene, camera);
-  ImageData ao = reference::AoReference(scene).aoImage(camera, *f.find(Aov::Depth),
-                                                       *f.find(Aov::Normal), a.radius, a.rays);
-  writeExr(a.out, {&ao, f.find(Aov::Depth), f.find(Aov::Normal)});
-  std::printf("gloam reference: ray-traced AO (%u rays, radius %g) of %s %ux%u -> %s\n", a.rays,
-              a.radius, scene.name.c_str(), a.width, a.height, a.out.c_str());
+  std::vector<const ImageData*> layers{f.find(Aov::Depth), f.find(Aov::Normal)};
+  ImageData ao, shadow;
+  if (a.ao) {
+    ao = reference::AoReference(scene).aoImage(camera, *f.find(Aov::Depth), *f.find(Aov::Normal),
+                                               a.radius, a.rays);
+    layers.insert(layers.begin(), &ao);
+    std::printf("gloam reference: ray-traced AO (%u rays, radius %g) of %s %ux%u -> %s\n",
+                a.rays, a.radius, scene.name.c_str(), a.width, a.height, a.out.c_str());
+  }
+  if (a.shadows) {
+    PackedLights packed = packLights(scene.lights, s.lightCutoff);
+    reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
+    shadow = reference::ShadowTracer(scene)
+                 .image(camera, *f.find(Aov::Depth), *f.find(Aov::Normal), packed)
+                 .visibility;
+    layers.push_back(&shadow);
+    std::printf("gloam reference: ray-traced visibility of %zu shadowed lights of %s %ux%u -> "
+                "%s\n",
+                f.stats.shadowedLights.size(), scene.name.c_str(), a.width, a.height,
+                a.out.c_str());
+  }
+  writeExr(a.out, layers);
   return validationExitCode(*ctx);
 }
 
@@ -239,14 +260,19 @@ int main(int argc, char** argv) {
   bc->add_option("--reference-rays", bench.referenceRays, "rays per pixel of the AO reference");
 
   ReferenceArgs ref;
-  CLI::App* fc = app.add_subcommand("reference", "CPU references (ray-traced AO with Embree)");
+  CLI::App* fc = app.add_subcommand(
+      "reference", "CPU references (ray-traced AO and shadow visibility with Embree)");
   addSceneOptions(fc, ref.scene, true);
   fc->add_option("--width", ref.width, "image width");
   fc->add_option("--height", ref.height, "image height");
-  fc->add_flag("--ao", ref.ao, "ray-traced ambient occlusion (required for now)");
+  fc->add_flag("--ao", ref.ao, "ray-traced ambient occlusion (layer ao_reference.Y)");
+  fc->add_flag("--shadows", ref.shadows,
+               "ray-traced visibility of the lights a --shadows frame shadows, weighted like "
+               "the shadow AOV (layer shadow_reference.Y, docs/shadows.md)");
   fc->add_option("--rays", ref.rays, "cosine-weighted rays per pixel");
   fc->add_option("--ao-radius", ref.radius, "AO radius in world units");
-  fc->add_option("--out", ref.out, "EXR with layers ao_reference.Y, depth.Z, normal.XYZ");
+  fc->add_option("--out", ref.out,
+                 "EXR with layers depth.Z, normal.XYZ and ao_reference.Y / shadow_reference.Y");
   bc->add_option("--width", bench.width, "image width");
   bc->add_option("--height", bench.height, "image height");
   bc->add_option("--preset", bench.preset, "fast|balanced|quality|reference");

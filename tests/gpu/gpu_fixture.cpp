@@ -37,6 +37,16 @@ void GpuTest::TearDown() {
   EXPECT_EQ(n, 0u) << n << " validation message(s) during this test (see stderr)";
 }
 
+std::string sharedDir() {
+  const char* env = std::getenv("GLOAM_SHARED_DIR");
+  if (env && *env) return env;
+#ifdef GLOAM_SOURCE_DIR
+  return (std::filesystem::path(GLOAM_SOURCE_DIR) / ".." / "shared").string();
+#else
+  return "../shared";
+#endif
+}
+
 std::string outputPath(const std::string& file) {
   const char* dir = std::getenv("GLOAM_TEST_OUTPUT_DIR");
 #ifdef GLOAM_TEST_OUTPUT_DEFAULT

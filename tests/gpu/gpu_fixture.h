@@ -32,6 +32,10 @@ class GpuTest : public ::testing::Test {
 // Where tests write EXR/PNG outputs (GLOAM_TEST_OUTPUT_DIR, kept by CI).
 std::string outputPath(const std::string& file);
 
+// The shared assets folder (GLOAM_SHARED_DIR, else ../shared beside the source tree); tests
+// that need it skip when it is absent.
+std::string sharedDir();
+
 // Appends a quad o, o+u, o+u+v, o+v (counter-clockwise seen from u x v) as its own mesh and
 // draw with `material`.
 void addQuad(Scene& s, glm::vec3 o, glm::vec3 u, glm::vec3 v, uint32_t material);

@@ -11,10 +11,7 @@ using gloam::test::GpuTest;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path sharedDir() {
-  const char* env = std::getenv("GLOAM_SHARED_DIR");
-  return env && *env ? fs::path(env) : fs::path(GLOAM_SOURCE_DIR) / ".." / "shared";
-}
+fs::path sharedDir() { return fs::path(gloam::test::sharedDir()); }
 
 // The directional key light gloam adds to a file without lights (samples/gloam/common.cpp).
 void addKeyLight(Scene& scene) {

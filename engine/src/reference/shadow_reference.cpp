@@ -100,7 +100,68 @@ struct ShadowTracer::Impl {
                        // The shadow pass draws both faces: a caster's back faces block too.
                        "this Embree build culls back faces; the shadow reference needs "
                        "two-sided occluders",
-                       /*cornerAttributes=*/false}) {}
+                       // Corner normals: the shadow-terminator origin below.
+                       /*cornerAttributes=*/true}) {}
+
+  // The shadow ray's origin for the surface the pixel shows at p (seen from `eye` along `dir`):
+  // on a smooth-shaded mesh, lifted off its flat triangle onto the surface its vertex normals
+  // describe (Hanika 2021, "Hacking the Shadow Terminator", Ray Tracing Gems II ch. 4:
+  // p' = p - sum_i b_i min(0, (p - P_i).n_i) n_i), so a facet lit through its shading normal
+  // near the terminator is not shadowed by its neighbour (the engine's smooth G-buffer normal
+  // lights it). A flat triangle gives p' = p. p itself when the view ray does not land on p.
+  glm::dvec3 terminatorOrigin(glm::dvec3 eye, glm::dvec3 p, glm::dvec3 n, double depth) const {
+    const glm::dvec3 d = p - eye;
+    const double len = glm::length(d);
+    if (!(len > 0.0)) return p;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    rh.ray.org_x = float(eye.x);
+    rh.ray.org_y = float(eye.y);
+    rh.ray.org_z = float(eye.z);
+    rh.ray.tnear = 0.0f;
+    rh.ray.dir_x = float(d.x / len);
+    rh.ray.dir_y = float(d.y / len);
+    rh.ray.dir_z = float(d.z / len);
+    rh.ray.time = 0.0f;
+    rh.ray.tfar = float(len * 1.01 + 1e-3 * depth);
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(embree.scene(), &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return p;
+    const glm::dvec3 hp = eye + d / len * double(rh.ray.tfar);
+    if (glm::length(hp - p) > 1e-3 * std::max(depth, 1e-6)) return p;  // another surface
+    RTCGeometry geom = rtcGetGeometry(embree.scene(), rh.hit.geomID);
+    const auto* vb =
+        static_cast<const float*>(rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_VERTEX, 0));
+    const auto* ib =
+        static_cast<const unsigned*>(rtcGetGeometryBufferData(geom, RTC_BUFFER_TYPE_INDEX, 0));
+    const detail::EmbreeScene::Geometry& g = embree.geometry(rh.hit.geomID);
+    if (!vb || !ib || g.normal.size() < size_t(rh.hit.primID) * 3 + 3) return p;
+    const double b[3] = {1.0 - double(rh.hit.u) - double(rh.hit.v), double(rh.hit.u),
+                         double(rh.hit.v)};
+    glm::dvec3 vn[3], vp[3], mean(0.0);
+    for (int k = 0; k < 3; ++k) {
+      const unsigned vi = ib[size_t(rh.hit.primID) * 3 + k];
+      vp[k] = glm::dvec3(vb[vi * 3], vb[vi * 3 + 1], vb[vi * 3 + 2]);
+      vn[k] = glm::dvec3(g.normal[size_t(rh.hit.primID) * 3 + k]);
+      const double l = glm::length(vn[k]);
+      if (!(l > 0.0) || !std::isfinite(l)) return p;
+      vn[k] /= l;
+      mean += b[k] * vn[k];
+    }
+    // The side the pixel's normal is on (a two-sided surface seen from behind flips it).
+    const double side = glm::dot(mean, n) < 0.0 ? -1.0 : 1.0;
+    glm::dvec3 q = p;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 nk = side * vn[k];
+      q -= b[k] * std::min(0.0, glm::dot(p - vp[k], nk)) * nk;
+    }
+    return std::isfinite(q.x + q.y + q.z) ? q : p;
+  }
 };
 
 ShadowTracer::ShadowTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
@@ -159,11 +220,14 @@ ShadowVisibility ShadowTracer::image(const Camera& cam, const ImageData& depthAo
       const double len = glm::length(n);
       if (!(len > 0.0) || !std::isfinite(len)) continue;
       n /= len;
-      const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
+      const glm::dvec3 surface = worldPosition(cam, w, h, x, y, depth);
+      const glm::dvec3 eye = cam.orthographic ? surface - glm::dvec3(cam.forward()) * (depth + 1.0)
+                                              : glm::dvec3(cam.position());
+      const glm::dvec3 p = impl_->terminatorOrigin(eye, surface, n, depth);
       const double footprint = pixelAt1 * (cam.orthographic ? 1.0 : depth);
       double weight = 0.0, lit = 0.0, nearest = kInf;
       for (uint32_t k : shadowed) {
-        const double wt = weightOf(lights.lights[k], p, n);
+        const double wt = weightOf(lights.lights[k], surface, n);
         if (!(wt > 0.0) || !std::isfinite(wt)) continue;
         double hit = kInf;
         lit += wt * visibility(lights.lights[k], p, n, depth, &hit);

@@ -198,8 +198,9 @@ int runBench(const BenchArgs& a) {
     // of shadowed lights (the set follows the camera and ShadowSettings::localLights).
     std::unique_ptr<reference::ShadowTracer> shadowTracer;
     std::map<std::vector<uint32_t>, reference::ShadowVisibility> shadowRefs;
-    auto shadowReference = [&](const Settings& st,
-                               const std::vector<uint32_t>& shadowed) -> const reference::ShadowVisibility& {
+    auto shadowReference =
+        [&](const Settings& st,
+            const std::vector<uint32_t>& shadowed) -> const reference::ShadowVisibility& {
       auto it = shadowRefs.find(shadowed);
       if (it != shadowRefs.end()) return it->second;
       if (!shadowTracer) shadowTracer = std::make_unique<reference::ShadowTracer>(scene);

@@ -121,8 +121,8 @@ int runReference(const ReferenceArgs& a) {
     ao = reference::AoReference(scene).aoImage(camera, *f.find(Aov::Depth), *f.find(Aov::Normal),
                                                a.radius, a.rays);
     layers.insert(layers.begin(), &ao);
-    std::printf("gloam reference: ray-traced AO (%u rays, radius %g) of %s %ux%u -> %s\n",
-                a.rays, a.radius, scene.name.c_str(), a.width, a.height, a.out.c_str());
+    std::printf("gloam reference: ray-traced AO (%u rays, radius %g) of %s %ux%u -> %s\n", a.rays,
+                a.radius, scene.name.c_str(), a.width, a.height, a.out.c_str());
   }
   if (a.shadows) {
     PackedLights packed = packLights(scene.lights, s.lightCutoff);
@@ -131,10 +131,10 @@ int runReference(const ReferenceArgs& a) {
                  .image(camera, *f.find(Aov::Depth), *f.find(Aov::Normal), packed)
                  .visibility;
     layers.push_back(&shadow);
-    std::printf("gloam reference: ray-traced visibility of %zu shadowed lights of %s %ux%u -> "
-                "%s\n",
-                f.stats.shadowedLights.size(), scene.name.c_str(), a.width, a.height,
-                a.out.c_str());
+    std::printf(
+        "gloam reference: ray-traced visibility of %zu shadowed lights of %s %ux%u -> "
+        "%s\n",
+        f.stats.shadowedLights.size(), scene.name.c_str(), a.width, a.height, a.out.c_str());
   }
   writeExr(a.out, layers);
   return validationExitCode(*ctx);

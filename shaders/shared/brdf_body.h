@@ -148,8 +148,7 @@ GLOAM_FN BrdfLobes lightEvaluateLobes(real3 p, real3 n, real3 v, real3 baseColor
 // distance and cone falloff x max(n.l, 0). Material-free, so the CPU shadow reference needs
 // only depth and normals to weight its visibility the same way.
 GLOAM_FN real lightShadowWeight(real3 p, real3 n, real3 lightPos, real3 lightDir, real lightType,
-                                real3 colorIntensity, real range, real spotScale,
-                                real spotOffset) {
+                                real3 colorIntensity, real range, real spotScale, real spotOffset) {
   real3 l;
   real attenuation = real(1.0);
   if (lightType > real(1.5)) {

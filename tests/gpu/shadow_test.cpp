@@ -228,10 +228,9 @@ TEST_F(GpuTest, SpotShadowOutlineMatchesTheAnalyticProjection) {
 }
 
 TEST_F(GpuTest, PointShadowOutlineMatchesTheAnalyticProjection) {
-  expectLocalLightOutline(ctx,
-                          {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}},
-                           {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}},
-                          pointLight(), "point", 2.0f);
+  expectLocalLightOutline(
+      ctx, {{{-1.0f, 0.0f, -0.5f}, {0.0f, 1.0f, 0.5f}}, {{-5.5f, 0.0f, 1.0f}, {-4.5f, 0.6f, 2.0f}}},
+      pointLight(), "point", 2.0f);
 }
 
 // The `shadow` AOV against the ray-traced visibility (reference::ShadowTracer, one shadow ray
@@ -264,10 +263,10 @@ TEST_F(GpuTest, ShadowAovMatchesTheRayTracedReference) {
     size_t shadowed = 0;
     for (size_t i = 0; i < ref.measured.size(); ++i)
       shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
-    std::printf("%s: %zu measured, %zu shadowed (reference); MAE %.4f, wrong %.4f (peter-panning "
-                "%.4f, edge %.4f, acne %.4f, missed %.4f)\n",
-                label, e.pixels, shadowed, e.mae, e.wrong, e.peterPanning, e.edge, e.acne,
-                e.missed);
+    std::printf(
+        "%s: %zu measured, %zu shadowed (reference); MAE %.4f, wrong %.4f (peter-panning "
+        "%.4f, edge %.4f, acne %.4f, missed %.4f)\n",
+        label, e.pixels, shadowed, e.mae, e.wrong, e.peterPanning, e.edge, e.acne, e.missed);
     ASSERT_GT(e.pixels, size_t(kW) * kH / 4);
     ASSERT_GT(shadowed, 200u);
     EXPECT_LE(e.mae, 0.005);
@@ -319,10 +318,11 @@ TEST_F(GpuTest, SharedSceneShadowsMatchTheRayTracedReference) {
     size_t shadowed = 0;
     for (size_t i = 0; i < ref.measured.size(); ++i)
       shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
-    std::printf("lamp, %s light %u: %zu measured, %zu shadowed; MAE %.4f, wrong %.4f "
-                "(peter-panning %.4f, edge %.4f, acne %.4f, missed %.4f)\n",
-                spot ? "spot" : "point", f.stats.shadowedLights[0], e.pixels, shadowed, e.mae,
-                e.wrong, e.peterPanning, e.edge, e.acne, e.missed);
+    std::printf(
+        "lamp, %s light %u: %zu measured, %zu shadowed; MAE %.4f, wrong %.4f "
+        "(peter-panning %.4f, edge %.4f, acne %.4f, missed %.4f)\n",
+        spot ? "spot" : "point", f.stats.shadowedLights[0], e.pixels, shadowed, e.mae, e.wrong,
+        e.peterPanning, e.edge, e.acne, e.missed);
     ASSERT_GT(e.pixels, 500u);
     ASSERT_GT(shadowed, 50u);
     EXPECT_LE(e.mae, 0.02);

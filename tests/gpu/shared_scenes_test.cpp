@@ -11,7 +11,9 @@ using gloam::test::GpuTest;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path sharedDir() { return fs::path(gloam::test::sharedDir()); }
+fs::path sharedDir() {
+  return fs::path(gloam::test::sharedDir());
+}
 
 // The directional key light gloam adds to a file without lights (samples/gloam/common.cpp).
 void addKeyLight(Scene& scene) {

@@ -196,15 +196,14 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   if (plan.has(PassId::Shading)) {
     const graph::ImageRef ao = aoFinal;
     // The shadow AOV only when asked for and there are maps (planFrame's check).
-    const ShadingPass::Outputs shaded =
-        ShadingPass::add(g,
-                         {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1,
-                          out.gbuffer2, ao, out.hdr, in.unusedDiffuse, shadowAtlas, in.noise,
-                          in.unusedShadow},
-                         {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
-                          reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
-                          out.shadowAtlas ? s.shadows.contactSteps : 0u,
-                          out.shadowAtlas && plan.aovs.has(Aov::Shadow)});
+    const ShadingPass::Outputs shaded = ShadingPass::add(
+        g,
+        {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1, out.gbuffer2, ao,
+         out.hdr, in.unusedDiffuse, shadowAtlas, in.noise, in.unusedShadow},
+        {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
+         reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
+         out.shadowAtlas ? s.shadows.contactSteps : 0u,
+         out.shadowAtlas && plan.aovs.has(Aov::Shadow)});
     out.diffuse = shaded.diffuse;
     out.shadow = shaded.shadow;
   }

@@ -9,9 +9,8 @@ namespace gloam {
 
 namespace {
 constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
-    "beauty", "albedo", "normal",     "depth",  "roughness", "metallic",
-    "ao",     "ao_raw", "reflection", "lights", "emissive", "velocity", "history",
-    "shadow"};
+    "beauty", "albedo",     "normal", "depth",    "roughness", "metallic", "ao",
+    "ao_raw", "reflection", "lights", "emissive", "velocity",  "history",  "shadow"};
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "beauty",   "albedo",  "normal", "depth",      "roughness",
     "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",

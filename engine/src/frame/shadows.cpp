@@ -211,7 +211,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       const bool spot = l.directionType.w > 0.5f;
       l.spot.z = float(next);
       out.sceneLights.push_back(scored[j].second < sceneIndex.size() ? sceneIndex[scored[j].second]
-                                                                      : scored[j].second);
+                                                                     : scored[j].second);
       if (spot) {
         // The cone's half angle from its packed offset (-cos(outer) x scale) and scale.
         const float cosOuter = l.spot.x > 0.0f ? -l.spot.y / l.spot.x : 0.0f;

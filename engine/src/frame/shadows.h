@@ -19,7 +19,8 @@ struct ShadowSetup {
   uint32_t count = 0;              // maps in use (the plan's shadowMaps, or fewer)
   std::vector<float> splits;       // the cascades' far view distances
   std::vector<std::string> notes;  // which lights got maps, and why (Stats::notes)
-  std::vector<uint32_t> sceneLights;  // scene indices of the lights with maps (Stats::shadowedLights)
+  std::vector<uint32_t>
+      sceneLights;  // scene indices of the lights with maps (Stats::shadowedLights)
 };
 
 // Fills the plan's maps: `plan.shadowCascades` cascades for the brightest directional light,

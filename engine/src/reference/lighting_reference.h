@@ -55,8 +55,7 @@ struct Ambient {
 // `visibility`: empty, or one factor per packed light (the shadow reference's 0 or 1 for the
 // lights a frame shadows, 1 for the rest) that scales that light's lobes.
 glm::dvec3 shade(const PackedLights& lights, const Ambient& ambient, const Surface& surface,
-                 glm::dvec3 cameraPos, double ao = 1.0,
-                 const std::vector<double>& visibility = {});
+                 glm::dvec3 cameraPos, double ao = 1.0, const std::vector<double>& visibility = {});
 
 // The diffuse part of shade() (what ShadingPass writes for SSR's diffuse-only option):
 // emissive + the ambient's diffuse part + every light's diffuse lobe, seen from cameraPos

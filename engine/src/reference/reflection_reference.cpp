@@ -10,8 +10,8 @@
 
 #include "gloam/error.hpp"
 #include "reference/embree_scene.h"
-#include "reference/shadow_reference.h"
 #include "reference/parallel_rows.h"
+#include "reference/shadow_reference.h"
 
 namespace gloam::reference {
 
@@ -108,9 +108,8 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const glm::dmat4 view = glm::dmat4(cam.view());
   const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * view;
 
-  const bool anyShadowed =
-      std::any_of(lights.lights.begin(), lights.lights.end(),
-                  [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
+  const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
+                                       [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
     const double depth = depthAov.pixels[i];
     if (!(depth > 0.0) || !std::isfinite(depth)) return;

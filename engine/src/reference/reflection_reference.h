@@ -48,8 +48,8 @@ class ReflectionTracer {
   // roughnessAov: 1 channel; all the same size. Pixels with depth > 0 and roughness <
   // roughnessCutoff are traced. Hits are shaded with every light, shadowed (one shadow ray,
   // ShadowTracer's) for the lights marked shadowed (spot.w > 0.5: markShadowedLights), so
-  // the colour matches a frame that shadows exactly those. Deterministic and independent of the thread count. Throws
-  // gloam::Error when the AOVs do not match.
+  // the colour matches a frame that shadows exactly those. Deterministic and independent of the
+  // thread count. Throws gloam::Error when the AOVs do not match.
   ReflectionReference trace(const Camera& cam, const ImageData& depthAov,
                             const ImageData& normalAov, const ImageData& roughnessAov,
                             float roughnessCutoff, const PackedLights& lights,

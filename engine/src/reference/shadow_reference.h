@@ -56,8 +56,9 @@ class ShadowTracer {
   // markShadowedLights), weighted by lightShadowWeight. The rays leave from the pixel's point
   // lifted onto the surface its mesh's vertex normals describe (Hanika 2021's shadow-terminator
   // offset, found by a view ray to the pixel's triangle): without it, a smooth-shaded coarse
-  // mesh shadows itself in lines along its terminator that the engine does not draw. Deterministic and independent of the
-  // thread count. Throws gloam::Error when the AOVs do not match in size or channels.
+  // mesh shadows itself in lines along its terminator that the engine does not draw. Deterministic
+  // and independent of the thread count. Throws gloam::Error when the AOVs do not match in size or
+  // channels.
   ShadowVisibility image(const Camera& cam, const ImageData& depthAov, const ImageData& normalAov,
                          const PackedLights& lights) const;
 

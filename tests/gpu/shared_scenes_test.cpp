@@ -12,8 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path sharedDir() {
-  const char* env = std::getenv("GLOAM_SHARED_DIR");
-  return env && *env ? fs::path(env) : fs::path(GLOAM_SOURCE_DIR) / ".." / "shared";
+  return fs::path(gloam::test::sharedDir());
 }
 
 // The directional key light gloam adds to a file without lights (samples/gloam/common.cpp).

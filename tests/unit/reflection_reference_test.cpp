@@ -5,6 +5,7 @@
 // result is deterministic, and rough pixels are not traced.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -208,7 +209,10 @@ TEST(ReflectionReference, MirrorFloorUnderBox) {
       if (bool(inner) != bool(outer)) continue;  // grazes an edge: too close to call
       if (!outer) {
         EXPECT_EQ(c, ReflectionClass::Miss) << x << "," << y;
-        EXPECT_EQ(col, dvec3(0.0));
+        // A miss reflects the environment: the ambient hemisphere in the mirror direction.
+        const dvec3 env = glm::mix(fx.ambient.ground, fx.ambient.sky,
+                                   std::clamp(rd.y * 0.5 + 0.5, 0.0, 1.0));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(col[k], env[k], 1e-6) << x << "," << y;
         continue;
       }
       ASSERT_TRUE(c == ReflectionClass::VisibleHit || c == ReflectionClass::HiddenHit)

@@ -193,6 +193,12 @@ TEST(MaterialPlan, TransmissionPlansRefractionOnlyWhereLightPassesThrough) {
     return std::find(p.passes.begin(), p.passes.end(), id) - p.passes.begin();
   };
   EXPECT_LT(at(PassId::Refraction), at(PassId::Translucent));
+  EXPECT_EQ(p.refractionLevels, 1u) << "smooth glass needs no blurred levels";
+  m.roughness = 0.3f;
+  const FramePlan rough = planOf(quad(m, {}));
+  EXPECT_EQ(rough.refractionLevels, Settings{}.refractionLevels);
+  EXPECT_NEAR(quad(m, {}).features().maxTransmissionRoughness, 0.3f, 1e-6f);
+  m.roughness = 0.0f;
 
   // Off: the pane is still drawn (as its base layer) by the translucent pass, no source.
   Settings off;

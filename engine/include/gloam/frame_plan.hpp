@@ -50,6 +50,7 @@ struct FramePlan {
   uint32_t pyramidLevels = 0;      // mips of the depth pyramid; 0: no pyramid
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
   bool velocityTarget = false;     // the G-buffer pass writes motion vectors (docs/temporal.md)
+  uint32_t refractionLevels = 0;   // levels of the refraction source (0: not planned)
   AovSet aovs;                     // what will be read back
   // Shadows: maps in the atlas (cascades of the directional light + local lights' maps), the
   // cascades of the one directional light with maps (0: none), the spot/point lights with

@@ -187,6 +187,9 @@ struct SceneFeatures {
   uint32_t maskDraws = 0;
   uint32_t blendDraws = 0;  // the translucent pass's: BLEND and transmitting draws
   uint32_t transmissionDraws = 0;  // of blendDraws, those that refract (Scene::transmits)
+  // The roughest a transmitting surface can be (factor x its metallic-roughness texture's
+  // largest G): 0 needs no blurred levels of the refraction source.
+  float maxTransmissionRoughness = 0.0f;
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t directionalLights = 0, spotLights = 0;  // the kinds shadow maps are planned for

@@ -243,7 +243,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // transmitting surfaces see through themselves, taken before they are drawn over it.
   uint32_t refractionLevels = 0;
   if (plan.has(PassId::Refraction)) {
-    refractionLevels = RefractionPass::levels(w, h, s.refractionLevels);
+    refractionLevels = RefractionPass::levels(w, h, plan.refractionLevels);
     out.refraction =
         RefractionPass::add(g, {in.camera, out.hdr, out.depth}, w, h, refractionLevels);
   }

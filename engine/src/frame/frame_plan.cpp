@@ -311,9 +311,14 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
   if (f.blendDraws > 0) {
     if (f.transmissionDraws > 0 && s.refractionLevels > 0) {
       plan.passes.push_back(PassId::Refraction);
+      // Smooth glass reads the sharp image only: no blurred levels to build.
+      plan.refractionLevels = f.maxTransmissionRoughness > 0.0f ? s.refractionLevels : 1u;
       plan.notes.push_back("refraction: " + std::to_string(f.transmissionDraws) +
                            " transmitting draws read the lit opaque image, " +
-                           std::to_string(s.refractionLevels) + " blur levels" +
+                           (plan.refractionLevels > 1
+                                ? std::to_string(plan.refractionLevels) + " blur levels"
+                                : std::string("no blur levels (no transmitting surface is "
+                                              "rough)")) +
                            because(f.transmissionMaterial));
     } else if (f.transmissionDraws > 0) {
       plan.notes.push_back("refraction off (Settings::refractionLevels 0): " +

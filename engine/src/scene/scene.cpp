@@ -185,6 +185,10 @@ SceneFeatures Scene::features() const {
     used[d.material] = true;
     if (transmits(d.material)) {
       ++f.blendDraws;  // drawn by the translucent pass, refracting what lies behind
+      const Texture* mr = textureAt(*this, m.metallicRoughnessTexture);
+      f.maxTransmissionRoughness =
+          std::max(f.maxTransmissionRoughness,
+                   m.roughness * (mr ? float(mr->range.max[1]) / 255.0f : 1.0f));
       if (f.transmissionDraws++ == 0)
         f.transmissionMaterial = who() + ": transmission " + number(m.transmission) +
                                  (m.transmissionTexture >= 0 ? " x transmissionTexture" : "") +

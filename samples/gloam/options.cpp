@@ -203,7 +203,7 @@ void reportOverflow(const Frame& f) {
 }
 
 void addSceneOptions(CLI::App* cmd, SceneArgs& a, bool lights) {
-  CLI::Option* demo = cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard, crowd, glass)");
+  CLI::Option* demo = cmd->add_option("--demo", a.demo, "built-in procedural scene (courtyard, crowd, glass, lights)");
   CLI::Option* scene = cmd->add_option("--scene", a.scene, "glTF 2.0 file (.gltf or .glb)");
   demo->excludes(scene);
   if (lights) {

@@ -4,6 +4,9 @@
 #include "gloam/error.hpp"
 #include "gloam/scene.hpp"
 
+#include <glm/glm.hpp>
+#include <vector>
+
 using namespace gloam;
 
 TEST(DemoScene, CourtyardIsDeterministicAndSizedForRealWork) {
@@ -57,6 +60,47 @@ TEST(DemoScene, LightCountAndSeedAreHonoured) {
   // Bounded like a loaded file's lights, before any is built (2^32 of them were 3.6 GB).
   o.lights = 4294967295u;
   EXPECT_THROW(Scene::demo("courtyard", o), Error);
+}
+
+// "lights" (the many-small-lights benchmark scene): 121 cubes on a floor, exactly `lights`
+// point lights of range 2 and nothing else, each moving on its own circle of radius 0.4 m
+// (one turn per 4 s) when the scene is animated; deterministic for a seed.
+TEST(DemoScene, ManyLightsCirclesInAFixedPattern) {
+  DemoOptions o;
+  o.lights = 300;
+  Scene s = Scene::demo("lights", o);
+  EXPECT_EQ(s.draws.size(), 122u);
+  ASSERT_EQ(s.lights.size(), 300u);
+  for (const Light& l : s.lights) {
+    EXPECT_EQ(l.type, LightType::Point);
+    EXPECT_FLOAT_EQ(l.range, 2.0f);
+  }
+  ASSERT_EQ(s.animations.size(), 1u);
+  EXPECT_FLOAT_EQ(s.animations[0].duration(), 4.0f);
+  Scene t = Scene::demo("lights", o);
+  std::vector<glm::vec3> start;
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    EXPECT_EQ(s.lights[i].position, t.lights[i].position);
+    start.push_back(s.nodes[i].translation);  // the circle's centre
+  }
+  s.animate(1.0f);
+  size_t moved = 0;
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    const glm::vec3 d = s.lights[i].position - start[i];
+    EXPECT_NEAR(d.y, 0.0f, 1e-5f);
+    // On the circle's chords: between cos(pi/8) x 0.4 and 0.4 from the centre.
+    const float r = glm::length(glm::vec2(d.x, d.z));
+    EXPECT_LE(r, 0.4f + 1e-4f);
+    EXPECT_GE(r, 0.4f * 0.92f);
+    moved += glm::length(s.lights[i].position - t.lights[i].position) > 0.05f;
+  }
+  EXPECT_GT(moved, 250u);
+  s.animate(4.0f);
+  t.animate(0.0f);
+  for (size_t i = 0; i < s.lights.size(); ++i)
+    EXPECT_LT(glm::length(s.lights[i].position - t.lights[i].position), 1e-4f) << "a full turn";
+  o.lights = 0;
+  EXPECT_TRUE(Scene::demo("lights", o).animations.empty());
 }
 
 TEST(DemoScene, UnknownNameIsAClearError) {

@@ -434,6 +434,70 @@ Scene crowd(const DemoOptions& options) {
   return s;
 }
 
+// "lights": the many-small-lights scene of the light-count benchmark (docs/benchmarks.md):
+// 121 unit cubes on an 11 x 11 grid (2 m apart) on a floor, lit by `lights` coloured point
+// lights of range 2 m and nothing else, each circling its own spot between the cubes (radius
+// 0.4 m, one turn per 4 s, its own phase) through a glTF-style animation, so `--time T` and
+// frame loops move them in a fixed pattern. Range and intensity do not shrink with the
+// count: more lights is more light, as in a scene that adds lamps.
+Scene manyLights(const DemoOptions& options) {
+  Scene s;
+  s.name = "lights";
+  Mesh ground;
+  ground.name = "floor";
+  scene::addPlane(ground, {-12.0f, 0.0f, 12.0f}, {24.0f, 0, 0}, {0, 0, -24.0f}, 1, 1);
+  Mesh cube;
+  cube.name = "cube";
+  scene::addBox(cube, {0.0f, 0.5f, 0.0f}, glm::vec3(0.5f));
+  s.meshes = {ground, cube};
+  s.materials.push_back(material("floor", {0.5f, 0.5f, 0.48f, 1}, 0.0f, 0.6f));
+  s.materials.push_back(material("cube", {0.75f, 0.72f, 0.68f, 1}, 0.0f, 0.5f));
+  s.draws.push_back({0, 0, glm::mat4(1.0f)});
+  for (int i = 0; i < 11; ++i)
+    for (int j = 0; j < 11; ++j)
+      s.draws.push_back({1, 1, translate({-10.0f + 2.0f * float(i), 0.0f, -10.0f + 2.0f * float(j)})});
+  Pcg32 rng(options.seed);
+  Animation orbit;
+  orbit.name = "orbit";
+  constexpr int kKeys = 9;  // a circle in 8 linear segments
+  constexpr float kPeriod = 4.0f, kRadius = 0.4f;
+  for (uint32_t i = 0; i < options.lights; ++i) {
+    // Between the cubes: on the grid's mid-lines, at a random height.
+    const float cx = -11.0f + 2.0f * float(rng.next() % 12u);
+    const float cz = -11.0f + 2.0f * float(rng.next() % 12u);
+    const float cy = rng.uniform(0.3f, 1.6f);
+    const float phase = rng.uniform(0.0f, 1.0f);
+    Light l;
+    l.type = LightType::Point;
+    l.position = {cx, cy, cz};
+    l.color = hsvToRgb(rng.uniform(0.0f, 1.0f), rng.uniform(0.6f, 1.0f), 1.0f);
+    l.intensity = rng.uniform(1.0f, 3.0f);
+    l.range = 2.0f;
+    s.lights.push_back(l);
+    Node n;
+    n.name = "light" + std::to_string(i);
+    n.translation = l.position;
+    n.lights = {uint32_t(s.lights.size() - 1)};
+    s.nodes.push_back(n);
+    AnimationChannel c;
+    c.node = uint32_t(s.nodes.size() - 1);
+    c.path = AnimationPath::Translation;
+    c.interpolation = Interpolation::Linear;
+    for (int k = 0; k < kKeys; ++k) {
+      const float a = 6.2831853f * (phase + float(k) / float(kKeys - 1));
+      c.times.push_back(kPeriod * float(k) / float(kKeys - 1));
+      c.values.push_back({cx + kRadius * std::cos(a), cy, cz + kRadius * std::sin(a), 0.0f});
+    }
+    orbit.channels.push_back(std::move(c));
+  }
+  if (!orbit.channels.empty()) s.animations.push_back(std::move(orbit));
+  Camera c = Camera::lookAt({0.0f, 9.0f, 15.0f}, {0.0f, 0.0f, 0.5f}, {0, 1, 0}, 0.8f, 0.05f, 0.0f);
+  c.name = "overview";
+  s.cameras.push_back(c);
+  s.validate();
+  return s;
+}
+
 }  // namespace
 
 Scene Scene::demo(std::string_view name, const DemoOptions& options) {
@@ -448,11 +512,13 @@ Scene Scene::demo(std::string_view name, const DemoOptions& options) {
   if (name == "courtyard") return courtyard(options);
   if (name == "crowd") return crowd(options);
   if (name == "glass") return courtyard(options, true);
-  throw Error("unknown demo scene '" + std::string(name) + "' (known: courtyard, crowd, glass)");
+  if (name == "lights") return manyLights(options);
+  throw Error("unknown demo scene '" + std::string(name) +
+              "' (known: courtyard, crowd, glass, lights)");
 }
 
 std::vector<std::string> Scene::demoNames() {
-  return {"courtyard", "crowd", "glass"};
+  return {"courtyard", "crowd", "glass", "lights"};
 }
 
 }  // namespace gloam

@@ -233,6 +233,21 @@ TEST_F(GpuTest, PointShadowOutlineMatchesTheAnalyticProjection) {
       pointLight(), "point", 2.0f);
 }
 
+// The frame's shadow AOV against the Embree visibility of the lights it shadowed (traced
+// from the frame's own depth and normals); `shadowed` gets the reference's shadowed pixels.
+reference::ShadowError shadowAgainstReference(const Scene& scene, const Camera& cam,
+                                              const Settings& st, const Frame& f,
+                                              size_t* shadowed) {
+  PackedLights packed = packLights(scene.lights, st.lightCutoff);
+  reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
+  const reference::ShadowVisibility ref = reference::ShadowTracer(scene).image(
+      cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
+  *shadowed = 0;
+  for (size_t i = 0; i < ref.measured.size(); ++i)
+    *shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
+  return reference::shadowError(*f.find(Aov::Shadow), ref);
+}
+
 // The `shadow` AOV against the ray-traced visibility (reference::ShadowTracer, one shadow ray
 // per shadowed light per pixel from the frame's own depth and normals) on the box on the
 // plane, under the sun, a spot and a point light (balanced: 1024^2 maps, PCF 2). Bound: MAE
@@ -255,14 +270,8 @@ TEST_F(GpuTest, ShadowAovMatchesTheRayTracedReference) {
     const Frame f = Renderer(ctx, st).render(scene, cam);
     ASSERT_NE(f.find(Aov::Shadow), nullptr);
     ASSERT_EQ(f.stats.shadowedLights, std::vector<uint32_t>{0});
-    PackedLights packed = packLights(scene.lights, st.lightCutoff);
-    reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
-    const reference::ShadowVisibility ref = reference::ShadowTracer(scene).image(
-        cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
-    const reference::ShadowError e = reference::shadowError(*f.find(Aov::Shadow), ref);
     size_t shadowed = 0;
-    for (size_t i = 0; i < ref.measured.size(); ++i)
-      shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
+    const reference::ShadowError e = shadowAgainstReference(scene, cam, st, f, &shadowed);
     std::printf(
         "%s: %zu measured, %zu shadowed (reference); MAE %.4f, wrong %.4f (peter-panning "
         "%.4f, edge %.4f, acne %.4f, missed %.4f)\n",
@@ -312,14 +321,8 @@ TEST_F(GpuTest, SharedSceneShadowsMatchTheRayTracedReference) {
     }
     const Frame f = Renderer(ctx, st).render(scene, cam);
     ASSERT_EQ(f.stats.shadowedLights.size(), 1u);
-    PackedLights packed = packLights(scene.lights, st.lightCutoff);
-    reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
-    const reference::ShadowVisibility ref = reference::ShadowTracer(scene).image(
-        cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
-    const reference::ShadowError e = reference::shadowError(*f.find(Aov::Shadow), ref);
     size_t shadowed = 0;
-    for (size_t i = 0; i < ref.measured.size(); ++i)
-      shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
+    const reference::ShadowError e = shadowAgainstReference(scene, cam, st, f, &shadowed);
     std::printf(
         "lamp, %s light %u: %zu measured, %zu shadowed; MAE %.4f, wrong %.4f "
         "(peter-panning %.4f, edge %.4f, acne %.4f, missed %.4f)\n",

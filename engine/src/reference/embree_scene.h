@@ -7,7 +7,9 @@
 
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -108,5 +110,26 @@ class EmbreeScene {
   DeviceHandle device_;
   SceneHandle scene_;
 };
+
+// One ray from o along unit d over (tnear, tfar), no hit yet: what every reference traces
+// with rtcIntersect1 (a tfar that is not finite becomes infinity).
+inline RTCRayHit rayHit(glm::dvec3 o, glm::dvec3 d, double tnear, double tfar = 1e30) {
+  RTCRayHit rh;
+  rh.ray.org_x = float(o.x);
+  rh.ray.org_y = float(o.y);
+  rh.ray.org_z = float(o.z);
+  rh.ray.tnear = float(tnear);
+  rh.ray.dir_x = float(d.x);
+  rh.ray.dir_y = float(d.y);
+  rh.ray.dir_z = float(d.z);
+  rh.ray.time = 0.0f;
+  rh.ray.tfar = std::isfinite(tfar) ? float(tfar) : std::numeric_limits<float>::infinity();
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
 
 }  // namespace gloam::reference::detail

@@ -135,21 +135,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
 
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    rh.ray.org_x = float(o.x);
-    rh.ray.org_y = float(o.y);
-    rh.ray.org_z = float(o.z);
-    rh.ray.tnear = float(eps);
-    rh.ray.dir_x = float(r.x);
-    rh.ray.dir_y = float(r.y);
-    rh.ray.dir_z = float(r.z);
-    rh.ray.time = 0.0f;
-    rh.ray.tfar = 1e30f;
-    rh.ray.mask = ~0u;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = detail::rayHit(o, r, eps);
     rtcIntersect1(im.embree.scene(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
       out.cls[i] = ReflectionClass::Miss;

@@ -19,6 +19,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
     ${PROJECT_SOURCE_DIR}/shaders/refraction_mips.comp
+    ${PROJECT_SOURCE_DIR}/shaders/light_volume.vert
+    ${PROJECT_SOURCE_DIR}/shaders/light_volume.frag
     ${PROJECT_SOURCE_DIR}/shaders/shadow.vert
     ${PROJECT_SOURCE_DIR}/shaders/shadow.frag
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp
@@ -54,6 +56,7 @@ add_library(gloam STATIC
   src/passes/ssao_pass.cpp
   src/passes/translucent_pass.cpp
   src/passes/refraction_pass.cpp
+  src/passes/light_volume_pass.cpp
   src/passes/ssr_pass.cpp
   src/passes/temporal_pass.cpp
   src/frame/frame_plan.cpp

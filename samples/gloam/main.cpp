@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   CLI::App* rc = app.add_subcommand("render", "render one frame to EXR (+ PNG)");
   addSceneOptions(rc, render.scene, true);
   addLightingOptions(rc, render.lighting);
-  rc->add_option("--mode", render.mode, "lighting: forward, deferred or tiled");
+  rc->add_option("--mode", render.mode, "lighting: forward, deferred, tiled or volumes");
   rc->add_option("--width", render.width, "image width");
   rc->add_option("--height", render.height, "image height");
   rc->add_option("--preset", render.preset, "fast|balanced|quality|reference");

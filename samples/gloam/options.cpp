@@ -99,7 +99,7 @@ void scaleToScene(Settings& s, const Scene& scene, const LightingArgs& l) {
 
 LightingMode parseMode(const std::string& name) {
   auto m = parseLightingMode(name);
-  if (!m) throw Error("unknown mode '" + name + "' (known: forward, deferred, tiled)");
+  if (!m) throw Error("unknown mode '" + name + "' (known: forward, deferred, tiled, volumes)");
   return *m;
 }
 

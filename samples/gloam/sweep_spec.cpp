@@ -170,7 +170,7 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
   else if (k == "translucent_lights")
     s.translucentLights = asUint(k, v);
   else if (k == "mode")
-    s.mode = parseMode(asString(k, v, "forward, deferred, tiled"));
+    s.mode = parseMode(asString(k, v, "forward, deferred, tiled, volumes"));
   else if (k == "lights") {
     run.lights = asUint(k, v);
     if (run.lights > 65536) throw Error("knob 'lights' must be 0..65536, got " + str(v));

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gloam-viewer: fly through a scene and look inside every pass"};
   addSceneOptions(&app, a.scene, true);
   addLightingOptions(&app, a.lighting);
-  app.add_option("--mode", a.mode, "lighting: forward, deferred or tiled");
+  app.add_option("--mode", a.mode, "lighting: forward, deferred, tiled or volumes");
   app.add_option("--preset", a.preset, "fast|balanced|quality|reference");
   app.add_option("--view", a.view, "start in this debug view (beauty, albedo, normal, ...)");
   app.add_option("--width", a.width, "window width");

@@ -41,7 +41,7 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     gloam::applyPreset(s, st.preset);
     c = true;
   }
-  c |= combo("mode", s.mode, 3);
+  c |= combo("mode", s.mode, 4);
   int tile = s.tileSize == 8 ? 0 : s.tileSize == 16 ? 1 : 2;
   if (ImGui::Combo("tile size", &tile,
                    "8\0"

@@ -135,6 +135,13 @@ GLOAM_ASSERT_SIZE(GpuPreviewPush, 64)
 #define GLOAM_PREVIEW_GROUP 8
 #define GLOAM_HDR_MAX 65000.0
 
+// LightVolumePass (push constants): x the first local light (the directional count), y the
+// lights drawn, zw the image size.
+GLOAM_STRUCT(GpuVolumePush) {
+  uvec4 lights;
+};
+GLOAM_ASSERT_SIZE(GpuVolumePush, 16)
+
 // PresentPass (push constants): the display image into a host's target.
 GLOAM_STRUCT(GpuPresentPush) {
   uvec4 size;   // xy source size, zw target size

@@ -1,5 +1,6 @@
 // The three ways of lighting a frame agree, and every lighting formula survives its
 // numerical extremes on the GPU: no Inf/NaN in any output, no validation message.
+#include <algorithm>
 #include <cmath>
 
 #include "gpu_fixture.h"
@@ -60,6 +61,58 @@ Camera origin() {
 }
 
 }  // namespace
+
+// The classic light-volume baseline adds each local light over its screen rectangle; it must
+// light every pixel exactly as deferred shading's loop over all lights does (same BRDF,
+// summed in another order): the many-small-lights scene, some lights made spots, and the
+// courtyard (sun + point lights), in HDR32 so the sum's order is the only difference. A
+// volume that missed part of its light's reach would leave a dark seam well above that.
+TEST_F(GpuTest, LightVolumesRenderWhatDeferredShadingDoes) {
+  DemoOptions o;
+  o.lights = 96;
+  Scene lights = Scene::demo("lights", o);
+  for (size_t i = 0; i < lights.lights.size(); i += 3) {
+    Light& l = lights.lights[i];
+    l.type = LightType::Spot;
+    l.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+    l.innerConeAngle = 0.3f;
+    l.outerConeAngle = 0.7f;
+  }
+  const Scene courtyard = Scene::demo("courtyard", DemoOptions{32, 2});
+  for (const Scene* s : {static_cast<const Scene*>(&lights), &courtyard}) {
+    SCOPED_TRACE(s->name);
+    const Camera cam = s->cameras.at(0);
+    auto render = [&](LightingMode mode) {
+      Settings st;
+      st.width = 160;
+      st.height = 90;
+      st.mode = mode;
+      st.hdr32 = true;
+      st.ssao.enabled = false;
+      st.aovs = AovSet::of({Aov::Depth});
+      return Renderer(ctx, st).render(*s, cam);
+    };
+    Renderer volumes(ctx, [] {
+      Settings st;
+      st.width = 160, st.height = 90, st.mode = LightingMode::Volumes;
+      return st;
+    }());
+    const Frame vol = render(LightingMode::Volumes), def = render(LightingMode::Deferred);
+    double worst = 0.0;
+    for (size_t i = 0; i < vol.beauty.pixels.size(); ++i) {
+      if (i % 4 == 3) continue;
+      const double a = vol.beauty.pixels[i], b = def.beauty.pixels[i];
+      worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-2));
+    }
+    EXPECT_LT(worst, 1e-4) << "largest relative difference per channel";
+    const double rmse = relativeRmse(vol.beauty, def.beauty, *def.find(Aov::Depth));
+    EXPECT_LT(rmse, 1e-5);
+    expectAllFinite(vol, "volumes");
+    volumes.render(*s, cam);
+    EXPECT_TRUE(volumes.plan().has(PassId::LightVolumes));
+    EXPECT_FALSE(volumes.plan().has(PassId::LightCulling));
+  }
+}
 
 TEST_F(GpuTest, ForwardDeferredAndTiledRenderTheSameImage) {
   DemoOptions o;

@@ -58,6 +58,19 @@ TEST(FramePlan, PassOrderPerMode) {
   EXPECT_EQ(passesOf(LightingMode::Deferred),
             (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::Tonemap}));
   EXPECT_EQ(passesOf(LightingMode::Forward), (std::vector<P>{P::Forward, P::Tonemap}));
+  // Classic deferred: the shading pass takes the directional lights, volumes the rest.
+  EXPECT_EQ(passesOf(LightingMode::Volumes),
+            (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::LightVolumes,
+                            P::Tonemap}));
+  EXPECT_EQ(passesOf(LightingMode::Volumes, 0),
+            (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::Tonemap}));
+  Settings volumes;
+  volumes.width = 320, volumes.height = 180, volumes.mode = LightingMode::Volumes;
+  volumes.shadows.enabled = true;
+  EXPECT_THROW(plan(opaqueOnly(4), volumes), Error) << "light volumes draw no shadow maps";
+  volumes.shadows.enabled = false;
+  volumes.ssr.diffuseOnly = true;
+  EXPECT_THROW(plan(opaqueOnly(4), volumes), Error);
   // No point or spot light: nothing to cull, so no pyramid and no tile lists.
   EXPECT_EQ(passesOf(LightingMode::Tiled, 0),
             (std::vector<P>{P::GBuffer, P::Ssao, P::SsaoBlur, P::Shading, P::Tonemap}));

@@ -83,6 +83,7 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.ssr.diffuseOnly = true, s.ssr.readHits = true, s.ssr.hiz = false; });
   add([](Settings& s) { s.mode = LightingMode::Deferred; });
   add([](Settings& s) { s.mode = LightingMode::Forward; });
+  add([](Settings& s) { s.mode = LightingMode::Volumes; });
   add([](Settings& s) { s.view = View::Emissive; });
   add([](Settings& s) { s.gbuffer = GBufferPrecision::High; });
   // Temporal reuse: the velocity target and both motion sources, before and after the blur.

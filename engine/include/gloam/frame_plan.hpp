@@ -25,6 +25,7 @@ enum class PassId {
   AoTemporal,   // AO accumulated over frames (Settings::temporal.ao)
   Shadows,  // depth-only shadow maps into one atlas (ShadowSettings)
   Shading,
+  LightVolumes,  // Volumes mode: each local light's screen bounds, added over the shading
   Reflections,
   SsrTemporal,  // reflections accumulated over frames (Settings::temporal.ssr)
   Composite,

@@ -8,7 +8,10 @@
 namespace gloam {
 
 enum class Preset { Fast, Balanced, Quality, Reference };
-enum class LightingMode { Forward, Deferred, Tiled };
+// Forward and Deferred evaluate every light at every fragment or pixel (brute-force
+// baselines); Volumes is classic deferred shading (each local light's screen bounds drawn
+// additively over the G-buffer, docs/benchmarks.md); Tiled culls lights per screen tile.
+enum class LightingMode { Forward, Deferred, Tiled, Volumes };
 
 // Named outputs of a frame (EXR layers, DESIGN.md §3).
 enum class Aov : uint32_t {

@@ -8,6 +8,7 @@
 #include "passes/forward_pass.h"
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
+#include "passes/light_volume_pass.h"
 #include "passes/refraction_pass.h"
 #include "passes/shading_pass.h"
 #include "passes/shadow_pass.h"
@@ -202,12 +203,20 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
         {in.camera, in.lights, out.tiles, out.depth, out.gbuffer0, out.gbuffer1, out.gbuffer2, ao,
          out.hdr, in.unusedDiffuse, shadowAtlas, in.noise, in.unusedShadow},
         {w, h, plan.tiledShading, s.tileSize, s.tileCapacity, s.hdr32,
-         reflections && s.ssr.diffuseOnly, p.directionalLights, p.lights,
+         reflections && s.ssr.diffuseOnly, p.directionalLights,
+         // The volumes mode shades its point and spot lights in LightVolumePass.
+         s.mode == LightingMode::Volumes ? p.directionalLights : p.lights,
          out.shadowAtlas ? s.shadows.contactSteps : 0u,
          out.shadowAtlas && plan.aovs.has(Aov::Shadow)});
     out.diffuse = shaded.diffuse;
     out.shadow = shaded.shadow;
   }
+  // Light volumes (classic deferred): each local light's screen bounds, added to the lit image.
+  if (plan.has(PassId::LightVolumes))
+    LightVolumePass::add(g,
+                         {in.camera, in.lights, out.depth, out.gbuffer0, out.gbuffer1,
+                          out.gbuffer2, out.hdr},
+                         {w, h, p.directionalLights, p.lights});
 
   // Reflections: march the lit image through the Hi-Z pyramid for smooth surfaces, then
   // add them, weighted by Fresnel, to the lit image.

@@ -38,6 +38,8 @@ std::string_view toString(PassId p) {
       return "history";
     case PassId::Shading:
       return "shading";
+    case PassId::LightVolumes:
+      return "light_volumes";
     case PassId::Reflections:
       return "reflections";
     case PassId::Composite:
@@ -226,6 +228,16 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles");
     } else if (s.mode == LightingMode::Tiled) {
       plan.notes.push_back("no point or spot lights: no culling");
+    } else if (s.mode == LightingMode::Volumes) {
+      if (s.shadows.enabled)
+        throw Error("the volumes mode draws its lights without shadow maps: use deferred or "
+                    "tiled with shadows");
+      if (s.ssr.diffuseOnly)
+        throw Error("the volumes mode has no diffuse-only image for SSR: use deferred or tiled");
+      plan.notes.push_back("volumes: each of " + std::to_string(localLights) +
+                           " point/spot lights draws its screen bounds additively; " +
+                           std::to_string(f.directionalLights) +
+                           " directional lights in the shading pass");
     } else {
       plan.notes.push_back("deferred: every pixel evaluates all " + std::to_string(f.lights) +
                            " lights");
@@ -287,6 +299,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       }
     }
     plan.passes.push_back(PassId::Shading);
+    if (s.mode == LightingMode::Volumes && localLights > 0)
+      plan.passes.push_back(PassId::LightVolumes);
     // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.
     if (ssr) {
       plan.passes.push_back(PassId::Reflections);

@@ -17,7 +17,8 @@ constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "lights",   "emissive", "history"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
-constexpr std::array<std::string_view, 3> kModeNames = {"forward", "deferred", "tiled"};
+constexpr std::array<std::string_view, 4> kModeNames = {"forward", "deferred", "tiled",
+                                                       "volumes"};
 constexpr std::array<std::string_view, 3> kVelocityNames = {"auto", "target", "depth"};
 }  // namespace
 

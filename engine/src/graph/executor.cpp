@@ -221,6 +221,7 @@ uint64_t Executor::structureHash(const FrameGraph& g) {
       hashSpec(h, d.fragmentSpec);
       for (VkFormat f : d.colorFormats) h(f);
       h(d.depthFormat), h(d.depthCompare), h(d.depthWrite), h(d.premultipliedBlend);
+      h(d.additiveBlend);
       h(d.vertexLayout.bindings.size()), h(d.vertexLayout.attributes.size());
     }
   }

@@ -176,6 +176,7 @@ ProgramRef PassBuilder::program(const GraphicsProgram& p) {
   d.vertexLayout = p.vertexLayout;
   d.depthCompare = p.depthCompare;
   d.premultipliedBlend = p.premultipliedBlend;
+  d.additiveBlend = p.additiveBlend;
   d.sets = p.extraSets;  // set 0 is inserted when the pass is complete
   pass_.graphicsPrograms.push_back(std::move(d));
   return ProgramRef{uint32_t(pass_.graphicsPrograms.size() - 1)};

@@ -135,6 +135,7 @@ struct GraphicsProgram {
   vk::VertexLayout vertexLayout;
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER;  // reversed-Z
   bool premultipliedBlend = false;
+  bool additiveBlend = false;  // ONE, ONE onto the colour attachments (light volumes)
   std::vector<vk::SetLayout> extraSets;  // sets 1.. (the scene's material set)
 };
 

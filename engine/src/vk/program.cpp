@@ -166,6 +166,12 @@ Program::Program(Device& device, const GraphicsProgramDesc& desc, SetLayoutCache
         b.srcColorBlendFactor = b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
         b.dstColorBlendFactor = b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
         b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+      } else if (desc.additiveBlend) {
+        b.blendEnable = VK_TRUE;
+        b.srcColorBlendFactor = b.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+        b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;  // the destination's alpha stays
+        b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
       }
     }
     VkPipelineColorBlendStateCreateInfo cb{
@@ -398,6 +404,7 @@ std::string programKey(const GraphicsProgramDesc& d) {
   appendBytes(key, d.depthCompare);
   appendBytes(key, d.depthWrite);
   appendBytes(key, d.premultipliedBlend);
+  appendBytes(key, d.additiveBlend);
   return key;
 }
 

@@ -51,6 +51,7 @@ struct GraphicsProgramDesc {
   bool depthWrite = true;
   // Premultiplied-alpha blending on every colour attachment: dst = src + (1 - src.a) dst.
   bool premultipliedBlend = false;
+  bool additiveBlend = false;  // ONE, ONE (light volumes); premultipliedBlend wins if both
   // Cull mode and front face are dynamic state, so one pipeline serves single- and
   // double-sided materials.
 };

@@ -56,13 +56,21 @@ const char* errorMetric(Effect e) {
       return "rgb_rmse_vs_forward";
   }
 }
-std::vector<std::string> costPasses(Effect e, bool pyramidForSsao) {
+// With temporal reuse of the effect on, its resolve and the history pass (the geometry the
+// resolves test against) are part of what a frame of it costs.
+std::vector<std::string> costPasses(Effect e, bool pyramidForSsao, const TemporalSettings& t) {
   switch (e) {
-    case Effect::Ssao:
-      if (pyramidForSsao) return {"ssao", "ssao_blur", "depth_pyramid"};
-      return {"ssao", "ssao_blur"};
-    case Effect::Ssr:
-      return {"reflections", "composite"};
+    case Effect::Ssao: {
+      std::vector<std::string> p = {"ssao", "ssao_blur"};
+      if (pyramidForSsao) p.push_back("depth_pyramid");
+      if (t.ao) p.insert(p.end(), {"ao_temporal", "history"});
+      return p;
+    }
+    case Effect::Ssr: {
+      std::vector<std::string> p = {"reflections", "composite"};
+      if (t.ssr) p.insert(p.end(), {"ssr_temporal", "history"});
+      return p;
+    }
     case Effect::Tiles:
       return {"depth_pyramid", "light_culling", "shading"};
     case Effect::Translucent:
@@ -81,9 +89,14 @@ std::string runLabel(const Run& r) {
   return s.empty() ? "base" : s;
 }
 
+// A run's identity for "already run": with temporal reuse off its history and clamp knobs
+// change nothing, so they do not tell two runs apart.
 std::string identity(const RunConfig& c) {
   std::string s;
-  for (const auto& [k, v] : knobValues(c)) s += k + "=" + v + ";";
+  for (const auto& [k, v] : knobValues(c)) {
+    if (!temporalRun(c) && (k == "temporal.history" || k == "temporal.clamp_ssr")) continue;
+    s += k + "=" + v + ";";
+  }
   return s;
 }
 
@@ -355,7 +368,7 @@ int runSweep(const SweepArgs& a) {
     const bool pyramidForSsao =
         s.ssao.resolution == SsaoResolution::Half &&
         !planFrame(scene.features(), full, anyDeviceLimits()).has(PassId::DepthPyramid);
-    const std::vector<std::string> cost = costPasses(g.effect, pyramidForSsao);
+    const std::vector<std::string> cost = costPasses(g.effect, pyramidForSsao, s.temporal);
     if (cost.empty()) res.cost = res.frame.median, res.costMin = res.frame.min;
     for (const auto& [name, sum] : res.passes)
       if (std::find(cost.begin(), cost.end(), name) != cost.end())
@@ -394,7 +407,14 @@ int runSweep(const SweepArgs& a) {
            runs[cellEnd].group == runs[cellBegin].group)
       ++cellEnd;
     std::vector<Live> live(cellEnd - cellBegin);
-    const double perRun = 1.0 / double(spec.repeats + 2);
+    // Timed frames per run: `repeats` of the same frame, or with temporal reuse on, the
+    // `frames` of one accumulation from an empty history (the last one is scored).
+    auto timedFrames = [&](size_t ri) {
+      return temporalRun(runs[ri].config) ? spec.frames : spec.repeats;
+    };
+    uint32_t rounds = 0;
+    for (size_t ri = cellBegin; ri < cellEnd; ++ri) rounds = std::max(rounds, timedFrames(ri));
+    auto perRun = [&](size_t ri) { return 1.0 / double(timedFrames(ri) + 2); };
     double done = double(cellBegin);
     for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
       const Run& run = runs[ri];
@@ -415,26 +435,30 @@ int runSweep(const SweepArgs& a) {
       // One warm-up frame: upload, pipeline creation, first touch.
       l.renderer = std::make_unique<Renderer>(ctx, l.settings);
       l.renderer->render(*l.scene, l.camera);
-      done += perRun;
+      // The warm-up frame wrote history; the measured accumulation starts without it, at
+      // frame 0 of the sampling sequence, as a fresh renderer's first frame would.
+      if (temporalRun(run.config)) l.renderer->resetHistory();
+      done += perRun(ri);
       progress.update(done, scenes[run.scene].desc.label + " " + spec.groups[run.group].name +
                                 ": warm-up " + runLabel(run));
     }
-    for (uint32_t r = 0; r < spec.repeats; ++r)
+    for (uint32_t r = 0; r < rounds; ++r)
       for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
+        if (r >= timedFrames(ri)) continue;
         Live& l = live[ri - cellBegin];
         l.last = l.renderer->render(*l.scene, l.camera);
         l.frameMs.push_back(l.last.stats.frameMs);
         for (const PassTiming& t : l.last.stats.passes) l.passMs[t.name].push_back(t.ms);
-        done += perRun;
+        done += perRun(ri);
         progress.update(done, scenes[runs[ri].scene].desc.label + " " +
                                   spec.groups[runs[ri].group].name + ": round " +
-                                  std::to_string(r + 1) + "/" + std::to_string(spec.repeats));
+                                  std::to_string(r + 1) + "/" + std::to_string(rounds));
       }
     for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
       Live& l = live[ri - cellBegin];
       finishRun(ri, l.last, l.frameMs, l.passMs);
       l = Live{};
-      done += perRun;
+      done += perRun(ri);
       progress.update(done, scenes[runs[ri].scene].desc.label + " " +
                                 spec.groups[runs[ri].group].name + ": " + runLabel(runs[ri]));
     }
@@ -458,6 +482,28 @@ int runSweep(const SweepArgs& a) {
     }
   }
 
+  // The temporal axis of the preset check: for each preset measured one frame at a time, the
+  // most accurate run with temporal reuse on that has lower error at no more cost (median
+  // per-frame ms) in the same scene and effect. Reported, never a failure: the presets stay
+  // single-frame settings (docs/tradeoffs.md).
+  std::vector<int> temporalWinner(runs.size(), -1);
+  std::vector<bool> temporalCell(runs.size(), false);
+  for (const auto& [cell, members] : cells) {
+    bool any = false;
+    for (size_t k : members) any |= temporalRun(runs[k].config);
+    for (size_t i : members) {
+      if (runs[i].preset.empty() || temporalRun(runs[i].config) || !any) continue;
+      temporalCell[i] = true;
+      const Result& p = results[i];
+      for (size_t k : members) {
+        const Result& q = results[k];
+        if (!temporalRun(runs[k].config) || !(q.cost <= p.cost) || !(q.error < p.error)) continue;
+        if (temporalWinner[i] < 0 || q.error < results[size_t(temporalWinner[i])].error)
+          temporalWinner[i] = int(k);
+      }
+    }
+  }
+
   // JSON (the bench schema, plus group, knobs, cost and front) and the flat CSV.
   JsonWriter j;
   j.beginObject();
@@ -466,7 +512,8 @@ int runSweep(const SweepArgs& a) {
   j.beginArray("runs");
   std::vector<std::string> passKeys = {"gbuffer",     "depth_pyramid", "light_culling", "ssao",
                                        "ssao_blur",   "shading",       "reflections",   "composite",
-                                       "translucent", "tonemap",       "forward"};
+                                       "translucent", "tonemap",       "forward",
+                                       "ao_temporal", "ssr_temporal",  "history"};
   std::vector<std::string> errorKeys = {"ao_mae",
                                         "ao_rmse",
                                         "ao_mae_halo",
@@ -478,7 +525,7 @@ int runSweep(const SweepArgs& a) {
                                         "ssr_error",
                                         "rgb_rmse_vs_forward",
                                         "translucent_rmse_vs_all_lights"};
-  std::string csv = "scene,group,effect,preset,width,height,repeats";
+  std::string csv = "scene,group,effect,preset,width,height,repeats,frames";
   for (const std::string& k : knobNames()) csv += "," + k;
   csv += ",frame_ms";
   for (const std::string& p : passKeys) csv += "," + p + "_ms";
@@ -500,6 +547,8 @@ int runSweep(const SweepArgs& a) {
                         ? std::to_string(s.ssao.rays) + "x" + std::to_string(s.ssao.steps)
                         : std::string("off"));
     j.value("lights", run.config.lights).value("repeats", spec.repeats);
+    // Frames accumulated before the scored one: 1 without temporal reuse.
+    j.value("frames", temporalRun(run.config) ? spec.frames : 1u);
     j.beginObject("knobs");
     for (const auto& [k, v] : knobValues(run.config)) j.value(k, v);
     j.endObject();
@@ -521,11 +570,15 @@ int runSweep(const SweepArgs& a) {
     j.value("error_metric", errorMetric(g.effect));
     j.value("error_value", res.error).value("pareto", res.pareto);
     j.value("front_margin", res.margin);
+    if (temporalCell[i])
+      j.value("dominated_by_temporal",
+              temporalWinner[i] < 0 ? std::string() : runLabel(runs[size_t(temporalWinner[i])]));
     j.endObject();
 
     csv += csvField(label) + "," + csvField(g.name) + "," + std::string(toString(g.effect)) + "," +
            run.preset + "," + std::to_string(spec.width) + "," + std::to_string(spec.height) + "," +
-           std::to_string(spec.repeats);
+           std::to_string(spec.repeats) + "," +
+           std::to_string(temporalRun(run.config) ? spec.frames : 1u);
     for (const auto& [k, v] : knobValues(run.config)) csv += "," + v;
     csv += "," + num(res.frame.median);
     for (const std::string& p : passKeys) {
@@ -561,6 +614,29 @@ int runSweep(const SweepArgs& a) {
   std::printf("(%zu runs in %.0f s, %ux%u, GPU ms from timestamps, medians of %u repeats; %s)\n",
               runs.size(), seconds, spec.width, spec.height, spec.repeats,
               ctx->deviceName().c_str());
+  bool anyTemporal = false;
+  for (const Run& r : runs) anyTemporal |= temporalRun(r.config);
+  if (anyTemporal)
+    std::printf("(temporal runs: error of frame %u of an accumulation on the static camera, cost "
+                "the median of its %u frames)\n",
+                spec.frames, spec.frames);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!temporalCell[i]) continue;
+    const Result& p = results[i];
+    std::string verdict = "no temporal setting has lower error at no more cost";
+    if (temporalWinner[i] >= 0) {
+      const Result& q = results[size_t(temporalWinner[i])];
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " (%.2f ms, %.4g: %.1f %% cheaper, %.1f %% more accurate)",
+                    q.cost, q.error, p.cost > 0 ? 100 * (p.cost - q.cost) / p.cost : 0.0,
+                    100 * (p.error - q.error) / p.error);
+      verdict = "DOMINATED by " + runLabel(runs[size_t(temporalWinner[i])]) + buf;
+    }
+    std::printf("temporal check: %s %s preset %s (%.2f ms, %.4g): %s\n",
+                scenes[runs[i].scene].desc.label.c_str(),
+                std::string(toString(spec.groups[runs[i].group].effect)).c_str(),
+                runs[i].preset.c_str(), p.cost, p.error, verdict.c_str());
+  }
   const int validation = validationExitCode(*ctx);
   if (validation != 0 || a.frontCheck.empty()) return validation;
   // The presets against the front: a preset fails when another setting of the same scene and
@@ -575,7 +651,11 @@ int runSweep(const SweepArgs& a) {
       double cheaper = 0, better = 0;
       for (size_t k : members) {
         const Result& q = results[k];
-        if (k == i || !(p.costMin > 0) || !(p.error > 0)) continue;
+        // Like against like: a single-frame preset against single-frame settings (the
+        // temporal axis is the report above), a temporal one against temporal ones.
+        if (k == i || !(p.costMin > 0) || !(p.error > 0) ||
+            temporalRun(runs[k].config) != temporalRun(runs[i].config))
+          continue;
         const double dc = (p.costMin - q.costMin) / p.costMin, de = (p.error - q.error) / p.error;
         if (dc > check.cost && de > check.error && (by.empty() || de > better)) {
           by = runLabel(runs[k]);

@@ -111,7 +111,11 @@ const std::vector<std::string>& knobNames() {
                                                  "hdr32",
                                                  "translucent_lights",
                                                  "mode",
-                                                 "lights"};
+                                                 "lights",
+                                                 "temporal.ao",
+                                                 "temporal.ssr",
+                                                 "temporal.history",
+                                                 "temporal.clamp_ssr"};
   return names;
 }
 
@@ -174,7 +178,17 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
   else if (k == "lights") {
     run.lights = asUint(k, v);
     if (run.lights > 65536) throw Error("knob 'lights' must be 0..65536, got " + str(v));
-  } else {
+  } else if (k == "temporal.ao")
+    s.temporal.ao = asBool(k, v);
+  else if (k == "temporal.ssr")
+    s.temporal.ssr = asBool(k, v);
+  else if (k == "temporal.history") {
+    s.temporal.maxHistory = asUint(k, v);
+    if (s.temporal.maxHistory < 1 || s.temporal.maxHistory > 256)
+      throw Error("knob 'temporal.history' must be 1..256 frames, got " + str(v));
+  } else if (k == "temporal.clamp_ssr")
+    s.temporal.clampSsr = asBool(k, v);
+  else {
     std::string known;
     for (const std::string& n : knobNames()) known += (known.empty() ? "" : ", ") + n;
     throw Error("unknown knob '" + k + "' (known: " + known + ")");
@@ -207,7 +221,11 @@ std::vector<std::pair<std::string, std::string>> knobValues(const RunConfig& run
           {"hdr32", b(s.hdr32)},
           {"translucent_lights", std::to_string(s.translucentLights)},
           {"mode", std::string(toString(s.mode))},
-          {"lights", std::to_string(run.lights)}};
+          {"lights", std::to_string(run.lights)},
+          {"temporal.ao", b(s.temporal.ao)},
+          {"temporal.ssr", b(s.temporal.ssr)},
+          {"temporal.history", std::to_string(s.temporal.maxHistory)},
+          {"temporal.clamp_ssr", b(s.temporal.clampSsr)}};
 }
 
 SweepSpec parseSweep(const std::string& path) {
@@ -221,7 +239,8 @@ SweepSpec parseSweep(const std::string& path) {
     throw Error(where + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object()) throw Error(where + ": the top level must be a JSON object");
-  checkKeys(doc, {"name", "width", "height", "repeats", "reference_rays", "scenes", "groups"},
+  checkKeys(doc,
+            {"name", "width", "height", "repeats", "reference_rays", "frames", "scenes", "groups"},
             where);
   SweepSpec spec;
   if (doc.contains("name")) spec.name = stringField(doc, "name", where);
@@ -229,6 +248,8 @@ SweepSpec parseSweep(const std::string& path) {
   spec.height = uintField(doc, "height", spec.height, 1, 16384, where);
   spec.repeats = uintField(doc, "repeats", spec.repeats, 1, 1000, where);
   spec.referenceRays = uintField(doc, "reference_rays", spec.referenceRays, 1, 65536, where);
+  // At least 2: one frame of temporal reuse has no history and measures nothing temporal.
+  spec.frames = uintField(doc, "frames", spec.frames, 2, 1000, where);
 
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   if (!doc.contains("scenes") || !doc["scenes"].is_array() || doc["scenes"].empty())

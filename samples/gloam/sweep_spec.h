@@ -40,6 +40,10 @@ struct SweepSpec {
   uint32_t width = 320, height = 180;
   uint32_t repeats = 3;
   uint32_t referenceRays = 128;
+  // Frames a run with temporal reuse on (knob temporal.ao or temporal.ssr) renders on the
+  // static camera; its error is the last frame's, its cost the median per-frame GPU ms.
+  // Runs with temporal off are timed over `repeats` frames as before.
+  uint32_t frames = 8;
   std::vector<SweepScene> scenes;
   std::vector<SweepGroup> groups;
 };
@@ -52,6 +56,10 @@ struct RunConfig {
   Settings settings;
   uint32_t lights = 64;
 };
+// Whether a run accumulates over frames (and is measured over SweepSpec::frames).
+inline bool temporalRun(const RunConfig& run) {
+  return run.settings.temporal.ao || run.settings.temporal.ssr;
+}
 // Applies knob `name` = `v`; throws gloam::Error naming the knob and the value.
 void applyKnob(RunConfig& run, const std::string& name, const nlohmann::ordered_json& v);
 // Every knob's value in `run`, in a fixed order (CSV columns, JSON "knobs", run identity).

@@ -8,6 +8,7 @@
 #include <memory>
 #include <set>
 
+#include "camera_path.h"
 #include "frame/lights.h"
 #include "json.h"
 #include "metrics.h"
@@ -388,11 +389,26 @@ int runSweep(const SweepArgs& a) {
     }
   };
 
+  // The camera of frame i along the sweep's path from the scene's camera `start`; every run is
+  // scored at the last frame's (on the static path: `start` itself, untouched).
+  auto pathCameras = [&](const Scene& scene, const Camera& start) {
+    std::vector<Camera> cams(spec.frames, start);
+    if (spec.path == "static") return cams;
+    const Bounds b = scene.bounds();
+    const float focus =
+        b.empty() ? 1.0f : std::max(glm::length(0.5f * (b.min + b.max) - start.position()), 1e-3f);
+    const CameraPath path =
+        makePath(spec.path, start, focus, double(spec.frames - 1) / spec.fps);
+    for (uint32_t i = 0; i < spec.frames; ++i) cams[i] = path.at(double(i) / spec.fps, start);
+    return cams;
+  };
+
   // A run alive while its cell (scene x group) is timed.
   struct Live {
     std::unique_ptr<Renderer> renderer;
     const Scene* scene = nullptr;
-    Camera camera;
+    std::vector<Camera> path;  // frame i's camera (path[0]: the scene's camera)
+    Camera camera;             // the scored camera: the path's last frame
     Settings settings;
     std::vector<double> frameMs;
     std::map<std::string, std::vector<double>> passMs;
@@ -428,13 +444,14 @@ int runSweep(const SweepArgs& a) {
       }
       Live& l = live[ri - cellBegin];
       l.scene = &st.byLights.at(lightKey);
-      l.camera = pickCamera(*l.scene, st.desc.args.camera);
+      l.path = pathCameras(*l.scene, pickCamera(*l.scene, st.desc.args.camera));
+      l.camera = l.path.back();
       l.settings = run.config.settings;
       prepareReferencesImpl(ri, *l.scene, l.camera);
       l.settings = runSettings[ri];
       // One warm-up frame: upload, pipeline creation, first touch.
       l.renderer = std::make_unique<Renderer>(ctx, l.settings);
-      l.renderer->render(*l.scene, l.camera);
+      l.renderer->render(*l.scene, temporalRun(run.config) ? l.path.front() : l.camera);
       // The warm-up frame wrote history; the measured accumulation starts without it, at
       // frame 0 of the sampling sequence, as a fresh renderer's first frame would.
       if (temporalRun(run.config)) l.renderer->resetHistory();
@@ -446,7 +463,8 @@ int runSweep(const SweepArgs& a) {
       for (size_t ri = cellBegin; ri < cellEnd; ++ri) {
         if (r >= timedFrames(ri)) continue;
         Live& l = live[ri - cellBegin];
-        l.last = l.renderer->render(*l.scene, l.camera);
+        const bool temporal = temporalRun(runs[ri].config);
+        l.last = l.renderer->render(*l.scene, temporal ? l.path[r] : l.camera);
         l.frameMs.push_back(l.last.stats.frameMs);
         for (const PassTiming& t : l.last.stats.passes) l.passMs[t.name].push_back(t.ms);
         done += perRun(ri);
@@ -617,9 +635,9 @@ int runSweep(const SweepArgs& a) {
   bool anyTemporal = false;
   for (const Run& r : runs) anyTemporal |= temporalRun(r.config);
   if (anyTemporal)
-    std::printf("(temporal runs: error of frame %u of an accumulation on the static camera, cost "
+    std::printf("(temporal runs: error of frame %u of an accumulation along path '%s', cost "
                 "the median of its %u frames)\n",
-                spec.frames, spec.frames);
+                spec.frames, spec.path.c_str(), spec.frames);
   for (size_t i = 0; i < runs.size(); ++i) {
     if (!temporalCell[i]) continue;
     const Result& p = results[i];

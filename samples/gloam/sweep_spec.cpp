@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "camera_path.h"
 #include "options.h"
 
 namespace gloam::cli {
@@ -240,7 +241,8 @@ SweepSpec parseSweep(const std::string& path) {
   }
   if (!doc.is_object()) throw Error(where + ": the top level must be a JSON object");
   checkKeys(doc,
-            {"name", "width", "height", "repeats", "reference_rays", "frames", "scenes", "groups"},
+            {"name", "width", "height", "repeats", "reference_rays", "frames", "path", "fps", "scenes",
+             "groups"},
             where);
   SweepSpec spec;
   if (doc.contains("name")) spec.name = stringField(doc, "name", where);
@@ -252,6 +254,27 @@ SweepSpec parseSweep(const std::string& path) {
   spec.frames = uintField(doc, "frames", spec.frames, 2, 1000, where);
 
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (doc.contains("path")) {
+    spec.path = stringField(doc, "path", where);
+    bool builtin = false;
+    for (const char* n : {"static", "orbit", "dolly", "strafe"}) builtin |= spec.path == n;
+    if (!builtin) {
+      std::filesystem::path p = spec.path;
+      if (p.is_relative()) p = dir / p;
+      spec.path = p.string();
+      try {
+        loadPath(spec.path);  // a bad file fails now, before anything renders
+      } catch (const Error& e) {
+        throw Error(where + ": 'path': " + e.what());
+      }
+    }
+  }
+  if (doc.contains("fps")) {
+    const Json& v = doc["fps"];
+    if (!v.is_number() || !(v.get<double>() > 0.0) || !(v.get<double>() <= 1000.0))
+      throw Error(where + ": 'fps' must be a number in (0, 1000], got " + str(v));
+    spec.fps = v.get<double>();
+  }
   if (!doc.contains("scenes") || !doc["scenes"].is_array() || doc["scenes"].empty())
     throw Error(where + ": 'scenes' must be a non-empty array");
   std::set<std::string> labels;

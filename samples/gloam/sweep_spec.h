@@ -44,6 +44,13 @@ struct SweepSpec {
   // static camera; its error is the last frame's, its cost the median per-frame GPU ms.
   // Runs with temporal off are timed over `repeats` frames as before.
   uint32_t frames = 8;
+  // The camera path temporal runs follow (camera_path.h): "static", "orbit", "dolly",
+  // "strafe" or a path file (resolved against the sweep file's folder), at `fps` frames per
+  // second from the scene's camera. Every run, temporal or not, is scored at the camera of
+  // the path's last frame, against references traced there; on "static" that is the scene's
+  // camera itself, so single-frame runs are measured exactly as without temporal knobs.
+  std::string path = "static";
+  double fps = 30.0;
   std::vector<SweepScene> scenes;
   std::vector<SweepGroup> groups;
 };

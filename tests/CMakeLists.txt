@@ -45,14 +45,19 @@ add_executable(gloam_unit_tests
   unit/graph_test.cpp
   unit/memory_test.cpp
   unit/shader_bindings_test.cpp
-  unit/texture_mips_test.cpp)
+  unit/texture_mips_test.cpp
+  # The sweep file's parser, for its knob and field checks (unit/sweep_test.cpp).
+  ${PROJECT_SOURCE_DIR}/samples/gloam/sweep_spec.cpp
+  ${PROJECT_SOURCE_DIR}/samples/gloam/camera_path.cpp)
 target_include_directories(gloam_unit_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/samples/gloam)
 target_compile_definitions(gloam_unit_tests PRIVATE
   GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(nlohmann_json 3 REQUIRED)
 # SPIRV-Cross reflects the embedded shaders to check every pass's declared bindings.
 find_package(spirv_cross_c_shared REQUIRED)
 target_link_libraries(gloam_unit_tests PRIVATE gloam gloam_reference gloam_shaders GTest::gtest_main
+                      gloam_sample_common nlohmann_json::nlohmann_json
                       TinyGLTF::TinyGLTF spirv-cross-c-shared gloam_hostile_corpus
                       gloam_warnings)
 # GoogleTest's header is most of each test file's compile time; CI builds from scratch.
@@ -217,6 +222,17 @@ gloam_cli_fail(sweep_missing_scene "not found" bench;--sweep;${sweeps}/missing_s
 gloam_cli_fail(sweep_bad_front_check "--front-check '10%'"
                bench;--sweep;${sweeps}/bad_range.json;--front-check;10%)
 gloam_cli_fail(sweep_with_list_option "excludes" bench;--sweep;${sweeps}/bad_range.json;--lights;4)
+gloam_cli_fail(sweep_temporal_bad_history "knob 'temporal.history' must be 1..256 frames, got 300"
+               bench;--sweep;${sweeps}/temporal_bad_history.json)
+gloam_cli_fail(sweep_temporal_bad_frames "'frames' must be an integer in 2..1000, got 1"
+               bench;--sweep;${sweeps}/temporal_bad_frames.json)
+# A temporal sweep runs (tests/cli/sweep_temporal.cmake): 64x36, five runs of three frames.
+add_test(NAME cli.sweep_temporal
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DSPEC=${sweeps}/temporal_ok.json
+          -DDIR=${GLOAM_TEST_OUTPUT_DIR}/sweep_temporal
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_temporal.cmake)
+set_tests_properties(cli.sweep_temporal PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 300)
 
 # Outputs never destroy (tests/cli/outputs.cmake): a failed write keeps the previous files,
 # all outputs are checked before the frame, no two outputs are one file, non-regular targets

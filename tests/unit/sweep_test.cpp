@@ -1,11 +1,17 @@
-// The sweep's Pareto front (samples/gloam/pareto.h) and the plans of the two knobs the atlas
+// The sweep's Pareto front (samples/gloam/pareto.h), its temporal knobs, and the plans of the two knobs the atlas
 // added: half-resolution SSAO and the high-precision G-buffer.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
 
 #include "frame/frame_builder.h"
 #include "gloam/error.hpp"
 #include "gloam/frame_plan.hpp"
 #include "pareto.h"
+#include "sweep_spec.h"
 #include "test_limits.h"
 
 using namespace gloam;
@@ -70,4 +76,131 @@ TEST(FramePlan, HighPrecisionGBufferIsTwentyEightBytesPerPixel) {
   EXPECT_EQ(bytes, 28u * 17 * 9);
   EXPECT_EQ(p.image("frame.gbuffer1")->image.format, VK_FORMAT_R32G32_SFLOAT);
   EXPECT_EQ(p.image("frame.gbuffer0")->image.format, VK_FORMAT_R16G16B16A16_UNORM);
+}
+
+// The temporal knobs of the sweep (samples/gloam/sweep_spec.cpp, docs/tradeoffs.md): parsed,
+// range-checked with messages that name the knob, and a `frames` field for their runs.
+namespace {
+std::string writeSweep(const std::string& name, const std::string& text) {
+  const char* dir = std::getenv("GLOAM_TEST_OUTPUT_DIR");
+  const std::string path = std::string(dir ? dir : ".") + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SweepSpec, TemporalKnobsSetTheTemporalSettings) {
+  cli::RunConfig run;
+  EXPECT_FALSE(cli::temporalRun(run));
+  cli::applyKnob(run, "temporal.ao", true);
+  EXPECT_TRUE(run.settings.temporal.ao);
+  EXPECT_TRUE(cli::temporalRun(run));
+  cli::applyKnob(run, "temporal.ao", false);
+  cli::applyKnob(run, "temporal.ssr", true);
+  EXPECT_TRUE(run.settings.temporal.ssr);
+  EXPECT_TRUE(cli::temporalRun(run));
+  cli::applyKnob(run, "temporal.history", 4);
+  EXPECT_EQ(run.settings.temporal.maxHistory, 4u);
+  cli::applyKnob(run, "temporal.clamp_ssr", false);
+  EXPECT_FALSE(run.settings.temporal.clampSsr);
+  std::map<std::string, std::string> values;
+  for (const auto& [k, v] : cli::knobValues(run)) values[k] = v;
+  EXPECT_EQ(values["temporal.ao"], "false");
+  EXPECT_EQ(values["temporal.ssr"], "true");
+  EXPECT_EQ(values["temporal.history"], "4");
+  EXPECT_EQ(values["temporal.clamp_ssr"], "false");
+  for (const char* k : {"temporal.ao", "temporal.ssr", "temporal.history", "temporal.clamp_ssr"})
+    EXPECT_NE(std::find(cli::knobNames().begin(), cli::knobNames().end(), k),
+              cli::knobNames().end())
+        << k;
+}
+
+TEST(SweepSpec, BadTemporalKnobValuesNameTheKnob) {
+  cli::RunConfig run;
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.ao", "yes"); })
+                .find("knob 'temporal.ao' wants true or false"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", 0); })
+                .find("knob 'temporal.history' must be 1..256 frames, got 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", 257); })
+                .find("knob 'temporal.history' must be 1..256 frames, got 257"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", -3); })
+                .find("knob 'temporal.history' wants a non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.clamp_ssr", 1); })
+                .find("knob 'temporal.clamp_ssr' wants true or false"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.blend", 1); })
+                .find("unknown knob 'temporal.blend'"),
+            std::string::npos);
+}
+
+TEST(SweepSpec, FramesDefaultsToEightAndIsRangeChecked) {
+  const std::string body =
+      R"("scenes": [{"demo": "courtyard"}],
+         "groups": [{"name": "ssao", "effect": "ssao",
+                     "knobs": {"temporal.ao": [false, true], "temporal.history": [4, 16]}}]})";
+  const cli::SweepSpec def = cli::parseSweep(writeSweep("sweep_frames_default.json", "{" + body));
+  EXPECT_EQ(def.frames, 8u);
+  ASSERT_EQ(def.groups.size(), 1u);
+  ASSERT_EQ(def.groups[0].knobs.size(), 2u);
+  EXPECT_EQ(def.groups[0].knobs[0].first, "temporal.ao");
+  EXPECT_EQ(def.groups[0].knobs[1].second.size(), 2u);
+  const cli::SweepSpec five =
+      cli::parseSweep(writeSweep("sweep_frames_5.json", R"({"frames": 5, )" + body));
+  EXPECT_EQ(five.frames, 5u);
+  for (const char* bad : {R"({"frames": 1, )", R"({"frames": "many", )", R"({"frames": 1001, )"}) {
+    const std::string msg = errorOf(
+        [&] { cli::parseSweep(writeSweep("sweep_frames_bad.json", std::string(bad) + body)); });
+    EXPECT_NE(msg.find("'frames' must be an integer in 2..1000"), std::string::npos) << msg;
+  }
+  const std::string msg = errorOf([&] {
+    cli::parseSweep(writeSweep(
+        "sweep_history_bad.json",
+        R"({"scenes": [{"demo": "courtyard"}],
+            "groups": [{"name": "g", "effect": "ssao", "knobs": {"temporal.history": [8, 0]}}]})"));
+  });
+  EXPECT_NE(msg.find("group 'g': knob 'temporal.history' must be 1..256 frames, got 0"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(SweepSpec, PathAndFpsAreCheckedWhenParsed) {
+  const std::string body =
+      R"("scenes": [{"demo": "courtyard"}],
+         "groups": [{"name": "ssao", "effect": "ssao", "knobs": {"temporal.ao": [true]}}]})";
+  const cli::SweepSpec def = cli::parseSweep(writeSweep("sweep_path_default.json", "{" + body));
+  EXPECT_EQ(def.path, "static");
+  EXPECT_DOUBLE_EQ(def.fps, 30.0);
+  const cli::SweepSpec orbit = cli::parseSweep(
+      writeSweep("sweep_path_orbit.json", R"({"path": "orbit", "fps": 60, )" + body));
+  EXPECT_EQ(orbit.path, "orbit");
+  EXPECT_DOUBLE_EQ(orbit.fps, 60.0);
+  // A path file is resolved against the sweep file's folder and read at once.
+  writeSweep("sweep_path_keys.json",
+             R"({"keys": [{"time": 0, "position": [0, 3, 9], "target": [0, 0, 0]}]})");
+  const cli::SweepSpec file = cli::parseSweep(
+      writeSweep("sweep_path_file.json", R"({"path": "sweep_path_keys.json", )" + body));
+  EXPECT_NE(file.path.find("sweep_path_keys.json"), std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              cli::parseSweep(writeSweep("sweep_path_missing.json",
+                                         R"({"path": "no_such_path.json", )" + body));
+            }).find("'path': camera path"),
+            std::string::npos);
+  for (const char* bad : {R"({"fps": 0, )", R"({"fps": "fast", )", R"({"fps": 1e9, )"})
+    EXPECT_NE(errorOf([&] {
+                cli::parseSweep(writeSweep("sweep_fps_bad.json", std::string(bad) + body));
+              }).find("'fps' must be a number in (0, 1000]"),
+              std::string::npos)
+        << bad;
 }

@@ -141,6 +141,9 @@ gloam_cli_fail(time_not_finite "--time nan must be a finite number" render;--tim
 gloam_cli_fail(absurd_size "--width 100000 is outside 1..16384" render;--width;100000;--height;100000)
 gloam_cli_fail(unknown_preset "unknown preset 'ultra'" render;--preset;ultra)
 gloam_cli_fail(unknown_temporal "unknown --temporal 'sometimes'" render;--temporal;sometimes)
+gloam_cli_fail(reference_frames_zero "--frames 0 is outside 1..100000"
+               reference;--ao;--frames;0)
+gloam_cli_fail(reference_bad_path "no_such_path.json" reference;--ao;--frames;2;--path;no_such_path.json)
 gloam_cli_fail(history_zero "--history 0 is outside 1..256" render;--history;0)
 gloam_cli_fail(frames_zero "--frames 0 is outside 1..100000" render;--frames;0)
 gloam_cli_fail(unknown_path "camera path 'spiral': cannot be read" render;--frames;2;--path;spiral)

@@ -92,6 +92,11 @@ struct ReferenceArgs {
   uint32_t rays = 256;
   float radius = SsaoSettings{}.radius;
   std::string out = "reference.exr";
+  // The camera of the last of `frames` frames along `path` (as `gloam render --frames N
+  // --path P --fps F` moves it), so a temporal run's last frame can be compared.
+  uint32_t frames = 1;
+  std::string path = "static";
+  double fps = 30.0;
 };
 
 // The ray-traced AO of the surfaces the G-buffer sees, as an EXR layer next to them.
@@ -101,6 +106,8 @@ int runReference(const ReferenceArgs& a) {
   checkPositive("--ao-radius", a.radius);
   checkRange("--width", a.width, 1, kMaxImageSide);
   checkRange("--height", a.height, 1, kMaxImageSide);
+  checkRange("--frames", a.frames, 1, 100000);
+  if (!(a.fps > 0.0 && a.fps <= 1e6)) throw Error("--fps must be in (0, 1e6]");
   checkOutputs({{a.out, "--out"}});
   Settings s;
   s.width = a.width;
@@ -113,6 +120,10 @@ int runReference(const ReferenceArgs& a) {
   validate(s, ~0u);
   Scene scene = loadScene(a.scene);
   Camera camera = pickCamera(scene, a.scene.camera);
+  if (a.frames > 1 || a.path != "static") {
+    const double last = double(a.frames - 1) / a.fps;
+    camera = makePath(a.path, camera, pathFocus(scene, camera), last).at(last, camera);
+  }
   auto ctx = makeContext();
   Frame f = Renderer(ctx, s).render(scene, camera);
   std::vector<const ImageData*> layers{f.find(Aov::Depth), f.find(Aov::Normal)};
@@ -273,6 +284,10 @@ int main(int argc, char** argv) {
   fc->add_option("--ao-radius", ref.radius, "AO radius in world units");
   fc->add_option("--out", ref.out,
                  "EXR with layers depth.Z, normal.XYZ and ao_reference.Y / shadow_reference.Y");
+  fc->add_option("--frames", ref.frames,
+                 "trace from the camera of the last of N frames along --path (as gloam render)");
+  fc->add_option("--path", ref.path, "static|orbit|dolly|strafe|FILE.json (with --frames)");
+  fc->add_option("--fps", ref.fps, "frames per second of the path (30)");
   bc->add_option("--width", bench.width, "image width");
   bc->add_option("--height", bench.height, "image height");
   bc->add_option("--preset", bench.preset, "fast|balanced|quality|reference");

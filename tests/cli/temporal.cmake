@@ -1,6 +1,7 @@
 # Temporal reuse through the CLI (docs/temporal.md): a run of frames along a path written
 # with --out-pattern (every frame's EXR exists), a path from a JSON file, and
-# `bench --temporal`, whose JSON holds one value per frame for every series.
+# `bench --temporal`, whose JSON holds one value per frame for every series, and a reference
+# traced from a path's last camera.
 file(REMOVE_RECURSE ${DIR})
 file(MAKE_DIRECTORY ${DIR})
 function(run)
@@ -42,3 +43,9 @@ foreach(series ao_mae frame_ms)
     message(FATAL_ERROR "${series}: ${n} values for 3 frames")
   endif()
 endforeach()
+# The AO reference from the camera of a path's last frame (gloam reference --frames --path).
+run(reference --width 32 --height 18 --lights 4 --ao --rays 2 --frames 3 --path orbit
+    --out ${DIR}/ref_orbit.exr)
+if(NOT EXISTS ${DIR}/ref_orbit.exr)
+  message(FATAL_ERROR "ref_orbit.exr was not written")
+endif()

@@ -36,8 +36,10 @@ NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
       else if ($c["ssao.blur_normals"] == "false") l = l "d"
       if ($c["ssao.noise"] == "false") l = l "nn"
     }
+    if (("temporal.ao" in c) && $c["temporal.ao"] == "true") l = l "+T"  # temporal reuse
   } else if (e == "ssr") {
     l = ($c["ssr.mode"] == "hiz") ? "hiz" $c["ssr.iterations"] : "lin" $c["ssr.steps"]
+    if (("temporal.ssr" in c) && $c["temporal.ssr"] == "true") l = l "+T"
     if ($c["ssr.recover"] > 0) l = l "r" $c["ssr.recover"]
   } else if (e == "tiles") l = $c["tile_size"] "/" $c["tile_capacity"]
   else if (e == "precision") l = $c["gbuffer"] "+" ($c["hdr32"] == "true" ? "32F" : "16F")

@@ -397,8 +397,7 @@ int runSweep(const SweepArgs& a) {
     const Bounds b = scene.bounds();
     const float focus =
         b.empty() ? 1.0f : std::max(glm::length(0.5f * (b.min + b.max) - start.position()), 1e-3f);
-    const CameraPath path =
-        makePath(spec.path, start, focus, double(spec.frames - 1) / spec.fps);
+    const CameraPath path = makePath(spec.path, start, focus, double(spec.frames - 1) / spec.fps);
     for (uint32_t i = 0; i < spec.frames; ++i) cams[i] = path.at(double(i) / spec.fps, start);
     return cams;
   };
@@ -528,10 +527,10 @@ int runSweep(const SweepArgs& a) {
   j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
   j.value("sweep", spec.name).value("seconds", seconds);
   j.beginArray("runs");
-  std::vector<std::string> passKeys = {"gbuffer",     "depth_pyramid", "light_culling", "ssao",
-                                       "ssao_blur",   "shading",       "reflections",   "composite",
-                                       "translucent", "tonemap",       "forward",
-                                       "ao_temporal", "ssr_temporal",  "history"};
+  std::vector<std::string> passKeys = {
+      "gbuffer", "depth_pyramid", "light_culling", "ssao",        "ssao_blur",
+      "shading", "reflections",   "composite",     "translucent", "tonemap",
+      "forward", "ao_temporal",   "ssr_temporal",  "history"};
   std::vector<std::string> errorKeys = {"ao_mae",
                                         "ao_rmse",
                                         "ao_mae_halo",
@@ -565,7 +564,7 @@ int runSweep(const SweepArgs& a) {
                         ? std::to_string(s.ssao.rays) + "x" + std::to_string(s.ssao.steps)
                         : std::string("off"));
     j.value("lights", run.config.lights).value("repeats", spec.repeats);
-    // Frames accumulated before the scored one: 1 without temporal reuse.
+    // Frames the scored image accumulates (it is the last of them): 1 without temporal reuse.
     j.value("frames", temporalRun(run.config) ? spec.frames : 1u);
     j.beginObject("knobs");
     for (const auto& [k, v] : knobValues(run.config)) j.value(k, v);
@@ -635,9 +634,10 @@ int runSweep(const SweepArgs& a) {
   bool anyTemporal = false;
   for (const Run& r : runs) anyTemporal |= temporalRun(r.config);
   if (anyTemporal)
-    std::printf("(temporal runs: error of frame %u of an accumulation along path '%s', cost "
-                "the median of its %u frames)\n",
-                spec.frames, spec.path.c_str(), spec.frames);
+    std::printf(
+        "(temporal runs: error of frame %u of an accumulation along path '%s', cost "
+        "the median of its %u frames)\n",
+        spec.frames, spec.path.c_str(), spec.frames);
   for (size_t i = 0; i < runs.size(); ++i) {
     if (!temporalCell[i]) continue;
     const Result& p = results[i];

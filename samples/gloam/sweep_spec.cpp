@@ -241,8 +241,8 @@ SweepSpec parseSweep(const std::string& path) {
   }
   if (!doc.is_object()) throw Error(where + ": the top level must be a JSON object");
   checkKeys(doc,
-            {"name", "width", "height", "repeats", "reference_rays", "frames", "path", "fps", "scenes",
-             "groups"},
+            {"name", "width", "height", "repeats", "reference_rays", "frames", "path", "fps",
+             "scenes", "groups"},
             where);
   SweepSpec spec;
   if (doc.contains("name")) spec.name = stringField(doc, "name", where);

@@ -1,5 +1,5 @@
-// The sweep's Pareto front (samples/gloam/pareto.h), its temporal knobs, and the plans of the two knobs the atlas
-// added: half-resolution SSAO and the high-precision G-buffer.
+// The sweep's Pareto front (samples/gloam/pareto.h), its temporal knobs, and the plans of the two
+// knobs the atlas added: half-resolution SSAO and the high-precision G-buffer.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -125,23 +125,29 @@ TEST(SweepSpec, TemporalKnobsSetTheTemporalSettings) {
 
 TEST(SweepSpec, BadTemporalKnobValuesNameTheKnob) {
   cli::RunConfig run;
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.ao", "yes"); })
-                .find("knob 'temporal.ao' wants true or false"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.ao", "yes");
+            }).find("knob 'temporal.ao' wants true or false"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", 0); })
-                .find("knob 'temporal.history' must be 1..256 frames, got 0"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.history", 0);
+            }).find("knob 'temporal.history' must be 1..256 frames, got 0"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", 257); })
-                .find("knob 'temporal.history' must be 1..256 frames, got 257"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.history", 257);
+            }).find("knob 'temporal.history' must be 1..256 frames, got 257"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.history", -3); })
-                .find("knob 'temporal.history' wants a non-negative integer"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.history", -3);
+            }).find("knob 'temporal.history' wants a non-negative integer"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.clamp_ssr", 1); })
-                .find("knob 'temporal.clamp_ssr' wants true or false"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.clamp_ssr", 1);
+            }).find("knob 'temporal.clamp_ssr' wants true or false"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "temporal.blend", 1); })
-                .find("unknown knob 'temporal.blend'"),
+  EXPECT_NE(errorOf([&] {
+              cli::applyKnob(run, "temporal.blend", 1);
+            }).find("unknown knob 'temporal.blend'"),
             std::string::npos);
 }
 
@@ -165,9 +171,8 @@ TEST(SweepSpec, FramesDefaultsToEightAndIsRangeChecked) {
     EXPECT_NE(msg.find("'frames' must be an integer in 2..1000"), std::string::npos) << msg;
   }
   const std::string msg = errorOf([&] {
-    cli::parseSweep(writeSweep(
-        "sweep_history_bad.json",
-        R"({"scenes": [{"demo": "courtyard"}],
+    cli::parseSweep(writeSweep("sweep_history_bad.json",
+                               R"({"scenes": [{"demo": "courtyard"}],
             "groups": [{"name": "g", "effect": "ssao", "knobs": {"temporal.history": [8, 0]}}]})"));
   });
   EXPECT_NE(msg.find("group 'g': knob 'temporal.history' must be 1..256 frames, got 0"),

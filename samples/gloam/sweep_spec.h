@@ -40,6 +40,17 @@ struct SweepSpec {
   uint32_t width = 320, height = 180;
   uint32_t repeats = 3;
   uint32_t referenceRays = 128;
+  // Frames a run with temporal reuse on (knob temporal.ao or temporal.ssr) renders on the
+  // static camera; its error is the last frame's, its cost the median per-frame GPU ms.
+  // Runs with temporal off are timed over `repeats` frames as before.
+  uint32_t frames = 8;
+  // The camera path temporal runs follow (camera_path.h): "static", "orbit", "dolly",
+  // "strafe" or a path file (resolved against the sweep file's folder), at `fps` frames per
+  // second from the scene's camera. Every run, temporal or not, is scored at the camera of
+  // the path's last frame, against references traced there; on "static" that is the scene's
+  // camera itself, so single-frame runs are measured exactly as without temporal knobs.
+  std::string path = "static";
+  double fps = 30.0;
   std::vector<SweepScene> scenes;
   std::vector<SweepGroup> groups;
 };
@@ -52,6 +63,10 @@ struct RunConfig {
   Settings settings;
   uint32_t lights = 64;
 };
+// Whether a run accumulates over frames (and is measured over SweepSpec::frames).
+inline bool temporalRun(const RunConfig& run) {
+  return run.settings.temporal.ao || run.settings.temporal.ssr;
+}
 // Applies knob `name` = `v`; throws gloam::Error naming the knob and the value.
 void applyKnob(RunConfig& run, const std::string& name, const nlohmann::ordered_json& v);
 // Every knob's value in `run`, in a fixed order (CSV columns, JSON "knobs", run identity).

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <vector>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -106,6 +107,7 @@ size_t heapInUse() {
 
 struct MovingResult {
   size_t rss0 = 0, rss1 = 0, heap0 = 0, heap1 = 0;
+  std::vector<size_t> heapSamples;  // heap in use every 25 frames after the warm-up
   int64_t objects0 = 0, objects1 = 0, writes = 0;
   uint64_t maxBytes = 0, minBytes = ~0ull;
   int pipelineFrames = 0;
@@ -149,6 +151,7 @@ MovingResult moving(const std::shared_ptr<Context>& context, int frames, int war
       out.rss1 = std::min(out.rss1, residentBytes());
       out.heap1 = std::min(out.heap1, heapInUse());
     }
+    if ((i - warmup) % 25 == 0) out.heapSamples.push_back(heapInUse());
     out.maxBytes = std::max<uint64_t>(out.maxBytes, f.stats.bytesUploaded);
     out.minBytes = std::min<uint64_t>(out.minBytes, f.stats.bytesUploaded);
     if (!f.stats.pipelinesBuilt.empty()) ++out.pipelineFrames;
@@ -191,8 +194,21 @@ TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
   // heap in use stays flat in both; the heap is what a leak of Gloam's would grow.
   const MovingResult m = moving(plain, 500, 250);
   expectFlat(m, "500 frames of 1000 moving draws (growth after 250)");
-  // A leak of one staged step (176 KB) per frame would add 43 MiB to both.
-  EXPECT_LT(double(m.heap1) - double(m.heap0), 2.0 * 1048576.0);
+  // A leak of one staged step (176 KB) per frame would add 43 MiB to both, 4.3 MiB in every
+  // 25 frames. A leak grows the heap in every interval; once, in a CI run beside other tests,
+  // the heap instead stepped up by 14 MiB (llvmpipe's own allocations, not reproduced alone or
+  // under a CPU hog, where it stays flat to 0.1 MiB). So the bound is on the median growth per
+  // 25 frames, which a step in one interval does not move and a per-frame leak does.
+  std::vector<double> steps;
+  for (size_t k = 1; k < m.heapSamples.size(); ++k)
+    steps.push_back(double(m.heapSamples[k]) - double(m.heapSamples[k - 1]));
+  ASSERT_GE(steps.size(), 8u);
+  std::sort(steps.begin(), steps.end());
+  const double median = steps[steps.size() / 2];
+  std::printf("heap growth per 25 frames: median %.3f MiB, total %.1f MiB\n", median / 1048576.0,
+              (double(m.heap1) - double(m.heap0)) / 1048576.0);
+  EXPECT_LT(median, 0.2 * 1048576.0);
+  EXPECT_LT(double(m.heap1) - double(m.heap0), 24.0 * 1048576.0);
   EXPECT_LT(double(m.rss1) - double(m.rss0), 40.0 * 1048576.0);
 }
 

@@ -361,7 +361,8 @@ TEST(FramePlan, ShadowAovOnlyWhenAskedForWithShadowMaps) {
   EXPECT_EQ(frame(f, s).image("frame.shadow"), nullptr);
   s.aovs = AovSet::of({Aov::Beauty, Aov::Shadow});
   EXPECT_TRUE(plan(f, s).aovs.has(Aov::Shadow));
-  const auto* img = frame(f, s).image("frame.shadow");
+  const PureFrame withShadow = frame(f, s);  // kept: the image lives in its graph
+  const auto* img = withShadow.image("frame.shadow");
   ASSERT_NE(img, nullptr);
   EXPECT_EQ(img->image.format, VK_FORMAT_R16_SFLOAT);
   EXPECT_EQ(img->image.width, 320u);

@@ -2,6 +2,7 @@
 
 #include "gloam_spv.h"
 #include "graph/executor.h"
+#include "passes/scene_raster.h"
 #include "shared/gpu_types.h"
 
 namespace gloam {
@@ -27,12 +28,7 @@ void LightVolumePass::add(graph::FrameGraph& g, const Inputs& in, const Settings
     push.lights = glm::uvec4(first, count, s.width, s.height);
     const uint32_t w = s.width, h = s.height;
     b.execute([=](graph::PassContext& c) {
-      const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-      const VkRect2D scissor{{0, 0}, {w, h}};
-      vkCmdSetViewport(c.cmd(), 0, 1, &vp);
-      vkCmdSetScissor(c.cmd(), 0, 1, &scissor);
-      vkCmdSetCullMode(c.cmd(), VK_CULL_MODE_NONE);
-      vkCmdSetFrontFace(c.cmd(), VK_FRONT_FACE_COUNTER_CLOCKWISE);
+      setScreenRaster(c.cmd(), w, h);
       c.bind(prog);
       c.push(prog, push);
       if (count > 0) vkCmdDraw(c.cmd(), 6, count, 0, first);

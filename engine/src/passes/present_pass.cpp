@@ -2,6 +2,7 @@
 
 #include "gloam_spv.h"
 #include "graph/executor.h"
+#include "passes/scene_raster.h"
 #include "shared/gpu_types.h"
 
 namespace gloam {
@@ -25,12 +26,7 @@ void PresentPass::add(graph::FrameGraph& g, graph::ImageRef ldr, graph::ImageRef
     push.flags = glm::uvec4(unorm ? 1u : 0u, 0, 0, 0);
     const uint32_t w = dst.width, h = dst.height;
     b.execute([=](graph::PassContext& c) {
-      const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-      const VkRect2D scissor{{0, 0}, {w, h}};
-      vkCmdSetViewport(c.cmd(), 0, 1, &vp);
-      vkCmdSetScissor(c.cmd(), 0, 1, &scissor);
-      vkCmdSetCullMode(c.cmd(), VK_CULL_MODE_NONE);
-      vkCmdSetFrontFace(c.cmd(), VK_FRONT_FACE_COUNTER_CLOCKWISE);
+      setScreenRaster(c.cmd(), w, h);
       c.bind(prog);
       c.push(prog, push);
       vkCmdDraw(c.cmd(), 3, 1, 0, 0);

@@ -59,6 +59,15 @@ shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
   return push;
 }
 
+void setScreenRaster(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
+  const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+  vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+}
+
 void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t w, uint32_t h) {
   VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, {w, h}};

@@ -30,6 +30,9 @@ shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
 // The state every scene draw loop starts from: full viewport and scissor, counter-clockwise
 // front faces, the scene's vertex and index buffers.
 void bindSceneGeometry(VkCommandBuffer cmd, const GpuScene& scene, uint32_t width, uint32_t height);
+// The dynamic state of a screen-space raster pass (no vertex buffers, no culling): viewport
+// and scissor over width x height (PresentPass, LightVolumePass).
+void setScreenRaster(VkCommandBuffer cmd, uint32_t width, uint32_t height);
 
 // One draw's own state (cull mode, front face for mirrored transforms), then the draw.
 void drawRange(VkCommandBuffer cmd, const vk::Program& program, const GpuScene::DrawRange& d,

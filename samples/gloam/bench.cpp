@@ -2,6 +2,7 @@
 #include "bench.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,7 +31,9 @@ namespace {
 // coverage-preserving mips (the largest drift from level 0), with the CPU time the chains
 // took to build (the GPU-blit chain they replace costs no host time).
 struct MinificationReport {
-  MinificationError off, toksvig;
+  // Against the reference, per specular AA mode (SpecularAa's order: off, toksvig,
+  // geometric, toksvig+geometric).
+  std::array<MinificationError, 4> modes;
   struct Mask {
     std::string material;
     double level0 = 0.0, driftPlain = 0.0, driftKept = 0.0, buildMs = 0.0;
@@ -38,10 +41,16 @@ struct MinificationReport {
   std::vector<Mask> masks;
   double normalBuildMs = 0.0;  // all normal maps' chains with mean lengths
 };
+constexpr std::array<SpecularAa, 4> kSpecularAaModes{
+    SpecularAa::Off, SpecularAa::Toksvig, SpecularAa::Geometric, SpecularAa::ToksvigGeometric};
 
 MinificationReport minificationReport(const std::shared_ptr<Context>& ctx, const Scene& scene,
                                       const Camera& camera, const Settings& base) {
-  constexpr uint32_t kK = 4;
+  // 4 x 4 shifts of the 4 x image: 256 samples per pixel. At 640x360 a plain 4 x 4 grid
+  // (16 samples) still moved DamagedHelmet's reference energy by 19 % between 4 x and 8 x;
+  // 256 and 1024 samples agree within 0.3 % on NormalTangentTest and LightsPunctualLamp and
+  // 3 % on DamagedHelmet (docs/gltf.md).
+  constexpr uint32_t kK = 4, kJ = 4;
   Settings s = base;
   s.ssao.enabled = false;
   s.ssr.enabled = false;
@@ -49,13 +58,12 @@ MinificationReport minificationReport(const std::shared_ptr<Context>& ctx, const
   s.aovs = AovSet::of({Aov::Beauty});
   for (int c = 0; c < 3; ++c) s.ambientSky[c] = s.ambientGround[c] = 0.0f;
   MinificationReport r;
-  const ImageData reference =
-      boxDownsample(Renderer(ctx, minificationReferenceSettings(s, kK)).render(scene, camera).beauty,
-                    kK);
-  s.textures.specularAa = SpecularAa::Off;
-  r.off = compareToReference(Renderer(ctx, s).render(scene, camera).beauty, reference);
-  s.textures.specularAa = SpecularAa::Toksvig;
-  r.toksvig = compareToReference(Renderer(ctx, s).render(scene, camera).beauty, reference);
+  const ImageData reference = renderMinificationReference(ctx, scene, camera, s, kK, kJ);
+  for (size_t i = 0; i < kSpecularAaModes.size(); ++i) {
+    s.textures.specularAa = kSpecularAaModes[i];
+    const ImageData img = Renderer(ctx, s).render(scene, camera).beauty;
+    r.modes[i] = compareToReference(img, reference);
+  }
   using Clock = std::chrono::steady_clock;
   const auto ms = [](Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -90,10 +98,11 @@ MinificationReport minificationReport(const std::shared_ptr<Context>& ctx, const
 
 void writeMinification(JsonWriter& j, const MinificationReport& r) {
   j.beginObject("minification");
-  j.value("energy_ratio_specular_aa_off", r.off.energyRatio);
-  j.value("relative_rmse_specular_aa_off", r.off.relativeRmse);
-  j.value("energy_ratio_specular_aa_toksvig", r.toksvig.energyRatio);
-  j.value("relative_rmse_specular_aa_toksvig", r.toksvig.relativeRmse);
+  for (size_t i = 0; i < kSpecularAaModes.size(); ++i) {
+    const std::string mode(toString(kSpecularAaModes[i]));
+    j.value("energy_ratio_specular_aa_" + mode, r.modes[i].energyRatio);
+    j.value("relative_rmse_specular_aa_" + mode, r.modes[i].relativeRmse);
+  }
   j.value("normal_mip_build_ms", r.normalBuildMs);
   j.beginArray("alpha_coverage");
   for (const MinificationReport::Mask& m : r.masks) {
@@ -175,11 +184,14 @@ int runBench(const BenchArgs& a) {
     MinificationReport minification;
     if (a.reference) {
       minification = minificationReport(ctx, scene, camera, base);
-      std::printf("%-10s minification (direct light vs mip 0 at 4x, box-filtered): energy ratio "
-                  "%.4f off, %.4f toksvig; relative RMSE %.4f off, %.4f toksvig\n",
-                  scene.name.c_str(), minification.off.energyRatio,
-                  minification.toksvig.energyRatio, minification.off.relativeRmse,
-                  minification.toksvig.relativeRmse);
+      std::printf("%-10s minification (direct light vs mip 0, 16 x 16 samples per pixel), energy ratio "
+                  "/ relative RMSE:",
+                  scene.name.c_str());
+      for (size_t i = 0; i < kSpecularAaModes.size(); ++i)
+        std::printf("%s %s %.4f / %.4f", i ? "," : "",
+                    std::string(toString(kSpecularAaModes[i])).c_str(),
+                    minification.modes[i].energyRatio, minification.modes[i].relativeRmse);
+      std::printf("\n");
       for (const MinificationReport::Mask& m : minification.masks)
         std::printf("%-10s alpha coverage '%s': level 0 %.4f, max drift over mips 1..6 %.4f "
                     "plain, %.4f preserving (built in %.2f ms)\n",

@@ -50,7 +50,9 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (!gb) throw Error("unknown --gbuffer '" + l.gbuffer + "' (compact, high)");
   s.gbuffer = *gb;
   auto saa = parseSpecularAa(l.specularAa);
-  if (!saa) throw Error("unknown --specular-aa '" + l.specularAa + "' (off, toksvig)");
+  if (!saa)
+    throw Error("unknown --specular-aa '" + l.specularAa +
+                "' (off, toksvig, geometric, toksvig+geometric)");
   s.textures.specularAa = *saa;
   if (l.coverageMips != "on" && l.coverageMips != "off")
     throw Error("unknown --coverage-mips '" + l.coverageMips + "' (on, off)");
@@ -175,8 +177,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
                   "temporal motion: auto, target (G-buffer motion vectors) or depth (rebuilt from "
                   "depth and the previous camera)");
   cmd->add_option("--specular-aa", l.specularAa,
-                  "normal-map specular anti-aliasing: toksvig (roughness widened where the mip's "
-                  "normals spread) or off");
+                  "specular anti-aliasing: toksvig (roughness widened where the normal map's mips "
+                  "spread), geometric (where the normal changes across a pixel), "
+                  "toksvig+geometric, or off");
   cmd->add_option("--coverage-mips", l.coverageMips,
                   "coverage-preserving alpha mips for alpha-tested textures: on or off");
   cmd->add_flag("--mip0-only", l.mip0Only,

@@ -165,8 +165,8 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     if (!p) badChoice(k, v, "compact, high");
     s.gbuffer = *p;
   } else if (k == "specular_aa") {
-    auto p = parseSpecularAa(asString(k, v, "off, toksvig"));
-    if (!p) badChoice(k, v, "off, toksvig");
+    auto p = parseSpecularAa(asString(k, v, "off, toksvig, geometric, toksvig+geometric"));
+    if (!p) badChoice(k, v, "off, toksvig, geometric, toksvig+geometric");
     s.textures.specularAa = *p;
   } else if (k == "coverage_mips")
     s.textures.coverageMips = asBool(k, v);

@@ -104,6 +104,20 @@ SurfaceSample sampleMaterial(GpuMaterial m, vec2 uv0, vec2 uv1, vec4 color, vec3
       s.roughness = sqrt(sqrt(min(a * a + variance, 1.0)));
     }
   }
+  if ((m.flags & GLOAM_MATERIAL_GEOMETRIC_AA) != 0u) {
+    // Geometric specular anti-aliasing (Tokuyoshi and Kaplanyan 2019, "Improved Geometric
+    // Specular Antialiasing", JCGT 8(2)): the shading normal's change across the pixel,
+    // filtered by a Gaussian pixel filter of variance sigma^2 = 1 / (2 pi) (the unit-area
+    // Gaussian), widens alpha^2 by 2 sigma^2 |dn|^2, at most by kappa = 0.18 (their values).
+    // Curved glossy surfaces then spread a highlight smaller than a pixel over the pixel
+    // instead of hitting or missing it. The flag is uniform per draw, so the derivatives
+    // are taken in uniform control flow.
+    vec3 dnx = dFdx(n), dny = dFdy(n);
+    float kernel = min(2.0 * 0.15915494 * (dot(dnx, dnx) + dot(dny, dny)), 0.18);
+    float a = clamp(s.roughness, 0.0, 1.0);
+    a *= a;
+    s.roughness = sqrt(sqrt(min(a * a + kernel, 1.0)));
+  }
   if (!frontFacing) n = -n;
   s.normal = n;
   s.occlusion = 1.0;

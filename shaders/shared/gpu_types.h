@@ -101,6 +101,9 @@ GLOAM_STRUCT(GpuMaterial) {
 // The normal texture's alpha holds each mip's mean normal length (TextureSettings::specularAa).
 #define GLOAM_MATERIAL_NORMAL_LENGTH 32u
 #define GLOAM_MATERIAL_TRANSMISSION_TEXTURE 64u
+// Not a texture: roughness widened from the shading normal's screen-space derivatives
+// (TextureSettings::specularAa geometric).
+#define GLOAM_MATERIAL_GEOMETRIC_AA 128u
 GLOAM_ASSERT_SIZE(GpuMaterial, 96 + 32 * GLOAM_TEXTURE_SLOTS)
 
 // One draw's placement (std430, set 0 binding GLOAM_BINDING_INSTANCES of the raster passes),

@@ -109,3 +109,65 @@ TEST_F(GpuTest, SpecularAaKeepsBumpyHighlightsEnergyAtDistance) {
   EXPECT_LT(lastOff, 1.0 - 3.0 * kBound);
   EXPECT_LT(worstOn, std::abs(lastOff - 1.0));
 }
+
+// Camera::jitter moves the image by whole or fractional pixels without moving the scene:
+// a shift of one pixel (2 / width in clip units) renders column x where the unshifted image
+// had column x - 1, to float precision (the shading reconstructs the same world positions
+// through the jittered matrices). The supersampled reference's strata rely on it.
+TEST_F(GpuTest, CameraJitterOfOnePixelShiftsTheImageByOneColumn) {
+  Renderer r(ctx, settings(SpecularAa::Toksvig));
+  const Scene s = plane(2.0f);
+  const ImageData base = r.render(s, camera()).beauty;
+  Camera shifted = camera();
+  shifted.jitter = glm::vec2(2.0f / float(kW), 0.0f);
+  const ImageData moved = r.render(s, shifted).beauty;
+  double worst = 0.0, mean = 0.0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 1; x < kW; ++x)
+      for (uint32_t c = 0; c < 3; ++c) {
+        const double a = base.at(x - 1, y, c), b = moved.at(x, y, c);
+        worst = std::max(worst, std::abs(a - b) / std::max(std::abs(a), 1e-3));
+        mean += a;
+      }
+  EXPECT_GT(mean, 0.0);
+  EXPECT_LT(worst, 1e-3) << "a one-pixel jitter should move the image by exactly one column";
+  // And it did move: the unshifted columns differ (the bumps vary from texel to texel).
+  double moving = 0.0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 1; x < kW; ++x) moving += std::abs(base.at(x, y, 1) - moved.at(x, y, 1));
+  EXPECT_GT(moving, 1e-3 * mean);
+}
+
+// Geometric specular AA (Tokuyoshi and Kaplanyan 2019): roughness widened by the shading
+// normal's screen-space change, alpha'^2 = alpha^2 + min(2 sigma^2 |dn/dx|^2, 0.18) with
+// sigma^2 = 1 / (2 pi). A quad whose vertex normals fan out along x (n = normalize(s X, 0, 1)
+// at world X) gets the widening the formula gives for the normal's change between adjacent
+// pixel centres; the same quad with a constant normal keeps its roughness.
+TEST_F(GpuTest, GeometricSpecularAaWidensRoughnessByTheNormalsScreenSpaceChange) {
+  constexpr float kZ = 5.0f, kRough = 0.05f, kFan = 1.0f;
+  Material m;
+  m.name = "fan";
+  m.metallic = 1.0f;
+  m.roughness = kRough;
+  Settings st = settings(SpecularAa::Geometric);
+  st.aovs = AovSet::of({Aov::Beauty, Aov::Roughness});
+  Scene flat = gloam::test::quadScene(-3.0f, 3.0f, -2.0f, 2.0f, -kZ, m);
+  Scene fan = gloam::test::quadScene(-3.0f, 3.0f, -2.0f, 2.0f, -kZ, m);
+  for (Vertex& v : fan.meshes[0].vertices)
+    v.normal = glm::normalize(glm::vec3(kFan * v.position.x, 0.0f, 1.0f));
+  const ImageData flatRough = *Renderer(ctx, st).render(flat, camera()).find(Aov::Roughness);
+  const ImageData fanRough = *Renderer(ctx, st).render(fan, camera()).find(Aov::Roughness);
+  const double halfW = kZ * std::tan(kYfov / 2.0) * double(kW) / double(kH);
+  const auto worldX = [&](double px) { return (2.0 * (px + 0.5) / kW - 1.0) * halfW; };
+  const auto normal = [&](double X) { return glm::normalize(glm::dvec3(kFan * X, 0.0, 1.0)); };
+  for (uint32_t x : {40u, 60u, 80u, 100u, 120u}) {
+    const uint32_t y = kH / 2, x0 = x & ~1u;  // a 2x2 quad's pair: fine or coarse derivative
+    const glm::dvec3 dn = normal(worldX(x0 + 1)) - normal(worldX(x0));
+    const double kernel = std::min(2.0 * 0.15915494 * glm::dot(dn, dn), 0.18);
+    const double a = double(kRough) * kRough;
+    const double expected = std::sqrt(std::sqrt(std::min(a * a + kernel, 1.0)));
+    EXPECT_NEAR(flatRough.at(x, y, 0), kRough, 1.0 / 255.0) << "x " << x;
+    EXPECT_NEAR(fanRough.at(x, y, 0), expected, 1.5 / 255.0) << "x " << x;
+    EXPECT_GT(expected, kRough + 4.0 / 255.0) << "the case must widen visibly";
+  }
+}

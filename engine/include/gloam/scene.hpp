@@ -152,6 +152,10 @@ struct Camera {
   float zFar = 0.0f;
   bool orthographic = false;
   float ymag = 1.0f;  // orthographic: half the view volume's height, world units
+  // Sub-pixel shift of the image in clip units (one pixel is 2 / width across, 2 / height
+  // down): projection() moves every point by jitter x clip.w. The supersampled minification
+  // reference averages stratified shifts; 0 renders the pixel centres.
+  glm::vec2 jitter{0.0f};
 
   static Camera lookAt(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0}, float yfov = 0.8f,
                        float zNear = 0.05f, float zFar = 0.0f);
@@ -161,7 +165,8 @@ struct Camera {
   glm::vec3 forward() const { return -glm::normalize(glm::vec3(world[2])); }
   glm::mat4 view() const;
   // Vulkan clip space (y down), reversed-Z depth in [0, 1].
-  glm::mat4 projection(float aspect) const;
+  glm::mat4 projection(float aspect) const;  // with jitter
+  glm::mat4 unjitteredProjection(float aspect) const;
 };
 
 // A placed mesh. (glTF nodes are flattened into draws at load time.)

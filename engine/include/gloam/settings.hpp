@@ -97,9 +97,19 @@ std::optional<GBufferPrecision> parseGBufferPrecision(std::string_view name);
 // maps and alpha-tested base colour textures are built at upload. Both on by default (the
 // measurements behind that choice: docs/gltf.md). Changing these uploads the
 // scene again (its textures' mips differ).
-enum class SpecularAa { Off, Toksvig };
+// Toksvig: from the normal map's mips (texture detail below a pixel). Geometric: from the
+// screen-space derivatives of the shading normal (curvature below a pixel, Tokuyoshi and
+// Kaplanyan 2019). ToksvigGeometric: both. Toksvig is the default (docs/gltf.md: the
+// measurements, and why both is not the default yet).
+enum class SpecularAa { Off, Toksvig, Geometric, ToksvigGeometric };
 std::string_view toString(SpecularAa s);
-std::optional<SpecularAa> parseSpecularAa(std::string_view name);
+std::optional<SpecularAa> parseSpecularAa(std::string_view name);  // off, toksvig, geometric, toksvig+geometric
+constexpr bool usesToksvig(SpecularAa s) {
+  return s == SpecularAa::Toksvig || s == SpecularAa::ToksvigGeometric;
+}
+constexpr bool usesGeometricAa(SpecularAa s) {
+  return s == SpecularAa::Geometric || s == SpecularAa::ToksvigGeometric;
+}
 struct TextureSettings {
   // Toksvig: each normal map mip stores its mean normal's length, and the G-buffer (and the
   // forward and translucent passes) widen roughness where it shortens (Toksvig 2005).

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "gloam/error.hpp"
+#include "gloam/renderer.hpp"
 
 namespace gloam {
 
@@ -16,7 +17,39 @@ Settings minificationReferenceSettings(const Settings& s, uint32_t k) {
   r.width = s.width * k;
   r.height = s.height * k;
   r.textures.mip0Only = true;
+  // Nothing widened: the reference's samples see the full-resolution normals as they are
+  // (geometric AA at its own footprint would prefilter its glints, but measurably biases
+  // the energy, by 5-6 % on NormalTangentTest and LightsPunctualLamp: docs/gltf.md).
+  r.textures.specularAa = SpecularAa::Off;
   return r;
+}
+
+ImageData renderMinificationReference(const std::shared_ptr<Context>& context, const Scene& scene,
+                                      const Camera& camera, const Settings& s, uint32_t k,
+                                      uint32_t j) {
+  if (j == 0 || j > 16)
+    throw Error("minification reference: " + std::to_string(j) +
+                " x j sub-pixel shifts must be 1..16 per side");
+  const Settings rs = minificationReferenceSettings(s, k);
+  Renderer renderer(context, rs);
+  ImageData sum;
+  for (uint32_t y = 0; y < j; ++y)
+    for (uint32_t x = 0; x < j; ++x) {
+      // The centre of stratum (x, y) of a pixel of the k x image, in clip units.
+      Camera shifted = camera;
+      shifted.jitter = camera.jitter + glm::vec2((float(x) + 0.5f) / float(j) - 0.5f,
+                                                 (float(y) + 0.5f) / float(j) - 0.5f) *
+                                           glm::vec2(2.0f / float(rs.width), 2.0f / float(rs.height));
+      ImageData frame = boxDownsample(renderer.render(scene, shifted).beauty, k);
+      if (sum.pixels.empty()) {
+        sum = std::move(frame);
+        continue;
+      }
+      for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += frame.pixels[i];
+    }
+  const float inv = 1.0f / float(j * j);
+  for (float& v : sum.pixels) v *= inv;
+  return sum;
 }
 
 ImageData boxDownsample(const ImageData& image, uint32_t k) {

@@ -104,11 +104,18 @@ std::optional<SsaoResolution> parseSsaoResolution(std::string_view name) {
   return std::nullopt;
 }
 std::string_view toString(SpecularAa s) {
-  return s == SpecularAa::Toksvig ? "toksvig" : "off";
+  switch (s) {
+    case SpecularAa::Toksvig: return "toksvig";
+    case SpecularAa::Geometric: return "geometric";
+    case SpecularAa::ToksvigGeometric: return "toksvig+geometric";
+    case SpecularAa::Off: break;
+  }
+  return "off";
 }
 std::optional<SpecularAa> parseSpecularAa(std::string_view name) {
-  if (name == "off") return SpecularAa::Off;
-  if (name == "toksvig") return SpecularAa::Toksvig;
+  for (SpecularAa s : {SpecularAa::Off, SpecularAa::Toksvig, SpecularAa::Geometric,
+                       SpecularAa::ToksvigGeometric})
+    if (name == toString(s)) return s;
   return std::nullopt;
 }
 std::string_view toString(GBufferPrecision p) {

@@ -325,7 +325,7 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
                : -1.0f;
   };
   gs->materialFlags_.assign(scene.materials.size(), 0u);
-  if (textureSettings.specularAa == SpecularAa::Toksvig) {
+  if (usesToksvig(textureSettings.specularAa)) {
     for (size_t t = 0; t < scene.textures.size(); ++t)
       mipOptions[t].normalLength = normalUse[t] > 0 && otherUse[t] == 0;
     for (size_t i = 0; i < scene.materials.size(); ++i) {
@@ -334,6 +334,8 @@ std::unique_ptr<GpuScene> GpuScene::upload(vk::Device& device, const Scene& scen
         gs->materialFlags_[i] = GLOAM_MATERIAL_NORMAL_LENGTH;
     }
   }
+  if (usesGeometricAa(textureSettings.specularAa))
+    for (uint32_t& f : gs->materialFlags_) f |= GLOAM_MATERIAL_GEOMETRIC_AA;
 
   std::vector<shared::GpuMaterial> materials;
   for (size_t i = 0; i < scene.materials.size(); ++i)

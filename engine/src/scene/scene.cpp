@@ -88,6 +88,17 @@ glm::mat4 Camera::view() const {
 }
 
 glm::mat4 Camera::projection(float aspect) const {
+  glm::mat4 m = unjitteredProjection(aspect);
+  if (jitter != glm::vec2(0.0f)) {
+    glm::mat4 shift(1.0f);  // clip.xy += jitter * clip.w
+    shift[3][0] = jitter.x;
+    shift[3][1] = jitter.y;
+    m = shift * m;
+  }
+  return m;
+}
+
+glm::mat4 Camera::unjitteredProjection(float aspect) const {
   if (orthographic) {
     // Reversed-Z orthographic: clip.w = 1 and clip.z = d = (f - t) / (f - n) with t = -z_view,
     // 1 at the near plane and 0 at the far plane (linearizeOrthoZ inverts it).

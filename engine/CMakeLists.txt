@@ -29,6 +29,15 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/history_geometry.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp@FLOOR_R32F
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp@FLOOR_RGBA16F
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp@FLOOR_RGBA8
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_shading.comp
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_shading.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_culling.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 add_library(gloam STATIC
@@ -83,7 +92,9 @@ add_library(gloam STATIC
   src/io/exr.cpp
   src/io/png.cpp
   src/io/output.cpp
-  src/io/frame.cpp)
+  src/io/frame.cpp
+  src/bench/floor_kernels.cpp
+  src/bench/floor_bench.cpp)
 add_library(Gloam::gloam ALIAS gloam)
 target_include_directories(gloam
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,7 +5,7 @@ target_link_libraries(gloam_sample_common PUBLIC gloam CLI11::CLI11 PRIVATE gloa
 
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(gloam_cli main.cpp bench.cpp camera_path.cpp metrics.cpp sweep.cpp sweep_spec.cpp
-                         graph_output.cpp temporal_bench.cpp refraction_report.cpp)
+                         graph_output.cpp temporal_bench.cpp refraction_report.cpp floor_report.cpp)
 set_target_properties(gloam_cli PROPERTIES OUTPUT_NAME gloam)
 target_include_directories(gloam_cli PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                            ${PROJECT_SOURCE_DIR}/shaders)

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 
+#include "floor_report.h"
 #include "frame/lights.h"
 #include "json.h"
 #include "metrics.h"
@@ -128,9 +129,12 @@ int runBench(const BenchArgs& a) {
   for (const std::string& m : a.modes) modes.push_back(parseMode(m));
   if (!a.json.empty()) checkOutputs({{a.json, "--json"}});
   auto ctx = makeContext();
+  // --floor: the device bandwidth for the bandwidth floor, measured once (GPU only).
+  const double bandwidth = a.floor ? floorBandwidth(*ctx) : 0.0;
   JsonWriter j;
   j.beginObject();
   j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
+  if (a.floor) j.value("bandwidth_gbps", bandwidth);
   j.beginArray("runs");
   std::printf("%-10s %-9s %-8s %6s %10s  %s\n", "scene", "preset", "mode", "lights", "frame_ms",
               "passes (median GPU ms)");
@@ -268,6 +272,11 @@ int runBench(const BenchArgs& a) {
           }
           reportOverflow(last);
           Summary fsum = summarize(frameMs);
+          // The floors run right after the frames, in this process, with the same repeats.
+          std::map<std::string, FloorRow> floors;
+          if (a.floor)
+            floors = measureFloors(*ctx, renderer, settings, last, lights, a.repeats, bandwidth);
+          std::map<std::string, double> medians;
           j.beginObject();
           j.value("scene", scene.name).value("width", a.width).value("height", a.height);
           j.value("mode", toString(mode)).value("preset", toString(preset));
@@ -282,8 +291,17 @@ int runBench(const BenchArgs& a) {
           std::string table = ssrModes.size() > 1 ? std::string(hiz ? "[hiz] " : "[linear] ") : "";
           for (const PassTiming& t : last.stats.passes) {
             Summary ps = summarize(passMs[t.name]);
+            medians[t.name] = ps.median;
             j.beginObject(t.name).value("median_ms", ps.median).value("min_ms", ps.min);
-            j.value("max_ms", ps.max).endObject();
+            j.value("max_ms", ps.max);
+            if (a.floor) {
+              // null where the pass has no floor ("floor" says why) or, for the bandwidth
+              // floor, on a CPU device.
+              const FloorRow& f = floors.at(t.name);
+              j.value("floor_ms", f.floorMs).value("ratio", ps.median / f.floorMs);
+              j.value("bandwidth_floor_ms", f.bandwidthMs).value("floor", f.definition);
+            }
+            j.endObject();
             char buf[96];
             std::snprintf(buf, sizeof buf, "%s %.2f  ", t.name.c_str(), ps.median);
             table += buf;
@@ -365,6 +383,7 @@ int runBench(const BenchArgs& a) {
           std::printf("%-10s %-9s %-8s %6u %10.2f  %s\n", scene.name.c_str(),
                       std::string(toString(preset)).c_str(), std::string(toString(mode)).c_str(),
                       lights, fsum.median, table.c_str());
+          if (a.floor) printFloors(last.stats.passes, medians, floors, fsum.median);
           std::fflush(stdout);
         }
   }
@@ -375,6 +394,15 @@ int runBench(const BenchArgs& a) {
       "(%ux%u, GPU ms from timestamps, medians of %u repeats after one warm-up frame; "
       "%s)\n",
       a.width, a.height, a.repeats, ctx->deviceName().c_str());
+  if (a.floor) {
+    if (std::isfinite(bandwidth))
+      std::printf("(floors: same repeats, medians; bw ms = bytes / %.1f GB/s, measured by a "
+                  "256 MiB buffer copy)\n",
+                  bandwidth);
+    else
+      std::printf("(floors: same repeats, medians; no bandwidth floor on a CPU device: its "
+                  "passes are bound by shader instructions, docs/benchmarks.md)\n");
+  }
   return validationExitCode(*ctx);
 }
 

@@ -20,6 +20,7 @@ struct BenchArgs {
   std::string json;
   bool hdr32 = false;
   bool reference = false;
+  bool floor = false;  // time each pass's floor kernel too (docs/benchmarks.md, "Floors")
 };
 
 int runBench(const BenchArgs& a);

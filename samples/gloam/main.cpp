@@ -295,6 +295,11 @@ int main(int argc, char** argv) {
   bc->add_option("--repeats", bench.repeats, "timed frames per run");
   bc->add_option("--json", bench.json, "write results in the bench JSON schema");
   bc->add_flag("--hdr32", bench.hdr32, "RGBA32F HDR target");
+  CLI::Option* floorOpt = bc->add_flag(
+      "--floor", bench.floor,
+      "also time each pass's floor kernel (same image traffic and sample/light counts), with "
+      "floor_ms and ratio per pass (docs/benchmarks.md)");
+  floorOpt->excludes(to);
   SweepArgs sweep;
   CLI::Option* so = bc->add_option(
       "--sweep", sweep.file,
@@ -309,7 +314,7 @@ int main(int argc, char** argv) {
                  "than COST cheaper and ERROR more accurate than a preset")
       ->needs(so);
   for (const char* other : {"--modes", "--presets", "--ssr", "--lights", "--preset", "--width",
-                            "--height", "--repeats", "--reference", "--scene", "--demo"})
+                            "--height", "--repeats", "--reference", "--scene", "--demo", "--floor"})
     so->excludes(bc->get_option(other));
   // A glTF scene brings its own lights: a --lights list with it would be ignored silently.
   bc->get_option("--lights")->excludes(bc->get_option("--scene"));

@@ -1,0 +1,349 @@
+#include "bench/floor_bench.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include "bench/floor_kernels.h"
+#include "graph/executor.h"
+#include "passes/depth_pyramid_pass.h"
+#include "passes/light_culling_pass.h"
+#include "passes/ssao_pass.h"
+#include "vk/device.h"
+#include "vk/retire.h"
+#include "vk/timestamps.h"
+
+namespace gloam::floors {
+
+namespace {
+
+uint32_t texelBytes(VkFormat f) {
+  switch (f) {
+    case VK_FORMAT_R8_UNORM:
+      return 1;
+    case VK_FORMAT_R16_SFLOAT:
+      return 2;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R16G16_SNORM:
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32_UINT:
+      return 4;
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+      return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+      return 16;
+    default:
+      return 0;
+  }
+}
+
+// The inputs of one floor: created and cleared (or filled) by a pass `floor_inputs/<pass>`,
+// outside the floor's timing scope, so the floor reads defined content.
+class Inputs {
+ public:
+  explicit Inputs(graph::FrameGraph& g) : g_(g) {}
+  graph::ImageRef image(const std::string& name, VkFormat f, uint32_t w, uint32_t h,
+                        uint32_t mips = 1) {
+    images_.push_back({"floor." + name, f, w, h, mips});
+    refs_.emplace_back();
+    return {uint32_t(refs_.size() - 1)};  // an index, resolved by commit()
+  }
+  graph::BufferRef buffer(const std::string& name, uint64_t bytes) {
+    buffers_.push_back({"floor." + name, bytes});
+    return {uint32_t(buffers_.size() - 1)};
+  }
+  // Declares the pass; afterwards resolve() maps the indices above to graph resources.
+  void commit(const std::string& pass) {
+    g_.addPass("floor_inputs/" + pass, [&](graph::PassBuilder& b) {
+      std::vector<graph::ImageRef> images;
+      for (size_t i = 0; i < images_.size(); ++i) {
+        refs_[i] = b.createImage(images_[i]);
+        b.use(refs_[i], vk::Use::TransferDst);
+        images.push_back(refs_[i]);
+      }
+      for (const graph::BufferInfo& info : buffers_) {
+        bufferRefs_.push_back(b.createBuffer(info));
+        b.use(bufferRefs_.back(), vk::Use::TransferDst);
+      }
+      const std::vector<graph::BufferRef> buffers = bufferRefs_;
+      b.execute([images, buffers](graph::PassContext& c) {
+        // 0.5 everywhere: lights at the centre with range 0.5, half-grey G-buffers.
+        VkClearColorValue clear{};
+        for (float& v : clear.float32) v = 0.5f;
+        const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS,
+                                          0, 1};
+        for (graph::ImageRef r : images)
+          vkCmdClearColorImage(c.cmd(), c.imageHandle(r), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               &clear, 1, &all);
+        uint32_t half = 0;
+        const float h = 0.5f;
+        std::memcpy(&half, &h, 4);
+        for (graph::BufferRef r : buffers)
+          vkCmdFillBuffer(c.cmd(), c.buffer(r), 0, VK_WHOLE_SIZE, half);
+      });
+    });
+  }
+  graph::ImageRef operator()(graph::ImageRef index) const { return refs_[index.id]; }
+  graph::BufferRef operator()(graph::BufferRef index) const { return bufferRefs_[index.id]; }
+  // Bytes of the image (one mip) or buffer an index names.
+  uint64_t bytes(graph::ImageRef index, uint32_t mip = 0, uint32_t w = 0, uint32_t h = 0) const {
+    const graph::ImageInfo& i = images_[index.id];
+    const uint64_t tw = w ? w : std::max(1u, i.width >> mip), th = h ? h : std::max(1u, i.height >> mip);
+    return tw * th * texelBytes(i.format);
+  }
+  uint64_t bytes(graph::BufferRef index) const { return buffers_[index.id].size; }
+
+ private:
+  graph::FrameGraph& g_;
+  std::vector<graph::ImageInfo> images_;
+  std::vector<graph::BufferInfo> buffers_;
+  std::vector<graph::ImageRef> refs_;
+  std::vector<graph::BufferRef> bufferRefs_;
+};
+
+uint32_t log2Ceil(uint32_t v) { return uint32_t(std::bit_width(std::max(1u, v) - 1)); }
+
+}  // namespace
+
+// One floor: its own graph, executor and timestamps (a graph per floor keeps each floor in a
+// timing scope of its own: scopes follow the key before the first '/', here "floor").
+struct FloorBench::Graph {
+  Graph(vk::Device& device) : executor(device, retire), timestamps(device, 8) {}
+  vk::RetireQueue retire;
+  graph::FrameGraph graph;
+  graph::Executor executor;
+  vk::Timestamps timestamps;
+  uint64_t serial = 0;
+};
+
+std::string noFloorReason(const std::string& pass) {
+  if (pass == "readback") return "a transfer of the AOVs to the host: its copy is its floor";
+  if (pass == "translucent")
+    return "raster over the blended draws only: its coverage is the scene's, not the screen's";
+  if (pass == "gbuffer" || pass == "depth_pyramid" || pass == "light_culling" || pass == "ssao" ||
+      pass == "ssao_blur" || pass == "shading" || pass == "reflections" || pass == "composite" ||
+      pass == "tonemap")
+    return "";
+  return "no floor kernel yet";
+}
+
+FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device) {
+  const Settings& s = f.settings;
+  const uint32_t w = s.width, h = s.height;
+  const VkFormat hdrFormat =
+      s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+  const uint32_t levels = std::max(1u, f.plan.pyramidLevels);
+  const uint32_t pw = DepthPyramidPass::baseSize(w), ph = DepthPyramidPass::baseSize(h);
+  auto add = [&](PassId id, const std::string& definition, auto&& build) {
+    if (!f.plan.has(id)) return;
+    const std::string pass(toString(id));
+    auto gr = std::make_unique<Graph>(device);
+    Inputs in(gr->graph);
+    uint64_t bytes = 0;
+    build(gr->graph, in, bytes);
+    floors_.push_back({pass, definition, bytes});
+    graphs_.push_back(std::move(gr));
+  };
+
+  // G-buffer: the bandwidth floor of its attachments, 24 B/px written (depth as R32F).
+  add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",
+      [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes) {
+        addGBuffer(g, "floor/gbuffer", w, h, hdrFormat);
+        bytes = uint64_t(w) * h * (16 + texelBytes(hdrFormat));
+      });
+
+  // Depth pyramid: per level the 2x2 texels below of both chains (the depth at mip 0), two
+  // R32F writes: the real reduction without its odd-size 3x3 case.
+  add(PassId::DepthPyramid, "per level: 2x2 taps of both chains below, 2 x R32F written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
+        const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        in.commit("depth_pyramid");
+        bytes = in.bytes(depth);
+        for (uint32_t l = 0; l < levels; ++l) {
+          const uint32_t dw = DepthPyramidPass::levelSize(w, l), dh = DepthPyramidPass::levelSize(h, l);
+          std::vector<Gather> src;
+          if (l == 0)
+            src = {{in(depth), 4, 2, 1, 0}};
+          else
+            src = {{in(closest), 4, 2, 1, l - 1}, {in(farthest), 4, 2, 1, l - 1}};
+          addTaps(g, "floor/depth_pyramid/mip" + std::to_string(l), src,
+                  {in(closest), l, dw, dh}, {in(farthest), l, dw, dh});
+          bytes += 2 * in.bytes(closest, 0, dw, dh) * (l == 0 ? 1 : 2);
+        }
+      });
+
+  // Light culling: per tile the depth bounds (2 texel reads) and one sphere test per light.
+  add(PassId::LightCulling,
+      "per tile: closest + farthest pyramid texel, one sphere-box test per light, a count written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const uint32_t n = std::max(1u, f.lights);
+        const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::BufferRef spheres = in.buffer("spheres", 16ull * n);
+        in.commit("light_culling");
+        const uint32_t tx = (w + s.tileSize - 1) / s.tileSize, ty = (h + s.tileSize - 1) / s.tileSize;
+        const uint32_t level = std::min(LightCullingPass::pyramidLevelFor(s.tileSize), levels - 1);
+        addCulling(g, "floor/light_culling", in(spheres), f.lights, in(closest), in(farthest),
+                   level, tx, ty);
+        bytes = uint64_t(tx) * ty * (4 + 4 + 4) + in.bytes(spheres);
+      });
+
+  const SsaoSettings& ao = s.ssao;
+  const uint32_t aw = SsaoPass::rawSize(w, ao.resolution), ah = SsaoPass::rawSize(h, ao.resolution);
+  const uint32_t aoScale = ao.resolution == SsaoResolution::Half ? 2 : 1;
+  // SSAO: rays x steps depth taps (+ the centre), the normal, the noise tile; R16F written.
+  add(PassId::Ssao,
+      "rays x steps + 1 depth taps, 1 normal tap, 1 noise tap, R16F written (" +
+          std::to_string(ao.rays) + "x" + std::to_string(ao.steps) + ")",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
+        const graph::ImageRef normals = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
+        const graph::ImageRef noise = in.image("noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4);
+        const graph::ImageRef out = in.image("ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah);
+        in.commit("ssao");
+        addTaps(g, "floor/ssao",
+                {{in(depth), ao.rays * ao.steps + 1, aoScale, 2}, {in(normals), 1, aoScale, 1},
+                 {in(noise), 1, 1, 1}},
+                {in(out)});
+        bytes = in.bytes(depth) + in.bytes(normals) + in.bytes(out);
+      });
+  // The bilateral blur: the 4x4 window of raw AO, the centre depth and normal (the real pass
+  // stages depth and normals through shared memory, so each is read about once per pixel).
+  add(PassId::SsaoBlur, "16 AO taps (the 4x4 window), 1 depth + 1 normal tap, R16F written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef raw = in.image("ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah);
+        const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
+        const graph::ImageRef normals = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
+        const graph::ImageRef out = in.image("ao", VK_FORMAT_R16_SFLOAT, w, h);
+        in.commit("ssao_blur");
+        addTaps(g, "floor/ssao_blur",
+                {{in(raw), 16, 1, 1}, {in(depth), 1, 1, 1}, {in(normals), 1, 1, 1}}, {in(out)});
+        bytes = in.bytes(raw) + in.bytes(depth) + in.bytes(normals) + in.bytes(out);
+      });
+  // Shading: the G-buffer decode and the frame's mean lights per tile with Lambert.
+  const uint32_t shaded =
+      f.plan.tiledShading ? uint32_t(std::lround(f.lightsPerTileMean)) : f.lights;
+  add(PassId::Shading,
+      "decode depth + gbuffer0..2 + AO, " + std::to_string(shaded) +
+          " light evaluations (Lambert + range window), hdr read + written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::BufferRef lights = in.buffer("lights", 32ull * std::max(1u, shaded));
+        ShadingInputs si;
+        const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
+        const graph::ImageRef g0 = in.image("gbuffer0", VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        const graph::ImageRef g1 = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
+        const graph::ImageRef g2 = in.image("gbuffer2", VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        const graph::ImageRef aoImage = in.image("ao", VK_FORMAT_R16_SFLOAT, w, h);
+        const graph::ImageRef hdr = in.image("hdr", hdrFormat, w, h);
+        in.commit("shading");
+        addShading(g, "floor/shading",
+                   {in(lights), in(depth), in(g0), in(g1), in(g2), in(aoImage), in(hdr)}, shaded);
+        bytes = in.bytes(depth) + in.bytes(g0) + in.bytes(g1) + in.bytes(g2) + in.bytes(aoImage) +
+                2 * in.bytes(hdr) + in.bytes(lights);
+      });
+  // Reflections: decode, one pyramid tap per level a Hi-Z walk descends (log2 of the size)
+  // plus four refinement taps, one HDR tap at the hit; RGBA16F written.
+  const uint32_t walk = log2Ceil(std::max(w, h)) + 4;
+  add(PassId::Reflections,
+      "depth + normal + roughness taps, " + std::to_string(walk) +
+          " pyramid taps (log2 size + 4), 1 HDR tap, 1 noise tap, RGBA16F written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
+        const graph::ImageRef g1 = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
+        const graph::ImageRef g2 = in.image("gbuffer2", VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        const graph::ImageRef pyramid = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph);
+        const graph::ImageRef hdr = in.image("hdr", hdrFormat, w, h);
+        const graph::ImageRef noise = in.image("noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4);
+        const graph::ImageRef out = in.image("reflection", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
+        in.commit("reflections");
+        addTaps(g, "floor/reflections",
+                {{in(depth), 1, 1, 1}, {in(g1), 1, 1, 1}, {in(g2), 1, 1, 1},
+                 {in(pyramid), walk, 2, 4}, {in(hdr), 1, 1, 1}, {in(noise), 1, 1, 1}},
+                {in(out)});
+        bytes = in.bytes(depth) + in.bytes(g1) + in.bytes(g2) + in.bytes(hdr) + in.bytes(out);
+      });
+  // Composite: hdr += reflection; the 24 B/px (RGBA16F) of reading both and writing hdr.
+  add(PassId::Composite, "1 HDR + 1 reflection tap, RGBA16F written (24 B/px)",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef hdr = in.image("hdr", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
+        const graph::ImageRef refl = in.image("reflection", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
+        const graph::ImageRef out = in.image("hdr_out", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
+        in.commit("composite");
+        addTaps(g, "floor/composite", {{in(hdr), 1, 1, 1}, {in(refl), 1, 1, 1}}, {in(out)});
+        bytes = 3 * in.bytes(hdr);
+      });
+  // Tonemap: one HDR tap, RGBA8 written.
+  add(PassId::Tonemap, "1 HDR tap, RGBA8 written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+        const graph::ImageRef hdr = in.image("hdr", hdrFormat, w, h);
+        const graph::ImageRef ldr = in.image("ldr", VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        in.commit("tonemap");
+        addTaps(g, "floor/tonemap", {{in(hdr), 1, 1, 1}}, {in(ldr)});
+        bytes = in.bytes(hdr) + in.bytes(ldr);
+      });
+}
+
+FloorBench::~FloorBench() = default;
+
+std::map<std::string, std::vector<double>> FloorBench::run(uint32_t repeats) {
+  std::map<std::string, std::vector<double>> out;
+  for (size_t i = 0; i < graphs_.size(); ++i) {
+    Graph& gr = *graphs_[i];
+    for (uint32_t r = 0; r <= repeats; ++r) {  // run 0: the warm-up
+      gr.executor.prepare(gr.graph, 0, ++gr.serial);
+      device_.submitAndWait(
+          [&](VkCommandBuffer cmd) {
+            gr.timestamps.reset(cmd);
+            gr.executor.record(cmd, &gr.timestamps);
+          },
+          "floor/" + floors_[i].pass);
+      gr.retire.collect(gr.serial);
+      if (r == 0) continue;
+      double frameMs = 0.0;
+      for (const PassTiming& t : gr.timestamps.read(&frameMs))
+        if (t.name == "floor") out[floors_[i].pass].push_back(t.ms);
+    }
+  }
+  return out;
+}
+
+double FloorBench::measureBandwidth(vk::Device& device, uint64_t bytes) {
+  vk::RetireQueue retire;
+  graph::FrameGraph g;
+  graph::BufferRef src, dst;
+  g.addPass("bandwidth_fill", [&](graph::PassBuilder& b) {
+    src = b.createBuffer({"floor.bandwidth_src", bytes});
+    b.use(src, vk::Use::TransferDst);
+    b.execute([=](graph::PassContext& c) { vkCmdFillBuffer(c.cmd(), c.buffer(src), 0, VK_WHOLE_SIZE, 1u); });
+  });
+  g.addPass("bandwidth", [&](graph::PassBuilder& b) {
+    dst = b.createBuffer({"floor.bandwidth_dst", bytes});
+    b.use(src, vk::Use::TransferSrc);
+    b.use(dst, vk::Use::TransferDst);
+    b.sideEffect();
+    b.execute([=](graph::PassContext& c) {
+      const VkBufferCopy region{0, 0, bytes};
+      vkCmdCopyBuffer(c.cmd(), c.buffer(src), c.buffer(dst), 1, &region);
+    });
+  });
+  graph::Executor exec(device, retire);
+  vk::Timestamps ts(device, 4);
+  double best = 0.0;
+  for (uint64_t r = 1; r <= 3; ++r) {
+    exec.prepare(g, 0, r);
+    device.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          ts.reset(cmd);
+          exec.record(cmd, &ts);
+        },
+        "floor/bandwidth");
+    double frameMs = 0.0;
+    for (const PassTiming& t : ts.read(&frameMs))
+      if (t.name == "bandwidth" && t.ms > 0.0) best = std::max(best, 2.0 * double(bytes) / (t.ms * 1e6));
+  }
+  return best;
+}
+
+}  // namespace gloam::floors

@@ -1,0 +1,59 @@
+#pragma once
+// `gloam bench --floor`: the floor kernels (bench/floor_kernels.h) of the passes a real frame
+// ran, sized from that frame (settings, plan, lights per tile), each in a frame graph of its
+// own so that its timing scope is the floor alone, timed like the frame (timestamps, medians).
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gloam/frame_plan.hpp"
+#include "gloam/settings.hpp"
+
+namespace gloam::vk {
+class Device;
+}
+
+namespace gloam::floors {
+
+// What the floors are sized from.
+struct FloorFrame {
+  Settings settings;
+  FramePlan plan;
+  double lightsPerTileMean = 0.0;  // the frame's counter (tiled shading)
+  uint32_t lights = 0;             // the scene's lights (culling tests each; deferred shades each)
+};
+
+struct Floor {
+  std::string pass;        // the real pass's timing key (the bench JSON key)
+  std::string definition;  // what the kernel does, for the table and the JSON
+  uint64_t bytes = 0;      // image and buffer bytes read + written once (the bandwidth floor)
+};
+
+class FloorBench {
+ public:
+  FloorBench(vk::Device& device, const FloorFrame& frame);
+  ~FloorBench();
+  FloorBench(const FloorBench&) = delete;
+  FloorBench& operator=(const FloorBench&) = delete;
+
+  // The floors this frame has (in pass order); a pass without one is not listed.
+  const std::vector<Floor>& floors() const { return floors_; }
+  // Runs every floor once to warm up, then `repeats` times; per pass, the GPU ms of each run.
+  std::map<std::string, std::vector<double>> run(uint32_t repeats);
+
+  // Device bandwidth in GB/s from a timed copy of `bytes` between two device buffers (read +
+  // written: 2 x bytes moved); 0 when the device has no timestamps.
+  static double measureBandwidth(vk::Device& device, uint64_t bytes);
+
+ private:
+  struct Graph;
+  vk::Device& device_;
+  std::vector<Floor> floors_;
+  std::vector<std::unique_ptr<Graph>> graphs_;
+};
+
+// Why a pass has no floor (empty: it has one).
+std::string noFloorReason(const std::string& pass);
+
+}  // namespace gloam::floors

@@ -1,0 +1,70 @@
+#pragma once
+// Floor kernels: for each pass of the frame, a minimal compute kernel with the same image
+// traffic (formats, sizes, bytes read and written per pixel) and the same sample or light
+// count, and nothing else (shaders/floor/). `gloam bench --floor` times them beside the real
+// passes (engine/src/bench/floor_bench.h); docs/benchmarks.md ("Floors") tabulates what
+// each floor is. Every kernel writes its result to a storage image, so no work can be
+// dropped; tests/gpu/floor_test.cpp checks the results against a CPU computation.
+#include <string>
+#include <vector>
+
+#include "graph/frame_graph.h"
+
+namespace gloam::floors {
+
+// One gathered input of floor_taps.comp: `taps` fetches of mip `mip` of `image` in the
+// window shared/floor.h describes (scale 1: centred on the output texel; 2: the 2x2 block).
+struct Gather {
+  graph::ImageRef image;
+  uint32_t taps = 1;
+  uint32_t scale = 1;
+  uint32_t stride = 1;
+  uint32_t mip = 0;
+};
+struct Target {
+  graph::ImageRef image;
+  uint32_t mip = 0;
+  uint32_t width = 0, height = 0;  // the texels written; 0: the whole mip
+};
+
+// At most this many gathered inputs (the shader's bindings 0-5).
+inline constexpr size_t kMaxGathers = 6;
+
+// A pass `name` running floor_taps.comp over out0's extent: per texel the mean
+// of each input's taps (all channels added), summed, stored to out0 and to out1 if given.
+// The variant follows out0's format: R16F, R32F, RGBA16F or RGBA8.
+void addTaps(graph::FrameGraph& g, const std::string& name, const std::vector<Gather>& inputs,
+             Target out0, Target out1 = {});
+
+// The G-buffer floor: writes depth (R32F, the D32 buffer's 4 bytes), gbuffer0 (RGBA8),
+// gbuffer1 (RG16_SNORM), gbuffer2 (RGBA8) and hdr (the HDR format) once per pixel.
+struct GBufferImages {
+  graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr;
+};
+GBufferImages addGBuffer(graph::FrameGraph& g, const std::string& name, uint32_t w, uint32_t h,
+                         VkFormat hdrFormat);
+
+// The shading floor: decodes depth, gbuffer0..2 and ao, evaluates `lights` lights (2 vec4
+// each in `lightData`: position + range, colour) and adds them to `hdr` (read and written).
+struct ShadingInputs {
+  graph::BufferRef lightData;
+  graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, ao, hdr;
+};
+void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInputs& in,
+                uint32_t lights);
+
+// The light-culling floor: per tile of a tilesX x tilesY grid, the closest and farthest
+// texel at `level` of the pyramid, then `lights` sphere-box tests (1 vec4 each in
+// `spheres`); returns the R32_UINT image of the counts.
+graph::ImageRef addCulling(graph::FrameGraph& g, const std::string& name, graph::BufferRef spheres,
+                           uint32_t lights, graph::ImageRef closest, graph::ImageRef farthest,
+                           uint32_t level, uint32_t tilesX, uint32_t tilesY);
+
+// The tap window of one input, as the shader walks it (for CPU checks): texel coordinates
+// before clamping.
+struct TapWindow {
+  int side, baseX, baseY;
+};
+TapWindow tapWindow(const Gather& in, int x, int y);
+
+}  // namespace gloam::floors

@@ -90,7 +90,8 @@ add_executable(gloam_gpu_tests
   gpu/temporal_test.cpp
   gpu/hostile_render_test.cpp
   gpu/minification_test.cpp
-  gpu/shadow_test.cpp)
+  gpu/shadow_test.cpp
+  gpu/floor_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(gloam_gpu_tests PRIVATE GLOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -270,6 +271,14 @@ add_test(NAME cli.render_small
           --stats ${GLOAM_TEST_OUTPUT_DIR}/cli_render.json)
 set_tests_properties(cli.render_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+# gloam bench --floor: floor_ms and ratio per timed pass (tests/cli/floor.cmake).
+add_test(NAME cli.bench_floor
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/floor
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/floor.cmake)
+set_tests_properties(cli.bench_floor PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 300)
+gloam_cli_fail(floor_with_sweep "excludes" bench;--floor;--sweep;${sweeps}/bad_range.json)
+gloam_cli_fail(floor_with_temporal "excludes" bench;--floor;--temporal)
 # The frame graph's picture and the pipeline cache file (tests/cli/graph.cmake).
 add_test(NAME cli.graph_and_pipeline_cache
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/graph

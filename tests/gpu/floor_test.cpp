@@ -1,0 +1,194 @@
+// The floor kernels of `gloam bench --floor` (engine/src/bench/) compute what they say, on
+// tiny images against a CPU computation of the same definition, so a kernel that drops its
+// taps, its lights or a write fails here. No test looks at a time.
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "bench/floor_bench.h"
+#include "bench/floor_kernels.h"
+#include "gpu_fixture.h"
+#include "graph_run.h"
+#include "vk/device.h"
+
+using namespace gloam;
+using gloam::test::GpuTest;
+
+namespace {
+
+constexpr VkImageUsageFlags kInputUsage =
+    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+constexpr VkImageUsageFlags kOutputUsage =
+    VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+
+struct Host {
+  std::vector<float> values;
+  uint32_t w, h;
+  float at(int x, int y) const {  // clamped, as the kernel fetches
+    x = std::clamp(x, 0, int(w) - 1);
+    y = std::clamp(y, 0, int(h) - 1);
+    return values[size_t(y) * w + size_t(x)];
+  }
+};
+
+Host randomImage(uint32_t w, uint32_t h, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> u(0, 64);
+  Host img{std::vector<float>(size_t(w) * h), w, h};
+  for (float& v : img.values) v = float(u(rng));  // small integers: sums are exact
+  return img;
+}
+
+// The taps kernel's definition, written from shared/floor.h: per input the mean over its
+// window of (r + g + b + a); an R32F texel reads (r, 0, 0, 1).
+float tapsReference(const std::vector<std::pair<Host, floors::Gather>>& inputs, int x, int y) {
+  float v = 0.0f;
+  for (const auto& [img, g] : inputs) {
+    const floors::TapWindow win = floors::tapWindow(g, x, y);
+    float sum = 0.0f;
+    for (uint32_t k = 0; k < g.taps; ++k)
+      sum += img.at(win.baseX + int(k % uint32_t(win.side)) * int(g.stride),
+                    win.baseY + int(k / uint32_t(win.side)) * int(g.stride)) +
+             1.0f;
+    v += sum / float(g.taps);
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_F(GpuTest, FloorTapsKernelGathersItsWindowAndWritesBothOutputs) {
+  vk::Device& device = ctx->device();
+  // Input a: 13 taps 2 texels apart centred on the texel (SSAO-like); input b: a 2x2 block
+  // at twice the output's resolution (pyramid-like); outputs 7x5, both written.
+  const uint32_t ow = 7, oh = 5;
+  const Host a = randomImage(ow, oh, 1), b = randomImage(2 * ow, 2 * oh, 2);
+  const floors::Gather ga{{}, 13, 1, 2, 0}, gb{{}, 4, 2, 1, 0};
+  vk::Image ia(device, {"test.floor_a", VK_FORMAT_R32_SFLOAT, a.w, a.h, 1, kInputUsage});
+  vk::Image ib(device, {"test.floor_b", VK_FORMAT_R32_SFLOAT, b.w, b.h, 1, kInputUsage});
+  vk::Image o0(device, {"test.floor_out0", VK_FORMAT_R32_SFLOAT, ow, oh, 1, kOutputUsage});
+  vk::Image o1(device, {"test.floor_out1", VK_FORMAT_R32_SFLOAT, ow, oh, 1, kOutputUsage});
+  const size_t aBytes = a.values.size() * 4, bBytes = b.values.size() * 4;
+  vk::Buffer upload(device, "test.floor_upload", aBytes + bBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    vk::MemoryUsage::Upload);
+  std::memcpy(upload.mapped(), a.values.data(), aBytes);
+  std::memcpy(static_cast<char*>(upload.mapped()) + aBytes, b.values.data(), bBytes);
+  const size_t outBytes = size_t(ow) * oh * 4;
+  vk::Buffer readback(device, "test.floor_readback", 2 * outBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
+
+  graph::FrameGraph g;
+  const graph::BufferRef up = g.importBuffer(upload);
+  const graph::ImageRef ra = g.importImage(ia), rb = g.importImage(ib);
+  test::addUpload(g, ra, up, 0);
+  test::addUpload(g, rb, up, aBytes);
+  const graph::ImageRef r0 = g.importImage(o0), r1 = g.importImage(o1);
+  floors::Gather ia_ = ga, ib_ = gb;
+  ia_.image = ra;
+  ib_.image = rb;
+  floors::addTaps(g, "floor/test", {ia_, ib_}, {r0}, {r1});
+  const graph::BufferRef rbk = test::importReadback(g, readback);
+  test::addDownload(g, r0, 0, rbk, 0);
+  test::addDownload(g, r1, 0, rbk, outBytes);
+  test::runGraph(device, std::move(g), "floor taps test");
+  readback.invalidate();
+  const float* out = static_cast<const float*>(readback.mapped());
+  size_t bad = 0;
+  for (uint32_t y = 0; y < oh; ++y)
+    for (uint32_t x = 0; x < ow; ++x) {
+      const float want = tapsReference({{a, ga}, {b, gb}}, int(x), int(y));
+      const size_t i = size_t(y) * ow + x;
+      bad += std::abs(out[i] - want) > 1e-4f * want || std::abs(out[ow * oh + i] - want) > 1e-4f * want;
+    }
+  EXPECT_EQ(bad, 0u);
+  // Spot values, independent of tapWindow: texel (0,0) of b's 2x2 block is b(0..1, 0..1).
+  const float b00 = (b.at(0, 0) + b.at(1, 0) + b.at(0, 1) + b.at(1, 1)) / 4.0f + 1.0f;
+  EXPECT_NEAR(out[0] - tapsReference({{a, ga}}, 0, 0), b00, 1e-4f);
+}
+
+TEST_F(GpuTest, FloorCullingCountsTheLightsThatReachEachTilesDepthBounds) {
+  vk::Device& device = ctx->device();
+  const uint32_t tx = 5, ty = 3, lights = 40;
+  // Depth bounds per tile (closest, farthest), and lights in tile space with radii.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> closest(tx * ty), farthest(tx * ty);
+  for (uint32_t i = 0; i < tx * ty; ++i) {
+    closest[i] = 0.25f + 0.5f * u(rng);
+    farthest[i] = closest[i] - 0.25f * u(rng);
+  }
+  std::vector<glm::vec4> spheres(lights);
+  for (glm::vec4& s : spheres) s = {u(rng) * tx, u(rng) * ty, u(rng), 0.1f + 0.8f * u(rng)};
+  const VkImageUsageFlags in = kInputUsage;
+  vk::Image ic(device, {"test.floor_closest", VK_FORMAT_R32_SFLOAT, tx, ty, 1, in});
+  vk::Image ifa(device, {"test.floor_farthest", VK_FORMAT_R32_SFLOAT, tx, ty, 1, in});
+  vk::Buffer upload(device, "test.floor_upload", 8 * tx * ty, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    vk::MemoryUsage::Upload);
+  std::memcpy(upload.mapped(), closest.data(), 4 * tx * ty);
+  std::memcpy(static_cast<char*>(upload.mapped()) + 4 * tx * ty, farthest.data(), 4 * tx * ty);
+  vk::Buffer sphereBuffer(device, "test.floor_spheres", 16 * lights,
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload);
+  std::memcpy(sphereBuffer.mapped(), spheres.data(), 16 * lights);
+  vk::Buffer readback(device, "test.floor_readback", 4 * tx * ty, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
+
+  graph::FrameGraph g;
+  const graph::BufferRef up = g.importBuffer(upload);
+  const graph::ImageRef rc = g.importImage(ic), rf = g.importImage(ifa);
+  test::addUpload(g, rc, up, 0);
+  test::addUpload(g, rf, up, 4 * tx * ty);
+  const graph::ImageRef counts = floors::addCulling(g, "floor/test_culling",
+                                                    g.importBuffer(sphereBuffer), lights, rc, rf,
+                                                    0, tx, ty);
+  test::addDownload(g, counts, 0, test::importReadback(g, readback), 0);
+  test::runGraph(device, std::move(g), "floor culling test");
+  readback.invalidate();
+  const uint32_t* got = static_cast<const uint32_t*>(readback.mapped());
+  uint32_t total = 0;
+  for (uint32_t y = 0; y < ty; ++y)
+    for (uint32_t x = 0; x < tx; ++x) {
+      const uint32_t t = y * tx + x;
+      const glm::vec3 lo(float(x), float(y), std::min(closest[t], farthest[t]));
+      const glm::vec3 hi(float(x + 1), float(y + 1), std::max(closest[t], farthest[t]));
+      uint32_t want = 0;
+      for (const glm::vec4& s : spheres) {
+        const glm::vec3 c(s);
+        const glm::vec3 e = c - glm::clamp(c, lo, hi);
+        want += glm::dot(e, e) <= s.w * s.w ? 1u : 0u;
+      }
+      EXPECT_EQ(got[t], want) << "tile " << x << "," << y;
+      total += want;
+    }
+  EXPECT_GT(total, 0u);            // some lights reach some tiles...
+  EXPECT_LT(total, lights * tx * ty);  // ...and some do not: the test can tell them apart
+}
+
+TEST_F(GpuTest, FloorBenchRunsEveryFloorOfARealFrame) {
+  // The floors of a small balanced frame: one per timed pass that has a floor, each run
+  // `repeats` times, under validation (the fixture fails on any message).
+  Scene scene = Scene::demo("courtyard");
+  Settings s;
+  s.width = 64, s.height = 36;
+  applyPreset(s, Preset::Balanced);
+  Renderer renderer(ctx, s);
+  const Frame frame = renderer.render(scene, scene.cameras.at(0));
+  floors::FloorFrame f{s, renderer.plan(), 3.0, uint32_t(scene.lights.size())};
+  floors::FloorBench bench(ctx->device(), f);
+  std::vector<std::string> expected;
+  for (const PassTiming& t : frame.stats.passes)
+    if (floors::noFloorReason(t.name).empty()) expected.push_back(t.name);
+  std::vector<std::string> have;
+  for (const floors::Floor& fl : bench.floors()) {
+    have.push_back(fl.pass);
+    EXPECT_GT(fl.bytes, 0u) << fl.pass;
+    EXPECT_FALSE(fl.definition.empty()) << fl.pass;
+  }
+  EXPECT_EQ(have, expected);
+  const auto runs = bench.run(2);
+  for (const std::string& p : expected) {
+    ASSERT_TRUE(runs.count(p)) << p;
+    EXPECT_EQ(runs.at(p).size(), 2u) << p;
+  }
+  // The bandwidth copy records and completes under validation too (its figure is not checked).
+  floors::FloorBench::measureBandwidth(ctx->device(), 1 << 20);
+}

@@ -275,7 +275,7 @@ int runBench(const BenchArgs& a) {
           // The floors run right after the frames, in this process, with the same repeats.
           std::map<std::string, FloorRow> floors;
           if (a.floor)
-            floors = measureFloors(*ctx, renderer, settings, last, lights, a.repeats, bandwidth);
+            floors = measureFloors(*ctx, renderer, settings, last, scene, a.repeats, bandwidth);
           std::map<std::string, double> medians;
           j.beginObject();
           j.value("scene", scene.name).value("width", a.width).value("height", a.height);
@@ -300,6 +300,8 @@ int runBench(const BenchArgs& a) {
               const FloorRow& f = floors.at(t.name);
               j.value("floor_ms", f.floorMs).value("ratio", ps.median / f.floorMs);
               j.value("bandwidth_floor_ms", f.bandwidthMs).value("floor", f.definition);
+              if (std::isfinite(f.floorMs))
+                j.value("floor_bytes", f.bytes).value("floor_operations", f.operations);
             }
             j.endObject();
             char buf[96];

@@ -24,14 +24,15 @@ double floorBandwidth(Context& ctx) {
 
 std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& renderer,
                                               const Settings& settings, const Frame& last,
-                                              uint32_t lights, uint32_t repeats,
+                                              const Scene& scene, uint32_t repeats,
                                               double bandwidthGBps) {
   floors::FloorFrame f;
   f.settings = settings;
   f.plan = renderer.plan();
   auto it = last.stats.counters.find("lights_per_tile_mean");
   f.lightsPerTileMean = it != last.stats.counters.end() ? it->second : 0.0;
-  f.lights = lights;
+  f.lights = uint32_t(scene.lights.size());
+  for (const Light& l : scene.lights) f.directionalLights += l.type == LightType::Directional;
   floors::FloorBench bench(ctx.device(), f);
   const std::map<std::string, std::vector<double>> ms = bench.run(repeats);
   std::map<std::string, FloorRow> out;
@@ -42,6 +43,8 @@ std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& rend
     auto m = ms.find(fl.pass);
     r.floorMs = m != ms.end() ? summarize(m->second).median : kNaN;
     r.definition = fl.definition;
+    r.bytes = fl.bytes;
+    r.operations = fl.operations;
     // W x H x bytes per pixel / bandwidth: bytes / (GB/s) = ns; / 1e6 = ms.
     r.bandwidthMs = std::isfinite(bandwidthGBps) ? double(fl.bytes) / bandwidthGBps / 1e6 : kNaN;
   }

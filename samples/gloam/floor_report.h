@@ -14,12 +14,13 @@ struct FloorRow {
   double floorMs = 0.0;      // median; NaN: the pass has no floor
   double bandwidthMs = 0.0;  // bytes / device bandwidth; NaN: not measured (a CPU device)
   std::string definition;    // what the floor does, or why there is none
+  uint64_t bytes = 0, operations = 0;  // the floor's (bench/floor_bench.h), for the roofline
 };
 
 // The floors of the frame `renderer` last planned (`last`: its stats), by pass key.
 std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& renderer,
                                               const Settings& settings, const Frame& last,
-                                              uint32_t lights, uint32_t repeats,
+                                              const Scene& scene, uint32_t repeats,
                                               double bandwidthGBps);
 
 // The device's bandwidth for the bandwidth floor: measured on a GPU, NaN on a CPU device

@@ -5,10 +5,14 @@
 #include <cstring>
 #include <random>
 
+#include <glm/gtc/packing.hpp>
+
 #include "bench/floor_bench.h"
 #include "bench/floor_kernels.h"
 #include "gpu_fixture.h"
 #include "graph_run.h"
+#include "shared/color.h"
+#include "shared/octahedral.h"
 #include "vk/device.h"
 
 using namespace gloam;
@@ -191,4 +195,99 @@ TEST_F(GpuTest, FloorBenchRunsEveryFloorOfARealFrame) {
   }
   // The bandwidth copy records and completes under validation too (its figure is not checked).
   floors::FloorBench::measureBandwidth(ctx->device(), 1 << 20);
+}
+
+TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
+  // 6x4 pixels of random G-buffer bytes, 5 lights, the RGBA32F variant (no half-float
+  // rounding in the comparison), against the kernel's definition evaluated with the shared
+  // decode functions.
+  vk::Device& device = ctx->device();
+  const uint32_t w = 6, h = 4, n = 5, px = w * h;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> depth(px), ao(px);
+  std::vector<uint32_t> g0(px), g1(px), g2(px);
+  std::vector<glm::vec4> hdr(px), lights(2 * n);
+  auto byte = [&] { return uint32_t(u(rng) * 255.0f); };
+  for (uint32_t i = 0; i < px; ++i) {
+    depth[i] = u(rng);
+    ao[i] = u(rng);
+    g0[i] = byte() | byte() << 8 | byte() << 16 | 255u << 24;
+    const glm::vec2 oct = shared::octEncode(glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, 1.0f)));
+    g1[i] = glm::packSnorm2x16(oct);
+    g2[i] = byte() | byte() << 8;
+    hdr[i] = {u(rng), u(rng), u(rng), 1.0f};
+  }
+  for (uint32_t l = 0; l < n; ++l) {
+    lights[2 * l] = {u(rng) * 2.0f - 1.0f, u(rng) * 2.0f - 1.0f, 1.0f + u(rng), 1.5f + u(rng)};
+    lights[2 * l + 1] = {u(rng), u(rng), u(rng), 0.0f};
+  }
+  std::vector<uint16_t> aoHalf(px);
+  for (uint32_t i = 0; i < px; ++i) aoHalf[i] = uint16_t(glm::packHalf1x16(ao[i]));
+  std::vector<char> bytes;
+  std::vector<size_t> offsets;
+  auto append = [&](const void* p, size_t size) {
+    offsets.push_back(bytes.size());
+    bytes.insert(bytes.end(), static_cast<const char*>(p), static_cast<const char*>(p) + size);
+    bytes.resize((bytes.size() + 15) & ~size_t(15));
+  };
+  append(depth.data(), 4 * px);
+  append(g0.data(), 4 * px);
+  append(g1.data(), 4 * px);
+  append(g2.data(), 4 * px);
+  append(aoHalf.data(), 2 * px);
+  append(hdr.data(), 16 * px);
+  vk::Buffer upload(device, "test.floor_upload", bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    vk::MemoryUsage::Upload);
+  std::memcpy(upload.mapped(), bytes.data(), bytes.size());
+  vk::Buffer lightBuffer(device, "test.floor_lights", 16 * lights.size(),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload);
+  std::memcpy(lightBuffer.mapped(), lights.data(), 16 * lights.size());
+  vk::Buffer readback(device, "test.floor_readback", 16 * px, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
+  const VkFormat formats[] = {VK_FORMAT_R32_SFLOAT,    VK_FORMAT_R8G8B8A8_UNORM,
+                              VK_FORMAT_R16G16_SNORM,  VK_FORMAT_R8G8B8A8_UNORM,
+                              VK_FORMAT_R16_SFLOAT,    VK_FORMAT_R32G32B32A32_SFLOAT};
+  std::vector<vk::Image> images;
+  for (uint32_t i = 0; i < 6; ++i)
+    images.emplace_back(device, vk::ImageDesc{"test.floor_in" + std::to_string(i), formats[i], w,
+                                              h, 1, i == 5 ? kInputUsage | kOutputUsage : kInputUsage});
+
+  graph::FrameGraph g;
+  const graph::BufferRef up = g.importBuffer(upload);
+  std::vector<graph::ImageRef> refs;
+  for (uint32_t i = 0; i < 6; ++i) {
+    refs.push_back(g.importImage(images[i]));
+    test::addUpload(g, refs[i], up, offsets[i]);
+  }
+  floors::addShading(g, "floor/test_shading",
+                     {g.importBuffer(lightBuffer), refs[0], refs[1], refs[2], refs[3], refs[4], refs[5]},
+                     n);
+  test::addDownload(g, refs[5], 0, test::importReadback(g, readback), 0);
+  test::runGraph(device, std::move(g), "floor shading test");
+  readback.invalidate();
+  const glm::vec4* got = static_cast<const glm::vec4*>(readback.mapped());
+  size_t bad = 0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const uint32_t i = y * w + x;
+      const glm::vec4 c0 = glm::unpackUnorm4x8(g0[i]), c2 = glm::unpackUnorm4x8(g2[i]);
+      const glm::vec3 albedo = shared::srgbDecode(glm::vec3(c0));
+      const glm::vec3 nrm = shared::octDecode(glm::unpackSnorm2x16(g1[i]));
+      const glm::vec3 P((glm::vec2(x, y) + 0.5f) / glm::vec2(w, h) * 2.0f - 1.0f, depth[i]);
+      glm::vec3 c = glm::vec3(hdr[i]) + albedo * (0.03f * glm::unpackHalf1x16(aoHalf[i]));
+      const glm::vec3 diffuse = albedo * (1.0f - c2.g) * (1.0f - 0.5f * c2.r);
+      for (uint32_t l = 0; l < n; ++l) {
+        const glm::vec3 L = glm::vec3(lights[2 * l]) - P;
+        const float d2 = std::max(glm::dot(L, L), 1e-4f);
+        const float window = glm::clamp(1.0f - d2 / (lights[2 * l].w * lights[2 * l].w), 0.0f, 1.0f);
+        c += glm::vec3(lights[2 * l + 1]) * diffuse *
+             (std::max(glm::dot(nrm, L), 0.0f) / std::sqrt(d2) * window / d2);
+      }
+      const glm::vec3 diff = glm::abs(glm::vec3(got[i]) - c);
+      bad += glm::any(glm::greaterThan(diff, 1e-4f + 1e-3f * glm::abs(c)));
+      // The lights made a difference the comparison can see.
+      EXPECT_GT(glm::length(c - glm::vec3(hdr[i])), 0.0f);
+    }
+  EXPECT_EQ(bad, 0u);
 }

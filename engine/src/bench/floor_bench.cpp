@@ -139,23 +139,24 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
     const std::string pass(toString(id));
     auto gr = std::make_unique<Graph>(device);
     Inputs in(gr->graph);
-    uint64_t bytes = 0;
-    build(gr->graph, in, bytes);
-    floors_.push_back({pass, definition, bytes});
+    uint64_t bytes = 0, ops = 0;
+    build(gr->graph, in, bytes, ops);
+    floors_.push_back({pass, definition, bytes, ops});
     graphs_.push_back(std::move(gr));
   };
 
   // G-buffer: the bandwidth floor of its attachments, 24 B/px written (depth as R32F).
   add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",
-      [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
         addGBuffer(g, "floor/gbuffer", w, h, hdrFormat);
         bytes = uint64_t(w) * h * (16 + texelBytes(hdrFormat));
+        ops = uint64_t(w) * h * 5;
       });
 
   // Depth pyramid: per level the 2x2 texels below of both chains (the depth at mip 0), two
   // R32F writes: the real reduction without its odd-size 3x3 case.
   add(PassId::DepthPyramid, "per level: 2x2 taps of both chains below, 2 x R32F written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
@@ -171,23 +172,28 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
           addTaps(g, "floor/depth_pyramid/mip" + std::to_string(l), src,
                   {in(closest), l, dw, dh}, {in(farthest), l, dw, dh});
           bytes += 2 * in.bytes(closest, 0, dw, dh) * (l == 0 ? 1 : 2);
+          ops += uint64_t(dw) * dh * (l == 0 ? 4 + 2 : 8 + 2);
         }
       });
 
   // Light culling: per tile the depth bounds (2 texel reads) and one sphere test per light.
   add(PassId::LightCulling,
-      "per tile: closest + farthest pyramid texel, one sphere-box test per light, a count written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
-        const uint32_t n = std::max(1u, f.lights);
+      "per tile: closest + farthest pyramid texel, one sphere-box test per local light, a count "
+      "written",
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
+        // Point and spot lights: the tile lists never hold a directional light.
+        const uint32_t local = f.lights - std::min(f.lights, f.directionalLights);
+        const uint32_t n = std::max(1u, local);
         const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         const graph::BufferRef spheres = in.buffer("spheres", 16ull * n);
         in.commit("light_culling");
         const uint32_t tx = (w + s.tileSize - 1) / s.tileSize, ty = (h + s.tileSize - 1) / s.tileSize;
         const uint32_t level = std::min(LightCullingPass::pyramidLevelFor(s.tileSize), levels - 1);
-        addCulling(g, "floor/light_culling", in(spheres), f.lights, in(closest), in(farthest),
+        addCulling(g, "floor/light_culling", in(spheres), local, in(closest), in(farthest),
                    level, tx, ty);
         bytes = uint64_t(tx) * ty * (4 + 4 + 4) + in.bytes(spheres);
+        ops = uint64_t(tx) * ty * (2 + local + 1);
       });
 
   const SsaoSettings& ao = s.ssao;
@@ -197,7 +203,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
   add(PassId::Ssao,
       "rays x steps + 1 depth taps, 1 normal tap, 1 noise tap, R16F written (" +
           std::to_string(ao.rays) + "x" + std::to_string(ao.steps) + ")",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef normals = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
         const graph::ImageRef noise = in.image("noise", VK_FORMAT_R8G8B8A8_UNORM, 4, 4);
@@ -208,11 +214,12 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
                  {in(noise), 1, 1, 1}},
                 {in(out)});
         bytes = in.bytes(depth) + in.bytes(normals) + in.bytes(out);
+        ops = uint64_t(aw) * ah * (ao.rays * ao.steps + 1 + 1 + 1 + 1);
       });
   // The bilateral blur: the 4x4 window of raw AO, the centre depth and normal (the real pass
   // stages depth and normals through shared memory, so each is read about once per pixel).
   add(PassId::SsaoBlur, "16 AO taps (the 4x4 window), 1 depth + 1 normal tap, R16F written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef raw = in.image("ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah);
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef normals = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
@@ -221,14 +228,17 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         addTaps(g, "floor/ssao_blur",
                 {{in(raw), 16, 1, 1}, {in(depth), 1, 1, 1}, {in(normals), 1, 1, 1}}, {in(out)});
         bytes = in.bytes(raw) + in.bytes(depth) + in.bytes(normals) + in.bytes(out);
+        ops = uint64_t(w) * h * (16 + 1 + 1 + 1);
       });
-  // Shading: the G-buffer decode and the frame's mean lights per tile with Lambert.
+  // Shading: the G-buffer decode and the frame's lights per pixel with Lambert: tiled, the mean
+  // of the tile lists (local lights) plus the directional lights every pixel evaluates.
   const uint32_t shaded =
-      f.plan.tiledShading ? uint32_t(std::lround(f.lightsPerTileMean)) : f.lights;
+      f.plan.tiledShading ? uint32_t(std::lround(f.lightsPerTileMean)) + f.directionalLights
+                          : f.lights;
   add(PassId::Shading,
       "decode depth + gbuffer0..2 + AO, " + std::to_string(shaded) +
           " light evaluations (Lambert + range window), hdr read + written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::BufferRef lights = in.buffer("lights", 32ull * std::max(1u, shaded));
         ShadingInputs si;
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
@@ -242,6 +252,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
                    {in(lights), in(depth), in(g0), in(g1), in(g2), in(aoImage), in(hdr)}, shaded);
         bytes = in.bytes(depth) + in.bytes(g0) + in.bytes(g1) + in.bytes(g2) + in.bytes(aoImage) +
                 2 * in.bytes(hdr) + in.bytes(lights);
+        ops = uint64_t(w) * h * (5 + 2 + shaded);
       });
   // Reflections: decode, one pyramid tap per level a Hi-Z walk descends (log2 of the size)
   // plus four refinement taps, one HDR tap at the hit; RGBA16F written.
@@ -249,7 +260,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
   add(PassId::Reflections,
       "depth + normal + roughness taps, " + std::to_string(walk) +
           " pyramid taps (log2 size + 4), 1 HDR tap, 1 noise tap, RGBA16F written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef g1 = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
         const graph::ImageRef g2 = in.image("gbuffer2", VK_FORMAT_R8G8B8A8_UNORM, w, h);
@@ -263,25 +274,28 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
                  {in(pyramid), walk, 2, 4}, {in(hdr), 1, 1, 1}, {in(noise), 1, 1, 1}},
                 {in(out)});
         bytes = in.bytes(depth) + in.bytes(g1) + in.bytes(g2) + in.bytes(hdr) + in.bytes(out);
+        ops = uint64_t(w) * h * (3 + walk + 1 + 1 + 1);
       });
   // Composite: hdr += reflection; the 24 B/px (RGBA16F) of reading both and writing hdr.
   add(PassId::Composite, "1 HDR + 1 reflection tap, RGBA16F written (24 B/px)",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef hdr = in.image("hdr", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
         const graph::ImageRef refl = in.image("reflection", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
         const graph::ImageRef out = in.image("hdr_out", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
         in.commit("composite");
         addTaps(g, "floor/composite", {{in(hdr), 1, 1, 1}, {in(refl), 1, 1, 1}}, {in(out)});
         bytes = 3 * in.bytes(hdr);
+        ops = uint64_t(w) * h * 3;
       });
   // Tonemap: one HDR tap, RGBA8 written.
   add(PassId::Tonemap, "1 HDR tap, RGBA8 written",
-      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes) {
+      [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef hdr = in.image("hdr", hdrFormat, w, h);
         const graph::ImageRef ldr = in.image("ldr", VK_FORMAT_R8G8B8A8_UNORM, w, h);
         in.commit("tonemap");
         addTaps(g, "floor/tonemap", {{in(hdr), 1, 1, 1}}, {in(ldr)});
         bytes = in.bytes(hdr) + in.bytes(ldr);
+        ops = uint64_t(w) * h * 2;
       });
 }
 

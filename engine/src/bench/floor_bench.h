@@ -22,12 +22,14 @@ struct FloorFrame {
   FramePlan plan;
   double lightsPerTileMean = 0.0;  // the frame's counter (tiled shading)
   uint32_t lights = 0;             // the scene's lights (culling tests each; deferred shades each)
+  uint32_t directionalLights = 0;  // of those, the ones tiled shading evaluates at every pixel
 };
 
 struct Floor {
   std::string pass;        // the real pass's timing key (the bench JSON key)
   std::string definition;  // what the kernel does, for the table and the JSON
   uint64_t bytes = 0;      // image and buffer bytes read + written once (the bandwidth floor)
+  uint64_t operations = 0; // texel fetches + stores + light or sphere evaluations, all pixels
 };
 
 class FloorBench {

@@ -53,8 +53,7 @@ std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& rend
 
 void printFloors(const std::vector<PassTiming>& passes, const std::map<std::string, double>& ms,
                  const std::map<std::string, FloorRow>& floors, double frameMs) {
-  std::printf("  %-14s %9s %9s %7s %9s  %s\n", "pass", "ms", "floor ms", "ratio", "bw ms",
-              "floor");
+  std::printf("  %-14s %9s %9s %7s %9s  %s\n", "pass", "ms", "floor ms", "ratio", "bw ms", "floor");
   double passSum = 0.0, floorSum = 0.0;
   for (const PassTiming& t : passes) {
     const double m = ms.at(t.name);

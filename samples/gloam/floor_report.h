@@ -11,9 +11,9 @@
 namespace gloam::cli {
 
 struct FloorRow {
-  double floorMs = 0.0;      // median; NaN: the pass has no floor
-  double bandwidthMs = 0.0;  // bytes / device bandwidth; NaN: not measured (a CPU device)
-  std::string definition;    // what the floor does, or why there is none
+  double floorMs = 0.0;                // median; NaN: the pass has no floor
+  double bandwidthMs = 0.0;            // bytes / device bandwidth; NaN: not measured (a CPU device)
+  std::string definition;              // what the floor does, or why there is none
   uint64_t bytes = 0, operations = 0;  // the floor's (bench/floor_bench.h), for the roofline
 };
 

@@ -102,7 +102,8 @@ TEST_F(GpuTest, FloorTapsKernelGathersItsWindowAndWritesBothOutputs) {
     for (uint32_t x = 0; x < ow; ++x) {
       const float want = tapsReference({{a, ga}, {b, gb}}, int(x), int(y));
       const size_t i = size_t(y) * ow + x;
-      bad += std::abs(out[i] - want) > 1e-4f * want || std::abs(out[ow * oh + i] - want) > 1e-4f * want;
+      bad += std::abs(out[i] - want) > 1e-4f * want ||
+             std::abs(out[ow * oh + i] - want) > 1e-4f * want;
     }
   EXPECT_EQ(bad, 0u);
   // Spot values, independent of tapWindow: texel (0,0) of b's 2x2 block is b(0..1, 0..1).
@@ -141,9 +142,8 @@ TEST_F(GpuTest, FloorCullingCountsTheLightsThatReachEachTilesDepthBounds) {
   const graph::ImageRef rc = g.importImage(ic), rf = g.importImage(ifa);
   test::addUpload(g, rc, up, 0);
   test::addUpload(g, rf, up, 4 * tx * ty);
-  const graph::ImageRef counts = floors::addCulling(g, "floor/test_culling",
-                                                    g.importBuffer(sphereBuffer), lights, rc, rf,
-                                                    0, tx, ty);
+  const graph::ImageRef counts = floors::addCulling(
+      g, "floor/test_culling", g.importBuffer(sphereBuffer), lights, rc, rf, 0, tx, ty);
   test::addDownload(g, counts, 0, test::importReadback(g, readback), 0);
   test::runGraph(device, std::move(g), "floor culling test");
   readback.invalidate();
@@ -163,7 +163,7 @@ TEST_F(GpuTest, FloorCullingCountsTheLightsThatReachEachTilesDepthBounds) {
       EXPECT_EQ(got[t], want) << "tile " << x << "," << y;
       total += want;
     }
-  EXPECT_GT(total, 0u);            // some lights reach some tiles...
+  EXPECT_GT(total, 0u);                // some lights reach some tiles...
   EXPECT_LT(total, lights * tx * ty);  // ...and some do not: the test can tell them apart
 }
 
@@ -213,7 +213,8 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
     depth[i] = u(rng);
     ao[i] = u(rng);
     g0[i] = byte() | byte() << 8 | byte() << 16 | 255u << 24;
-    const glm::vec2 oct = shared::octEncode(glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, 1.0f)));
+    const glm::vec2 oct =
+        shared::octEncode(glm::normalize(glm::vec3(u(rng) - 0.5f, u(rng) - 0.5f, 1.0f)));
     g1[i] = glm::packSnorm2x16(oct);
     g2[i] = byte() | byte() << 8;
     hdr[i] = {u(rng), u(rng), u(rng), 1.0f};
@@ -245,13 +246,14 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
   std::memcpy(lightBuffer.mapped(), lights.data(), 16 * lights.size());
   vk::Buffer readback(device, "test.floor_readback", 16 * px, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       vk::MemoryUsage::Readback);
-  const VkFormat formats[] = {VK_FORMAT_R32_SFLOAT,    VK_FORMAT_R8G8B8A8_UNORM,
-                              VK_FORMAT_R16G16_SNORM,  VK_FORMAT_R8G8B8A8_UNORM,
-                              VK_FORMAT_R16_SFLOAT,    VK_FORMAT_R32G32B32A32_SFLOAT};
+  const VkFormat formats[] = {VK_FORMAT_R32_SFLOAT,   VK_FORMAT_R8G8B8A8_UNORM,
+                              VK_FORMAT_R16G16_SNORM, VK_FORMAT_R8G8B8A8_UNORM,
+                              VK_FORMAT_R16_SFLOAT,   VK_FORMAT_R32G32B32A32_SFLOAT};
   std::vector<vk::Image> images;
   for (uint32_t i = 0; i < 6; ++i)
-    images.emplace_back(device, vk::ImageDesc{"test.floor_in" + std::to_string(i), formats[i], w,
-                                              h, 1, i == 5 ? kInputUsage | kOutputUsage : kInputUsage});
+    images.emplace_back(device,
+                        vk::ImageDesc{"test.floor_in" + std::to_string(i), formats[i], w, h, 1,
+                                      i == 5 ? kInputUsage | kOutputUsage : kInputUsage});
 
   graph::FrameGraph g;
   const graph::BufferRef up = g.importBuffer(upload);
@@ -260,9 +262,9 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
     refs.push_back(g.importImage(images[i]));
     test::addUpload(g, refs[i], up, offsets[i]);
   }
-  floors::addShading(g, "floor/test_shading",
-                     {g.importBuffer(lightBuffer), refs[0], refs[1], refs[2], refs[3], refs[4], refs[5]},
-                     n);
+  floors::addShading(
+      g, "floor/test_shading",
+      {g.importBuffer(lightBuffer), refs[0], refs[1], refs[2], refs[3], refs[4], refs[5]}, n);
   test::addDownload(g, refs[5], 0, test::importReadback(g, readback), 0);
   test::runGraph(device, std::move(g), "floor shading test");
   readback.invalidate();
@@ -280,7 +282,8 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
       for (uint32_t l = 0; l < n; ++l) {
         const glm::vec3 L = glm::vec3(lights[2 * l]) - P;
         const float d2 = std::max(glm::dot(L, L), 1e-4f);
-        const float window = glm::clamp(1.0f - d2 / (lights[2 * l].w * lights[2 * l].w), 0.0f, 1.0f);
+        const float window =
+            glm::clamp(1.0f - d2 / (lights[2 * l].w * lights[2 * l].w), 0.0f, 1.0f);
         c += glm::vec3(lights[2 * l + 1]) * diffuse *
              (std::max(glm::dot(nrm, L), 0.0f) / std::sqrt(d2) * window / d2);
       }

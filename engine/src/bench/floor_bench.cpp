@@ -70,8 +70,8 @@ class Inputs {
         // 0.5 everywhere: lights at the centre with range 0.5, half-grey G-buffers.
         VkClearColorValue clear{};
         for (float& v : clear.float32) v = 0.5f;
-        const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS,
-                                          0, 1};
+        const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS, 0,
+                                          1};
         for (graph::ImageRef r : images)
           vkCmdClearColorImage(c.cmd(), c.imageHandle(r), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                &clear, 1, &all);
@@ -88,7 +88,8 @@ class Inputs {
   // Bytes of the image (one mip) or buffer an index names.
   uint64_t bytes(graph::ImageRef index, uint32_t mip = 0, uint32_t w = 0, uint32_t h = 0) const {
     const graph::ImageInfo& i = images_[index.id];
-    const uint64_t tw = w ? w : std::max(1u, i.width >> mip), th = h ? h : std::max(1u, i.height >> mip);
+    const uint64_t tw = w ? w : std::max(1u, i.width >> mip),
+                   th = h ? h : std::max(1u, i.height >> mip);
     return tw * th * texelBytes(i.format);
   }
   uint64_t bytes(graph::BufferRef index) const { return buffers_[index.id].size; }
@@ -101,7 +102,9 @@ class Inputs {
   std::vector<graph::BufferRef> bufferRefs_;
 };
 
-uint32_t log2Ceil(uint32_t v) { return uint32_t(std::bit_width(std::max(1u, v) - 1)); }
+uint32_t log2Ceil(uint32_t v) {
+  return uint32_t(std::bit_width(std::max(1u, v) - 1));
+}
 
 }  // namespace
 
@@ -158,19 +161,22 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
   add(PassId::DepthPyramid, "per level: 2x2 taps of both chains below, 2 x R32F written",
       [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
-        const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
-        const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef closest =
+            in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef farthest =
+            in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         in.commit("depth_pyramid");
         bytes = in.bytes(depth);
         for (uint32_t l = 0; l < levels; ++l) {
-          const uint32_t dw = DepthPyramidPass::levelSize(w, l), dh = DepthPyramidPass::levelSize(h, l);
+          const uint32_t dw = DepthPyramidPass::levelSize(w, l),
+                         dh = DepthPyramidPass::levelSize(h, l);
           std::vector<Gather> src;
           if (l == 0)
             src = {{in(depth), 4, 2, 1, 0}};
           else
             src = {{in(closest), 4, 2, 1, l - 1}, {in(farthest), 4, 2, 1, l - 1}};
-          addTaps(g, "floor/depth_pyramid/mip" + std::to_string(l), src,
-                  {in(closest), l, dw, dh}, {in(farthest), l, dw, dh});
+          addTaps(g, "floor/depth_pyramid/mip" + std::to_string(l), src, {in(closest), l, dw, dh},
+                  {in(farthest), l, dw, dh});
           bytes += 2 * in.bytes(closest, 0, dw, dh) * (l == 0 ? 1 : 2);
           ops += uint64_t(dw) * dh * (l == 0 ? 4 + 2 : 8 + 2);
         }
@@ -184,14 +190,17 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         // Point and spot lights: the tile lists never hold a directional light.
         const uint32_t local = f.lights - std::min(f.lights, f.directionalLights);
         const uint32_t n = std::max(1u, local);
-        const graph::ImageRef closest = in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
-        const graph::ImageRef farthest = in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef closest =
+            in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        const graph::ImageRef farthest =
+            in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         const graph::BufferRef spheres = in.buffer("spheres", 16ull * n);
         in.commit("light_culling");
-        const uint32_t tx = (w + s.tileSize - 1) / s.tileSize, ty = (h + s.tileSize - 1) / s.tileSize;
+        const uint32_t tx = (w + s.tileSize - 1) / s.tileSize,
+                       ty = (h + s.tileSize - 1) / s.tileSize;
         const uint32_t level = std::min(LightCullingPass::pyramidLevelFor(s.tileSize), levels - 1);
-        addCulling(g, "floor/light_culling", in(spheres), local, in(closest), in(farthest),
-                   level, tx, ty);
+        addCulling(g, "floor/light_culling", in(spheres), local, in(closest), in(farthest), level,
+                   tx, ty);
         bytes = uint64_t(tx) * ty * (4 + 4 + 4) + in.bytes(spheres);
         ops = uint64_t(tx) * ty * (2 + local + 1);
       });
@@ -210,7 +219,8 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         const graph::ImageRef out = in.image("ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah);
         in.commit("ssao");
         addTaps(g, "floor/ssao",
-                {{in(depth), ao.rays * ao.steps + 1, aoScale, 2}, {in(normals), 1, aoScale, 1},
+                {{in(depth), ao.rays * ao.steps + 1, aoScale, 2},
+                 {in(normals), 1, aoScale, 1},
                  {in(noise), 1, 1, 1}},
                 {in(out)});
         bytes = in.bytes(depth) + in.bytes(normals) + in.bytes(out);
@@ -232,9 +242,9 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
       });
   // Shading: the G-buffer decode and the frame's lights per pixel with Lambert: tiled, the mean
   // of the tile lists (local lights) plus the directional lights every pixel evaluates.
-  const uint32_t shaded =
-      f.plan.tiledShading ? uint32_t(std::lround(f.lightsPerTileMean)) + f.directionalLights
-                          : f.lights;
+  const uint32_t shaded = f.plan.tiledShading
+                              ? uint32_t(std::lround(f.lightsPerTileMean)) + f.directionalLights
+                              : f.lights;
   add(PassId::Shading,
       "decode depth + gbuffer0..2 + AO, " + std::to_string(shaded) +
           " light evaluations (Lambert + range window), hdr read + written",
@@ -270,8 +280,12 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         const graph::ImageRef out = in.image("reflection", VK_FORMAT_R16G16B16A16_SFLOAT, w, h);
         in.commit("reflections");
         addTaps(g, "floor/reflections",
-                {{in(depth), 1, 1, 1}, {in(g1), 1, 1, 1}, {in(g2), 1, 1, 1},
-                 {in(pyramid), walk, 2, 4}, {in(hdr), 1, 1, 1}, {in(noise), 1, 1, 1}},
+                {{in(depth), 1, 1, 1},
+                 {in(g1), 1, 1, 1},
+                 {in(g2), 1, 1, 1},
+                 {in(pyramid), walk, 2, 4},
+                 {in(hdr), 1, 1, 1},
+                 {in(noise), 1, 1, 1}},
                 {in(out)});
         bytes = in.bytes(depth) + in.bytes(g1) + in.bytes(g2) + in.bytes(hdr) + in.bytes(out);
         ops = uint64_t(w) * h * (3 + walk + 1 + 1 + 1);
@@ -330,7 +344,9 @@ double FloorBench::measureBandwidth(vk::Device& device, uint64_t bytes) {
   g.addPass("bandwidth_fill", [&](graph::PassBuilder& b) {
     src = b.createBuffer({"floor.bandwidth_src", bytes});
     b.use(src, vk::Use::TransferDst);
-    b.execute([=](graph::PassContext& c) { vkCmdFillBuffer(c.cmd(), c.buffer(src), 0, VK_WHOLE_SIZE, 1u); });
+    b.execute([=](graph::PassContext& c) {
+      vkCmdFillBuffer(c.cmd(), c.buffer(src), 0, VK_WHOLE_SIZE, 1u);
+    });
   });
   g.addPass("bandwidth", [&](graph::PassBuilder& b) {
     dst = b.createBuffer({"floor.bandwidth_dst", bytes});
@@ -355,7 +371,8 @@ double FloorBench::measureBandwidth(vk::Device& device, uint64_t bytes) {
         "floor/bandwidth");
     double frameMs = 0.0;
     for (const PassTiming& t : ts.read(&frameMs))
-      if (t.name == "bandwidth" && t.ms > 0.0) best = std::max(best, 2.0 * double(bytes) / (t.ms * 1e6));
+      if (t.name == "bandwidth" && t.ms > 0.0)
+        best = std::max(best, 2.0 * double(bytes) / (t.ms * 1e6));
   }
   return best;
 }

@@ -26,10 +26,10 @@ struct FloorFrame {
 };
 
 struct Floor {
-  std::string pass;        // the real pass's timing key (the bench JSON key)
-  std::string definition;  // what the kernel does, for the table and the JSON
-  uint64_t bytes = 0;      // image and buffer bytes read + written once (the bandwidth floor)
-  uint64_t operations = 0; // texel fetches + stores + light or sphere evaluations, all pixels
+  std::string pass;         // the real pass's timing key (the bench JSON key)
+  std::string definition;   // what the kernel does, for the table and the JSON
+  uint64_t bytes = 0;       // image and buffer bytes read + written once (the bandwidth floor)
+  uint64_t operations = 0;  // texel fetches + stores + light or sphere evaluations, all pixels
 };
 
 class FloorBench {

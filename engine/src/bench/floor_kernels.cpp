@@ -28,15 +28,16 @@ spv::Blob tapsVariant(VkFormat f, std::string& suffix) {
   }
 }
 
-uint32_t mipSize(uint32_t size, uint32_t mip) { return std::max(1u, size >> mip); }
+uint32_t mipSize(uint32_t size, uint32_t mip) {
+  return std::max(1u, size >> mip);
+}
 
 }  // namespace
 
 TapWindow tapWindow(const Gather& in, int x, int y) {
   int side = 1;
   while (side * side < int(in.taps)) ++side;
-  if (in.scale == 1)
-    return {side, x - side / 2 * int(in.stride), y - side / 2 * int(in.stride)};
+  if (in.scale == 1) return {side, x - side / 2 * int(in.stride), y - side / 2 * int(in.stride)};
   return {side, x * int(in.scale), y * int(in.scale)};
 }
 
@@ -49,8 +50,8 @@ void addTaps(graph::FrameGraph& g, const std::string& name, const std::vector<Ga
     std::vector<vk::SpecConstant> spec;
     for (uint32_t i = 0; i < kMaxGathers; ++i) {
       // Unused bindings see the first input again, with no taps.
-      const Gather in = i < inputs.size() ? inputs[i] : Gather{inputs[0].image, 0, 1, 1,
-                                                               inputs[0].mip};
+      const Gather in =
+          i < inputs.size() ? inputs[i] : Gather{inputs[0].image, 0, 1, 1, inputs[0].mip};
       b.sampled(i, in.image, vk::SubRange::mip(in.mip));
       spec.push_back({i, in.taps});
       (i < 4 ? push.scaleA : push.scaleB)[int(i % 4)] = in.scale;
@@ -92,7 +93,8 @@ GBufferImages addGBuffer(graph::FrameGraph& g, const std::string& name, uint32_t
     const bool hdr32 = hdrFormat == VK_FORMAT_R32G32B32A32_SFLOAT;
     const graph::ProgramRef prog =
         b.program({hdr32 ? "floor_gbuffer.hdr32" : "floor_gbuffer",
-                   hdr32 ? spv::floor_gbuffer_comp_HDR32 : spv::floor_gbuffer_comp, {},
+                   hdr32 ? spv::floor_gbuffer_comp_HDR32 : spv::floor_gbuffer_comp,
+                   {},
                    sizeof(shared::GpuFloorPush)});
     shared::GpuFloorPush push{};
     push.extent = glm::uvec4(w, h, 0, 0);
@@ -114,11 +116,11 @@ void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInpu
     b.storage(6, in.hdr, vk::Use::StorageReadWriteCompute);
     const graph::ImageInfo info = g.resource(in.hdr).image;
     const bool hdr32 = info.format == VK_FORMAT_R32G32B32A32_SFLOAT;
-    const graph::ProgramRef prog =
-        b.program({std::string(hdr32 ? "floor_shading.hdr32." : "floor_shading.") +
-                       std::to_string(lights),
-                   hdr32 ? spv::floor_shading_comp_HDR32 : spv::floor_shading_comp,
-                   {{0, lights}}, sizeof(shared::GpuFloorPush)});
+    const graph::ProgramRef prog = b.program(
+        {std::string(hdr32 ? "floor_shading.hdr32." : "floor_shading.") + std::to_string(lights),
+         hdr32 ? spv::floor_shading_comp_HDR32 : spv::floor_shading_comp,
+         {{0, lights}},
+         sizeof(shared::GpuFloorPush)});
     shared::GpuFloorPush push{};
     push.extent = glm::uvec4(info.width, info.height, lights, 0);
     b.sideEffect();

@@ -29,6 +29,8 @@ DepthPyramidPass::Outputs DepthPyramidPass::add(graph::FrameGraph& g, graph::Ima
   Outputs out;
   uint32_t srcW = w, srcH = h;
   for (uint32_t l = 0; l < levels; ++l) {
+    // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): per level
+    // 2x2 taps of both chains below (the depth at mip 0), both R32F chains stored.
     g.addPass("depth_pyramid/mip" + std::to_string(l), [&](graph::PassBuilder& b) {
       if (l == 0) {
         const uint32_t pw = baseSize(w), ph = baseSize(h);

@@ -13,6 +13,8 @@ GBufferPass::Layout GBufferPass::layout(GBufferPrecision p) {
 
 GBufferPass::Outputs GBufferPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
   Outputs out;
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): a compute
+  // kernel writing depth (R32F), gbuffer0..2 and the HDR target once per pixel: 24 B/px.
   g.addPass("gbuffer", [&](graph::PassBuilder& b) {
     const Layout l = layout(s.precision);
     const uint32_t w = s.width, h = s.height;

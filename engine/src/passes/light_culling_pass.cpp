@@ -30,6 +30,8 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
       vkCmdFillBuffer(c.cmd(), c.buffer(tiles), 0, 4 * GLOAM_TILE_HEADER_UINTS, 0);
     });
   });
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): per tile the
+  // closest and farthest pyramid texel and one sphere-box test per local light.
   g.addPass("light_culling/cull", [&](graph::PassBuilder& b) {
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);

@@ -9,6 +9,8 @@ namespace gloam {
 ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
   Outputs out;
   graph::ImageRef& diffuse = out.diffuse;
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): decode
+  // depth, gbuffer0..2 and AO, then lights-per-tile-mean + directional Lambert evaluations.
   g.addPass("shading", [&](graph::PassBuilder& b) {
     if (s.writeDiffuse)
       diffuse = b.createImage({"frame.diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height});

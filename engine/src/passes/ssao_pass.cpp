@@ -45,6 +45,8 @@ void commonInputs(graph::PassBuilder& b, const SsaoPass::Inputs& in, graph::Imag
 
 graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Settings& st) {
   graph::ImageRef aoRaw;
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): rays x steps
+  // + 1 depth taps, 1 normal and 1 noise tap, R16F stored.
   g.addPass("ssao", [&](graph::PassBuilder& b) {
     const SsaoSettings& s = st.ssao;
     const bool half = s.resolution == SsaoResolution::Half;
@@ -72,6 +74,8 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
 graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
                                   const Settings& st) {
   graph::ImageRef ao;
+  // Floor (gloam bench --floor): 16 raw-AO taps (the 4x4 window), the centre depth and normal, R16F
+  // stored.
   g.addPass("ssao_blur", [&](graph::PassBuilder& b) {
     const SsaoSettings& s = st.ssao;
     const bool half = s.resolution == SsaoResolution::Half;

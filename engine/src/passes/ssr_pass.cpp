@@ -39,6 +39,8 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
       }
     });
   });
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): depth,
+  // normal, roughness taps, log2(size) + 4 pyramid taps, 1 HDR and 1 noise tap, RGBA16F stored.
   g.addPass("reflections/trace", [&](graph::PassBuilder& b) {
     b.uniform(0, in.camera);
     b.sampled(1, in.depth);
@@ -67,6 +69,7 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
 
 void SsrPass::addComposite(graph::FrameGraph& g, const Inputs& in, graph::ImageRef reflection,
                            graph::ImageRef hdr, const Settings& st, bool hdr32) {
+  // Floor (gloam bench --floor): 1 HDR + 1 reflection tap, RGBA16F stored (24 B/px).
   g.addPass("composite", [&](graph::PassBuilder& b) {
     b.uniform(0, in.camera);
     b.sampled(1, in.depth);

@@ -9,6 +9,8 @@ namespace gloam {
 graph::ImageRef TonemapPass::add(graph::FrameGraph& g, graph::ImageRef hdr, uint32_t w, uint32_t h,
                                  float exposure) {
   graph::ImageRef ldr;
+  // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): 1 HDR tap,
+  // RGBA8 stored.
   g.addPass("tonemap", [&](graph::PassBuilder& b) {
     ldr = b.createImage({"frame.ldr", VK_FORMAT_R8G8B8A8_UNORM, w, h});
     b.sampled(0, hdr);

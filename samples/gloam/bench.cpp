@@ -260,6 +260,8 @@ int runBench(const BenchArgs& a) {
               a.reference && settings.shadows.enabled && mode != LightingMode::Forward;
           if (shadowAsked) settings.aovs.add(Aov::Shadow);
           settings.aovs.bits |= AovSet::kAllAvailable;  // SSR may not be planned: no error
+          // --floor: the depth tells the shading floor which pixels the frame shaded.
+          if (a.floor) settings.aovs.add(Aov::Depth);
           Renderer renderer(ctx, settings);
           renderer.render(scene, camera);  // warm-up: upload, pipeline creation, first touch
           std::vector<double> frameMs;

@@ -33,6 +33,9 @@ std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& rend
   f.lightsPerTileMean = it != last.stats.counters.end() ? it->second : 0.0;
   f.lights = uint32_t(scene.lights.size());
   for (const Light& l : scene.lights) f.directionalLights += l.type == LightType::Directional;
+  f.lightsPerPixel = floors::lightEvaluationsPerPixel(
+      last, f.plan.tiledShading, f.lights - std::min(f.lights, f.directionalLights),
+      f.directionalLights);
   floors::FloorBench bench(ctx.device(), f);
   const std::map<std::string, std::vector<double>> ms = bench.run(repeats);
   std::map<std::string, FloorRow> out;

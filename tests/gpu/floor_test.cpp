@@ -294,3 +294,19 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
     }
   EXPECT_EQ(bad, 0u);
 }
+
+TEST(FloorBench, LightEvaluationsPerPixelCountTheTileListsOfCoveredPixelsOnly) {
+  // 4x2 pixels, tiles of 2: tile 0 lists 3 lights, tile 1 lists 5; pixel (3,1) is sky. Every
+  // covered pixel also evaluates the 1 directional light.
+  Frame f;
+  ImageData depth;
+  depth.width = 4, depth.height = 2, depth.channels = {"Z"};
+  depth.pixels = {1, 1, 1, 1, 1, 1, 1, 0};
+  f.aovs[Aov::Depth] = depth;
+  f.tiles.tileSize = 2, f.tiles.tilesX = 2, f.tiles.tilesY = 1;
+  f.tiles.counts = {3, 5};
+  EXPECT_DOUBLE_EQ(floors::lightEvaluationsPerPixel(f, true, 9, 1), (4 * 4 + 3 * 6) / 8.0);
+  EXPECT_DOUBLE_EQ(floors::lightEvaluationsPerPixel(f, false, 9, 1), 7 * 10 / 8.0);
+  f.aovs.clear();
+  EXPECT_LT(floors::lightEvaluationsPerPixel(f, true, 9, 1), 0.0);
+}

@@ -119,6 +119,22 @@ struct FloorBench::Graph {
   uint64_t serial = 0;
 };
 
+double lightEvaluationsPerPixel(const Frame& frame, bool tiled, uint32_t localLights,
+                                uint32_t directionalLights) {
+  const ImageData* depth = frame.find(Aov::Depth);
+  if (!depth || depth->pixels.empty()) return -1.0;
+  const TileLists& t = frame.tiles;
+  tiled = tiled && !t.counts.empty() && t.tileSize > 0;
+  double sum = 0.0;
+  for (uint32_t y = 0; y < depth->height; ++y)
+    for (uint32_t x = 0; x < depth->width; ++x) {
+      if (!(depth->at(x, y, 0) > 0.0f)) continue;
+      sum += directionalLights +
+             (tiled ? t.counts[size_t(y / t.tileSize) * t.tilesX + x / t.tileSize] : localLights);
+    }
+  return sum / (double(depth->width) * depth->height);
+}
+
 std::string noFloorReason(const std::string& pass) {
   if (pass == "readback") return "a transfer of the AOVs to the host: its copy is its floor";
   if (pass == "translucent")
@@ -240,14 +256,18 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         bytes = in.bytes(raw) + in.bytes(depth) + in.bytes(normals) + in.bytes(out);
         ops = uint64_t(w) * h * (16 + 1 + 1 + 1);
       });
-  // Shading: the G-buffer decode and the frame's lights per pixel with Lambert: tiled, the mean
-  // of the tile lists (local lights) plus the directional lights every pixel evaluates.
-  const uint32_t shaded = f.plan.tiledShading
-                              ? uint32_t(std::lround(f.lightsPerTileMean)) + f.directionalLights
-                              : f.lights;
+  // Shading: the G-buffer decode and the frame's light evaluations per pixel with Lambert: the
+  // mean over all pixels of the pixel's tile list plus the directional lights (the sky shades
+  // none), or without the depth, the tile lists' mean plus the directional lights.
+  uint32_t shaded = f.lights;
+  if (f.lightsPerPixel >= 0.0)
+    shaded = uint32_t(std::lround(f.lightsPerPixel));
+  else if (f.plan.tiledShading)
+    shaded = uint32_t(std::lround(f.lightsPerTileMean)) + f.directionalLights;
   add(PassId::Shading,
       "decode depth + gbuffer0..2 + AO, " + std::to_string(shaded) +
-          " light evaluations (Lambert + range window), hdr read + written",
+          " light evaluations (the frame's per-pixel mean; Lambert + range window), hdr read + "
+          "written",
       [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::BufferRef lights = in.buffer("lights", 32ull * std::max(1u, shaded));
         ShadingInputs si;

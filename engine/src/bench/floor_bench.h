@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gloam/frame.hpp"
 #include "gloam/frame_plan.hpp"
 #include "gloam/settings.hpp"
 
@@ -23,6 +24,10 @@ struct FloorFrame {
   double lightsPerTileMean = 0.0;  // the frame's counter (tiled shading)
   uint32_t lights = 0;             // the scene's lights (culling tests each; deferred shades each)
   uint32_t directionalLights = 0;  // of those, the ones tiled shading evaluates at every pixel
+  // The frame's light evaluations per pixel, over all pixels (sky: none), when known (the
+  // bench reads them from the tile counts and the depth); < 0: lightsPerTileMean +
+  // directionalLights (tiled), lights (deferred).
+  double lightsPerPixel = -1.0;
 };
 
 struct Floor {
@@ -54,6 +59,12 @@ class FloorBench {
   std::vector<Floor> floors_;
   std::vector<std::unique_ptr<Graph>> graphs_;
 };
+
+// The light evaluations per pixel the shading pass of `frame` made, over all its pixels: per
+// covered pixel (depth AOV > 0) its tile's list (tiled, from Frame::tiles) or every local
+// light, plus the directional lights; the sky none. < 0 without the depth AOV.
+double lightEvaluationsPerPixel(const Frame& frame, bool tiled, uint32_t localLights,
+                                uint32_t directionalLights);
 
 // Why a pass has no floor (empty: it has one).
 std::string noFloorReason(const std::string& pass);

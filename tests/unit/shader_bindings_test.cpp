@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "bench/floor_kernels.h"
 #include "frame/frame_builder.h"
 #include "test_limits.h"
 
@@ -137,5 +138,47 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
         "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp", "ssao_blur.shrink8",
         "history.geometry", "shadows.depth"})
+    EXPECT_TRUE(checked.count(name)) << name << " was not checked";
+}
+
+TEST(ShaderBindings, EveryFloorKernelDeclaresExactlyWhatItsShaderBinds) {
+  // The floor kernels of `gloam bench --floor` (engine/src/bench/floor_kernels.h), every
+  // variant, on pure imports: their declarations against their SPIR-V, as for the frame.
+  graph::FrameGraph g;
+  auto image = [&](const char* name, VkFormat f, uint32_t mips = 1) {
+    return g.importImage({name, f, 16, 8, mips}, vk::SyncState(mips, 1));
+  };
+  auto buffer = [&](const char* name) {
+    return g.importBuffer({name, 256}, vk::SyncState::forBuffer());
+  };
+  const graph::ImageRef depth = image("depth", VK_FORMAT_R32_SFLOAT);
+  const graph::ImageRef pyramid = image("pyramid", VK_FORMAT_R32_SFLOAT, 3);
+  const graph::ImageRef pyramid2 = image("pyramid2", VK_FORMAT_R32_SFLOAT, 3);
+  for (VkFormat f : {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                     VK_FORMAT_R8G8B8A8_UNORM})
+    floors::addTaps(g, "floor/taps" + std::to_string(int(f)), {{depth, 3}, {depth, 1}},
+                    {image("out", f)});
+  floors::addTaps(g, "floor/taps_two", {{pyramid, 4, 2, 1, 0}}, {pyramid2, 1}, {pyramid, 1});
+  for (VkFormat hdr : {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT}) {
+    floors::addGBuffer(g, "floor/gbuffer" + std::to_string(int(hdr)), 16, 8, hdr);
+    const graph::ImageRef rgba8 = image("rgba8", VK_FORMAT_R8G8B8A8_UNORM);
+    floors::addShading(g, "floor/shading" + std::to_string(int(hdr)),
+                       {buffer("lights"), depth, rgba8, image("rg16", VK_FORMAT_R16G16_SNORM), rgba8,
+                        image("ao", VK_FORMAT_R16_SFLOAT), image("hdr", hdr)},
+                       4);
+  }
+  floors::addCulling(g, "floor/culling", buffer("spheres"), 4, pyramid, pyramid2, 1, 2, 1);
+  std::set<std::string> checked;
+  for (const graph::Pass& p : g.passes())
+    for (const vk::ComputeProgramDesc& d : p.computePrograms) {
+      SCOPED_TRACE(p.name + " / " + d.name);
+      const Bindings shader = reflect(d.shader);
+      const Bindings pass = declared(d.sets);
+      EXPECT_EQ(shader, pass) << "shader " << describe(shader) << "\npass   " << describe(pass);
+      checked.insert(d.name.substr(0, d.name.find('.', d.name.find('.') + 1)));
+    }
+  for (const char* name : {"floor_taps.r16f", "floor_taps.r32f", "floor_taps.rgba16f",
+                           "floor_taps.rgba8", "floor_gbuffer", "floor_gbuffer.hdr32",
+                           "floor_shading.4", "floor_shading.hdr32", "floor_culling"})
     EXPECT_TRUE(checked.count(name)) << name << " was not checked";
 }

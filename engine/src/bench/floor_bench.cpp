@@ -10,6 +10,7 @@
 #include "passes/light_culling_pass.h"
 #include "passes/ssao_pass.h"
 #include "vk/device.h"
+#include "vk/resources.h"
 #include "vk/retire.h"
 #include "vk/timestamps.h"
 
@@ -37,11 +38,13 @@ uint32_t texelBytes(VkFormat f) {
   }
 }
 
-// The inputs of one floor: created and cleared (or filled) by a pass `floor_inputs/<pass>`,
-// outside the floor's timing scope, so the floor reads defined content.
+// The inputs of one floor: created and filled by a pass `floor_inputs/<pass>`, outside the
+// floor's timing scope, so the floor reads defined content. Images are copied (every mip)
+// from `noise`, not cleared: a GPU may keep a cleared image compressed and read it almost for
+// free, which would make the floor too low.
 class Inputs {
  public:
-  explicit Inputs(graph::FrameGraph& g) : g_(g) {}
+  Inputs(graph::FrameGraph& g, vk::Buffer& noise) : g_(g), noise_(noise) {}
   graph::ImageRef image(const std::string& name, VkFormat f, uint32_t w, uint32_t h,
                         uint32_t mips = 1) {
     images_.push_back({"floor." + name, f, w, h, mips});
@@ -52,29 +55,34 @@ class Inputs {
     buffers_.push_back({"floor." + name, bytes});
     return {uint32_t(buffers_.size() - 1)};
   }
-  // Declares the pass; afterwards resolve() maps the indices above to graph resources.
+  // Declares the pass; afterwards operator() maps the indices above to graph resources.
   void commit(const std::string& pass) {
+    const graph::BufferRef noise = g_.importBuffer(noise_);
     g_.addPass("floor_inputs/" + pass, [&](graph::PassBuilder& b) {
-      std::vector<graph::ImageRef> images;
+      b.use(noise, vk::Use::TransferSrc);
+      std::vector<std::pair<graph::ImageRef, graph::ImageInfo>> images;
       for (size_t i = 0; i < images_.size(); ++i) {
         refs_[i] = b.createImage(images_[i]);
         b.use(refs_[i], vk::Use::TransferDst);
-        images.push_back(refs_[i]);
+        images.push_back({refs_[i], images_[i]});
       }
       for (const graph::BufferInfo& info : buffers_) {
         bufferRefs_.push_back(b.createBuffer(info));
         b.use(bufferRefs_.back(), vk::Use::TransferDst);
       }
       const std::vector<graph::BufferRef> buffers = bufferRefs_;
-      b.execute([images, buffers](graph::PassContext& c) {
-        // 0.5 everywhere: lights at the centre with range 0.5, half-grey G-buffers.
-        VkClearColorValue clear{};
-        for (float& v : clear.float32) v = 0.5f;
-        const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, VK_REMAINING_MIP_LEVELS, 0,
-                                          1};
-        for (graph::ImageRef r : images)
-          vkCmdClearColorImage(c.cmd(), c.imageHandle(r), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               &clear, 1, &all);
+      b.execute([images, buffers, noise](graph::PassContext& c) {
+        for (const auto& [r, info] : images) {
+          std::vector<VkBufferImageCopy> regions(info.mips);
+          for (uint32_t m = 0; m < info.mips; ++m) {
+            regions[m].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, m, 0, 1};
+            regions[m].imageExtent = {std::max(1u, info.width >> m), std::max(1u, info.height >> m),
+                                      1};
+          }
+          vkCmdCopyBufferToImage(c.cmd(), c.buffer(noise), c.imageHandle(r),
+                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, info.mips, regions.data());
+        }
+        // Lights and spheres: 0.5 in every component (position, range, colour).
         uint32_t half = 0;
         const float h = 0.5f;
         std::memcpy(&half, &h, 4);
@@ -96,6 +104,7 @@ class Inputs {
 
  private:
   graph::FrameGraph& g_;
+  vk::Buffer& noise_;
   std::vector<graph::ImageInfo> images_;
   std::vector<graph::BufferInfo> buffers_;
   std::vector<graph::ImageRef> refs_;
@@ -149,6 +158,23 @@ std::string noFloorReason(const std::string& pass) {
 FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device) {
   const Settings& s = f.settings;
   const uint32_t w = s.width, h = s.height;
+  // The inputs' content: the largest input (an RGBA32F HDR target, or the pyramid base) in
+  // 16-bit words that are half floats in [0.25, 1), so that every format reads finite,
+  // normal, varied values (pairs of them are small normal 32-bit floats).
+  {
+    const uint64_t texels = std::max(
+        uint64_t(w) * h, uint64_t(DepthPyramidPass::baseSize(w)) * DepthPyramidPass::baseSize(h));
+    noise_ =
+        std::make_unique<vk::Buffer>(device, "floor.noise", texels * 16,
+                                     VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
+    auto* words = static_cast<uint16_t*>(noise_->mapped());
+    uint32_t state = 0x9e3779b9u;
+    for (uint64_t i = 0; i < texels * 8; ++i) {
+      state = state * 1664525u + 1013904223u;        // an LCG: deterministic, fast
+      words[i] = uint16_t(0x3400u + (state >> 21));  // exponent -2 or -1, any mantissa
+    }
+    noise_->flush();
+  }
   const VkFormat hdrFormat =
       s.hdr32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
   const uint32_t levels = std::max(1u, f.plan.pyramidLevels);
@@ -157,7 +183,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
     if (!f.plan.has(id)) return;
     const std::string pass(toString(id));
     auto gr = std::make_unique<Graph>(device);
-    Inputs in(gr->graph);
+    Inputs in(gr->graph, *noise_);
     uint64_t bytes = 0, ops = 0;
     build(gr->graph, in, bytes, ops);
     floors_.push_back({pass, definition, bytes, ops});

@@ -12,8 +12,9 @@
 #include "gloam/settings.hpp"
 
 namespace gloam::vk {
+class Buffer;
 class Device;
-}
+}  // namespace gloam::vk
 
 namespace gloam::floors {
 
@@ -56,6 +57,7 @@ class FloorBench {
  private:
   struct Graph;
   vk::Device& device_;
+  std::unique_ptr<vk::Buffer> noise_;  // the inputs' content (see the constructor)
   std::vector<Floor> floors_;
   std::vector<std::unique_ptr<Graph>> graphs_;
 };

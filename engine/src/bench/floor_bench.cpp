@@ -199,7 +199,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
       });
 
   // Depth pyramid: per level the 2x2 texels below of both chains (the depth at mip 0), two
-  // R32F writes: the real reduction without its odd-size 3x3 case.
+  // R32F writes: the real 2x2 reduction without its sky test.
   add(PassId::DepthPyramid, "per level: 2x2 taps of both chains below, 2 x R32F written",
       [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);

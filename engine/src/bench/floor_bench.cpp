@@ -118,12 +118,14 @@ uint32_t log2Ceil(uint32_t v) {
 }  // namespace
 
 // One floor: its own graph, executor and timestamps (a graph per floor keeps each floor in a
-// timing scope of its own: scopes follow the key before the first '/', here "floor").
+// timing scope of its own: scopes follow the key before the first '/', here "floor"). The
+// executor, and with it the floor's memory, lives only while run() runs that floor, so the
+// floors of a large frame never hold their images all at once.
 struct FloorBench::Graph {
-  Graph(vk::Device& device) : executor(device, retire), timestamps(device, 8) {}
+  explicit Graph(vk::Device& device) : timestamps(device, 8) {}
   vk::RetireQueue retire;
   graph::FrameGraph graph;
-  graph::Executor executor;
+  std::unique_ptr<graph::Executor> executor;
   vk::Timestamps timestamps;
   uint64_t serial = 0;
 };
@@ -365,12 +367,13 @@ std::map<std::string, std::vector<double>> FloorBench::run(uint32_t repeats) {
   std::map<std::string, std::vector<double>> out;
   for (size_t i = 0; i < graphs_.size(); ++i) {
     Graph& gr = *graphs_[i];
+    gr.executor = std::make_unique<graph::Executor>(device_, gr.retire);
     for (uint32_t r = 0; r <= repeats; ++r) {  // run 0: the warm-up
-      gr.executor.prepare(gr.graph, 0, ++gr.serial);
+      gr.executor->prepare(gr.graph, 0, ++gr.serial);
       device_.submitAndWait(
           [&](VkCommandBuffer cmd) {
             gr.timestamps.reset(cmd);
-            gr.executor.record(cmd, &gr.timestamps);
+            gr.executor->record(cmd, &gr.timestamps);
           },
           "floor/" + floors_[i].pass);
       gr.retire.collect(gr.serial);
@@ -379,6 +382,8 @@ std::map<std::string, std::vector<double>> FloorBench::run(uint32_t repeats) {
       for (const PassTiming& t : gr.timestamps.read(&frameMs))
         if (t.name == "floor") out[floors_[i].pass].push_back(t.ms);
     }
+    gr.executor.reset();  // every submission above has completed
+    gr.retire.clear();
   }
   return out;
 }

@@ -18,26 +18,6 @@ namespace gloam::floors {
 
 namespace {
 
-uint32_t texelBytes(VkFormat f) {
-  switch (f) {
-    case VK_FORMAT_R8_UNORM:
-      return 1;
-    case VK_FORMAT_R16_SFLOAT:
-      return 2;
-    case VK_FORMAT_R8G8B8A8_UNORM:
-    case VK_FORMAT_R16G16_SNORM:
-    case VK_FORMAT_R32_SFLOAT:
-    case VK_FORMAT_R32_UINT:
-      return 4;
-    case VK_FORMAT_R16G16B16A16_SFLOAT:
-      return 8;
-    case VK_FORMAT_R32G32B32A32_SFLOAT:
-      return 16;
-    default:
-      return 0;
-  }
-}
-
 // The inputs of one floor: created and filled by a pass `floor_inputs/<pass>`, outside the
 // floor's timing scope, so the floor reads defined content. Images are copied (every mip)
 // from `noise`, not cleared: a GPU may keep a cleared image compressed and read it almost for
@@ -98,7 +78,7 @@ class Inputs {
     const graph::ImageInfo& i = images_[index.id];
     const uint64_t tw = w ? w : std::max(1u, i.width >> mip),
                    th = h ? h : std::max(1u, i.height >> mip);
-    return tw * th * texelBytes(i.format);
+    return tw * th * vk::formatBytes(i.format);
   }
   uint64_t bytes(graph::BufferRef index) const { return buffers_[index.id].size; }
 
@@ -196,7 +176,7 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
   add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",
       [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
         addGBuffer(g, "floor/gbuffer", w, h, hdrFormat);
-        bytes = uint64_t(w) * h * (16 + texelBytes(hdrFormat));
+        bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat));
         ops = uint64_t(w) * h * 5;
       });
 

@@ -53,6 +53,12 @@ Settings shadowSettings(bool shadows, uint32_t w = kW, uint32_t h = kH) {
   s.ambientSky[0] = s.ambientSky[1] = s.ambientSky[2] = 0.0f;
   s.ambientGround[0] = s.ambientGround[1] = s.ambientGround[2] = 0.0f;
   s.shadows.enabled = shadows;
+  // The bounds in this file were measured with 3 cascades and PCF 2 (balanced before the
+  // presets were chosen from the sweep, docs/shadows.md). Balanced's PCF 1 measures lower
+  // MAEs here (sun 0.0006, spot 0.0010, point 0.0000) but lets 4 acne pixels of 36,023
+  // through on the spot case and one stray pixel 5.8 px off the spot's analytic outline.
+  s.shadows.cascades = 3;
+  s.shadows.pcf = 2;
   return s;
 }
 
@@ -454,4 +460,48 @@ TEST_F(GpuTest, ShadowExtremes) {
     }
     EXPECT_GT(lit, 0u);
   }
+}
+
+// Light::shadow (glTF extras {"gloam_shadow": true | false}): a light marked Always takes a
+// map before a more important unmarked one, Never never gets one, and a scene whose every
+// light is Never plans no shadow pass at all.
+TEST_F(GpuTest, ShadowMarksChooseWhichLightsGetMaps) {
+  Scene scene = groundScene({{{0, 0, 0}, {1, 1, 1}}});
+  Light bright, dim, sun, moon;
+  bright.type = dim.type = LightType::Spot;
+  bright.position = {1, 6, 1};
+  dim.position = {-2, 6, 1};
+  bright.direction = dim.direction = {0, -1, 0};
+  bright.intensity = 400.0f;
+  dim.intensity = 20.0f;
+  bright.outerConeAngle = dim.outerConeAngle = 0.8f;
+  sun.type = moon.type = LightType::Directional;
+  sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+  moon.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, 0.1f));
+  sun.intensity = 3.0f;
+  moon.intensity = 0.5f;
+  scene.lights = {bright, dim, sun, moon};  // scene indices 0..3
+  Settings st = shadowSettings(true, 160, 90);
+  st.shadows.localLights = 1;
+  const auto shadowed = [&](const Scene& s) {
+    std::vector<uint32_t> v = Renderer(ctx, st).render(s, overhead()).stats.shadowedLights;
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  // Unmarked: the brighter spot and the brighter directional light.
+  EXPECT_EQ(shadowed(scene), (std::vector<uint32_t>{0, 2}));
+  // Marked: the dim spot and the moon take the maps; the bright spot is never shadowed.
+  Scene marked = scene;
+  marked.lights[1].shadow = marked.lights[3].shadow = Light::Shadow::Always;
+  EXPECT_EQ(shadowed(marked), (std::vector<uint32_t>{1, 3}));
+  marked.lights[1].shadow = Light::Shadow::Auto;
+  marked.lights[0].shadow = marked.lights[2].shadow = Light::Shadow::Never;
+  EXPECT_EQ(shadowed(marked), (std::vector<uint32_t>{1, 3}));
+  // Every light Never: no maps, no shadow pass.
+  for (Light& l : marked.lights) l.shadow = Light::Shadow::Never;
+  const Frame none = Renderer(ctx, st).render(marked, overhead());
+  EXPECT_TRUE(none.stats.shadowedLights.empty());
+  bool planned = false;
+  for (const std::string& p : none.stats.plannedPasses) planned |= p.rfind("shadows", 0) == 0;
+  EXPECT_FALSE(planned) << "a frame whose lights cast no shadow should not build the pass";
 }

@@ -320,6 +320,7 @@ TEST(FramePlan, ShadowMapsOnlyForShadowedLightsOnSurfaces) {
   f.directionalLights = 1, f.spotLights = 2;
   EXPECT_FALSE(plan(f, s).has(PassId::Shadows));  // off by default
   s.shadows.enabled = true;
+  s.shadows.cascades = 3;
   FramePlan p = plan(f, s);
   EXPECT_TRUE(p.has(PassId::Shadows));
   EXPECT_EQ(p.shadowCascades, s.shadows.cascades);

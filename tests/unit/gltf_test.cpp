@@ -510,6 +510,29 @@ TEST(GltfLoader, ReadsPunctualLightsFromNodes) {
   EXPECT_EQ(s.lights[3].color, vec3(1));
 }
 
+// The shadow mark in a light's extras (docs/shadows.md): true Always, false Never, absent or
+// anything else Auto (the latter with a warning naming the light).
+TEST(GltfLoader, ReadsTheShadowMarkFromALightsExtras) {
+  Doc d = quadDoc();
+  d.members.push_back("'extensionsUsed': ['KHR_lights_punctual']");
+  d.members.push_back(
+      "'extensions': {'KHR_lights_punctual': {'lights': ["
+      "{'type': 'point', 'extras': {'gloam_shadow': true}},"
+      "{'type': 'spot', 'spot': {}, 'extras': {'gloam_shadow': false, 'other': 1}},"
+      "{'type': 'directional', 'extras': {'gloam_shadow': 'yes'}},"
+      "{'type': 'point', 'extras': {'unrelated': true}}]}}");
+  for (int i = 0; i < 4; ++i)
+    d.add("nodes", "{'extensions': {'KHR_lights_punctual': {'light': " + std::to_string(i) + "}}}");
+  d.arrays["scenes"] = {"{'nodes': [0, 1, 2, 3, 4]}"};
+  const Scene s = Scene::loadGltf(d.write(freshDir("shadow_marks")));
+  ASSERT_EQ(s.lights.size(), 4u);
+  EXPECT_EQ(s.lights[0].shadow, gloam::Light::Shadow::Always);
+  EXPECT_EQ(s.lights[1].shadow, gloam::Light::Shadow::Never);
+  EXPECT_EQ(s.lights[2].shadow, gloam::Light::Shadow::Auto);
+  EXPECT_EQ(s.lights[3].shadow, gloam::Light::Shadow::Auto);
+  EXPECT_TRUE(hasWarning(s, "gloam_shadow is not true or false"));
+}
+
 TEST(GltfLoader, LoadsGlbPicksTheDefaultSceneAndSkipsNonTriangleModes) {
   Doc d = quadDoc();
   d.arrays["meshes"][0] = "{'primitives': [" + primitive("{'POSITION': 0}", 2, 0) + ", " +

@@ -138,6 +138,12 @@ struct Light {
   float range = 0.0f;
   float innerConeAngle = 0.0f;
   float outerConeAngle = 0.785398163f;
+  // Whether the light gets a shadow map when shadows are on (docs/shadows.md). Auto: the
+  // brightest directional light and the ShadowSettings::localLights spot/point lights most
+  // important to the view. Always: chosen before any Auto light of its kind (still within
+  // those counts). Never: no map. glTF: the light's `extras` {"gloam_shadow": true | false}.
+  enum class Shadow { Auto, Always, Never };
+  Shadow shadow = Shadow::Auto;
 };
 
 // Perspective or orthographic camera; reversed-Z depth (DESIGN.md §2). Perspective: zFar <= 0
@@ -198,6 +204,9 @@ struct SceneFeatures {
   uint32_t lights = 0;
   uint32_t localLights = 0;  // point and spot: the ones tiled culling sorts into tiles
   uint32_t directionalLights = 0, spotLights = 0;  // the kinds shadow maps are planned for
+  // Of those, the ones marked to cast no shadow (Light::Shadow::Never): no map is planned
+  // for them.
+  uint32_t neverShadowDirectional = 0, neverShadowLocal = 0, neverShadowSpots = 0;
   uint32_t texturedMaterials = 0;
   // Over the drawn opaque and mask materials, factor x the smallest texel of a
   // metallic-roughness texture (its G channel; Texture::range).

@@ -202,8 +202,8 @@ struct TemporalSettings {
 struct ShadowSettings {
   bool enabled = false;
   uint32_t mapSize = 1024;  // texels per side of each map (a power of two, 64..4096)
-  uint32_t cascades = 3;    // 1..4 maps for the directional light, split over the view
-  uint32_t pcf = 2;         // PCF box filter width in texels (1..7): (pcf + 1)^2 taps
+  uint32_t cascades = 2;    // 1..4 maps for the directional light, split over the view
+  uint32_t pcf = 1;         // PCF box filter width in texels (1..7): (pcf + 1)^2 taps
   uint32_t localLights = 1; // K: spot lights with a map (0..4), the most important to the view
   // Receiver offsets in texels of its map, over the PCF footprint's half width: along its
   // normal, and towards the light x tan(angle to the light). Chosen by measurement

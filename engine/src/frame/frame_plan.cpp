@@ -262,19 +262,27 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     const ShadowSettings& sh = s.shadows;
     const uint32_t surfaces = f.opaqueDraws + f.maskDraws;
     if (sh.enabled) {
-      const uint32_t cascades = f.directionalLights > 0 ? sh.cascades : 0;
+      // Only lights not marked Light::Shadow::Never count.
+      const uint32_t castingDirectional =
+          f.directionalLights - std::min(f.directionalLights, f.neverShadowDirectional);
+      const uint32_t castingLocal = f.localLights - std::min(f.localLights, f.neverShadowLocal);
+      const uint32_t castingSpots = f.spotLights - std::min(f.spotLights, f.neverShadowSpots);
+      const uint32_t cascades = castingDirectional > 0 ? sh.cascades : 0;
       // Spot or point lights, chosen per frame: each slot reserves a cube's 6 maps when a
       // point light could take it.
-      const uint32_t locals = std::min(sh.localLights, f.localLights);
-      const uint32_t perLocal = f.localLights > f.spotLights ? 6u : 1u;
+      const uint32_t locals = std::min(sh.localLights, castingLocal);
+      const uint32_t perLocal = castingLocal > castingSpots ? 6u : 1u;
       const uint32_t maps = cascades + locals * perLocal;
       if (surfaces == 0) {
         plan.notes.push_back("shadows: no opaque or masked surface to receive them: no maps");
       } else if (maps == 0) {
+        const uint32_t never = f.neverShadowDirectional + f.neverShadowLocal;
         plan.notes.push_back(
-            f.localLights > 0 ? "shadows: 0 spot/point lights asked for "
-                                "(ShadowSettings::localLights) and no directional light: no maps"
-                              : "shadows: no light: no maps");
+            castingLocal > 0
+                ? "shadows: 0 spot/point lights asked for "
+                  "(ShadowSettings::localLights) and no directional light: no maps"
+            : never > 0 ? "shadows: every light is marked to cast none (gloam_shadow false): no maps"
+                        : "shadows: no light: no maps");
       } else {
         const uint32_t cols = std::min(maps, 4u), rows = (maps + 3) / 4;
         if (uint64_t(cols) * sh.mapSize > limits.maxImageDimension2D)
@@ -292,8 +300,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
         plan.notes.push_back(
             "shadows: " + std::to_string(maps) + " maps of " + std::to_string(sh.mapSize) +
             "^2 (" + std::to_string(cascades) + " cascades for the brightest of " +
-            std::to_string(f.directionalLights) + " directional lights, " +
-            std::to_string(locals) + " of " + std::to_string(f.localLights) +
+            std::to_string(castingDirectional) + " directional lights, " +
+            std::to_string(locals) + " of " + std::to_string(castingLocal) +
             " spot/point lights" + (perLocal == 6 ? " at 6 cube faces each" : "") + "), PCF " +
             std::to_string(sh.pcf) + " texels");
       }

@@ -205,18 +205,20 @@ void applyPreset(Settings& s, Preset p) {
   // relative error against all lights and 16 leave 0.27 % for +0.1-0.2 ms of a pass that is
   // under 1 % of the frame: quality takes 16; `reference` all of them.
   s.translucentLights = p == Preset::Quality ? 16u : p == Preset::Reference ? 1024u : 8u;
-  // Shadows (when enabled): map size, cascades and PCF width per preset. Not yet chosen from
-  // a measured front (docs/shadows.md says what was measured).
+  // Shadows (when enabled): map size, cascades and PCF width per preset, from the courtyard
+  // sweep against ray-traced visibility (docs/shadows.md, "Presets"): PCF 1 beats every
+  // wider box at every map size (these lights are punctual), cascades beyond 2-3 bought
+  // nothing there, and the map size is what pays.
   ShadowSettings& sh = s.shadows;
   switch (p) {
     case Preset::Fast:
       sh.mapSize = 512, sh.cascades = 2, sh.pcf = 1;
       break;
     case Preset::Balanced:
-      sh.mapSize = 1024, sh.cascades = 3, sh.pcf = 2;
+      sh.mapSize = 1024, sh.cascades = 2, sh.pcf = 1;
       break;
     case Preset::Quality:
-      sh.mapSize = 2048, sh.cascades = 4, sh.pcf = 3;
+      sh.mapSize = 2048, sh.cascades = 3, sh.pcf = 1;
       break;
     case Preset::Reference:
       sh.mapSize = 4096, sh.cascades = 4, sh.pcf = 1;

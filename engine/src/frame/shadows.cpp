@@ -88,6 +88,16 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
   auto peak = [](const shared::GpuLight& l) {
     return std::max({l.colorIntensity.x, l.colorIntensity.y, l.colorIntensity.z});
   };
+  // The scene light's Light::shadow mark (packed lights beyond the scene's: Auto).
+  auto mark = [&](uint32_t packedIndex) {
+    return packedIndex < sceneIndex.size() && sceneIndex[packedIndex] < sceneLights.size()
+               ? sceneLights[sceneIndex[packedIndex]].shadow
+               : Light::Shadow::Auto;
+  };
+  auto marked = [&](uint32_t packedIndex) {
+    return mark(packedIndex) == Light::Shadow::Always ? std::string(", marked gloam_shadow")
+                                                      : std::string();
+  };
   const uint32_t size = s.mapSize;
   auto tile = [&](uint32_t index) {
     return glm::vec4(float((index % 4) * size), float((index / 4) * size), float(size), 0.0f);
@@ -106,10 +116,19 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
   zFar = std::max(zFar, zNear * 1.001f + 1e-6f);
 
   uint32_t next = 0;
-  if (plan.shadowCascades > 0 && packed.directionalCount > 0) {
-    uint32_t best = 0;
-    for (uint32_t i = 1; i < packed.directionalCount; ++i)
-      if (peak(packed.lights[i]) > peak(packed.lights[best])) best = i;
+  // The directional light with cascades: a marked one before the rest, then the brightest;
+  // none marked Never.
+  uint32_t best = packed.directionalCount;
+  for (uint32_t i = 0; i < packed.directionalCount; ++i) {
+    if (mark(i) == Light::Shadow::Never) continue;
+    if (best == packed.directionalCount) {
+      best = i;
+      continue;
+    }
+    const bool a = mark(i) == Light::Shadow::Always, b = mark(best) == Light::Shadow::Always;
+    if (a != b ? a : peak(packed.lights[i]) > peak(packed.lights[best])) best = i;
+  }
+  if (plan.shadowCascades > 0 && best < packed.directionalCount) {
     shared::GpuLight& light = packed.lights[best];
     const glm::vec3 dir = glm::normalize(glm::vec3(light.directionType));
     const glm::mat4 view = lightView(glm::vec3(0.0f), dir);
@@ -162,7 +181,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     light.spot.w = float(plan.shadowCascades);
     out.sceneLights.push_back(best < sceneIndex.size() ? sceneIndex[best] : best);
     out.notes.push_back("shadow: " + name(best) + " (directional, the brightest of " +
-                        std::to_string(packed.directionalCount) + "): " +
+                        std::to_string(packed.directionalCount) + marked(best) + "): " +
                         std::to_string(plan.shadowCascades) + " cascades to " + splits);
   }
 
@@ -177,6 +196,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     std::vector<std::pair<float, uint32_t>> scored;
     const uint32_t locals = packed.localCount();
     for (uint32_t i = packed.directionalCount; i < packed.lights.size(); ++i) {
+      if (mark(i) == Light::Shadow::Never) continue;
       const shared::GpuLight& l = packed.lights[i];
       const glm::vec4 sphere = l.cullSphere;
       if (glm::length(glm::vec3(sphere) - vc) > sphere.w + vr) continue;
@@ -184,8 +204,12 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       const float score = peak(l) / std::max(glm::dot(d, d), 1e-4f);
       if (score > 0.0f) scored.push_back({score, i});
     }
-    std::stable_sort(scored.begin(), scored.end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    // Marked lights first, then by importance.
+    std::stable_sort(scored.begin(), scored.end(), [&](const auto& a, const auto& b) {
+      const bool ma = mark(a.second) == Light::Shadow::Always;
+      const bool mb = mark(b.second) == Light::Shadow::Always;
+      return ma != mb ? ma : a.first > b.first;
+    });
     const size_t keep = std::min<size_t>(plan.shadowLocalLights, scored.size());
     // One perspective map: from `pos` along `dir`, half angle `half`, reversed-Z to `range`.
     auto perspective = [&](glm::vec3 pos, glm::vec3 dir, float half, float range) {
@@ -228,12 +252,13 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       out.notes.push_back("shadow: " + name(scored[j].second) + (spot ? " (spot, " : " (point, cube, ") +
                           std::to_string(j + 1) + " of " + std::to_string(locals) +
                           " spot/point lights by importance to the view, " +
-                          number(scored[j].first) + ")");
+                          number(scored[j].first) + marked(scored[j].second) + ")");
     }
     if (locals > keep)
       out.notes.push_back("shadow: " + std::to_string(locals - keep) +
                           " spot/point lights unshadowed (ShadowSettings::localLights " +
-                          std::to_string(s.localLights) + ", or out of view)");
+                          std::to_string(s.localLights) +
+                          ", out of view, or marked gloam_shadow false)");
   }
   out.count = next;
   return out;

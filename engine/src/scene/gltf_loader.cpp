@@ -522,6 +522,14 @@ class Loader {
     // Lights shine down their node's local -Z; a zero-length result is left for validate().
     const glm::vec3 d = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
     l.direction = glm::length(d) > 0.0f ? glm::normalize(d) : d;
+    // Application data: {"gloam_shadow": true | false} on the light (docs/shadows.md).
+    if (g.extras.IsObject() && g.extras.Has("gloam_shadow")) {
+      const tinygltf::Value& v = g.extras.Get("gloam_shadow");
+      if (v.IsBool())
+        l.shadow = v.Get<bool>() ? Light::Shadow::Always : Light::Shadow::Never;
+      else
+        ctx_.warn(name + ": extras.gloam_shadow is not true or false; ignored");
+    }
     scene_.lights.push_back(l);
   }
 

@@ -225,6 +225,10 @@ SceneFeatures Scene::features() const {
     f.localLights += l.type != LightType::Directional;
     f.directionalLights += l.type == LightType::Directional;
     f.spotLights += l.type == LightType::Spot;
+    if (l.shadow != Light::Shadow::Never) continue;
+    f.neverShadowLocal += l.type != LightType::Directional;
+    f.neverShadowDirectional += l.type == LightType::Directional;
+    f.neverShadowSpots += l.type == LightType::Spot;
   }
   for (size_t i = 0; i < materials.size(); ++i) {
     if (!used[i]) continue;

@@ -1,6 +1,6 @@
 // Shadow-map lookups shared by the shading and translucent passes (docs/shadows.md). The
 // including shader declares the camera block (`camera`, GpuCamera) and the atlas
-// (`uniform texture2D shadowAtlas`) first.
+// (`uniform texture2D shadowAtlas`, unless GLOAM_SHADOW_CASCADES_ONLY) first.
 //
 // Convention: reversed-Z in every map (1 nearest the light, cleared to 0, rasterized with
 // GREATER); a receiver is lit by a tap when its depth is >= the stored depth. Bias is applied
@@ -10,7 +10,20 @@
 #ifndef GLOAM_LIB_SHADOWS_GLSL
 #define GLOAM_LIB_SHADOWS_GLSL
 #include "shared/gpu_types.h"
+#include "shared/shadow_cascade.h"
 
+// The cascade of the directional light's maps (first .. first + count - 1) whose slice of the
+// view holds `pos`, by view distance (shared/shadow_cascade.h); count: beyond the last.
+uint shadowCascadeOf(vec3 pos, uint first, uint count) {
+  float t = -(camera.view * vec4(pos, 1.0)).z;
+  vec4 splits = vec4(0.0);
+  for (uint k = 0u; k < min(count, 4u); ++k) splits[k] = camera.shadowMaps[first + k].params.z;
+  return shadowCascadeIndex(t, splits, min(count, 4u));
+}
+
+// GLOAM_SHADOW_CASCADES_ONLY: the cascade choice alone, for a shader that binds no atlas
+// (the cascades debug view).
+#ifndef GLOAM_SHADOW_CASCADES_ONLY
 // Box-filtered PCF of width camera.shadowParams.z texels around `ndc` in map `m`: every
 // texel the box overlaps, weighted by the overlap ((width + 1)^2 taps at most), clamped to
 // the map's tile so no neighbouring map bleeds in.
@@ -45,9 +58,7 @@ float shadowVisibility(GpuLight L, vec3 pos, vec3 n) {
   uint index = first;
   if (directional) {
     // The cascade whose slice of the view holds this point (by view distance).
-    float t = -(camera.view * vec4(pos, 1.0)).z;
-    uint k = 0u;
-    while (k < count && t > camera.shadowMaps[first + k].params.z) ++k;
+    uint k = shadowCascadeOf(pos, first, count);
     if (k == count) return 1.0;
     index = first + k;
   } else if (count == 6u) {
@@ -75,4 +86,5 @@ float shadowVisibility(GpuLight L, vec3 pos, vec3 n) {
   if (!(ndc.z >= 0.0 && ndc.z <= 1.0)) return 1.0;
   return shadowFilter(m, ndc);
 }
+#endif  // GLOAM_SHADOW_CASCADES_ONLY
 #endif

@@ -2,7 +2,8 @@
 // DebugViewPass: one AOV, visualised into the RGBA8 LDR image in place of the tonemap
 // (Settings::view). Mappings in shaders/shared/debug_view.h, documented in docs/viewer.md.
 // `source` is the image the view reads (a G-buffer image, AO, reflection or the emissive
-// copy); `depth` masks the sky; the tile lists feed the lights heat map.
+// copy, or the shadow atlas); `depth` masks the sky; the tile lists feed the lights heat map;
+// the camera block gives the cascades view the shading's cascade choice (lib/shadows.glsl).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/gpu_types.h"
@@ -10,13 +11,17 @@
 #include "shared/debug_view.h"
 #include "shared/depth.h"
 #include "shared/octahedral.h"
+#include "shared/shadow_cascade.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform texture2D source;
 layout(set = 0, binding = 1) uniform texture2D depth;
 layout(set = 0, binding = 2, std430) readonly buffer Tiles { uint data[]; };
 layout(set = 0, binding = 3, rgba8) uniform writeonly image2D ldr;
+layout(set = 0, binding = 4, std140) uniform CameraBlock { GpuCamera camera; };
 layout(push_constant, std430) uniform Push { GpuViewPush pc; };
+#define GLOAM_SHADOW_CASCADES_ONLY
+#include "lib/shadows.glsl"
 
 vec3 tonemapped(vec3 c) {
   c = max(c * pc.params.x, vec3(0.0));
@@ -28,7 +33,8 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
   const uint view = pc.extent.z;
-  const float d = texelFetch(depth, p, 0).r;
+  // (The shadow-map view binds a 1x1 image as depth: it has no sky.)
+  const float d = texelFetch(depth, min(p, textureSize(depth, 0) - 1), 0).r;
   const bool sky = !(d > 0.0);
   // A source smaller than the view (the half-resolution raw AO) is read at half the pixel
   // coordinates, nearest, as its read-back AOV is upsampled.
@@ -60,6 +66,20 @@ void main() {
     // history was rejected this frame (age 1), red where it is full.
     const float age = (pc.extent.w & GLOAM_VIEW_AGE_RED_BIT) != 0u ? s.r : s.g;
     c = sky ? vec3(0.0) : heatRamp(age / float(max(pc.tiles.w, 1u)));
+  } else if (view == GLOAM_VIEW_CASCADES) {
+    // The cascade the shading samples for this pixel: the same position (the pixel centre
+    // through the inverse view-projection, as shading.comp rebuilds it) and the same choice.
+    // tiles.w: the directional light's cascades; none while no map is in use.
+    if (!sky) {
+      const uint count = min(pc.tiles.w, camera.shadowCounts.x);
+      const vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+      const vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
+      c = viewCascades(shadowCascadeOf(w.xyz / w.w, 0u, count), count, s.rgb);
+    }
+  } else if (view == GLOAM_VIEW_SHADOW_MAP) {
+    // `source` is the atlas: letterboxed into the view, nearest texel, grey = stored depth.
+    const uvec3 t = viewShadowMapTexel(uvec2(p), pc.extent.x, pc.extent.y, uint(size.x), uint(size.y));
+    c = t.z != 0u ? viewShadowDepth(texelFetch(source, ivec2(t.xy), 0).r) : viewLetterbox();
   } else if (view == GLOAM_VIEW_LIGHTS) {
     uint count = 0u;
     bool overflow = false;

@@ -20,6 +20,8 @@ GLOAM_NAMESPACE_BEGIN
 #define GLOAM_VIEW_LIGHTS 10u
 #define GLOAM_VIEW_EMISSIVE 11u
 #define GLOAM_VIEW_HISTORY 12u
+#define GLOAM_VIEW_CASCADES 13u
+#define GLOAM_VIEW_SHADOW_MAP 14u
 
 // World normal to colour: n * 0.5 + 0.5.
 GLOAM_FN vec3 viewNormal(vec3 n) {
@@ -61,6 +63,54 @@ GLOAM_FN vec3 viewLights(uint count, uint capacity, uint fullScale, bool anyOver
 // The ACES filmic fit of shaders/tonemap.comp (Narkowicz 2015), for HDR colours in a view.
 GLOAM_FN vec3 viewAces(vec3 x) {
   return clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), vec3(0.0f), vec3(1.0f));
+}
+
+// Cascades view: the tint of cascade k (0..3) of the directional light's shadow map, red,
+// green, blue, yellow; k >= 4 (beyond the last cascade) is neutral white, so those pixels
+// show the plain grey of their albedo.
+GLOAM_FN vec3 viewCascadeTint(uint k) {
+  if (k == 0u) return vec3(1.0f, 0.25f, 0.25f);
+  if (k == 1u) return vec3(0.25f, 1.0f, 0.25f);
+  if (k == 2u) return vec3(0.3f, 0.45f, 1.0f);
+  if (k == 3u) return vec3(1.0f, 0.9f, 0.2f);
+  return vec3(1.0f);
+}
+
+// The cascades view's colour: the tint over the Rec. 709 luminance of the stored (sRGB-coded)
+// albedo, lifted so dark materials still show their cascade. `cascade` is
+// shadowCascadeIndex()'s answer, `count` the cascades (cascade == count: beyond the last).
+GLOAM_FN vec3 viewCascades(uint cascade, uint count, vec3 albedoSrgb) {
+  const float lum = dot(clamp(albedoSrgb, vec3(0.0f), vec3(1.0f)), vec3(0.2126f, 0.7152f, 0.0722f));
+  return viewCascadeTint(cascade < count ? cascade : 4u) * (0.25f + 0.75f * lum);
+}
+
+// Shadow-map view: the atlas (atlasW x atlasH texels) letterboxed into the view (viewW x
+// viewH pixels), as large as fits with its aspect kept and centred. Integer arithmetic, so
+// the shader and the CPU pick the same texel: returns xy the atlas texel that pixel p shows
+// (nearest), z 1 inside the atlas, 0 in the letterbox bars.
+GLOAM_FN uvec3 viewShadowMapTexel(uvec2 p, uint viewW, uint viewH, uint atlasW, uint atlasH) {
+  // Shown size: the full width when the atlas is relatively wider than the view, else the
+  // full height (sizes are at most 16384, so every product stays below 2^28).
+  uint shownW = viewW, shownH = viewH;
+  if (viewW * atlasH <= viewH * atlasW) {
+    shownH = max((viewW * atlasH) / atlasW, 1u);
+  } else {
+    shownW = max((viewH * atlasW) / atlasH, 1u);
+  }
+  const uint x0 = (viewW - shownW) / 2u, y0 = (viewH - shownH) / 2u;
+  if (p.x < x0 || p.y < y0 || p.x >= x0 + shownW || p.y >= y0 + shownH) return uvec3(0u);
+  return uvec3(((p.x - x0) * atlasW) / shownW, ((p.y - y0) * atlasH) / shownH, 1u);
+}
+
+// The shadow-map view's letterbox bars: dark blue, apart from every depth grey.
+GLOAM_FN vec3 viewLetterbox() {
+  return vec3(0.0f, 0.0f, 0.25f);
+}
+
+// A stored shadow-map depth (reversed-Z: 1 nearest the light, 0 cleared / nothing drawn) as
+// grey = depth.
+GLOAM_FN vec3 viewShadowDepth(float d) {
+  return vec3(clamp(d, 0.0f, 1.0f));
 }
 
 GLOAM_NAMESPACE_END

@@ -66,6 +66,9 @@ struct Stats {
   // Scene light indices (Scene::lights) that got shadow maps this frame: the lights whose
   // visibility the `shadow` AOV and the shadow reference (bench --reference) measure.
   std::vector<uint32_t> shadowedLights;
+  // The directional light's cascades' far view distances this frame (nearest first; empty
+  // without cascades): what the shading's and the cascades view's choice compare against.
+  std::vector<float> shadowCascadeSplits;
   std::map<std::string, double> counters;
 };
 
@@ -93,6 +96,9 @@ struct Frame {
   // With SsrSettings::readHits: per pixel the hit (x, y in pixels, -1 for none) and the
   // iterations the ray took, channels "X","Y","N".
   ImageData reflectionHits;
+  // With ShadowSettings::readAtlas and shadow maps: the atlas's stored depths, channel "Z"
+  // (reversed-Z, 1 nearest the light; docs/shadows.md).
+  ImageData shadowAtlas;
   Stats stats;
 
   const ImageData* find(Aov aov) const;

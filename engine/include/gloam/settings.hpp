@@ -53,11 +53,15 @@ enum class View : uint32_t {
   Lights,            // lights per tile as a heat-map ramp; full lists magenta on overflow
   Emissive,          // emissive colour, tonemapped like the beauty
   History,           // temporal: history age per pixel, heat ramp of age / maxHistory (1: rejected)
+  Cascades,          // the directional light's shadow cascade each pixel samples, as a tint
+  ShadowMap,         // the shadow atlas's depth, letterboxed (name "shadow_map")
   Count
 };
 std::string_view toString(View view);
+// Also accepts "shadow-map" for ShadowMap.
 std::optional<View> parseView(std::string_view name);
-// The AOV a view shows (ReflectionWeight: Reflection); the plan needs that AOV's producer.
+// The AOV a view shows (ReflectionWeight: Reflection; Cascades: Albedo, tinted; ShadowMap:
+// Shadow, whose producer the atlas also needs); the plan needs that AOV's producer.
 Aov sourceAov(View view);
 std::string_view toString(Preset preset);
 std::optional<Preset> parsePreset(std::string_view name);
@@ -220,6 +224,8 @@ struct ShadowSettings {
   uint32_t contactSteps = 0;
   float contactLength = 0.3f;
   float contactThickness = 0.1f;
+  // Read the shadow atlas back into Frame::shadowAtlas (render() only; for tests and tools).
+  bool readAtlas = false;
   bool operator==(const ShadowSettings&) const = default;
 };
 

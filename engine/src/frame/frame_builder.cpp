@@ -47,7 +47,10 @@ graph::ImageRef addCopy(graph::FrameGraph& g, const std::string& pass, graph::Im
 graph::ImageRef viewSource(View v, const FrameOutputs& o) {
   switch (v) {
     case View::Albedo:
+    case View::Cascades:  // tinted albedo luminance
       return o.gbuffer0;
+    case View::ShadowMap:
+      return o.shadowAtlas;
     case View::Normal:
       return o.gbuffer1;
     case View::Roughness:
@@ -280,8 +283,11 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
       vp.fullScale = s.temporal.maxHistory;
       vp.ageInRed = !out.aoTemporal;
     }
+    vp.cascades = plan.shadowCascades;
+    // The shadow-map view reads the atlas alone: a host target showing it needs no G-buffer.
+    const graph::ImageRef depth = s.view == View::ShadowMap ? in.aoWhite : out.depth;
     out.ldr = DebugViewPass::add(
-        g, {viewSource(s.view, out), out.depth, out.tiles ? out.tiles : in.lights}, vp);
+        g, {viewSource(s.view, out), depth, out.tiles ? out.tiles : in.lights, in.camera}, vp);
   }
   return out;
 }
@@ -306,6 +312,7 @@ ReadbackLayout readbackLayout(const graph::FrameGraph& g, const FramePlan& plan,
   add(out.hdr, true);
   add(out.ldr, true);
   add(out.reflectionHits, true);  // planned only when asked for (SsrSettings::readHits)
+  add(out.shadowAtlas, s.shadows.readAtlas);
   add(out.depth, a.has(Aov::Depth) || a.has(Aov::Normal));  // normals are 0 where depth is sky
   add(out.gbuffer0, a.has(Aov::Albedo));
   add(out.gbuffer1, a.has(Aov::Normal));

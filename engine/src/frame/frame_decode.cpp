@@ -75,6 +75,17 @@ Frame decodeFrame(const DecodeInputs& in) {
     f.aovs[Aov::Emissive] =
         readback::hdr(data(o.emissive), is32, w, h, "emissive", {"R", "G", "B"});
   if (aovs.has(Aov::Lights)) f.aovs[Aov::Lights] = readback::tileLights(f.tiles, w, h);
+  if (s.shadows.readAtlas && o.shadowAtlas && data(o.shadowAtlas)) {
+    // The stored depths as they are (reversed-Z, 1 nearest the light), one float per texel.
+    const graph::ImageInfo& info = in.graph.resource(o.shadowAtlas).image;
+    const float* d = reinterpret_cast<const float*>(data(o.shadowAtlas));
+    f.shadowAtlas.layer = "shadow_atlas";
+    f.shadowAtlas.width = info.width;
+    f.shadowAtlas.height = info.height;
+    f.shadowAtlas.channels = {"Z"};
+    f.shadowAtlas.type = PixelType::Float;
+    f.shadowAtlas.pixels.assign(d, d + size_t(info.width) * info.height);
+  }
   if (o.reflectionHits)
     f.reflectionHits =
         readback::hdr(data(o.reflectionHits), true, w, h, "reflection_hits", {"X", "Y", "N"});

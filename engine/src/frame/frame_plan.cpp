@@ -354,6 +354,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     const std::string missing = missingProducer(sourceAov(s.view), plan, s.mode);
     if (!missing.empty())
       throw Error("view '" + std::string(toString(s.view)) + "' cannot be shown: " + missing);
+    if (s.view == View::Cascades && plan.shadowCascades == 0)
+      throw Error("view 'cascades' cannot be shown: no cascaded shadow map (shadows off: "
+                  "--shadows, no directional light, or no surface to receive it)");
     plan.passes.push_back(PassId::View);
     plan.notes.push_back("debug view: " + std::string(toString(s.view)) +
                          " instead of the tonemap");

@@ -604,6 +604,7 @@ struct Renderer::Impl {
                   [](const std::string& n) { return n.rfind("shadow: ", 0) == 0; });
     slot.info.notes.insert(slot.info.notes.end(), shadows.notes.begin(), shadows.notes.end());
     slot.info.shadowedLights = shadows.sceneLights;
+    slot.info.shadowCascadeSplits = shadows.splits;
   }
 
   void recordInto(VkCommandBuffer cmd) {

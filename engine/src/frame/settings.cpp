@@ -14,7 +14,7 @@ constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "beauty",   "albedo",  "normal", "depth",      "roughness",
     "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",
-    "lights",   "emissive", "history"};
+    "lights",   "emissive", "history",    "cascades",   "shadow_map"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 4> kModeNames = {"forward", "deferred", "tiled",
@@ -45,6 +45,7 @@ std::string_view toString(View v) {
 std::optional<View> parseView(std::string_view name) {
   for (size_t i = 0; i < kViewNames.size(); ++i)
     if (kViewNames[i] == name) return View(i);
+  if (name == "shadow-map") return View::ShadowMap;
   return std::nullopt;
 }
 Aov sourceAov(View v) {
@@ -52,7 +53,10 @@ Aov sourceAov(View v) {
     case View::Beauty:
       return Aov::Beauty;
     case View::Albedo:
+    case View::Cascades:
       return Aov::Albedo;
+    case View::ShadowMap:
+      return Aov::Shadow;
     case View::Normal:
       return Aov::Normal;
     case View::Depth:

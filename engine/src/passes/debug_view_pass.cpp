@@ -20,7 +20,9 @@ static_assert(GLOAM_VIEW_REFLECTION_WEIGHT == uint32_t(View::ReflectionWeight));
 static_assert(GLOAM_VIEW_LIGHTS == uint32_t(View::Lights));
 static_assert(GLOAM_VIEW_HISTORY == uint32_t(View::History));
 static_assert(GLOAM_VIEW_EMISSIVE == uint32_t(View::Emissive));
-static_assert(uint32_t(View::Count) == 13);
+static_assert(GLOAM_VIEW_CASCADES == uint32_t(View::Cascades));
+static_assert(GLOAM_VIEW_SHADOW_MAP == uint32_t(View::ShadowMap));
+static_assert(uint32_t(View::Count) == 15);
 
 graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const Params& p) {
   graph::ImageRef ldr;
@@ -30,6 +32,7 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
     b.sampled(1, in.depth);
     b.storage(2, in.tiles, vk::Use::StorageBufferReadCompute);
     b.storage(3, ldr, vk::Use::StorageWriteCompute);
+    b.uniform(4, in.camera);
     const graph::ProgramRef prog =
         b.program({"debug_view", spv::debug_view_comp, {}, sizeof(shared::GpuViewPush)});
     shared::GpuViewPush push{};
@@ -37,7 +40,8 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
         glm::uvec4(p.width, p.height, uint32_t(p.view),
                    (p.tiled ? GLOAM_VIEW_TILES_BIT : 0u) | (p.ortho ? GLOAM_VIEW_ORTHO_BIT : 0u) |
                        (p.ageInRed ? GLOAM_VIEW_AGE_RED_BIT : 0u));
-    push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
+    push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity,
+                            p.view == View::Cascades ? p.cascades : p.fullScale);
     push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
     const uint32_t w = p.width, h = p.height;
     graph::dispatch8x8(b, prog, push, w, h);

@@ -8,9 +8,11 @@ namespace gloam {
 // (Settings::view; shaders/debug_view.comp, mappings in shaders/shared/debug_view.h).
 struct DebugViewPass {
   struct Inputs {
-    graph::ImageRef source;  // the image the view reads (G-buffer image, AO, reflection, emissive)
-    graph::ImageRef depth;   // sky mask and the depth view
+    graph::ImageRef source;  // the image the view reads (G-buffer image, AO, reflection,
+                             // emissive, the shadow atlas)
+    graph::ImageRef depth;   // sky mask and the depth view (any image for the shadow-map view)
     graph::BufferRef tiles;  // tile light lists, or any storage buffer when `tiled` is false
+    graph::BufferRef camera;  // the cascades view's split distances and matrices
   };
   struct Params {
     uint32_t width = 1, height = 1;
@@ -22,6 +24,7 @@ struct DebugViewPass {
     uint32_t tileSize = 16, tilesX = 1, capacity = 1;
     uint32_t fullScale = 1;  // lights (history view: frames) at which the heat map reaches red
     bool ageInRed = false;   // history view: the source is SSR's age image (age in R)
+    uint32_t cascades = 0;   // cascades view: the directional light's cascades (FramePlan)
   };
 
   static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Params& p);

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_flag("--resize-test", a.resizeTest,
                "scripted: resize the window, iconify and restore it during the run");
   app.add_flag("--cycle-views", a.cycleViews, "show the next debug view every frame");
+  app.add_flag("--shadow-panel-test", a.shadowPanelTest,
+               "scripted: make the shadow panel's changes (shadows on, 2 cascades of 512^2, the "
+               "shadow-map view, the cascades view) on frames 1-3");
   app.add_flag("--orbit-lights", a.orbitLights, "start with the point and spot lights orbiting");
   app.add_flag("!--pause", a.play, "start with the glTF animation paused (space toggles)");
   app.add_option("--save-prefix", a.savePrefix,

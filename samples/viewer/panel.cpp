@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 namespace viewer {
 
@@ -115,6 +116,30 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     ImGui::SameLine();
     if (ImGui::Button("show history age")) {
       s.view = s.view == gloam::View::History ? gloam::View::Beauty : gloam::View::History;
+      c = true;
+    }
+  }
+  // Shadow maps (docs/shadows.md); "show cascades" and "show shadow map" toggle their views.
+  if (ImGui::CollapsingHeader("Shadows", ImGuiTreeNodeFlags_DefaultOpen)) {
+    c |= ImGui::Checkbox("shadows on", &s.shadows.enabled);
+    // A power of two, 64..4096 (the CLI's --shadow-size range), as its exponent.
+    int sizeLog = 6;
+    while (sizeLog < 12 && (1u << sizeLog) < s.shadows.mapSize) ++sizeLog;
+    if (ImGui::SliderInt("map size", &sizeLog, 6, 12, std::to_string(1u << sizeLog).c_str())) {
+      s.shadows.mapSize = 1u << sizeLog;
+      c = true;
+    }
+    c |= sliderU("cascades", s.shadows.cascades, 1, 4);
+    c |= sliderU("PCF texels", s.shadows.pcf, 1, 7);
+    c |= sliderU("shadowed spot/point lights", s.shadows.localLights, 0, 4);
+    c |= sliderU("contact steps", s.shadows.contactSteps, 0, 32);
+    if (ImGui::Button("show cascades")) {
+      s.view = s.view == gloam::View::Cascades ? gloam::View::Beauty : gloam::View::Cascades;
+      c = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("show shadow map")) {
+      s.view = s.view == gloam::View::ShadowMap ? gloam::View::Beauty : gloam::View::ShadowMap;
       c = true;
     }
   }

@@ -168,6 +168,7 @@ class Viewer {
     return View((uint32_t(firstView_) + frame) % uint32_t(View::Count));
   }
   void script(uint32_t frame);
+  void shadowPanelScript(uint32_t frame);
   void handleKeys();
   void applyPanel();
   bool tryApply(const Settings& candidate);
@@ -252,6 +253,29 @@ void Viewer::script(uint32_t frame) {
   }
   // Let the resize reach the window system before the next frame asks the surface.
   glfwWaitEventsTimeout(0.05);
+}
+
+// --shadow-panel-test: what the Shadows section's controls do, one change a frame, through the
+// same PanelState fields and apply path as a click.
+void Viewer::shadowPanelScript(uint32_t frame) {
+  if (!args_.shadowPanelTest) return;
+  Settings& s = panel_.settings;
+  switch (frame) {
+    case 1:  // "shadows on", "cascades" 2, "map size" 512
+      s.shadows.enabled = true;
+      s.shadows.cascades = 2;
+      s.shadows.mapSize = 512;
+      break;
+    case 2:  // "show shadow map"
+      s.view = View::ShadowMap;
+      break;
+    case 3:  // "show cascades"
+      s.view = View::Cascades;
+      break;
+    default:
+      return;
+  }
+  panel_.changed = true;
 }
 
 void Viewer::handleKeys() {
@@ -528,6 +552,7 @@ int Viewer::loop() {
   hideUi_ = args_.hideUi;
   uint32_t frames = args_.frames;
   if (frames == 0 && args_.resizeTest) frames = 12;  // the script needs a few frames
+  if (frames == 0 && args_.shadowPanelTest) frames = 4;
   uint32_t frame = 0;
   lastTime_ = glfwGetTime();
   while (!glfwWindowShouldClose(window_) && (frames == 0 || frame < frames)) {
@@ -567,6 +592,7 @@ int Viewer::loop() {
       panel_.settings.view = cycledView(frame);
       panel_.changed = true;
     }
+    shadowPanelScript(frame);
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -595,6 +621,14 @@ int Viewer::loop() {
     if ((shot || shotUi) && !host_.transferSrc)
       throw Error("this surface's images cannot be copied: no screenshot possible");
     if (!recordAndPresent(shot, shotUi)) continue;  // out of date: recreate, same frame again
+    if (args_.shadowPanelTest) {
+      const FramePlan& plan = renderer_.plan();
+      std::printf("gloam-viewer: frame %u: shadows %s, view %s, %u shadow maps of %u, %u "
+                  "cascades\n",
+                  frame, goodSettings_.shadows.enabled ? "on" : "off",
+                  std::string(toString(goodSettings_.view)).c_str(), plan.shadowMaps,
+                  goodSettings_.shadows.mapSize, plan.shadowCascades);
+    }
     if (shot || shotUi) writeShots();
     ++frame;
   }

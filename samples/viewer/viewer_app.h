@@ -20,6 +20,7 @@ struct Args {
   bool hideUi = false;
   bool resizeTest = false;
   bool cycleViews = false;
+  bool shadowPanelTest = false;  // scripted: the shadow panel's changes, frame by frame
   bool orbitLights = false;  // start with the demo's lights orbiting
   bool play = true;          // play the scene's glTF animation (space pauses)
   std::string savePrefix = "gloam-viewer";

@@ -57,6 +57,20 @@ gloam_viewer_test(screenshot_matches_render
 gloam_viewer_test(normal_view_matches_render
   ARGS ${size};--view;normal;--frames;2;--screenshot;${out}/normal_view_matches_render.png
   RENDER_ARGS ${size};--view;normal)
+# (f) The Shadows section of the panel: its changes (shadows on, 2 cascades of 512^2, the
+# shadow-map view, the cascades view), one a frame through the panel's apply path, each
+# planned (the log shows the plan's maps), and the last frame's cascades view matches
+# `gloam render` with the same settings.
+gloam_viewer_test(shadow_panel
+  ARGS ${size};--shadow-panel-test;--frames;4;--screenshot;${out}/shadow_panel.png
+  RENDER_ARGS ${size};--shadows;--shadow-cascades;2;--shadow-size;512;--view;cascades
+  EXPECT "frame 0: shadows off, view beauty, 0 shadow maps"
+         "frame 1: shadows on, view beauty, [1-9][0-9]* shadow maps of 512, 2 cascades"
+         "frame 2: shadows on, view shadow_map, [1-9][0-9]* shadow maps of 512, 2 cascades"
+         "frame 3: shadows on, view cascades, [1-9][0-9]* shadow maps of 512, 2 cascades")
+gloam_viewer_test(cycle_views_shadows
+  ARGS --width;160;--height;90;--shadows;--cycle-views;--view;cascades;--frames;3
+  EXPECT "frame 0: view cascades;frame 1: view shadow_map;frame 2: view beauty")
 # (b) Resizes (larger, odd, smaller), an iconify and restore, back to the start size; with
 # test_wm the iconify takes effect and the viewer must wait, not present, while minimised.
 set(resize_expect "swapchain recreated at 240x135;swapchain recreated at 81x46"

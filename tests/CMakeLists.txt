@@ -91,6 +91,7 @@ add_executable(gloam_gpu_tests
   gpu/hostile_render_test.cpp
   gpu/minification_test.cpp
   gpu/shadow_test.cpp
+  gpu/shadow_view_test.cpp
   gpu/floor_test.cpp)
 target_include_directories(gloam_gpu_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/engine/src ${PROJECT_SOURCE_DIR}/shaders)

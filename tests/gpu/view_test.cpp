@@ -102,6 +102,8 @@ TEST_F(GpuTest, EveryDebugViewMatchesItsDocumentedMapping) {
   const Frame beauty = r.render(scene, cam);
   for (uint32_t v = 1; v < uint32_t(View::Count); ++v) {
     if (View(v) == View::History) continue;  // needs temporal reuse: tests/gpu/temporal_test.cpp
+    if (View(v) == View::Cascades || View(v) == View::ShadowMap)
+      continue;  // need shadow maps: tests/gpu/shadow_view_test.cpp
     s.view = View(v);
     r.setSettings(s);
     const Frame f = r.render(scene, cam);

@@ -32,6 +32,9 @@ TEST(ViewPlan, NamesRoundTrip) {
   for (uint32_t i = 0; i < uint32_t(View::Count); ++i)
     EXPECT_EQ(parseView(toString(View(i))), View(i));
   EXPECT_EQ(parseView("reflection_weight"), View::ReflectionWeight);
+  EXPECT_EQ(parseView("shadow_map"), View::ShadowMap);
+  EXPECT_EQ(parseView("shadow-map"), View::ShadowMap);  // the spelling issue 18 uses
+  EXPECT_EQ(parseView("cascades"), View::Cascades);
   EXPECT_FALSE(parseView("bogus").has_value());
   EXPECT_EQ(sourceAov(View::ReflectionWeight), Aov::Reflection);
   EXPECT_EQ(sourceAov(View::Emissive), Aov::Emissive);
@@ -43,6 +46,7 @@ TEST(ViewPlan, BeautyTonemapsAndAViewReplacesIt) {
   EXPECT_FALSE(beauty.has(PassId::View));
   for (uint32_t i = 1; i < uint32_t(View::Count); ++i) {
     if (View(i) == View::History) continue;  // needs temporal reuse: temporal_plan_test.cpp
+    if (View(i) == View::Cascades || View(i) == View::ShadowMap) continue;  // shadows: below
     const PureFrame f = describeFrame(courtyardLike(), small(View(i)), lavapipeLimits());
     const FramePlan& p = f.plan;
     SCOPED_TRACE(std::string(toString(View(i))));
@@ -82,4 +86,48 @@ TEST(ViewPlan, AViewWithoutItsProducerIsAnErrorThatSaysWhy) {
   Settings bad = small(View::Beauty);
   bad.view = View(99);
   EXPECT_THROW(validate(bad, 16384), Error);
+}
+
+// The shadow views need shadow maps (and the cascades view a directional light's cascades);
+// with them they add no pass and no image of their own beside the view.
+TEST(ViewPlan, ShadowViewsNeedTheirMaps) {
+  SceneFeatures f = courtyardLike();
+  f.lights = 9;
+  f.directionalLights = 1;
+  auto message = [&](const SceneFeatures& features, View v, bool shadows) {
+    Settings s = small(v);
+    s.shadows.enabled = shadows;
+    try {
+      planFrame(features, s, lavapipeLimits());
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(f, View::Cascades, false),
+            "view 'cascades' cannot be shown: no cascaded shadow map (shadows off: --shadows, "
+            "no directional light, or no surface to receive it)");
+  EXPECT_EQ(message(f, View::ShadowMap, false),
+            "view 'shadow_map' cannot be shown: no shadow maps (shadows off: --shadows, or no "
+            "light casts onto a surface)");
+  SceneFeatures noSun = courtyardLike();  // local lights only: maps, but no cascades
+  EXPECT_NE(message(noSun, View::Cascades, true), "");
+  EXPECT_EQ(message(noSun, View::ShadowMap, true), "");
+  Settings forward = small(View::Cascades, LightingMode::Forward);
+  forward.shadows.enabled = true;
+  EXPECT_THROW(planFrame(f, forward, lavapipeLimits()), Error);
+
+  Settings beautySettings = small(View::Beauty);
+  beautySettings.shadows.enabled = true;
+  const FramePlan beauty = planFrame(f, beautySettings, lavapipeLimits());
+  for (View v : {View::Cascades, View::ShadowMap}) {
+    SCOPED_TRACE(std::string(toString(v)));
+    Settings s = beautySettings;
+    s.view = v;
+    const PureFrame pf = describeFrame(f, s, lavapipeLimits());
+    EXPECT_EQ(pf.plan.passes.back(), PassId::View);
+    std::vector<PassId> rest(pf.plan.passes.begin(), pf.plan.passes.end() - 1);
+    EXPECT_EQ(rest, std::vector<PassId>(beauty.passes.begin(), beauty.passes.end() - 1));
+    EXPECT_NE(pf.image("frame.shadow_atlas"), nullptr);
+  }
 }

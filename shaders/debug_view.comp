@@ -77,9 +77,12 @@ void main() {
       c = viewCascades(shadowCascadeOf(w.xyz / w.w, 0u, count), count, s.rgb);
     }
   } else if (view == GLOAM_VIEW_SHADOW_MAP) {
-    // `source` is the atlas: letterboxed into the view, nearest texel, grey = stored depth.
+    // `source` is the atlas: letterboxed into the view, nearest texel, grey from the stored
+    // depth (tiles.x the map size, tiles.w the cascades, the atlas's first maps).
     const uvec3 t = viewShadowMapTexel(uvec2(p), pc.extent.x, pc.extent.y, uint(size.x), uint(size.y));
-    c = t.z != 0u ? viewShadowDepth(texelFetch(source, ivec2(t.xy), 0).r) : viewLetterbox();
+    c = t.z != 0u ? viewShadowDepth(texelFetch(source, ivec2(t.xy), 0).r,
+                                    viewShadowTileIsPerspective(t.xy, pc.tiles.x, pc.tiles.w))
+                  : viewLetterbox();
   } else if (view == GLOAM_VIEW_LIGHTS) {
     uint count = 0u;
     bool overflow = false;

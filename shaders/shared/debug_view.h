@@ -108,9 +108,21 @@ GLOAM_FN vec3 viewLetterbox() {
 }
 
 // A stored shadow-map depth (reversed-Z: 1 nearest the light, 0 cleared / nothing drawn) as
-// grey = depth.
-GLOAM_FN vec3 viewShadowDepth(float d) {
-  return vec3(clamp(d, 0.0f, 1.0f));
+// grey. Orthographic maps (the cascades) store depth linear along the light: grey = depth.
+// Perspective maps (spot, cube faces) store d = n (f - z) / (z (f - n)) with near n = range /
+// 1000 and far f = range, about n / z: grey = 1 + log10(d) / 3, the log of the distance over
+// the map's 1000:1 span (white at its near plane, black at its range), like the depth view.
+GLOAM_FN vec3 viewShadowDepth(float d, bool perspective) {
+  if (!perspective) return vec3(clamp(d, 0.0f, 1.0f));
+  if (!(d > 0.0f)) return vec3(0.0f);
+  return vec3(clamp(1.0f + log(d) / log(1000.0f), 0.0f, 1.0f));
+}
+
+// Whether atlas texel (x, y) lies in a perspective map: maps are mapSize^2 tiles, 4 a row, the
+// directional light's `cascades` first, every later map a spot map or cube face.
+GLOAM_FN bool viewShadowTileIsPerspective(uvec2 texel, uint mapSize, uint cascades) {
+  const uint tile = (texel.y / max(mapSize, 1u)) * 4u + texel.x / max(mapSize, 1u);
+  return tile >= cascades;
 }
 
 GLOAM_NAMESPACE_END

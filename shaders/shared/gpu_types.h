@@ -185,7 +185,8 @@ GLOAM_ASSERT_SIZE(GpuTonemapPush, 32)
 GLOAM_STRUCT(GpuViewPush) {
   uvec4 extent;  // xy image size, z view (GLOAM_VIEW_*, = gloam::View), w flags (GLOAM_VIEW_*_BIT)
   uvec4 tiles;   // x tile size, y tiles per row, z tile capacity, w heat-map full scale (lights;
-                 // history: frames; cascades: the directional light's cascades)
+                 // history: frames); cascades and shadow-map views: x map size, w the
+                 // directional light's cascades
   vec4 params;   // x exposure, y zNear, z zFar (<= 0: infinite), w far end of the depth log scale
 };
 GLOAM_ASSERT_SIZE(GpuViewPush, 48)

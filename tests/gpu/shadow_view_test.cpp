@@ -123,21 +123,24 @@ TEST_F(GpuTest, CascadesViewShowsTheShadingsCascadeChoice) {
 }
 
 TEST_F(GpuTest, ShadowMapViewShowsTheAtlasLetterboxed) {
-  Scene scene = Scene::demo("courtyard", {0, 1});
+  // The sun's 4 cascades and one point light's cube: 10 maps, orthographic and perspective.
+  Scene scene = Scene::demo("courtyard", {4, 1});
   const Camera cam = scene.cameras.at(0);
   Settings s = sunShadows(View::ShadowMap);
   s.shadows.readAtlas = true;
   Renderer r(ctx, s);
   const Frame f = r.render(scene, cam);
   const ImageData& atlas = f.shadowAtlas;
-  ASSERT_EQ(atlas.width, 4u * 256);  // 4 cascades, one row of tiles
-  ASSERT_EQ(atlas.height, 256u);
+  ASSERT_EQ(r.plan().shadowMaps, 10u);
+  ASSERT_EQ(atlas.width, 4u * 256);  // 4 maps a row, 3 rows
+  ASSERT_EQ(atlas.height, 3u * 256);
   size_t drawn = 0;
   for (float d : atlas.pixels) drawn += d > 0.0f;
   ASSERT_GT(drawn, atlas.pixels.size() / 8) << "the atlas is mostly empty";
   size_t inside = 0, bars = 0;
   int worst = 0;
   float lo = 1.0f, hi = 0.0f;
+  size_t litPerspective = 0;  // shown texels of the cube faces that are not black
   for (uint32_t y = 0; y < s.height; ++y) {
     for (uint32_t x = 0; x < s.width; ++x) {
       const size_t i = size_t(y) * s.width + x;
@@ -151,14 +154,19 @@ TEST_F(GpuTest, ShadowMapViewShowsTheAtlasLetterboxed) {
       ++inside;
       const float d = atlas.pixels[size_t(t.y) * atlas.width + t.x];
       lo = std::min(lo, d), hi = std::max(hi, d);
-      worst = std::max(worst, channelDiff(f, i, shared::viewShadowDepth(d)));
+      const bool persp = shared::viewShadowTileIsPerspective({t.x, t.y}, 256, 4);
+      EXPECT_EQ(persp, t.y >= 256u) << "tile of texel " << t.x << ", " << t.y;
+      const glm::vec3 want = shared::viewShadowDepth(d, persp);
+      litPerspective += persp && want.x >= 2.0f / 255.0f;
+      worst = std::max(worst, channelDiff(f, i, want));
     }
   }
   EXPECT_LE(worst, 1);
-  // 1024x256 into 160x90: the full width, 40 rows, 25 rows of bars above and below.
-  EXPECT_EQ(inside, 160u * 40);
-  EXPECT_EQ(bars, 160u * 50);
+  // 1024x768 into 160x90: the full height, 120 columns, 20 columns of bars left and right.
+  EXPECT_EQ(inside, 120u * 90);
+  EXPECT_EQ(bars, 40u * 90);
   EXPECT_GT(hi - lo, 0.05f) << "the shown depths do not vary";
+  EXPECT_GT(litPerspective, 100u) << "the cube faces show nothing";
 }
 
 TEST_F(GpuTest, ShadowViewsWithoutTheirMapsAreErrorsThatSayWhy) {

@@ -284,6 +284,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
       vp.ageInRed = !out.aoTemporal;
     }
     vp.cascades = plan.shadowCascades;
+    vp.shadowMapSize = s.shadows.mapSize;
     // The shadow-map view reads the atlas alone: a host target showing it needs no G-buffer.
     const graph::ImageRef depth = s.view == View::ShadowMap ? in.aoWhite : out.depth;
     out.ldr = DebugViewPass::add(

@@ -40,8 +40,9 @@ graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const
         glm::uvec4(p.width, p.height, uint32_t(p.view),
                    (p.tiled ? GLOAM_VIEW_TILES_BIT : 0u) | (p.ortho ? GLOAM_VIEW_ORTHO_BIT : 0u) |
                        (p.ageInRed ? GLOAM_VIEW_AGE_RED_BIT : 0u));
-    push.tiles = glm::uvec4(p.tileSize, p.tilesX, p.capacity,
-                            p.view == View::Cascades ? p.cascades : p.fullScale);
+    const bool shadowView = p.view == View::Cascades || p.view == View::ShadowMap;
+    push.tiles = shadowView ? glm::uvec4(p.shadowMapSize, 4, 0, p.cascades)
+                            : glm::uvec4(p.tileSize, p.tilesX, p.capacity, p.fullScale);
     push.params = glm::vec4(p.exposure, p.zNear, p.zFar, shared::viewDepthFar(p.zNear, p.zFar));
     const uint32_t w = p.width, h = p.height;
     graph::dispatch8x8(b, prog, push, w, h);

@@ -24,7 +24,8 @@ struct DebugViewPass {
     uint32_t tileSize = 16, tilesX = 1, capacity = 1;
     uint32_t fullScale = 1;  // lights (history view: frames) at which the heat map reaches red
     bool ageInRed = false;   // history view: the source is SSR's age image (age in R)
-    uint32_t cascades = 0;   // cascades view: the directional light's cascades (FramePlan)
+    uint32_t cascades = 0;   // shadow views: the directional light's cascades (FramePlan)
+    uint32_t shadowMapSize = 1;  // shadow-map view: texels per map side
   };
 
   static graph::ImageRef add(graph::FrameGraph& g, const Inputs& in, const Params& p);

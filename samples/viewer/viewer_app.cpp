@@ -623,11 +623,12 @@ int Viewer::loop() {
     if (!recordAndPresent(shot, shotUi)) continue;  // out of date: recreate, same frame again
     if (args_.shadowPanelTest) {
       const FramePlan& plan = renderer_.plan();
-      std::printf("gloam-viewer: frame %u: shadows %s, view %s, %u shadow maps of %u, %u "
-                  "cascades\n",
-                  frame, goodSettings_.shadows.enabled ? "on" : "off",
-                  std::string(toString(goodSettings_.view)).c_str(), plan.shadowMaps,
-                  goodSettings_.shadows.mapSize, plan.shadowCascades);
+      std::printf(
+          "gloam-viewer: frame %u: shadows %s, view %s, %u shadow maps of %u, %u "
+          "cascades\n",
+          frame, goodSettings_.shadows.enabled ? "on" : "off",
+          std::string(toString(goodSettings_.view)).c_str(), plan.shadowMaps,
+          goodSettings_.shadows.mapSize, plan.shadowCascades);
     }
     if (shot || shotUi) writeShots();
     ++frame;

@@ -8,8 +8,8 @@
 
 #include "frame/readback.h"
 #include "gpu_fixture.h"
-#include "shared/debug_view.h"
 #include "scene/mesh_builders.h"
+#include "shared/debug_view.h"
 #include "shared/shadow_cascade.h"
 
 using namespace gloam;
@@ -86,7 +86,8 @@ TEST_F(GpuTest, CascadesViewShowsTheShadingsCascadeChoice) {
   for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
     const float t = depth.pixels[i];  // linear view depth, 0 = sky
     glm::vec3 a;
-    for (int c = 0; c < 3; ++c) a[c] = readback::linearToSrgb(albedo.pixels[i * albedo.channelCount() + c]);
+    for (int c = 0; c < 3; ++c)
+      a[c] = readback::linearToSrgb(albedo.pixels[i * albedo.channelCount() + c]);
     if (!(t > 0.0f)) {
       ++perCascade[5];
       EXPECT_EQ(channelDiff(f, i, glm::vec3(0.0f)), 0) << "sky pixel " << i << " is not black";
@@ -118,7 +119,8 @@ TEST_F(GpuTest, CascadesViewShowsTheShadingsCascadeChoice) {
   // this view must hold at least three cascades with 1 % of the image each.
   size_t shown = 0;
   for (int k = 0; k < 4; ++k) shown += perCascade[k] > size_t(s.width) * s.height / 100;
-  EXPECT_GE(shown, 3u) << sp[0] << " " << sp[1] << " " << sp[2] << " " << sp[3] << ": " << perCascade[0] << " " << perCascade[1] << " " << perCascade[2] << " "
+  EXPECT_GE(shown, 3u) << sp[0] << " " << sp[1] << " " << sp[2] << " " << sp[3] << ": "
+                       << perCascade[0] << " " << perCascade[1] << " " << perCascade[2] << " "
                        << perCascade[3];
 }
 

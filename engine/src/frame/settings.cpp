@@ -12,9 +12,9 @@ constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
     "beauty", "albedo",     "normal", "depth",    "roughness", "metallic", "ao",
     "ao_raw", "reflection", "lights", "emissive", "velocity",  "history",  "shadow"};
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
-    "beauty",   "albedo",  "normal", "depth",      "roughness",
-    "metallic", "ao",      "ao_raw", "reflection", "reflection_weight",
-    "lights",   "emissive", "history",    "cascades",   "shadow_map"};
+    "beauty",   "albedo",   "normal",  "depth",      "roughness",
+    "metallic", "ao",       "ao_raw",  "reflection", "reflection_weight",
+    "lights",   "emissive", "history", "cascades",   "shadow_map"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 4> kModeNames = {"forward", "deferred", "tiled",

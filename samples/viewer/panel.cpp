@@ -131,7 +131,7 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     }
     c |= sliderU("cascades", s.shadows.cascades, 1, 4);
     c |= sliderU("PCF texels", s.shadows.pcf, 1, 7);
-    c |= sliderU("shadowed spot/point lights", s.shadows.localLights, 0, 4);
+    c |= sliderU("shadowed lights", s.shadows.localLights, 0, 4);  // spot/point
     c |= sliderU("contact steps", s.shadows.contactSteps, 0, 32);
     if (ImGui::Button("show cascades")) {
       s.view = s.view == gloam::View::Cascades ? gloam::View::Beauty : gloam::View::Cascades;

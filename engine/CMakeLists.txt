@@ -7,6 +7,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/forward.frag
     ${PROJECT_SOURCE_DIR}/shaders/depth_pyramid.comp
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp
+    ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp@CULL_MASK
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
@@ -116,7 +117,8 @@ add_library(gloam_reference STATIC
   src/reference/refraction_reference.cpp
   src/reference/ao_metrics.cpp
   src/reference/shadow_reference.cpp
-  src/reference/shadow_metrics.cpp)
+  src/reference/shadow_metrics.cpp
+  src/reference/culling_metrics.cpp)
 target_include_directories(gloam_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(gloam_reference PUBLIC gloam PRIVATE embree gloam_warnings)

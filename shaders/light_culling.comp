@@ -4,6 +4,16 @@
 // is tested against each local light's bounding sphere. Conservative by construction: a
 // light that can reach any pixel of the tile is in its list (zero false negatives); the
 // box is looser than the slice, so some lights are listed that reach no pixel.
+//
+// CULL_MASK (Settings::culling = mask): the 2.5D culling of T. Harada, "A 2.5D Culling for
+// Forward+" (SIGGRAPH Asia 2012 Technical Briefs), after Harada, McKee and Yang's Forward+
+// (Eurographics 2012 short paper). The tile's depth range [tMin, tMax] is cut into 32
+// equal bins of view distance; every pixel of the tile sets the bit of its own bin, so the
+// 32-bit mask says which depths hold surfaces. A light's sphere covers the bins its view
+// distance interval [t - r, t + r] overlaps; a light whose bins hold no surface of the tile
+// cannot reach any of its pixels and is dropped. Still conservative: a pixel a sphere
+// contains lies within r of its centre along the view axis too, so its bin is in the light's.
+// The mask is stored after the lists (tests read it back; shading never looks).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -19,11 +29,17 @@ layout(set = 0, binding = 2, std430) buffer Tiles { uint header[GLOAM_TILE_HEADE
 layout(set = 0, binding = 3) uniform texture2D pyramidClosest;
 layout(set = 0, binding = 4) uniform texture2D pyramidFarthest;
 layout(push_constant, std430) uniform Push { GpuCullPush pc; };
+#ifdef CULL_MASK
+layout(set = 0, binding = 5) uniform texture2D depthBuffer;
+shared uint tileMask;
+shared float binScale;  // bins per unit of view distance
+#endif
 
 shared uint tileCount;
 shared vec3 boxMin;
 shared vec3 boxMax;
 shared bool tileEmpty;
+shared float tileNear;  // the widened view-distance bounds the box was built from
 
 // View distance t of reversed-Z depth d, from the projection matrix itself: d = clip.z / clip.w
 // of (0, 0, -t, 1) solved for t, which holds for the perspective (finite or infinite far) and
@@ -60,6 +76,10 @@ void main() {
       // Float rounding must never shrink the box: widen it by a relative epsilon.
       tMin *= 1.0 - 1e-4;
       tMax *= 1.0 + 1e-4;
+      tileNear = tMin;
+#ifdef CULL_MASK
+      binScale = 32.0 / max(tMax - tMin, 1e-30);
+#endif
       vec2 q0 = vec2(tile * kTileSize);
       vec2 q1 = min(vec2((tile + 1u) * kTileSize), vec2(pc.extent.xy));
       vec3 lo = vec3(1e30), hi = vec3(-1e30);
@@ -74,16 +94,46 @@ void main() {
       boxMax = hi + pad;
     }
   }
+#ifdef CULL_MASK
+  if (gl_LocalInvocationIndex == 0u) tileMask = 0u;
+#endif
   barrier();
   uint capacity = pc.lights.z;
   uint tiles = pc.extent.z * pc.extent.w;
+#ifdef CULL_MASK
+  // Each pixel's bin. Sky (depth 0) holds no surface and sets nothing.
+  if (!tileEmpty) {
+    uvec2 origin = tile * kTileSize;
+    for (uint p = gl_LocalInvocationIndex; p < kTileSize * kTileSize; p += GLOAM_CULL_GROUP) {
+      uvec2 q = origin + uvec2(p % kTileSize, p / kTileSize);
+      if (q.x >= pc.extent.x || q.y >= pc.extent.y) continue;
+      float d = texelFetch(depthBuffer, ivec2(q), 0).r;
+      if (!(d > 0.0)) continue;
+      float bin = (projectedViewDistance(d) - tileNear) * binScale;
+      atomicOr(tileMask, 1u << uint(clamp(bin, 0.0, 31.0)));
+    }
+  }
+  barrier();
+#endif
   if (!tileEmpty) {
     for (uint i = pc.lights.x + gl_LocalInvocationIndex; i < pc.lights.y; i += GLOAM_CULL_GROUP) {
       vec4 s = lights[i].cullSphere;
       if (!(s.w > 0.0)) continue;
       vec3 c = (camera.view * vec4(s.xyz, 1.0)).xyz;
       vec3 d = c - clamp(c, boxMin, boxMax);
-      if (dot(d, d) <= s.w * s.w * (1.0 + 1e-4)) {
+      bool hit = dot(d, d) <= s.w * s.w * (1.0 + 1e-4);
+#ifdef CULL_MASK
+      if (hit) {
+        // The sphere's view-distance interval, widened like the box so rounding never drops a
+        // bin; the same monotonic mapping as the pixels' bins above.
+        float r = s.w * (1.0 + 1e-4) + 1e-4 * abs(c.z) + 1e-6;
+        float b0 = clamp((-c.z - r - tileNear) * binScale, 0.0, 31.0);
+        float b1 = clamp((-c.z + r - tileNear) * binScale, 0.0, 31.0);
+        uint bits = (0xFFFFFFFFu >> (31u - uint(b1))) & (0xFFFFFFFFu << uint(b0));
+        hit = (bits & tileMask) != 0u;
+      }
+#endif
+      if (hit) {
         uint slot = atomicAdd(tileCount, 1u);
         if (slot < capacity) data[tiles + tileIndex * capacity + slot] = i;
       }
@@ -98,5 +148,8 @@ void main() {
       atomicAdd(header[1], n - capacity);   // light-tile pairs dropped
     }
     atomicMax(header[2], n);                // the most lights any tile wanted
+#ifdef CULL_MASK
+    data[tiles + tiles * capacity + tileIndex] = tileEmpty ? 0u : tileMask;
+#endif
   }
 }

@@ -46,6 +46,7 @@ add_executable(gloam_unit_tests
   unit/memory_test.cpp
   unit/shader_bindings_test.cpp
   unit/texture_mips_test.cpp
+  unit/culling_metrics_test.cpp
   # The sweep file's parser, for its knob and field checks (unit/sweep_test.cpp).
   ${PROJECT_SOURCE_DIR}/samples/gloam/sweep_spec.cpp
   ${PROJECT_SOURCE_DIR}/samples/gloam/camera_path.cpp)

@@ -16,6 +16,7 @@
 #include "refraction_report.h"
 #include "reference/ao_metrics.h"
 #include "reference/ao_reference.h"
+#include "reference/culling_metrics.h"
 #include "reference/reflection_reference.h"
 #include "reference/shadow_metrics.h"
 #include "reference/shadow_reference.h"
@@ -136,6 +137,7 @@ int runBench(const BenchArgs& a) {
   }
   std::vector<LightingMode> modes;
   for (const std::string& m : a.modes) modes.push_back(parseMode(m));
+  const std::vector<CullingMode> cullingModes = parseCullingModes(a.lighting);
   if (!a.json.empty()) checkOutputs({{a.json, "--json"}});
   auto ctx = makeContext();
   // --floor: the device bandwidth for the bandwidth floor, measured once (GPU only).
@@ -247,7 +249,10 @@ int runBench(const BenchArgs& a) {
     };
     for (bool hiz : ssrModes)
       for (Preset preset : presets)
-        for (LightingMode mode : modes) {
+        for (LightingMode mode : modes)
+          for (CullingMode culling : cullingModes) {
+          // Culling modes apply to tiled frames only: the other modes run once.
+          if (mode != LightingMode::Tiled && culling != cullingModes.front()) continue;
           Settings settings = base;
           applyPreset(settings, preset);
           // The preset sets the defaults; a knob given on the command line still wins (the
@@ -259,6 +264,7 @@ int runBench(const BenchArgs& a) {
           if (l.shadowCascades) settings.shadows.cascades = *l.shadowCascades;
           if (l.shadowPcf) settings.shadows.pcf = *l.shadowPcf;
           settings.mode = mode;
+          settings.culling = culling;
           settings.ssr.hiz = hiz;
           const bool ssrMeasured = a.reference && !reflectionRef.cls.empty() &&
                                    mode != LightingMode::Forward && settings.ssr.enabled;
@@ -290,10 +296,23 @@ int runBench(const BenchArgs& a) {
           std::map<std::string, FloorRow> floors;
           if (a.floor)
             floors = measureFloors(*ctx, renderer, settings, last, scene, a.repeats, bandwidth);
+          // The culling metrics (docs/lighting.md, "Culling modes"): one more frame, untimed,
+          // with its tile lists and depth read back, against brute force over every light.
+          const bool culled = !last.tiles.counts.empty();
+          reference::CullingMetrics cull;
+          if (culled) {
+            Settings ms = settings;
+            ms.readTileLists = true;
+            ms.aovs = AovSet::of({Aov::Depth});
+            const Frame f = Renderer(ctx, ms).render(scene, camera);
+            cull = reference::cullingMetrics(camera, *f.find(Aov::Depth), f.tiles,
+                                             packLights(scene.lights, ms.lightCutoff), true);
+          }
           std::map<std::string, double> medians;
           j.beginObject();
           j.value("scene", scene.name).value("width", a.width).value("height", a.height);
           j.value("mode", toString(mode)).value("preset", toString(preset));
+          if (mode == LightingMode::Tiled) j.value("culling", toString(culling));
           j.value("ssr_mode", hiz ? "hiz" : "linear");
           j.value("ssao", settings.ssao.enabled ? std::to_string(settings.ssao.rays) + "x" +
                                                       std::to_string(settings.ssao.steps)
@@ -333,6 +352,26 @@ int runBench(const BenchArgs& a) {
             j.value(key, it != last.stats.counters.end() ? it->second : 0.0);
           }
           j.endObject();
+          if (culled) {
+            j.beginObject("culling_metrics");
+            j.value("pixels", cull.pixels);
+            j.value("lights_evaluated_per_pixel", cull.lightsPerPixel());
+            j.value("lights_reaching_per_pixel", cull.necessaryPerPixel());
+            j.value("pixel_false_positive_rate", cull.pixelFalsePositiveRate());
+            j.value("tile_false_positive_rate", cull.tileFalsePositiveRate());
+            j.value("listed_light_tile_pairs", cull.listed);
+            j.value("false_negatives", cull.falseNegatives);
+            j.endObject();
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          "[%s] lights/px %.2f (reaching %.2f) fp/px %.1f%% fp/tile %.1f%% "
+                          "fn %llu  ",
+                          std::string(toString(culling)).c_str(), cull.lightsPerPixel(),
+                          cull.necessaryPerPixel(), 100.0 * cull.pixelFalsePositiveRate(),
+                          100.0 * cull.tileFalsePositiveRate(),
+                          static_cast<unsigned long long>(cull.falseNegatives));
+            table = buf + table;
+          }
           if (a.reference) {
             const double rmse =
                 mode == LightingMode::Forward

@@ -58,6 +58,8 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
     throw Error("unknown --coverage-mips '" + l.coverageMips + "' (on, off)");
   s.textures.coverageMips = l.coverageMips == "on";
   s.textures.mip0Only = l.mip0Only;
+  const std::vector<CullingMode> culling = parseCullingModes(l);
+  s.culling = culling.front();  // the bench runs the rest of a list
   if (l.ssaoRays) s.ssao.rays = *l.ssaoRays;
   if (l.ssaoSteps) s.ssao.steps = *l.ssaoSteps;
   if (l.noSsaoBlur) s.ssao.blur = false;
@@ -91,6 +93,17 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.exposure = l.exposure;
   validate(s, ~0u);  // the size against the device's limits when the frame is planned
   return s;
+}
+
+std::vector<CullingMode> parseCullingModes(const LightingArgs& l) {
+  std::vector<CullingMode> out;
+  for (const std::string& name : l.culling) {
+    auto m = parseCullingMode(name);
+    if (!m) throw Error("unknown --culling '" + name + "' (bounds, mask)");
+    out.push_back(*m);
+  }
+  if (out.empty()) out.push_back(Settings{}.culling);
+  return out;
 }
 
 void scaleToScene(Settings& s, const Scene& scene, const LightingArgs& l) {
@@ -176,6 +189,10 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_option("--velocity", l.velocity,
                   "temporal motion: auto, target (G-buffer motion vectors) or depth (rebuilt from "
                   "depth and the previous camera)");
+  cmd->add_option("--culling", l.culling,
+                  "tiled light culling: bounds (each tile's depth range) or mask (its 32-bin depth "
+                  "mask, Harada 2012); the bench takes a list, e.g. bounds,mask")
+      ->delimiter(',');
   cmd->add_option("--specular-aa", l.specularAa,
                   "specular anti-aliasing: toksvig (roughness widened where the normal map's mips "
                   "spread), geometric (where the normal changes across a pixel), "

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common.h"
 
@@ -41,7 +42,12 @@ struct LightingArgs {
   std::string specularAa = "toksvig";
   std::string coverageMips = "on";
   bool mip0Only = false;
+  // --culling bounds|mask; the bench takes a list and runs each (empty: the engine default).
+  std::vector<std::string> culling;
 };
+
+// The --culling modes, each checked by name (empty list: the engine's default alone).
+std::vector<CullingMode> parseCullingModes(const LightingArgs& l);
 
 Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hdr32,
                       const LightingArgs& l);

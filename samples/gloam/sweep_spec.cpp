@@ -106,6 +106,7 @@ const std::vector<std::string>& knobNames() {
                                                  "ssr.sky_fallback",
                                                  "tile_size",
                                                  "tile_capacity",
+                                                 "culling",
                                                  "gbuffer",
                                                  "specular_aa",
                                                  "coverage_mips",
@@ -160,7 +161,11 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     s.tileSize = asUint(k, v);
   else if (k == "tile_capacity")
     s.tileCapacity = asUint(k, v);
-  else if (k == "gbuffer") {
+  else if (k == "culling") {
+    auto m = parseCullingMode(asString(k, v, "bounds, mask"));
+    if (!m) badChoice(k, v, "bounds, mask");
+    s.culling = *m;
+  } else if (k == "gbuffer") {
     auto p = parseGBufferPrecision(asString(k, v, "compact, high"));
     if (!p) badChoice(k, v, "compact, high");
     s.gbuffer = *p;
@@ -216,6 +221,7 @@ std::vector<std::pair<std::string, std::string>> knobValues(const RunConfig& run
           {"ssr.sky_fallback", b(s.ssr.skyFallback)},
           {"tile_size", std::to_string(s.tileSize)},
           {"tile_capacity", std::to_string(s.tileCapacity)},
+          {"culling", std::string(toString(s.culling))},
           {"gbuffer", std::string(toString(s.gbuffer))},
           {"specular_aa", std::string(toString(s.textures.specularAa))},
           {"coverage_mips", b(s.textures.coverageMips)},

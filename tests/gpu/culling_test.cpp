@@ -2,6 +2,8 @@
 // CPU reference (engine/src/reference/). The culling claim is strict: a light that reaches
 // a pixel is always in that pixel's tile list (zero false negatives); the false-positive
 // rate (listed lights that reach no pixel of the tile) is reported.
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <set>
@@ -63,7 +65,8 @@ struct CullResult {
 
 CullResult checkCulling(const std::shared_ptr<Context>& ctx, uint32_t lightCount, uint32_t w,
                         uint32_t h, float minRange, float maxRange, uint32_t tileSize,
-                        uint32_t capacity = 4096, const Camera* camera = nullptr) {
+                        uint32_t capacity = 4096, const Camera* camera = nullptr,
+                        CullingMode mode = CullingMode::Bounds) {
   Scene scene = Scene::demo("courtyard", DemoOptions{0, 1});
   const Camera cam = camera ? *camera : scene.cameras.at(0);
   scene.lights = randomLights(lightCount, lightCount + tileSize, minRange, maxRange, cam);
@@ -72,6 +75,7 @@ CullResult checkCulling(const std::shared_ptr<Context>& ctx, uint32_t lightCount
   st.height = h;
   st.tileSize = tileSize;
   st.tileCapacity = capacity;
+  st.culling = mode;
   st.readTileLists = true;
   st.aovs = AovSet::of({Aov::Depth});
   Frame f = Renderer(ctx, st).render(scene, cam);
@@ -107,37 +111,152 @@ CullResult checkCulling(const std::shared_ptr<Context>& ctx, uint32_t lightCount
       r.falsePositives += !reachedPerTile[tile].count(t.indices[tile * t.capacity + i]);
   }
   std::printf(
-      "culling %6u lights %ux%u tile %2u: %zu reaching light-pixel pairs, %zu false "
+      "culling %-6s %6u lights %ux%u tile %2u: %zu reaching light-pixel pairs, %zu false "
       "negatives, %zu of %zu listed light-tile pairs reach no pixel (%.1f%% false "
       "positives)\n",
-      lightCount, w, h, tileSize, r.reachingPairs, r.falseNegatives, r.falsePositives, r.listed,
+      std::string(toString(mode)).c_str(), lightCount, w, h, tileSize, r.reachingPairs,
+      r.falseNegatives, r.falsePositives, r.listed,
       r.listed ? 100.0 * double(r.falsePositives) / double(r.listed) : 0.0);
   return r;
 }
 
 }  // namespace
 
-TEST_F(GpuTest, CullingHasNoFalseNegatives) {
+// Every culling mode over the same matrix: light counts, tile sizes, the 65536-light case.
+class CullingModeTest : public GpuTest, public ::testing::WithParamInterface<CullingMode> {};
+
+TEST_P(CullingModeTest, HasNoFalseNegatives) {
+  const CullingMode mode = GetParam();
   for (uint32_t n : {1u, 64u, 4096u}) {
-    CullResult r = checkCulling(ctx, n, 96, 54, 0.2f, 6.0f, 16);
+    CullResult r = checkCulling(ctx, n, 96, 54, 0.2f, 6.0f, 16, 4096, nullptr, mode);
     EXPECT_EQ(r.falseNegatives, 0u) << n << " lights";
     EXPECT_GT(r.reachingPairs, 0u);
   }
   // 65536 small lights (2-20 cm) at a small size with 8 px tiles keeps every list within
   // capacity and the brute force cheap.
-  CullResult big = checkCulling(ctx, 65536, 64, 36, 0.02f, 0.2f, 8, 16384);
+  CullResult big = checkCulling(ctx, 65536, 64, 36, 0.02f, 0.2f, 8, 16384, nullptr, mode);
   EXPECT_EQ(big.falseNegatives, 0u);
   for (uint32_t tile : {8u, 32u})
-    EXPECT_EQ(checkCulling(ctx, 256, 96, 54, 0.2f, 6.0f, tile).falseNegatives, 0u);
+    EXPECT_EQ(checkCulling(ctx, 256, 96, 54, 0.2f, 6.0f, tile, 4096, nullptr, mode).falseNegatives,
+              0u);
 }
 
-TEST_F(GpuTest, OrthographicCullingHasNoFalseNegatives) {
+TEST_P(CullingModeTest, OrthographicHasNoFalseNegatives) {
   // Parallel view rays: a tile's volume is a box, not a frustum slice.
   const Camera top = Camera::ortho({2, 14, 6}, {0, 0, 0}, 9.0f, 1.0f, 40.0f);
   for (uint32_t n : {64u, 4096u}) {
-    CullResult r = checkCulling(ctx, n, 96, 54, 0.2f, 6.0f, 16, 4096, &top);
+    CullResult r = checkCulling(ctx, n, 96, 54, 0.2f, 6.0f, 16, 4096, &top, GetParam());
     EXPECT_EQ(r.falseNegatives, 0u) << n << " lights";
     EXPECT_GT(r.reachingPairs, 0u);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, CullingModeTest,
+                         ::testing::Values(CullingMode::Bounds, CullingMode::Mask),
+                         [](const ::testing::TestParamInfo<CullingMode>& i) {
+                           return std::string(toString(i.param));
+                         });
+
+TEST_F(GpuTest, MaskCullingListsASubsetOfBoundsAndTheSameImage) {
+  // The mask only removes lights from the bounds mode's lists, and only lights that reach no
+  // pixel of the tile, so the lit image is the same up to the order the lights are summed in.
+  Scene scene = Scene::demo("courtyard", DemoOptions{0, 1});
+  const Camera cam = scene.cameras.at(0);
+  scene.lights = randomLights(256, 11, 0.2f, 6.0f, cam);
+  Settings st;
+  st.width = 96;
+  st.height = 54;
+  st.tileCapacity = 1024;
+  st.hdr32 = true;
+  st.readTileLists = true;
+  st.aovs = AovSet::of({Aov::Depth});
+  st.culling = CullingMode::Bounds;
+  const Frame bounds = Renderer(ctx, st).render(scene, cam);
+  st.culling = CullingMode::Mask;
+  const Frame mask = Renderer(ctx, st).render(scene, cam);
+  ASSERT_EQ(bounds.tiles.counts.size(), mask.tiles.counts.size());
+  size_t droppedPairs = 0;
+  for (size_t tile = 0; tile < mask.tiles.counts.size(); ++tile) {
+    const uint32_t* b = bounds.tiles.indices.data() + tile * bounds.tiles.capacity;
+    const uint32_t* m = mask.tiles.indices.data() + tile * mask.tiles.capacity;
+    const std::set<uint32_t> listedByBounds(b, b + bounds.tiles.counts[tile]);
+    for (uint32_t i = 0; i < mask.tiles.counts[tile]; ++i)
+      EXPECT_TRUE(listedByBounds.count(m[i])) << "tile " << tile << " light " << m[i];
+    droppedPairs += bounds.tiles.counts[tile] - mask.tiles.counts[tile];
+  }
+  EXPECT_GT(droppedPairs, 0u) << "the mask dropped nothing: the comparison proves nothing";
+  // Tolerance: float sums of up to a few hundred terms in another order, relative 1e-5 of the
+  // pixel's value (measured worst: printed below).
+  double worst = 0.0;
+  for (size_t i = 0; i < mask.beauty.pixels.size(); ++i) {
+    const double a = bounds.beauty.pixels[i], b = mask.beauty.pixels[i];
+    const double err = std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6);
+    worst = std::max(worst, err);
+  }
+  EXPECT_LT(worst, 1e-5);
+  std::printf("mask vs bounds: %zu light-tile pairs dropped, worst relative difference %.3g\n",
+              droppedPairs, worst);
+}
+
+TEST_F(GpuTest, MaskCullingBinsEveryPixelLikeTheCpu) {
+  // The 32-bin depth mask of each tile against the same binning on the CPU, from the depth
+  // AOV: bounds the tile's covered pixels' view depths, widened as the shader widens them
+  // (x (1 -/+ 1e-4)), 32 equal bins between. A pixel clearly inside a bin must have set its
+  // bit; every bit set must be explained by a pixel at most rounding away from that bin. The
+  // margin covers the AOV's depth decode against the shader's (relative 1e-5).
+  Scene scene = Scene::demo("courtyard", DemoOptions{0, 1});
+  const Camera cam = scene.cameras.at(0);
+  scene.lights = randomLights(16, 5, 0.2f, 6.0f, cam);
+  Settings st;
+  st.width = 96;
+  st.height = 54;
+  st.culling = CullingMode::Mask;
+  st.readTileLists = true;
+  st.aovs = AovSet::of({Aov::Depth});
+  for (uint32_t tileSize : {8u, 16u, 32u}) {
+    st.tileSize = tileSize;
+    const Frame f = Renderer(ctx, st).render(scene, cam);
+    const ImageData& depth = *f.find(Aov::Depth);
+    const TileLists& t = f.tiles;
+    ASSERT_EQ(t.masks.size(), size_t(t.tilesX) * t.tilesY);
+    size_t gappy = 0, checkedPixels = 0;
+    for (uint32_t ty = 0; ty < t.tilesY; ++ty) {
+      for (uint32_t tx = 0; tx < t.tilesX; ++tx) {
+        const uint32_t gpu = t.masks[size_t(ty) * t.tilesX + tx];
+        std::vector<double> ts;
+        for (uint32_t y = ty * tileSize; y < std::min(st.height, (ty + 1) * tileSize); ++y)
+          for (uint32_t x = tx * tileSize; x < std::min(st.width, (tx + 1) * tileSize); ++x)
+            if (depth.at(x, y, 0) > 0.0f) ts.push_back(depth.at(x, y, 0));
+        SCOPED_TRACE("tile size " + std::to_string(tileSize) + " tile (" + std::to_string(tx) +
+                     ", " + std::to_string(ty) + ")");
+        if (ts.empty()) {
+          EXPECT_EQ(gpu, 0u);
+          continue;
+        }
+        const double lo = *std::min_element(ts.begin(), ts.end()) * (1.0 - 1e-4);
+        const double hi = *std::max_element(ts.begin(), ts.end()) * (1.0 + 1e-4);
+        const double scale = 32.0 / (hi - lo);
+        const double margin = 0.01 + scale * 1e-5 * hi;
+        uint32_t explained = 0;
+        for (double v : ts) {
+          const double bin = (v - lo) * scale;
+          const int b0 = std::clamp(int(std::floor(bin - margin)), 0, 31);
+          const int b1 = std::clamp(int(std::floor(bin + margin)), 0, 31);
+          for (int b = b0; b <= b1; ++b) explained |= 1u << b;
+          if (b0 == b1) {
+            EXPECT_TRUE(gpu & (1u << b0)) << "pixel depth " << v << " bin " << b0;
+            ++checkedPixels;
+          }
+        }
+        EXPECT_EQ(gpu & ~explained, 0u) << "bits no pixel sets: " << (gpu & ~explained);
+        const int first = std::countr_zero(gpu), last = 31 - std::countl_zero(gpu);
+        gappy += std::popcount(gpu) < last - first + 1;
+      }
+    }
+    // Silhouettes (columns against the far wall) leave empty bins between their depths.
+    EXPECT_GT(gappy, 0u) << "no tile with an empty bin between two surfaces";
+    EXPECT_GT(checkedPixels, size_t(st.width) * st.height / 2);
+    std::printf("mask: tile %u, %zu tiles with empty bins inside their range\n", tileSize, gappy);
   }
 }
 

@@ -176,7 +176,11 @@ TEST(FramePlan, TileListsAreSizedAndBoundedByTheDevice) {
   Settings s;
   s.width = 1280;
   s.height = 720;
+  // Mask culling keeps each tile's depth mask after its list: one word more per tile.
+  s.culling = CullingMode::Bounds;
   EXPECT_EQ(plan(opaqueOnly(), s).tileBufferBytes, 4ull * (4 + 80 * 45 * 257));
+  s.culling = CullingMode::Mask;
+  EXPECT_EQ(plan(opaqueOnly(), s).tileBufferBytes, 4ull * (4 + 80 * 45 * 258));
   // 8K with 16 px tiles just fits in 128 MiB; with 8 px tiles the plan refuses, by name.
   s.width = 7680;
   s.height = 4320;

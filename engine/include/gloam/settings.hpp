@@ -223,6 +223,15 @@ struct ShadowSettings {
   bool operator==(const ShadowSettings&) const = default;
 };
 
+// Tiled light culling (docs/lighting.md, "Tiled culling"): which lights a tile lists.
+// Bounds: each light's sphere against the tile's view-space box between its closest and
+// farthest depth. Mask: also against the tile's 32-bin depth mask (Harada 2012, "2.5D
+// culling"), so a tile whose pixels lie at a few depths drops the lights between them. Both
+// list every light that reaches a pixel of the tile; the shading pass reads either alike.
+enum class CullingMode { Bounds, Mask };
+std::string_view toString(CullingMode m);
+std::optional<CullingMode> parseCullingMode(std::string_view name);  // bounds, mask
+
 struct Settings {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -237,6 +246,7 @@ struct Settings {
   // Tiled light culling.
   uint32_t tileSize = 16;       // 8, 16 or 32 pixels (a specialization constant)
   uint32_t tileCapacity = 256;  // lights per tile list; more are counted as overflow
+  CullingMode culling = CullingMode::Bounds;  // why not mask yet: docs/lighting.md
   // Illuminance (scene units) at which a light without a range is cut off.
   float lightCutoff = 0.01f;
   // Hemispherical ambient (multiplied by AO); the sky colour is ambientSky.

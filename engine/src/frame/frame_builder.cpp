@@ -144,8 +144,9 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // shading cost follows lights per tile instead of lights in the scene.
   if (plan.has(PassId::LightCulling))
     out.tiles =
-        LightCullingPass::add(g, {in.camera, in.lights, out.pyramidClosest, out.pyramidFarthest},
-                              {w, h, s.tileSize, s.tileCapacity, p.directionalLights, p.lights});
+        LightCullingPass::add(
+            g, {in.camera, in.lights, out.pyramidClosest, out.pyramidFarthest, out.depth},
+            {w, h, s.tileSize, s.tileCapacity, p.directionalLights, p.lights, s.culling});
 
   // SSAO: how much ambient light reaches each pixel, from the depth buffer alone; the blur
   // averages the 16 direction sets of the noise tile without crossing silhouettes.

@@ -28,6 +28,8 @@ void decodeTiles(const DecodeInputs& in, Frame& f) {
   const uint32_t* counts = words + GLOAM_TILE_HEADER_UINTS;
   t.counts.assign(counts, counts + tiles);
   if (s.readTileLists) t.indices.assign(counts + tiles, counts + tiles + tiles * t.capacity);
+  const uint32_t* masks = counts + tiles + tiles * t.capacity;
+  if (s.readTileLists && s.culling == CullingMode::Mask) t.masks.assign(masks, masks + tiles);
 }
 
 }  // namespace

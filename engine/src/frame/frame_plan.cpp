@@ -217,7 +217,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     if (cull) {
       plan.passes.push_back(PassId::LightCulling);
       plan.tiledShading = true;
-      plan.tileBufferBytes = LightCullingPass::tileBufferBytes(w, h, s.tileSize, s.tileCapacity);
+      plan.tileBufferBytes =
+          LightCullingPass::tileBufferBytes(w, h, s.tileSize, s.tileCapacity, s.culling);
       if (plan.tileBufferBytes > limits.maxStorageBufferRange)
         throw Error("tile light lists for " + std::to_string(w) + "x" + std::to_string(h) +
                     " with " + std::to_string(s.tileSize) + " px tiles and capacity " +
@@ -225,7 +226,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                     std::to_string(plan.tileBufferBytes >> 20) + " MiB, over this device's " +
                     std::to_string(limits.maxStorageBufferRange >> 20) +
                     " MiB storage-buffer range: use larger tiles or a smaller capacity");
-      plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles");
+      plan.notes.push_back("tiled: " + std::to_string(s.tileSize) + " px tiles, " +
+                           std::string(toString(s.culling)) + " culling");
     } else if (s.mode == LightingMode::Tiled) {
       plan.notes.push_back("no point or spot lights: no culling");
     } else if (s.mode == LightingMode::Volumes) {

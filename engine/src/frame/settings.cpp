@@ -118,6 +118,14 @@ std::optional<SpecularAa> parseSpecularAa(std::string_view name) {
     if (name == toString(s)) return s;
   return std::nullopt;
 }
+std::string_view toString(CullingMode m) {
+  return m == CullingMode::Mask ? "mask" : "bounds";
+}
+std::optional<CullingMode> parseCullingMode(std::string_view name) {
+  if (name == "bounds") return CullingMode::Bounds;
+  if (name == "mask") return CullingMode::Mask;
+  return std::nullopt;
+}
 std::string_view toString(GBufferPrecision p) {
   return p == GBufferPrecision::High ? "high" : "compact";
 }

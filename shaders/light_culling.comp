@@ -14,6 +14,16 @@
 // cannot reach any of its pixels and is dropped. Still conservative: a pixel a sphere
 // contains lies within r of its centre along the view axis too, so its bin is in the light's.
 // The mask is stored after the lists (tests read it back; shading never looks).
+//
+// CULL_BOXES (Settings::culling = boxes): the mask, and per occupied bin the view-space
+// bounding box of the surface points in it (the pixel centres, reconstructed), as the
+// "explicit bounds" of Olsson, Billeter and Assarsson's clustered shading (HPG 2012) with the
+// tile's 32 depth bins as clusters. A light is kept only where its sphere meets one of the
+// boxes of the bins it overlaps: a light above a floor, inside the tile's frustum and depth
+// range but out of reach of the floor, is dropped, which neither the box nor the mask can do.
+#ifdef CULL_BOXES
+#define CULL_MASK
+#endif
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -33,6 +43,18 @@ layout(push_constant, std430) uniform Push { GpuCullPush pc; };
 layout(set = 0, binding = 5) uniform texture2D depthBuffer;
 shared uint tileMask;
 shared float binScale;  // bins per unit of view distance
+#endif
+#ifdef CULL_BOXES
+// Per bin and axis, the surface points' bounds as order-preserving uints (atomicMin/Max).
+shared uint binLo[96];
+shared uint binHi[96];
+uint orderedBits(float f) {
+  uint u = floatBitsToUint(f);
+  return (u & 0x80000000u) != 0u ? ~u : u | 0x80000000u;
+}
+float fromOrderedBits(uint u) {
+  return uintBitsToFloat((u & 0x80000000u) != 0u ? u & 0x7FFFFFFFu : ~u);
+}
 #endif
 
 shared uint tileCount;
@@ -97,6 +119,12 @@ void main() {
 #ifdef CULL_MASK
   if (gl_LocalInvocationIndex == 0u) tileMask = 0u;
 #endif
+#ifdef CULL_BOXES
+  for (uint k = gl_LocalInvocationIndex; k < 96u; k += GLOAM_CULL_GROUP) {
+    binLo[k] = 0xFFFFFFFFu;
+    binHi[k] = 0u;
+  }
+#endif
   barrier();
   uint capacity = pc.lights.z;
   uint tiles = pc.extent.z * pc.extent.w;
@@ -109,8 +137,16 @@ void main() {
       if (q.x >= pc.extent.x || q.y >= pc.extent.y) continue;
       float d = texelFetch(depthBuffer, ivec2(q), 0).r;
       if (!(d > 0.0)) continue;
-      float bin = (projectedViewDistance(d) - tileNear) * binScale;
-      atomicOr(tileMask, 1u << uint(clamp(bin, 0.0, 31.0)));
+      float t = projectedViewDistance(d);
+      uint bin = uint(clamp((t - tileNear) * binScale, 0.0, 31.0));
+      atomicOr(tileMask, 1u << bin);
+#ifdef CULL_BOXES
+      vec3 v = viewPoint(vec2(q) + 0.5, t);
+      for (uint a = 0u; a < 3u; ++a) {
+        atomicMin(binLo[bin * 3u + a], orderedBits(v[a]));
+        atomicMax(binHi[bin * 3u + a], orderedBits(v[a]));
+      }
+#endif
     }
   }
   barrier();
@@ -131,6 +167,22 @@ void main() {
         float b1 = clamp((-c.z + r - tileNear) * binScale, 0.0, 31.0);
         uint bits = (0xFFFFFFFFu >> (31u - uint(b1))) & (0xFFFFFFFFu << uint(b0));
         hit = (bits & tileMask) != 0u;
+#ifdef CULL_BOXES
+        // The boxes of the occupied bins the sphere overlaps, widened like the tile's box.
+        uint occupied = bits & tileMask;
+        hit = false;
+        while (occupied != 0u && !hit) {
+          uint b = uint(findLSB(occupied));
+          occupied &= occupied - 1u;
+          vec3 lo = vec3(fromOrderedBits(binLo[b * 3u]), fromOrderedBits(binLo[b * 3u + 1u]),
+                         fromOrderedBits(binLo[b * 3u + 2u]));
+          vec3 hi = vec3(fromOrderedBits(binHi[b * 3u]), fromOrderedBits(binHi[b * 3u + 1u]),
+                         fromOrderedBits(binHi[b * 3u + 2u]));
+          vec3 pad = 1e-4 * max(abs(lo), abs(hi)) + 1e-6;
+          vec3 e = c - clamp(c, lo - pad, hi + pad);
+          hit = dot(e, e) <= s.w * s.w * (1.0 + 1e-4);
+        }
+#endif
       }
 #endif
       if (hit) {

@@ -99,7 +99,7 @@ std::vector<CullingMode> parseCullingModes(const LightingArgs& l) {
   std::vector<CullingMode> out;
   for (const std::string& name : l.culling) {
     auto m = parseCullingMode(name);
-    if (!m) throw Error("unknown --culling '" + name + "' (bounds, mask)");
+    if (!m) throw Error("unknown --culling '" + name + "' (bounds, mask, boxes)");
     out.push_back(*m);
   }
   if (out.empty()) out.push_back(Settings{}.culling);
@@ -190,8 +190,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
                   "temporal motion: auto, target (G-buffer motion vectors) or depth (rebuilt from "
                   "depth and the previous camera)");
   cmd->add_option("--culling", l.culling,
-                  "tiled light culling: bounds (each tile's depth range) or mask (its 32-bin depth "
-                  "mask, Harada 2012); the bench takes a list, e.g. bounds,mask")
+                  "tiled light culling: bounds (each tile's depth range), mask (its 32-bin depth "
+                  "mask, Harada 2012) or boxes (the mask and each bin's surface bounds); the "
+                  "bench takes a list, e.g. bounds,mask,boxes")
       ->delimiter(',');
   cmd->add_option("--specular-aa", l.specularAa,
                   "specular anti-aliasing: toksvig (roughness widened where the normal map's mips "

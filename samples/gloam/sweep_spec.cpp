@@ -162,8 +162,8 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
   else if (k == "tile_capacity")
     s.tileCapacity = asUint(k, v);
   else if (k == "culling") {
-    auto m = parseCullingMode(asString(k, v, "bounds, mask"));
-    if (!m) badChoice(k, v, "bounds, mask");
+    auto m = parseCullingMode(asString(k, v, "bounds, mask, boxes"));
+    if (!m) badChoice(k, v, "bounds, mask, boxes");
     s.culling = *m;
   } else if (k == "gbuffer") {
     auto p = parseGBufferPrecision(asString(k, v, "compact, high"));

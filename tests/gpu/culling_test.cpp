@@ -152,14 +152,16 @@ TEST_P(CullingModeTest, OrthographicHasNoFalseNegatives) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, CullingModeTest,
-                         ::testing::Values(CullingMode::Bounds, CullingMode::Mask),
+                         ::testing::Values(CullingMode::Bounds, CullingMode::Mask,
+                                           CullingMode::Boxes),
                          [](const ::testing::TestParamInfo<CullingMode>& i) {
                            return std::string(toString(i.param));
                          });
 
-TEST_F(GpuTest, MaskCullingListsASubsetOfBoundsAndTheSameImage) {
-  // The mask only removes lights from the bounds mode's lists, and only lights that reach no
-  // pixel of the tile, so the lit image is the same up to the order the lights are summed in.
+TEST_F(GpuTest, TighterCullingListsASubsetOfBoundsAndTheSameImage) {
+  // The mask and the boxes only remove lights from the bounds mode's lists, and only lights
+  // that reach no pixel of the tile, so the lit image is the same up to the order the lights
+  // are summed in.
   Scene scene = Scene::demo("courtyard", DemoOptions{0, 1});
   const Camera cam = scene.cameras.at(0);
   scene.lights = randomLights(256, 11, 0.2f, 6.0f, cam);
@@ -172,30 +174,33 @@ TEST_F(GpuTest, MaskCullingListsASubsetOfBoundsAndTheSameImage) {
   st.aovs = AovSet::of({Aov::Depth});
   st.culling = CullingMode::Bounds;
   const Frame bounds = Renderer(ctx, st).render(scene, cam);
-  st.culling = CullingMode::Mask;
-  const Frame mask = Renderer(ctx, st).render(scene, cam);
-  ASSERT_EQ(bounds.tiles.counts.size(), mask.tiles.counts.size());
-  size_t droppedPairs = 0;
-  for (size_t tile = 0; tile < mask.tiles.counts.size(); ++tile) {
-    const uint32_t* b = bounds.tiles.indices.data() + tile * bounds.tiles.capacity;
-    const uint32_t* m = mask.tiles.indices.data() + tile * mask.tiles.capacity;
-    const std::set<uint32_t> listedByBounds(b, b + bounds.tiles.counts[tile]);
-    for (uint32_t i = 0; i < mask.tiles.counts[tile]; ++i)
-      EXPECT_TRUE(listedByBounds.count(m[i])) << "tile " << tile << " light " << m[i];
-    droppedPairs += bounds.tiles.counts[tile] - mask.tiles.counts[tile];
+  for (CullingMode mode : {CullingMode::Mask, CullingMode::Boxes}) {
+    SCOPED_TRACE(std::string(toString(mode)));
+    st.culling = mode;
+    const Frame mask = Renderer(ctx, st).render(scene, cam);
+    ASSERT_EQ(bounds.tiles.counts.size(), mask.tiles.counts.size());
+    size_t droppedPairs = 0;
+    for (size_t tile = 0; tile < mask.tiles.counts.size(); ++tile) {
+      const uint32_t* b = bounds.tiles.indices.data() + tile * bounds.tiles.capacity;
+      const uint32_t* m = mask.tiles.indices.data() + tile * mask.tiles.capacity;
+      const std::set<uint32_t> listedByBounds(b, b + bounds.tiles.counts[tile]);
+      for (uint32_t i = 0; i < mask.tiles.counts[tile]; ++i)
+        EXPECT_TRUE(listedByBounds.count(m[i])) << "tile " << tile << " light " << m[i];
+      droppedPairs += bounds.tiles.counts[tile] - mask.tiles.counts[tile];
+    }
+    EXPECT_GT(droppedPairs, 0u) << "nothing dropped: the comparison proves nothing";
+    // Tolerance: float sums of up to a few hundred terms in another order, relative 1e-5 of the
+    // pixel's value (measured worst: printed below).
+    double worst = 0.0;
+    for (size_t i = 0; i < mask.beauty.pixels.size(); ++i) {
+      const double a = bounds.beauty.pixels[i], b = mask.beauty.pixels[i];
+      const double err = std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6);
+      worst = std::max(worst, err);
+    }
+    EXPECT_LT(worst, 1e-5);
+    std::printf("%s vs bounds: %zu light-tile pairs dropped, worst relative difference %.3g\n",
+                std::string(toString(mode)).c_str(), droppedPairs, worst);
   }
-  EXPECT_GT(droppedPairs, 0u) << "the mask dropped nothing: the comparison proves nothing";
-  // Tolerance: float sums of up to a few hundred terms in another order, relative 1e-5 of the
-  // pixel's value (measured worst: printed below).
-  double worst = 0.0;
-  for (size_t i = 0; i < mask.beauty.pixels.size(); ++i) {
-    const double a = bounds.beauty.pixels[i], b = mask.beauty.pixels[i];
-    const double err = std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6);
-    worst = std::max(worst, err);
-  }
-  EXPECT_LT(worst, 1e-5);
-  std::printf("mask vs bounds: %zu light-tile pairs dropped, worst relative difference %.3g\n",
-              droppedPairs, worst);
 }
 
 TEST_F(GpuTest, MaskCullingBinsEveryPixelLikeTheCpu) {

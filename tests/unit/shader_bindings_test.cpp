@@ -88,6 +88,7 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.view = View::Emissive; });
   add([](Settings& s) { s.gbuffer = GBufferPrecision::High; });
   add([](Settings& s) { s.culling = CullingMode::Mask; });
+  add([](Settings& s) { s.culling = CullingMode::Boxes; });
   // Temporal reuse: the velocity target and both motion sources, before and after the blur.
   add([](Settings& s) {
     s.temporal.ao = s.temporal.ssr = true;
@@ -133,7 +134,8 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
   // The variants above reach every pipeline the engine builds.
   for (const char* name :
        {"gbuffer.opaque", "gbuffer.mask", "gbuffer.opaque.high", "forward.opaque", "forward.mask",
-        "depth_pyramid", "light_culling.tile16", "light_culling.mask.tile16", "ssao.4x3",
+        "depth_pyramid", "light_culling.tile16", "light_culling.mask.tile16",
+        "light_culling.boxes.tile16", "ssao.4x3",
         "ssao.half.4x3", "ssao_blur",
         "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
         "ssr_composite", "translucent", "tonemap", "debug_view", "gbuffer.opaque.velocity",

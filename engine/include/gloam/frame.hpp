@@ -81,7 +81,7 @@ struct TileLists {
   uint32_t droppedPairs = 0;   // light-tile pairs that did not fit
   uint32_t maxWanted = 0;      // the most lights any tile wanted
   uint32_t directionalLights = 0;  // lit every pixel, not in the lists
-  // CullingMode::Mask with Settings::readTileLists: each tile's 32-bin depth mask (bit k: a
+  // CullingMode::Mask or Boxes with Settings::readTileLists: each tile's 32-bin depth mask (bit k: a
   // pixel of the tile lies in the k-th 32nd of its widened depth range; 0 for an empty tile).
   std::vector<uint32_t> masks;
 };

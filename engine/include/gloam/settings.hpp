@@ -226,11 +226,14 @@ struct ShadowSettings {
 // Tiled light culling (docs/lighting.md, "Tiled culling"): which lights a tile lists.
 // Bounds: each light's sphere against the tile's view-space box between its closest and
 // farthest depth. Mask: also against the tile's 32-bin depth mask (Harada 2012, "2.5D
-// culling"), so a tile whose pixels lie at a few depths drops the lights between them. Both
-// list every light that reaches a pixel of the tile; the shading pass reads either alike.
-enum class CullingMode { Bounds, Mask };
+// culling"), so a tile whose pixels lie at a few depths drops the lights between them.
+// Boxes: also against the view-space bounds of the tile's surface points in each occupied
+// bin (Olsson et al. 2012's explicit cluster bounds), so a light above a floor is dropped
+// from the floor's tiles. Every mode lists every light that reaches a pixel of the tile; the
+// shading pass reads them alike.
+enum class CullingMode { Bounds, Mask, Boxes };
 std::string_view toString(CullingMode m);
-std::optional<CullingMode> parseCullingMode(std::string_view name);  // bounds, mask
+std::optional<CullingMode> parseCullingMode(std::string_view name);  // bounds, mask, boxes
 
 struct Settings {
   uint32_t width = 1280;

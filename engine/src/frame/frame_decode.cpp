@@ -29,7 +29,7 @@ void decodeTiles(const DecodeInputs& in, Frame& f) {
   t.counts.assign(counts, counts + tiles);
   if (s.readTileLists) t.indices.assign(counts + tiles, counts + tiles + tiles * t.capacity);
   const uint32_t* masks = counts + tiles + tiles * t.capacity;
-  if (s.readTileLists && s.culling == CullingMode::Mask) t.masks.assign(masks, masks + tiles);
+  if (s.readTileLists && s.culling != CullingMode::Bounds) t.masks.assign(masks, masks + tiles);
 }
 
 }  // namespace

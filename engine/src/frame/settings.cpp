@@ -119,11 +119,16 @@ std::optional<SpecularAa> parseSpecularAa(std::string_view name) {
   return std::nullopt;
 }
 std::string_view toString(CullingMode m) {
-  return m == CullingMode::Mask ? "mask" : "bounds";
+  switch (m) {
+    case CullingMode::Mask: return "mask";
+    case CullingMode::Boxes: return "boxes";
+    case CullingMode::Bounds: break;
+  }
+  return "bounds";
 }
 std::optional<CullingMode> parseCullingMode(std::string_view name) {
-  if (name == "bounds") return CullingMode::Bounds;
-  if (name == "mask") return CullingMode::Mask;
+  for (CullingMode m : {CullingMode::Bounds, CullingMode::Mask, CullingMode::Boxes})
+    if (name == toString(m)) return m;
   return std::nullopt;
 }
 std::string_view toString(GBufferPrecision p) {

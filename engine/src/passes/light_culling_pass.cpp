@@ -16,7 +16,7 @@ uint32_t LightCullingPass::pyramidLevelFor(uint32_t tileSize) {
 uint64_t LightCullingPass::tileBufferBytes(uint32_t w, uint32_t h, uint32_t tileSize,
                                            uint32_t capacity, CullingMode mode) {
   const uint64_t tiles = uint64_t((w + tileSize - 1) / tileSize) * ((h + tileSize - 1) / tileSize);
-  const uint64_t masks = mode == CullingMode::Mask ? tiles : 0;
+  const uint64_t masks = mode != CullingMode::Bounds ? tiles : 0;
   return 4ull * (GLOAM_TILE_HEADER_UINTS + tiles + tiles * capacity + masks);
 }
 
@@ -34,7 +34,7 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
   // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): per tile the
   // closest and farthest pyramid texel and one sphere-box test per local light (the mask
   // mode's per-pixel depth reads are not in it).
-  const bool mask = s.mode == CullingMode::Mask;
+  const bool mask = s.mode != CullingMode::Bounds;  // mask or boxes: both bin every pixel
   g.addPass("light_culling/cull", [&](graph::PassBuilder& b) {
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
@@ -44,12 +44,14 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
     // The mask bins every pixel's depth: the pyramid's bounds alone cannot say where between
     // them the tile's surfaces are.
     if (mask) b.sampled(5, in.depth);
-    const graph::ProgramRef prog =
-        b.program({std::string(mask ? "light_culling.mask.tile" : "light_culling.tile") +
-                       std::to_string(s.tileSize),
-                   mask ? spv::light_culling_comp_CULL_MASK : spv::light_culling_comp,
-                   {{0, s.tileSize}},
-                   sizeof(shared::GpuCullPush)});
+    const graph::ProgramRef prog = b.program(
+        {"light_culling." + (mask ? std::string(toString(s.mode)) + ".tile" : std::string("tile")) +
+             std::to_string(s.tileSize),
+         s.mode == CullingMode::Boxes  ? spv::light_culling_comp_CULL_BOXES
+         : s.mode == CullingMode::Mask ? spv::light_culling_comp_CULL_MASK
+                                       : spv::light_culling_comp,
+         {{0, s.tileSize}},
+         sizeof(shared::GpuCullPush)});
     const uint32_t tx = (s.width + s.tileSize - 1) / s.tileSize;
     const uint32_t ty = (s.height + s.tileSize - 1) / s.tileSize;
     const uint32_t mips = g.resource(in.pyramidClosest).image.mips;

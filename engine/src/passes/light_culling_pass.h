@@ -27,8 +27,8 @@ struct LightCullingPass {
                                   CullingMode mode = CullingMode::Bounds);
 
   // Returns the tile lists: header, counts[tiles], indices[tiles * capacity], and with
-  // CullingMode::Mask each tile's 32-bin depth mask after them, masks[tiles] (read back for
-  // tests; shading reads only the counts and indices, at the same offsets in either mode).
+  // CullingMode::Mask or Boxes each tile's 32-bin depth mask after them, masks[tiles] (read back
+  // for tests; shading reads only the counts and indices, at the same offsets in either mode).
   static graph::BufferRef add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
 };
 

@@ -357,6 +357,7 @@ int runBench(const BenchArgs& a) {
             j.value("pixels", cull.pixels);
             j.value("lights_evaluated_per_pixel", cull.lightsPerPixel());
             j.value("lights_reaching_per_pixel", cull.necessaryPerPixel());
+            j.value("lights_per_pixel_tile_oracle", cull.tileOraclePerPixel());
             j.value("pixel_false_positive_rate", cull.pixelFalsePositiveRate());
             j.value("tile_false_positive_rate", cull.tileFalsePositiveRate());
             j.value("listed_light_tile_pairs", cull.listed);
@@ -364,10 +365,10 @@ int runBench(const BenchArgs& a) {
             j.endObject();
             char buf[200];
             std::snprintf(buf, sizeof buf,
-                          "[%s] lights/px %.2f (reaching %.2f) fp/px %.1f%% fp/tile %.1f%% "
-                          "fn %llu  ",
+                          "[%s] lights/px %.2f (tile oracle %.2f, reaching %.2f) fp/px %.1f%% "
+                          "fp/tile %.1f%% fn %llu  ",
                           std::string(toString(culling)).c_str(), cull.lightsPerPixel(),
-                          cull.necessaryPerPixel(), 100.0 * cull.pixelFalsePositiveRate(),
+                          cull.tileOraclePerPixel(), cull.necessaryPerPixel(), 100.0 * cull.pixelFalsePositiveRate(),
                           100.0 * cull.tileFalsePositiveRate(),
                           static_cast<unsigned long long>(cull.falseNegatives));
             table = buf + table;

@@ -58,6 +58,7 @@ TEST(CullingMetrics, CountsAHandBuiltFrame) {
   EXPECT_EQ(m.listed, 4u);
   EXPECT_EQ(m.tileFalsePositives, 3u);  // light 1 in tiles 0 and 1, light 0 in tile 3
   EXPECT_EQ(m.falseNegatives, 0u);
+  EXPECT_EQ(m.tileOracle, 4u);  // only tile 0 needs a light (light 0), for its 4 pixels
   EXPECT_DOUBLE_EQ(m.lightsPerPixel(), 1.0);
   EXPECT_DOUBLE_EQ(m.pixelFalsePositiveRate(), 14.0 / 15.0);
   EXPECT_DOUBLE_EQ(m.tileFalsePositiveRate(), 0.75);

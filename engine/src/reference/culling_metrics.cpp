@@ -27,6 +27,7 @@ CullingMetrics cullingMetrics(const Camera& camera, const ImageData& depth, cons
       const uint32_t count = t.counts[tile];
       m.listed += count;
       reachedInTile.assign(count, 0);
+      uint64_t covered = 0;
       for (uint32_t i = 0; i < count; ++i) listedHere.at(list[i]) = 1;
       for (uint32_t y = ty * t.tileSize; y < std::min(h, (ty + 1) * t.tileSize); ++y) {
         for (uint32_t x = tx * t.tileSize; x < std::min(w, (tx + 1) * t.tileSize); ++x) {
@@ -34,6 +35,7 @@ CullingMetrics cullingMetrics(const Camera& camera, const ImageData& depth, cons
           if (!(d > 0.0f)) continue;
           const glm::dvec3 p = worldPosition(camera, w, h, x, y, d);
           ++m.pixels;
+          ++covered;
           m.evaluated += count;
           for (uint32_t i = 0; i < count; ++i) {
             if (lightReaches(lights.lights[list[i]], p)) {
@@ -54,6 +56,7 @@ CullingMetrics cullingMetrics(const Camera& camera, const ImageData& depth, cons
       }
       for (uint32_t i = 0; i < count; ++i) {
         m.tileFalsePositives += !reachedInTile[i];
+        m.tileOracle += reachedInTile[i] * covered;
         listedHere[list[i]] = 0;
       }
     }

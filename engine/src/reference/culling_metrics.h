@@ -23,15 +23,19 @@ namespace gloam::reference {
 // - a false negative: a light that reaches a covered pixel but is not in its tile's list
 //   (brute force over every local light; counted only when `bruteForce`).
 // - necessary: pixel-light pairs that reach (the shading work a per-pixel oracle would do).
+// - tileOracle: the pairs a per-tile oracle would evaluate (each tile listing exactly the
+//   lights that reach one of its pixels): the least any per-tile list can cost, so
+//   tileOraclePerPixel() is the floor of lightsPerPixel() for this tile size.
 struct CullingMetrics {
   uint64_t pixels = 0;
-  uint64_t evaluated = 0, pixelFalsePositives = 0;
+  uint64_t evaluated = 0, pixelFalsePositives = 0, tileOracle = 0;
   uint64_t listed = 0, tileFalsePositives = 0;
   uint64_t falseNegatives = 0, necessary = 0;
   bool bruteForce = false;
 
   double lightsPerPixel() const { return pixels ? double(evaluated) / double(pixels) : 0.0; }
   double necessaryPerPixel() const { return pixels ? double(necessary) / double(pixels) : 0.0; }
+  double tileOraclePerPixel() const { return pixels ? double(tileOracle) / double(pixels) : 0.0; }
   double pixelFalsePositiveRate() const {
     return evaluated ? double(pixelFalsePositives) / double(evaluated) : 0.0;
   }

@@ -258,6 +258,7 @@ std::string statsJson(const Context& ctx, const Settings& s, const std::string& 
   j.value("device", ctx.deviceName()).value("driver", ctx.driverInfo());
   j.value("width", s.width).value("height", s.height);
   j.value("preset", preset).value("mode", toString(s.mode));
+  if (s.mode == LightingMode::Tiled) j.value("culling", toString(s.culling));
   j.beginArray("passes_planned");
   for (const std::string& p : f.stats.plannedPasses) j.value("", p);
   j.endArray();

@@ -123,6 +123,19 @@ TEST(SweepSpec, TemporalKnobsSetTheTemporalSettings) {
         << k;
 }
 
+TEST(SweepSpec, CullingKnobSetsTheModeAndNamesTheChoices) {
+  cli::RunConfig run;
+  cli::applyKnob(run, "culling", "boxes");
+  EXPECT_EQ(run.settings.culling, CullingMode::Boxes);
+  std::map<std::string, std::string> values;
+  for (const auto& [k, v] : cli::knobValues(run)) values[k] = v;
+  EXPECT_EQ(values["culling"], "boxes");
+  EXPECT_NE(std::find(cli::knobNames().begin(), cli::knobNames().end(), "culling"),
+            cli::knobNames().end());
+  EXPECT_NE(errorOf([&] { cli::applyKnob(run, "culling", "slices"); }).find("bounds, mask, boxes"),
+            std::string::npos);
+}
+
 TEST(SweepSpec, BadTemporalKnobValuesNameTheKnob) {
   cli::RunConfig run;
   EXPECT_NE(errorOf([&] {

@@ -39,7 +39,8 @@ struct SoakResult {
 // `warmup` frames first: llvmpipe grows its per-thread working memory for a few hundred
 // frames (with LP_NUM_THREADS=2 resident memory climbs ~20 MiB before it plateaus at the
 // same level the default thread setting starts at), so growth is measured after that.
-SoakResult soak(const std::shared_ptr<Context>& context, int frames, int warmup) {
+SoakResult soak(const std::shared_ptr<Context>& context, int frames, int warmup,
+                CullingMode culling = CullingMode::Bounds) {
   // The courtyard without its heavy meshes (columns, spheres, arches): the frame stays
   // cheap enough for 2,000 of them in CI, and still has every pass (culling, SSAO,
   // reflections on the grille and panes' surroundings, translucency, alpha mask).
@@ -50,6 +51,7 @@ SoakResult soak(const std::shared_ptr<Context>& context, int frames, int warmup)
   st.width = 48;
   st.height = 27;
   st.aovs = AovSet::all();
+  st.culling = culling;
   Renderer r(context, st);
   const Camera cam = s.cameras.at(0);
   for (int i = 0; i < warmup; ++i) r.render(s, cam);  // caches, pools, allocator, llvmpipe
@@ -84,6 +86,23 @@ TEST(Soak, ThousandsOfFramesDoNotGrowResidentMemory) {
       static_cast<long long>(r.objects1));
   EXPECT_EQ(r.objects1, r.objects0);
   // Noise between runs is about 1 MiB; a leak of 4 KiB per frame would add 4.7 MiB.
+  EXPECT_LT(double(r.rss1) - double(r.rss0), 4.0 * 1048576.0);
+}
+
+TEST(Soak, BoxesCullingFramesDoNotGrowResidentMemory) {
+  // The mask and boxes culling shader loops over the tile's pixels between two barriers, and
+  // a branch before a barrier once made lavapipe 22.3 leak per dispatch (light_culling.comp):
+  // the boxes variant (a superset of the mask's code) over the same frames as above.
+  const char* env = std::getenv("GLOAM_VALIDATION");
+  const std::string saved = env ? env : "";
+  unsetenv("GLOAM_VALIDATION");
+  auto plain = Context::createHeadless(ContextOptions{});
+  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  ASSERT_FALSE(plain->validationEnabled());
+  const SoakResult r = soak(plain, 2000, 800, CullingMode::Boxes);
+  std::printf("boxes culling, 2000 frames (growth after 800): resident %.1f -> %.1f MiB\n",
+              r.rss0 / 1048576.0, r.rss1 / 1048576.0);
+  EXPECT_EQ(r.objects1, r.objects0);
   EXPECT_LT(double(r.rss1) - double(r.rss0), 4.0 * 1048576.0);
 }
 

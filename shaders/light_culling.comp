@@ -4,6 +4,26 @@
 // is tested against each local light's bounding sphere. Conservative by construction: a
 // light that can reach any pixel of the tile is in its list (zero false negatives); the
 // box is looser than the slice, so some lights are listed that reach no pixel.
+//
+// CULL_MASK (Settings::culling = mask): the 2.5D culling of T. Harada, "A 2.5D Culling for
+// Forward+" (SIGGRAPH Asia 2012 Technical Briefs), after Harada, McKee and Yang's Forward+
+// (Eurographics 2012 short paper). The tile's depth range [tMin, tMax] is cut into 32
+// equal bins of view distance; every pixel of the tile sets the bit of its own bin, so the
+// 32-bit mask says which depths hold surfaces. A light's sphere covers the bins its view
+// distance interval [t - r, t + r] overlaps; a light whose bins hold no surface of the tile
+// cannot reach any of its pixels and is dropped. Still conservative: a pixel a sphere
+// contains lies within r of its centre along the view axis too, so its bin is in the light's.
+// The mask is stored after the lists (tests read it back; shading never looks).
+//
+// CULL_BOXES (Settings::culling = boxes): the mask, and per occupied bin the view-space
+// bounding box of the surface points in it (the pixel centres, reconstructed), as the
+// "explicit bounds" of Olsson, Billeter and Assarsson's clustered shading (HPG 2012) with the
+// tile's 32 depth bins as clusters. A light is kept only where its sphere meets one of the
+// boxes of the bins it overlaps: a light above a floor, inside the tile's frustum and depth
+// range but out of reach of the floor, is dropped, which neither the box nor the mask can do.
+#ifdef CULL_BOXES
+#define CULL_MASK
+#endif
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -19,11 +39,29 @@ layout(set = 0, binding = 2, std430) buffer Tiles { uint header[GLOAM_TILE_HEADE
 layout(set = 0, binding = 3) uniform texture2D pyramidClosest;
 layout(set = 0, binding = 4) uniform texture2D pyramidFarthest;
 layout(push_constant, std430) uniform Push { GpuCullPush pc; };
+#ifdef CULL_MASK
+layout(set = 0, binding = 5) uniform texture2D depthBuffer;
+shared uint tileMask;
+shared float binScale;  // bins per unit of view distance
+#endif
+#ifdef CULL_BOXES
+// Per bin and axis, the surface points' bounds as order-preserving uints (atomicMin/Max).
+shared uint binLo[96];
+shared uint binHi[96];
+uint orderedBits(float f) {
+  uint u = floatBitsToUint(f);
+  return (u & 0x80000000u) != 0u ? ~u : u | 0x80000000u;
+}
+float fromOrderedBits(uint u) {
+  return uintBitsToFloat((u & 0x80000000u) != 0u ? u & 0x7FFFFFFFu : ~u);
+}
+#endif
 
 shared uint tileCount;
 shared vec3 boxMin;
 shared vec3 boxMax;
 shared bool tileEmpty;
+shared float tileNear;  // the widened view-distance bounds the box was built from
 
 // View distance t of reversed-Z depth d, from the projection matrix itself: d = clip.z / clip.w
 // of (0, 0, -t, 1) solved for t, which holds for the perspective (finite or infinite far) and
@@ -60,6 +98,10 @@ void main() {
       // Float rounding must never shrink the box: widen it by a relative epsilon.
       tMin *= 1.0 - 1e-4;
       tMax *= 1.0 + 1e-4;
+      tileNear = tMin;
+#ifdef CULL_MASK
+      binScale = 32.0 / max(tMax - tMin, 1e-30);
+#endif
       vec2 q0 = vec2(tile * kTileSize);
       vec2 q1 = min(vec2((tile + 1u) * kTileSize), vec2(pc.extent.xy));
       vec3 lo = vec3(1e30), hi = vec3(-1e30);
@@ -74,16 +116,76 @@ void main() {
       boxMax = hi + pad;
     }
   }
+#ifdef CULL_MASK
+  if (gl_LocalInvocationIndex == 0u) tileMask = 0u;
+#endif
+#ifdef CULL_BOXES
+  for (uint k = gl_LocalInvocationIndex; k < 96u; k += GLOAM_CULL_GROUP) {
+    binLo[k] = 0xFFFFFFFFu;
+    binHi[k] = 0u;
+  }
+#endif
   barrier();
   uint capacity = pc.lights.z;
   uint tiles = pc.extent.z * pc.extent.w;
+#ifdef CULL_MASK
+  // Each pixel's bin. Sky (depth 0) holds no surface and sets nothing.
+  if (!tileEmpty) {
+    uvec2 origin = tile * kTileSize;
+    for (uint p = gl_LocalInvocationIndex; p < kTileSize * kTileSize; p += GLOAM_CULL_GROUP) {
+      uvec2 q = origin + uvec2(p % kTileSize, p / kTileSize);
+      if (q.x >= pc.extent.x || q.y >= pc.extent.y) continue;
+      float d = texelFetch(depthBuffer, ivec2(q), 0).r;
+      if (!(d > 0.0)) continue;
+      float t = projectedViewDistance(d);
+      uint bin = uint(clamp((t - tileNear) * binScale, 0.0, 31.0));
+      atomicOr(tileMask, 1u << bin);
+#ifdef CULL_BOXES
+      vec3 v = viewPoint(vec2(q) + 0.5, t);
+      for (uint a = 0u; a < 3u; ++a) {
+        atomicMin(binLo[bin * 3u + a], orderedBits(v[a]));
+        atomicMax(binHi[bin * 3u + a], orderedBits(v[a]));
+      }
+#endif
+    }
+  }
+  barrier();
+#endif
   if (!tileEmpty) {
     for (uint i = pc.lights.x + gl_LocalInvocationIndex; i < pc.lights.y; i += GLOAM_CULL_GROUP) {
       vec4 s = lights[i].cullSphere;
       if (!(s.w > 0.0)) continue;
       vec3 c = (camera.view * vec4(s.xyz, 1.0)).xyz;
       vec3 d = c - clamp(c, boxMin, boxMax);
-      if (dot(d, d) <= s.w * s.w * (1.0 + 1e-4)) {
+      bool hit = dot(d, d) <= s.w * s.w * (1.0 + 1e-4);
+#ifdef CULL_MASK
+      if (hit) {
+        // The sphere's view-distance interval, widened like the box so rounding never drops a
+        // bin; the same monotonic mapping as the pixels' bins above.
+        float r = s.w * (1.0 + 1e-4) + 1e-4 * abs(c.z) + 1e-6;
+        float b0 = clamp((-c.z - r - tileNear) * binScale, 0.0, 31.0);
+        float b1 = clamp((-c.z + r - tileNear) * binScale, 0.0, 31.0);
+        uint bits = (0xFFFFFFFFu >> (31u - uint(b1))) & (0xFFFFFFFFu << uint(b0));
+        hit = (bits & tileMask) != 0u;
+#ifdef CULL_BOXES
+        // The boxes of the occupied bins the sphere overlaps, widened like the tile's box.
+        uint occupied = bits & tileMask;
+        hit = false;
+        while (occupied != 0u && !hit) {
+          uint b = uint(findLSB(occupied));
+          occupied &= occupied - 1u;
+          vec3 lo = vec3(fromOrderedBits(binLo[b * 3u]), fromOrderedBits(binLo[b * 3u + 1u]),
+                         fromOrderedBits(binLo[b * 3u + 2u]));
+          vec3 hi = vec3(fromOrderedBits(binHi[b * 3u]), fromOrderedBits(binHi[b * 3u + 1u]),
+                         fromOrderedBits(binHi[b * 3u + 2u]));
+          vec3 pad = 1e-4 * max(abs(lo), abs(hi)) + 1e-6;
+          vec3 e = c - clamp(c, lo - pad, hi + pad);
+          hit = dot(e, e) <= s.w * s.w * (1.0 + 1e-4);
+        }
+#endif
+      }
+#endif
+      if (hit) {
         uint slot = atomicAdd(tileCount, 1u);
         if (slot < capacity) data[tiles + tileIndex * capacity + slot] = i;
       }
@@ -98,5 +200,8 @@ void main() {
       atomicAdd(header[1], n - capacity);   // light-tile pairs dropped
     }
     atomicMax(header[2], n);                // the most lights any tile wanted
+#ifdef CULL_MASK
+    data[tiles + tiles * capacity + tileIndex] = tileEmpty ? 0u : tileMask;
+#endif
   }
 }

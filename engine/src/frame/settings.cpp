@@ -122,6 +122,19 @@ std::optional<SpecularAa> parseSpecularAa(std::string_view name) {
     if (name == toString(s)) return s;
   return std::nullopt;
 }
+std::string_view toString(CullingMode m) {
+  switch (m) {
+    case CullingMode::Mask: return "mask";
+    case CullingMode::Boxes: return "boxes";
+    case CullingMode::Bounds: break;
+  }
+  return "bounds";
+}
+std::optional<CullingMode> parseCullingMode(std::string_view name) {
+  for (CullingMode m : {CullingMode::Bounds, CullingMode::Mask, CullingMode::Boxes})
+    if (name == toString(m)) return m;
+  return std::nullopt;
+}
 std::string_view toString(GBufferPrecision p) {
   return p == GBufferPrecision::High ? "high" : "compact";
 }

@@ -64,6 +64,16 @@ SoakResult soak(const std::shared_ptr<Context>& context, int frames, int warmup,
   out.objects1 = context->device().liveObjects();
   return out;
 }
+// ctest sets GLOAM_VALIDATION=1 for GPU tests; a context made here with it unset has no
+// validation layer (whose own bookkeeping grows per frame), and the variable is restored.
+std::shared_ptr<Context> unvalidatedContext() {
+  const char* env = std::getenv("GLOAM_VALIDATION");
+  const std::string saved = env ? env : "";
+  unsetenv("GLOAM_VALIDATION");
+  auto plain = Context::createHeadless(ContextOptions{});
+  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  return plain;
+}
 }  // namespace
 
 TEST(Soak, ThousandsOfFramesDoNotGrowResidentMemory) {
@@ -72,11 +82,7 @@ TEST(Soak, ThousandsOfFramesDoNotGrowResidentMemory) {
   // would hide a leak of Gloam's. The validated run below covers the API usage. Declared
   // first, so it runs before the validated fixture's context exists in this process.
   // ctest sets GLOAM_VALIDATION=1 for GPU tests; this one measures without the layer.
-  const char* env = std::getenv("GLOAM_VALIDATION");
-  const std::string saved = env ? env : "";
-  unsetenv("GLOAM_VALIDATION");
-  auto plain = Context::createHeadless(ContextOptions{});
-  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  auto plain = unvalidatedContext();
   ASSERT_FALSE(plain->validationEnabled());
   const SoakResult r = soak(plain, 2000, 800);
   std::printf(
@@ -93,11 +99,7 @@ TEST(Soak, BoxesCullingFramesDoNotGrowResidentMemory) {
   // The mask and boxes culling shader loops over the tile's pixels between two barriers, and
   // a branch before a barrier once made lavapipe 22.3 leak per dispatch (light_culling.comp):
   // the boxes variant (a superset of the mask's code) over the same frames as above.
-  const char* env = std::getenv("GLOAM_VALIDATION");
-  const std::string saved = env ? env : "";
-  unsetenv("GLOAM_VALIDATION");
-  auto plain = Context::createHeadless(ContextOptions{});
-  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  auto plain = unvalidatedContext();
   ASSERT_FALSE(plain->validationEnabled());
   const SoakResult r = soak(plain, 2000, 800, CullingMode::Boxes);
   std::printf("boxes culling, 2000 frames (growth after 800): resident %.1f -> %.1f MiB\n",
@@ -202,11 +204,7 @@ void expectFlat(const MovingResult& m, const char* what) {
 
 TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
   // Without the validation layer, as above (its bookkeeping grows per frame).
-  const char* env = std::getenv("GLOAM_VALIDATION");
-  const std::string saved = env ? env : "";
-  unsetenv("GLOAM_VALIDATION");
-  auto plain = Context::createHeadless(ContextOptions{});
-  if (env) setenv("GLOAM_VALIDATION", saved.c_str(), 1);
+  auto plain = unvalidatedContext();
   // Measured over the last 250 frames. Resident memory is printed, and held to a loose bound:
   // on a loaded machine it grew by up to 30 MiB over these frames (from a start 50 MiB above
   // a quiet run's, llvmpipe's thread arenas), while a quiet run stays flat to 0.1 MiB and the

@@ -128,3 +128,42 @@ TEST(ShadowPlan, TheMostImportantSpotLightsGetMaps) {
   EXPECT_EQ(packed.lights[3].spot.w, 0.0f);
   EXPECT_EQ(packed.lights[2].spot.z, 0.0f);  // the first map
 }
+
+// The cascades start where the drawn boxes enter the view: a camera 2 units above a wide
+// flat ground box, pitched 30 degrees down, first sees the ground along its frustum's lower
+// plane, at view distance (along the forward axis) h / sin(pitch + yfov / 2) x cos(yfov / 2)
+// (every ray of that plane has the same forward component per unit drop). A box behind the
+// camera is not in view; without the boxes the cascades start at the near plane, as before.
+TEST(ShadowPlan, CascadesStartAtTheNearestDrawnSurfaceInView) {
+  const float yfov = 0.8f, aspect = 16.0f / 9.0f, pitch = 0.5235988f, h = 2.0f;
+  const glm::vec3 eye(0.0f, h, 0.0f);
+  const glm::vec3 fwd(0.0f, -std::sin(pitch), -std::cos(pitch));
+  const Camera cam = Camera::lookAt(eye, eye + fwd, {0, 1, 0}, yfov, 0.05f, 0.0f);
+  Bounds ground;
+  ground.extend({-100.0f, 0.0f, -100.0f});
+  ground.extend({100.0f, 0.0f, 100.0f});
+  const float angle = pitch + yfov / 2.0f;
+  const float expected = h / std::sin(angle) * std::cos(yfov / 2.0f);
+  const float t = nearestVisibleDistance({ground}, cam, aspect, 0.05f, 500.0f);
+  EXPECT_NEAR(t, expected, 1e-3f * expected);
+  Bounds behind;
+  behind.extend({-1.0f, 0.0f, 5.0f});
+  behind.extend({1.0f, 1.0f, 6.0f});
+  EXPECT_FLOAT_EQ(nearestVisibleDistance({behind}, cam, aspect, 0.05f, 500.0f), 500.0f);
+
+  ShadowSettings s;
+  const std::vector<Light> lights = sunOnly();
+  PackedLights pa = packLights(lights, 0.01f), pb = pa;
+  const std::vector<Bounds> boxes{ground};
+  const ShadowSetup fitted = planShadows(pa, lights, cam, aspect, ground, s, shadowPlan(3, 0), &boxes);
+  const ShadowSetup plain = planShadows(pb, lights, cam, aspect, ground, s, shadowPlan(3, 0));
+  ASSERT_EQ(fitted.splits.size(), 3u);
+  // Same far end; the first split moves out (its start is t quantized to 1/8 octave).
+  EXPECT_FLOAT_EQ(fitted.splits.back(), plain.splits.back());
+  const float start = std::exp2(std::floor(std::log2(t) * 8.0f) / 8.0f);
+  EXPECT_LE(start, t);
+  EXPECT_GT(start, t * 0.917f);
+  const std::vector<float> expectSplits = cascadeSplits(start, plain.splits.back(), 3);
+  for (size_t k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(fitted.splits[k], expectSplits[k]);
+  EXPECT_GT(fitted.splits[0], 1.5f * plain.splits[0]);
+}

@@ -281,11 +281,24 @@ struct Renderer::Impl {
     }
     return b;
   }
+  // Each such draw's box: where the shadow cascades may start (planShadows).
+  std::vector<Bounds> drawnBoxes() const {
+    std::vector<Bounds> boxes;
+    for (const GpuScene::DrawRange& d : scene->draws) {
+      if (d.alphaMode == AlphaMode::Blend) continue;
+      Bounds b;
+      b.extend(d.boundsMin);
+      b.extend(d.boundsMax);
+      boxes.push_back(b);
+    }
+    return boxes;
+  }
 
   void uploadLights(Slot& slot, const Scene& sc, const Camera& camera) {
     packed = packLights(sc.lights, settings.lightCutoff);
+    const std::vector<Bounds> boxes = plan.shadowCascades > 0 ? drawnBoxes() : std::vector<Bounds>{};
     shadows = planShadows(packed, sc.lights, camera, float(settings.width) / float(settings.height),
-                          drawnBounds(), settings.shadows, plan);
+                          drawnBounds(), settings.shadows, plan, &boxes);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
     ensure(slot.lights, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
            vk::MemoryUsage::Upload);

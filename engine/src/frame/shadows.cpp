@@ -54,7 +54,63 @@ std::array<glm::vec3, 8> sliceCorners(const Camera& cam, float aspect, float t0,
   return c;
 }
 
+struct Plane {
+  glm::vec3 n;
+  float d;  // inside: dot(n, p) + d >= 0
+};
+
+// Sutherland-Hodgman: the part of the convex polygon `poly` on the inside of `pl`.
+std::vector<glm::vec3> clip(const std::vector<glm::vec3>& poly, const Plane& pl) {
+  std::vector<glm::vec3> out;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const glm::vec3 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const float da = glm::dot(pl.n, a) + pl.d, db = glm::dot(pl.n, b) + pl.d;
+    if (da >= 0.0f) out.push_back(a);
+    if ((da >= 0.0f) != (db >= 0.0f)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
 }  // namespace
+
+float nearestVisibleDistance(const std::vector<Bounds>& boxes, const Camera& camera, float aspect,
+                             float zNear, float zFar) {
+  // The frustum's six planes from its corners (bit 0: right, bit 1: up, bit 2: far), each
+  // turned so the frustum's centre is inside; perspective and orthographic alike.
+  const std::array<glm::vec3, 8> c = sliceCorners(camera, aspect, zNear, zFar);
+  glm::vec3 centre(0.0f);
+  for (const glm::vec3& p : c) centre += p / 8.0f;
+  const int faces[6][3] = {{0, 2, 4}, {1, 3, 5}, {0, 1, 4}, {2, 3, 6}, {0, 1, 2}, {4, 5, 6}};
+  std::array<Plane, 6> planes;
+  for (int i = 0; i < 6; ++i) {
+    const glm::vec3 a = c[size_t(faces[i][0])], b = c[size_t(faces[i][1])], d = c[size_t(faces[i][2])];
+    glm::vec3 n = glm::cross(b - a, d - a);
+    const float len = glm::length(n);
+    n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    Plane p{n, -glm::dot(n, a)};
+    if (glm::dot(p.n, centre) + p.d < 0.0f) p = {-p.n, -p.d};
+    planes[size_t(i)] = p;
+  }
+  const glm::vec3 pos(camera.world[3]);
+  const glm::vec3 fwd = -glm::normalize(glm::vec3(camera.world[2]));
+  float best = zFar;
+  for (const Bounds& b : boxes) {
+    if (b.empty()) continue;
+    const std::array<glm::vec3, 8> k = corners(b);
+    // The box's faces as quads of its corners (bit 0: x, bit 1: y, bit 2: z).
+    const int quads[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                             {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+    for (const auto& q : quads) {
+      std::vector<glm::vec3> poly{k[size_t(q[0])], k[size_t(q[1])], k[size_t(q[2])], k[size_t(q[3])]};
+      for (const Plane& pl : planes) {
+        if (poly.empty()) break;
+        poly = clip(poly, pl);
+      }
+      for (const glm::vec3& v : poly) best = std::min(best, glm::dot(v - pos, fwd));
+    }
+  }
+  return std::max(best, zNear);
+}
 
 std::vector<float> cascadeSplits(float n, float f, uint32_t cascades) {
   std::vector<float> out;
@@ -71,7 +127,8 @@ std::vector<float> cascadeSplits(float n, float f, uint32_t cascades) {
 
 ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLights,
                         const Camera& camera, float aspect, const Bounds& bounds,
-                        const ShadowSettings& s, const FramePlan& plan) {
+                        const ShadowSettings& s, const FramePlan& plan,
+                        const std::vector<Bounds>* receivers) {
   ShadowSetup out;
   for (shared::GpuLight& l : packed.lights) l.spot.z = l.spot.w = 0.0f;
   if (plan.shadowMaps == 0 || bounds.empty()) return out;
@@ -141,8 +198,16 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     const float pad = 0.01f * (tMax - tMin) + 1e-4f * std::max(std::abs(tMin), std::abs(tMax)) +
                       1e-6f;
     tMin -= pad, tMax += pad;
-    out.splits = cascadeSplits(zNear, zFar, plan.shadowCascades);
-    float t0 = zNear;
+    // Where the cascades start: the nearest drawn surface in view, quantized down to 1/8
+    // octave (the splits then hold while the camera moves a little), at most half the range.
+    float zStart = zNear;
+    if (receivers) {
+      const float t = nearestVisibleDistance(*receivers, camera, aspect, zNear, zFar);
+      const float q = std::exp2(std::floor(std::log2(std::max(t, 1e-30f)) * 8.0f) / 8.0f);
+      zStart = std::clamp(q, zNear, std::max(zNear, 0.5f * zFar));
+    }
+    out.splits = cascadeSplits(zStart, zFar, plan.shadowCascades);
+    float t0 = zStart;
     std::string splits;
     for (uint32_t k = 0; k < plan.shadowCascades; ++k) {
       const float t1 = out.splits[k];
@@ -182,7 +247,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
     out.sceneLights.push_back(best < sceneIndex.size() ? sceneIndex[best] : best);
     out.notes.push_back("shadow: " + name(best) + " (directional, the brightest of " +
                         std::to_string(packed.directionalCount) + marked(best) + "): " +
-                        std::to_string(plan.shadowCascades) + " cascades to " + splits);
+                        std::to_string(plan.shadowCascades) + " cascades from " + number(zStart) + " to " + splits);
   }
 
   if (plan.shadowLocalLights > 0) {

@@ -273,6 +273,12 @@ add_test(NAME cli.render_small
           --stats ${GLOAM_TEST_OUTPUT_DIR}/cli_render.json)
 set_tests_properties(cli.render_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+# gloam render --shadows --stats: shadowed lights and cascade splits (tests/cli/shadow_stats.cmake).
+add_test(NAME cli.shadow_stats
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/shadow_stats
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/shadow_stats.cmake)
+set_tests_properties(cli.shadow_stats PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
+  TIMEOUT 300)
 # gloam bench --floor: floor_ms and ratio per timed pass (tests/cli/floor.cmake).
 add_test(NAME cli.bench_floor
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/floor

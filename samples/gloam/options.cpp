@@ -290,6 +290,13 @@ std::string statsJson(const Context& ctx, const Settings& s, const std::string& 
   j.beginArray("aovs");
   for (const auto& [aov, img] : f.aovs) j.value("", toString(aov));
   j.endArray();
+  // Which lights got shadow maps (scene indices), and the cascades' far view distances.
+  j.beginArray("shadowed_lights");
+  for (uint32_t l : f.stats.shadowedLights) j.value("", l);
+  j.endArray();
+  j.beginArray("shadow_cascade_splits");
+  for (float t : f.stats.shadowCascadeSplits) j.value("", double(t));
+  j.endArray();
   j.beginArray("notes");
   for (const std::string& n : f.stats.notes) j.value("", n);
   j.endArray();

@@ -98,7 +98,8 @@ Masks shadowMasks(const std::shared_ptr<Context>& ctx, const Scene& scene, const
   for (uint32_t y = 0; y < on.height; ++y)
     for (uint32_t x = 0; x < on.width; ++x) {
       const size_t i = size_t(y) * on.width + x;
-      const glm::vec2 ndc((x + 0.5f) / on.width * 2.0f - 1.0f, (y + 0.5f) / on.height * 2.0f - 1.0f);
+      const glm::vec2 ndc((x + 0.5f) / on.width * 2.0f - 1.0f,
+                          (y + 0.5f) / on.height * 2.0f - 1.0f);
       glm::vec4 far = inv * glm::vec4(ndc, 0.5f, 1.0f);
       const glm::vec3 dir = glm::normalize(glm::vec3(far) / far.w - eye);
       if (!(dir.y < 0.0f)) continue;
@@ -219,8 +220,9 @@ TEST_F(GpuTest, BoxShadowOutlineMatchesTheAnalyticProjection) {
     const Masks m = shadowMasks(ctx, scene, cam, boxes, scene.lights[0], shadowSettings(true));
     uint32_t wrong = 0;
     const float err = outlineError(m, kW, kH, &wrong);
-    std::printf("elevation %4.0f: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
-                double(elevation), count(m.analytic, 1), wrong, double(err));
+    std::printf(
+        "elevation %4.0f: %zu shadowed pixels (analytic), %u wrong, outline error %.1f px\n",
+        double(elevation), count(m.analytic, 1), wrong, double(err));
     ASSERT_GT(count(m.analytic, 1), 50u);  // the shadow is in view
     EXPECT_LE(err, elevation >= 20.0f ? 2.0f : 4.0f);
   }
@@ -246,8 +248,8 @@ reference::ShadowError shadowAgainstReference(const Scene& scene, const Camera& 
                                               size_t* shadowed) {
   PackedLights packed = packLights(scene.lights, st.lightCutoff);
   reference::markShadowedLights(packed, scene.lights, f.stats.shadowedLights);
-  const reference::ShadowVisibility ref = reference::ShadowTracer(scene).image(
-      cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
+  const reference::ShadowVisibility ref =
+      reference::ShadowTracer(scene).image(cam, *f.find(Aov::Depth), *f.find(Aov::Normal), packed);
   *shadowed = 0;
   for (size_t i = 0; i < ref.measured.size(); ++i)
     *shadowed += ref.measured[i] && ref.visibility.pixels[i] < 0.5f;
@@ -343,28 +345,38 @@ TEST_F(GpuTest, SharedSceneShadowsMatchTheRayTracedReference) {
 }
 
 // No acne: a plane with nothing above it is lit everywhere, for light from its normal to 85
-// degrees off it; every ground pixel keeps at least 99 % of its unshadowed value.
+// degrees off it; every ground pixel keeps at least 99 % of its unshadowed value. With the
+// values this file's bounds were measured with (3 cascades, PCF 2) and with balanced's
+// (2 cascades, PCF 1).
 TEST_F(GpuTest, NoShadowAcneOnALitPlaneUpTo85Degrees) {
   Scene scene = groundScene({});
   const Camera cam = Camera::lookAt({0.0f, 3.0f, 9.0f}, {0.0f, 0.0f, -2.0f});
-  for (const float fromNormal : {0.0f, 30.0f, 60.0f, 75.0f, 85.0f}) {
-    SCOPED_TRACE("angle " + std::to_string(fromNormal));
-    scene.lights = {sun(90.0f - fromNormal)};
-    const Masks m = shadowMasks(ctx, scene, cam, {}, scene.lights[0], shadowSettings(true));
-    EXPECT_EQ(count(m.rendered, 1), 0u);
-    ASSERT_GT(count(m.rendered, 0), size_t(kW) * kH / 4);
-  }
-  // The stricter 99 % bound on the same frames, with and without contact shadows.
-  for (const float fromNormal : {0.0f, 60.0f, 85.0f, -1.0f, -60.0f, -85.0f}) {
-    scene.lights = {sun(90.0f - std::abs(fromNormal))};
-    Settings on = shadowSettings(true), off = shadowSettings(false);
-    if (fromNormal < 0.0f) on.shadows.contactSteps = 8;
-    const Frame a = Renderer(ctx, on).render(scene, cam);
-    const Frame b = Renderer(ctx, off).render(scene, cam);
-    size_t dark = 0;
-    for (size_t i = 0; i < a.beauty.pixels.size(); i += 4)
-      dark += a.beauty.pixels[i + 1] < 0.99f * b.beauty.pixels[i + 1];
-    EXPECT_EQ(dark, 0u) << "angle " << fromNormal;
+  for (const bool balanced : {false, true}) {
+    SCOPED_TRACE(balanced ? "balanced (PCF 1, 2 cascades)" : "PCF 2, 3 cascades");
+    const auto withShadows = [&](bool shadows) {
+      Settings st = shadowSettings(shadows);
+      if (balanced) st.shadows.pcf = 1, st.shadows.cascades = 2;
+      return st;
+    };
+    for (const float fromNormal : {0.0f, 30.0f, 60.0f, 75.0f, 85.0f}) {
+      SCOPED_TRACE("angle " + std::to_string(fromNormal));
+      scene.lights = {sun(90.0f - fromNormal)};
+      const Masks m = shadowMasks(ctx, scene, cam, {}, scene.lights[0], withShadows(true));
+      EXPECT_EQ(count(m.rendered, 1), 0u);
+      ASSERT_GT(count(m.rendered, 0), size_t(kW) * kH / 4);
+    }
+    // The stricter 99 % bound on the same frames, with and without contact shadows.
+    for (const float fromNormal : {0.0f, 60.0f, 85.0f, -1.0f, -60.0f, -85.0f}) {
+      scene.lights = {sun(90.0f - std::abs(fromNormal))};
+      Settings on = withShadows(true), off = withShadows(false);
+      if (fromNormal < 0.0f) on.shadows.contactSteps = 8;
+      const Frame a = Renderer(ctx, on).render(scene, cam);
+      const Frame b = Renderer(ctx, off).render(scene, cam);
+      size_t dark = 0;
+      for (size_t i = 0; i < a.beauty.pixels.size(); i += 4)
+        dark += a.beauty.pixels[i + 1] < 0.99f * b.beauty.pixels[i + 1];
+      EXPECT_EQ(dark, 0u) << "angle " << fromNormal;
+    }
   }
 }
 
@@ -400,8 +412,9 @@ TEST_F(GpuTest, ContactShadowsAddTheContactACoarseMapMisses) {
   st.shadows.contactThickness = 0.1f;
   const Masks b = shadowMasks(ctx, scene, cam, boxes, scene.lights[0], st);
   const float errContact = outlineError(b, kW, kH, &wrongContact);
-  std::printf("contact: %zu shadowed pixels, wrong %u (maps only, %.1f px) -> %u (contact, %.1f px)\n",
-              count(a.analytic, 1), wrongMaps, double(errMaps), wrongContact, double(errContact));
+  std::printf(
+      "contact: %zu shadowed pixels, wrong %u (maps only, %.1f px) -> %u (contact, %.1f px)\n",
+      count(a.analytic, 1), wrongMaps, double(errMaps), wrongContact, double(errContact));
   ASSERT_GT(count(a.analytic, 1), 100u);
   EXPECT_LT(wrongContact, wrongMaps);
 }

@@ -206,9 +206,9 @@ TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
   // Without the validation layer, as above (its bookkeeping grows per frame).
   auto plain = unvalidatedContext();
   // Measured over the last 250 frames. Resident memory is printed, and held to a loose bound:
-  // on a loaded machine it grew by up to 30 MiB over these frames (from a start 50 MiB above
-  // a quiet run's, llvmpipe's thread arenas), while a quiet run stays flat to 0.1 MiB and the
-  // heap in use stays flat in both; the heap is what a leak of Gloam's would grow.
+  // on loaded machines it grew by 30 and once 49 MiB over these frames (from a start 50 MiB
+  // above a quiet run's, llvmpipe's thread arenas), while a quiet run stays flat to 0.1 MiB and
+  // the heap in use stays flat in all; the heap is what a leak of Gloam's would grow.
   const MovingResult m = moving(plain, 500, 250);
   expectFlat(m, "500 frames of 1000 moving draws (growth after 250)");
   // A leak of one staged step (176 KB) per frame would add 43 MiB to both, 4.3 MiB in every
@@ -226,7 +226,11 @@ TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
               (double(m.heap1) - double(m.heap0)) / 1048576.0);
   EXPECT_LT(median, 0.2 * 1048576.0);
   EXPECT_LT(double(m.heap1) - double(m.heap0), 24.0 * 1048576.0);
-  EXPECT_LT(double(m.rss1) - double(m.rss0), 40.0 * 1048576.0);
+  // Resident memory only catches a gross leak: a new-user clone's suite, run beside a CI run
+  // and a benchmark on 2 cores, saw it grow 49 MiB over these frames while the heap in use
+  // grew 0.4 MiB in all (0.002 MiB per 25 frames): llvmpipe's thread arenas under load. A leak
+  // of 0.5 MiB a frame, 125 MiB here, still fails.
+  EXPECT_LT(double(m.rss1) - double(m.rss0), 112.0 * 1048576.0);
 }
 
 TEST_F(GpuTest, AThousandDrawsMovingUnderValidationKeepObjectsAndWritesFlat) {

@@ -270,35 +270,31 @@ struct Renderer::Impl {
     slot.bytesUploaded += bytes;
   }
 
-  // The drawn geometry's world bounds (shadow casters and receivers), from the GPU scene's
-  // per-draw boxes (kept current by the world step).
-  Bounds drawnBounds() const {
-    Bounds b;
-    for (const GpuScene::DrawRange& d : scene->draws) {
-      if (d.alphaMode == AlphaMode::Blend) continue;
-      b.extend(d.boundsMin);
-      b.extend(d.boundsMax);
-    }
-    return b;
-  }
-  // Each such draw's box: where the shadow cascades may start (planShadows).
-  std::vector<Bounds> drawnBoxes() const {
-    std::vector<Bounds> boxes;
+  // The drawn (opaque and masked) draws' world boxes, from the GPU scene's per-draw bounds
+  // (kept current by the world step), into `drawnBoxes` (reused: no allocation once it has
+  // grown), and their union: the shadow casters and receivers (planShadows).
+  std::vector<Bounds> drawnBoxes;
+  Bounds collectDrawnBoxes() {
+    drawnBoxes.clear();
+    Bounds all;
     for (const GpuScene::DrawRange& d : scene->draws) {
       if (d.alphaMode == AlphaMode::Blend) continue;
       Bounds b;
       b.extend(d.boundsMin);
       b.extend(d.boundsMax);
-      boxes.push_back(b);
+      drawnBoxes.push_back(b);
+      all.extend(d.boundsMin);
+      all.extend(d.boundsMax);
     }
-    return boxes;
+    return all;
   }
 
   void uploadLights(Slot& slot, const Scene& sc, const Camera& camera) {
     packed = packLights(sc.lights, settings.lightCutoff);
-    const std::vector<Bounds> boxes = plan.shadowCascades > 0 ? drawnBoxes() : std::vector<Bounds>{};
+    // Without shadow maps planShadows only clears the lights' map slots: no boxes needed.
+    const Bounds drawn = plan.shadowMaps > 0 ? collectDrawnBoxes() : Bounds{};
     shadows = planShadows(packed, sc.lights, camera, float(settings.width) / float(settings.height),
-                          drawnBounds(), settings.shadows, plan, &boxes);
+                          drawn, settings.shadows, plan, &drawnBoxes);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
     ensure(slot.lights, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
            vk::MemoryUsage::Upload);

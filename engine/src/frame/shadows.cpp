@@ -59,14 +59,21 @@ struct Plane {
   float d;  // inside: dot(n, p) + d >= 0
 };
 
+// A convex polygon on the stack: a quad clipped by six planes gains at most one vertex per
+// plane (10), so this runs every frame for every draw without allocating.
+struct Polygon {
+  std::array<glm::vec3, 12> v;
+  size_t n = 0;
+};
+
 // Sutherland-Hodgman: the part of the convex polygon `poly` on the inside of `pl`.
-std::vector<glm::vec3> clip(const std::vector<glm::vec3>& poly, const Plane& pl) {
-  std::vector<glm::vec3> out;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const glm::vec3 a = poly[i], b = poly[(i + 1) % poly.size()];
+Polygon clip(const Polygon& poly, const Plane& pl) {
+  Polygon out;
+  for (size_t i = 0; i < poly.n; ++i) {
+    const glm::vec3 a = poly.v[i], b = poly.v[(i + 1) % poly.n];
     const float da = glm::dot(pl.n, a) + pl.d, db = glm::dot(pl.n, b) + pl.d;
-    if (da >= 0.0f) out.push_back(a);
-    if ((da >= 0.0f) != (db >= 0.0f)) out.push_back(a + (b - a) * (da / (da - db)));
+    if (da >= 0.0f) out.v[out.n++] = a;
+    if ((da >= 0.0f) != (db >= 0.0f)) out.v[out.n++] = a + (b - a) * (da / (da - db));
   }
   return out;
 }
@@ -101,12 +108,13 @@ float nearestVisibleDistance(const std::vector<Bounds>& boxes, const Camera& cam
     const int quads[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4},
                              {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
     for (const auto& q : quads) {
-      std::vector<glm::vec3> poly{k[size_t(q[0])], k[size_t(q[1])], k[size_t(q[2])], k[size_t(q[3])]};
+      Polygon poly;
+      for (int i = 0; i < 4; ++i) poly.v[poly.n++] = k[size_t(q[i])];
       for (const Plane& pl : planes) {
-        if (poly.empty()) break;
+        if (poly.n == 0) break;
         poly = clip(poly, pl);
       }
-      for (const glm::vec3& v : poly) best = std::min(best, glm::dot(v - pos, fwd));
+      for (size_t i = 0; i < poly.n; ++i) best = std::min(best, glm::dot(poly.v[i] - pos, fwd));
     }
   }
   return std::max(best, zNear);

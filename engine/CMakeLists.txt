@@ -86,6 +86,7 @@ add_library(gloam STATIC
   src/frame/frame_decode.cpp
   src/frame/host_target.cpp
   src/frame/lights.cpp
+  src/frame/probe.cpp
   src/frame/shadows.cpp
   src/frame/readback.cpp
   src/frame/renderer.cpp

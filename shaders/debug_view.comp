@@ -71,6 +71,8 @@ void main() {
     c = tonemapped(s.rgb);
   } else if (view == GLOAM_VIEW_REFLECTION_WEIGHT) {
     c = vec3(clamp(s.a, 0.0, 1.0));
+  } else if (view == GLOAM_VIEW_FALLBACK_WEIGHT) {
+    c = vec3(clamp(s.a, 0.0, 1.0));  // `source` is the trace's hits image: w the fallback's share
   } else if (view == GLOAM_VIEW_HISTORY) {
     // Age in frames on the heat ramp, full scale = maxHistory (tiles.w): dark blue where the
     // history was rejected this frame (age 1), red where it is full.

@@ -34,6 +34,7 @@
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
+#include "shared/probe.h"
 
 layout(constant_id = 0) const bool kHiZ = true;
 layout(constant_id = 1) const uint kMaxIterations = 64;
@@ -41,9 +42,12 @@ layout(constant_id = 2) const uint kSteps = 32;
 layout(constant_id = 3) const uint kRecover = 0;
 // Tests and the bench read where each ray hit and how many iterations it took.
 layout(constant_id = 4) const bool kWriteHits = false;
-// Environment fallback (SsrSettings::skyFallback): what the screen cannot answer reflects the
-// sky, blended by the hit's own weight; the roughness fade still applies to the whole.
-layout(constant_id = 5) const bool kSkyFallback = false;
+// Environment fallback (SsrSettings::fallback: 0 none, 1 sky, 2 probe): what the screen cannot
+// answer reflects the sky or the probe, blended by the hit's own weight; the roughness fade
+// still applies to the whole.
+layout(constant_id = 5) const int kFallback = 0;
+const bool kAnyFallback = kFallback != 0;  // any fallback
+const bool kProbe = kFallback == 2;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -55,12 +59,15 @@ layout(set = 0, binding = 4) uniform texture2D hdr;
 layout(set = 0, binding = 5) uniform texture2D pyramidClosest;
 layout(set = 0, binding = 6) uniform texture2D noiseTile;
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D reflection;
-layout(set = 0, binding = 8, rgba32f) uniform writeonly image2D hits;  // x, y, iterations
+layout(set = 0, binding = 8, rgba32f) uniform writeonly image2D hits;  // x, y, iterations, fallback share
 #ifdef DEPTH_BACK
 // The second depth layer (Settings::depthLayers = 2): the nearest back face behind each
 // pixel's visible surface; 0 where none, equal to the depth where the surface is double-sided.
 layout(set = 0, binding = 9) uniform texture2D depthBack;
 #endif
+// The probe (shared/probe.h): six faces of lit colour and distance; a 1x1 placeholder unless
+// kProbe.
+layout(set = 0, binding = 10) uniform texture2DArray probeImage;
 layout(push_constant, std430) uniform Push { GpuSsrPush pc; };
 
 // The hemispherical ambient (sky above, ground below) in direction r: the environment a ray
@@ -69,10 +76,86 @@ vec3 environment(vec3 r) {
   return mix(camera.ambientGround.rgb, camera.ambientSky.rgb, clamp(r.y * 0.5 + 0.5, 0.0, 1.0));
 }
 
-// With the fallback, every reflective pixel writes: the hit's colour blended with the sky by
-// the hit's weight (0 without a hit), at the roughness fade.
-void writeFallback(ivec2 p, vec3 r, vec3 hitColor, float hitWeight, float wRough) {
-  vec3 c = mix(environment(r), hitColor, clamp(hitWeight, 0.0, 1.0));
+// The probe's texel nearest direction d: colour and distance (0: the sky).
+vec4 probeNearest(vec3 d) {
+  uint face = probeFaceOf(d);
+  ivec2 size = textureSize(probeImage, 0).xy;
+  ivec2 t = clamp(ivec2(probeFaceUv(d, face) * vec2(size)), ivec2(0), size - 1);
+  return texelFetch(probeImage, ivec3(t, int(face)), 0);
+}
+
+// The probe's colour in direction d, bilinear within the face (clamped at its edges).
+vec3 probeColor(vec3 d) {
+  uint face = probeFaceOf(d);
+  ivec2 size = textureSize(probeImage, 0).xy;
+  vec2 x = probeFaceUv(d, face) * vec2(size) - 0.5;
+  ivec2 i0 = ivec2(floor(x));
+  vec2 f = x - floor(x);
+  ivec2 a = clamp(i0, ivec2(0), size - 1), b = clamp(i0 + 1, ivec2(0), size - 1);
+  int l = int(face);
+  vec3 c00 = texelFetch(probeImage, ivec3(a.x, a.y, l), 0).rgb;
+  vec3 c10 = texelFetch(probeImage, ivec3(b.x, a.y, l), 0).rgb;
+  vec3 c01 = texelFetch(probeImage, ivec3(a.x, b.y, l), 0).rgb;
+  vec3 c11 = texelFetch(probeImage, ivec3(b.x, b.y, l), 0).rgb;
+  return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
+}
+
+// Where the ray P + t R meets what the probe saw (distance impostors, Szirmay-Kalos et al.
+// 2005, "Approximate Ray-Tracing on the GPU with Distance Impostors"). The march steps so that
+// the point's direction from the probe turns by about kProbeTexels texels per step (the step
+// grows with the distance from the probe, and along rays that run away from it), at most
+// kProbeSteps steps up to pc.probe.w. A step whose point lies behind the surface the probe sees
+// in its direction brackets a crossing, which bisection refines. A crossing whose remaining gap
+// exceeds the thickness (plus 2 % of the distance) is the ray passing behind something the
+// probe sees in front of it: the march goes on. No crossing: the sky in the ray's direction, as
+// without the probe.
+const int kProbeSteps = 64;
+const int kProbeBisections = 5;
+const float kProbeTexels = 4.0;
+vec3 probeRadiance(vec3 P, vec3 R) {
+  vec3 C = pc.probe.xyz;
+  float tMax = pc.probe.w;
+  float texel = 2.0 / float(textureSize(probeImage, 0).x);  // radians at a face's centre
+  float tPrev = 0.0;
+  for (int i = 0; i < kProbeSteps && tPrev < tMax; ++i) {
+    vec3 v0 = P + R * tPrev - C;
+    float l0 = max(length(v0), 1e-6);
+    float turn = max(length(cross(R, v0 / l0)), 0.25);
+    float t = min(tPrev + kProbeTexels * texel * l0 / turn, tMax);
+    vec3 v = P + R * t - C;
+    float stored = probeNearest(v).a;
+    if (stored > 0.0 && length(v) >= stored) {
+      float a = tPrev, b = t;
+      for (int k = 0; k < kProbeBisections; ++k) {
+        float m = 0.5 * (a + b);
+        vec3 vm = P + R * m - C;
+        float sm = probeNearest(vm).a;
+        if (sm > 0.0 && length(vm) >= sm) b = m;
+        else a = m;
+      }
+      vec3 vh = P + R * b - C;
+      vec4 seen = probeNearest(vh);
+      if (length(vh) - seen.a <= pc.params.y + 0.02 * length(vh)) return probeColor(vh);
+    }
+    tPrev = t;
+  }
+  return environment(R);
+}
+
+// What the fallback reflects at P in direction r: the probe, or the sky.
+vec3 fallbackColor(vec3 P, vec3 r) {
+  return kProbe ? probeRadiance(P, r) : environment(r);
+}
+
+// With the fallback, every reflective pixel writes: the hit's colour blended with the sky (or
+// the probe) by the hit's weight (0 without a hit), at the roughness fade. A full-weight hit
+// reads no fallback.
+// kWriteHits: what the trace found (hit pixel, iterations), stored with the fallback's share.
+vec3 traced = vec3(-1.0, -1.0, 0.0);
+void writeFallback(ivec2 p, vec3 P, vec3 r, vec3 hitColor, float hitWeight, float wRough) {
+  float w = clamp(hitWeight, 0.0, 1.0);
+  if (kWriteHits) imageStore(hits, p, vec4(traced, 1.0 - w));
+  vec3 c = w >= 1.0 ? hitColor : mix(fallbackColor(P, r), hitColor, w);
   if (!(wRough > 0.0) || any(isnan(c))) return;
   imageStore(reflection, p, vec4(clamp(c, vec3(0.0), vec3(GLOAM_HDR_MAX)), wRough));
 }
@@ -133,7 +216,7 @@ void tracePixel(ivec2 p) {
   vec2 delta = s1 - s0;
   float L = length(delta);
   if (!(L > 0.5)) {  // the ray stays within the pixel (straight at the camera)
-    if (kSkyFallback) writeFallback(p, R, vec3(0.0), 0.0, wRough);
+    if (kAnyFallback) writeFallback(p, P, R, vec3(0.0), 0.0, wRough);
     return;
   }
   vec2 dir = delta / L;
@@ -227,9 +310,10 @@ void tracePixel(ivec2 p) {
     t = (tNext >= tEnd && t < tEnd - 0.01) ? tEnd - 0.005 : tNext;
     if (kHiZ) level = min(level + 1, maxLevel);
   }
-  if (kWriteHits) imageStore(hits, p, vec4(bestPix, float(iterations), 0.0));
+  traced = vec3(bestPix, float(iterations));
+  if (kWriteHits) imageStore(hits, p, vec4(traced, 0.0));
   if (bestPix.x < 0.0) {
-    if (kSkyFallback) writeFallback(p, R, vec3(0.0), 0.0, wRough);
+    if (kAnyFallback) writeFallback(p, P, R, vec3(0.0), 0.0, wRough);
     return;
   }
 
@@ -242,11 +326,19 @@ void tracePixel(ivec2 p) {
   float wError = 1.0 - clamp(bestError / thickness, 0.0, 1.0);
   float wFacing = smoothstep(0.0, 0.25, -dot(nh, R));
   float wLength = 1.0 - smoothstep(0.7, 1.0, t / L);
-  if (kSkyFallback) {
+  if (kProbe) {
+    // The probe answers for every doubt: the border band, the depth error, a grazing hit and
+    // the end of the ray all blend the hit into what the probe sees (measured: docs/ssr.md).
+    bool bad = any(isnan(color));
+    writeFallback(p, P, R, bad ? vec3(0.0) : color, bad ? 0.0 : wBorder * wLength,
+                  wRough * (bad ? 1.0 : wError * wFacing));
+    return;
+  }
+  if (kAnyFallback) {
     // Where the screen runs out (the border band) the sky takes over; a doubtful hit (depth
     // error, grazing, the end of the ray) still fades the whole reflection, as without it.
     bool bad = any(isnan(color));
-    writeFallback(p, R, bad ? vec3(0.0) : color, bad ? 0.0 : wBorder,
+    writeFallback(p, P, R, bad ? vec3(0.0) : color, bad ? 0.0 : wBorder,
                   wRough * (bad ? 1.0 : wError * wFacing * wLength));
     return;
   }

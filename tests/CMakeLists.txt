@@ -88,6 +88,7 @@ add_executable(gloam_gpu_tests
   gpu/depth_layers_test.cpp
   gpu/view_test.cpp
   gpu/guard_band_test.cpp
+  gpu/ssr_probe_test.cpp
   gpu/precision_knobs_test.cpp
   gpu/frame_graph_test.cpp
   gpu/host_target_test.cpp
@@ -160,7 +161,10 @@ gloam_cli_fail(bad_out_pattern_conversion "only %d, %0Nd (N 1..9) and %% are all
                render;--frames;2;--out-pattern;/tmp/gloam_%s.exr)
 gloam_cli_fail(unknown_specular_aa "unknown --specular-aa 'lean'" render;--specular-aa;lean)
 gloam_cli_fail(unknown_coverage_mips "unknown --coverage-mips 'yes'" render;--coverage-mips;yes)
-gloam_cli_fail(unknown_ssr_fallback "unknown --ssr-fallback 'probe'" render;--ssr-fallback;probe)
+gloam_cli_fail(unknown_ssr_fallback "unknown --ssr-fallback 'cube'" render;--ssr-fallback;cube)
+gloam_cli_fail(bad_ssr_probe "--ssr-probe takes X,Y,Z" render;--ssr-fallback;probe;--ssr-probe;1,2)
+gloam_cli_fail(bad_ssr_probe_size "SSR probe size must be 8..1024"
+               render;--ssr-fallback;probe;--ssr-probe-size;4)
 gloam_cli_fail(bad_depth_layers "--depth-layers 3 is not supported" render;--depth-layers;3)
 gloam_cli_fail(bad_depth_layers_bench "--depth-layers 0 is not supported" bench;--depth-layers;0)
 gloam_cli_fail(bound_refraction_levels "--refraction-levels 13 is outside 0..12"

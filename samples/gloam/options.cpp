@@ -38,10 +38,18 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssr.enabled = !l.noSsr;
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
   s.ssr.compact = !l.noSsrCompact;
-  if (l.ssrFallback != "none" && l.ssrFallback != "sky")
-    throw Error("unknown --ssr-fallback '" + l.ssrFallback +
-                "' (none or sky; a probe rendered from a point is not built)");
-  s.ssr.skyFallback = l.ssrFallback == "sky";
+  const std::optional<SsrFallback> fallback = parseSsrFallback(l.ssrFallback);
+  if (!fallback)
+    throw Error("unknown --ssr-fallback '" + l.ssrFallback + "' (none, sky or probe)");
+  s.ssr.fallback = *fallback;
+  if (!l.ssrProbe.empty()) {
+    if (l.ssrProbe.size() != 3)
+      throw Error("--ssr-probe takes X,Y,Z (three numbers), got " +
+                  std::to_string(l.ssrProbe.size()));
+    s.ssr.probeAtCamera = false;
+    for (size_t i = 0; i < 3; ++i) s.ssr.probePosition[i] = l.ssrProbe[i];
+  }
+  if (l.ssrProbeSize) s.ssr.probeSize = *l.ssrProbeSize;
   if (l.depthLayers != 1 && l.depthLayers != 2)
     throw Error("--depth-layers " + std::to_string(l.depthLayers) +
                 " is not supported (1: the G-buffer's depth, 2: also the nearest back faces)");
@@ -140,8 +148,15 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_flag("--no-ssao", l.noSsao, "switch SSAO off (the AO input is 1)");
   cmd->add_flag("--no-ssr", l.noSsr, "switch screen-space reflections off");
   cmd->add_option("--ssr-fallback", l.ssrFallback,
-                  "where SSR finds nothing on screen: none (fade out) or sky (the ambient "
-                  "environment in the ray's direction; docs/ssr.md)");
+                  "where SSR finds nothing on screen: none (fade out), sky (the ambient "
+                  "environment in the ray's direction) or probe (six views of the scene rendered "
+                  "once from the first frame's camera or --ssr-probe; docs/ssr.md)");
+  cmd->add_option("--ssr-probe", l.ssrProbe,
+                  "X,Y,Z: where the SSR probe is rendered from (default: the first frame's "
+                  "camera)")
+      ->delimiter(',');
+  cmd->add_option("--ssr-probe-size", l.ssrProbeSize,
+                  "texels per side of each of the SSR probe's six faces (8..1024, default 128)");
   cmd->add_option("--depth-layers", l.depthLayers,
                   "1 or 2: a second depth layer (the nearest back faces) gives SSAO and SSR "
                   "each surface's thickness (docs/ssao.md, docs/ssr.md)");

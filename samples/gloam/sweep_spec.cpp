@@ -104,7 +104,7 @@ const std::vector<std::string>& knobNames() {
                                                  "ssr.steps",
                                                  "ssr.recover",
                                                  "ssr.thickness",
-                                                 "ssr.sky_fallback",
+                                                 "ssr.fallback",
                                                  "depth_layers",
                                                  "tile_size",
                                                  "tile_capacity",
@@ -158,8 +158,11 @@ void applyKnob(RunConfig& run, const std::string& k, const Json& v) {
     s.ssr.steps = asUint(k, v);
   else if (k == "ssr.recover")
     s.ssr.recover = asUint(k, v);
-  else if (k == "ssr.sky_fallback")
-    s.ssr.skyFallback = asBool(k, v);
+  else if (k == "ssr.fallback") {
+    auto f = parseSsrFallback(asString(k, v, "none, sky, probe"));
+    if (!f) badChoice(k, v, "none, sky, probe");
+    s.ssr.fallback = *f;
+  }
   else if (k == "depth_layers")
     s.depthLayers = asUint(k, v);
   else if (k == "ssr.thickness")
@@ -226,7 +229,7 @@ std::vector<std::pair<std::string, std::string>> knobValues(const RunConfig& run
           {"ssr.steps", std::to_string(s.ssr.steps)},
           {"ssr.recover", std::to_string(s.ssr.recover)},
           {"ssr.thickness", fmt(s.ssr.thickness)},
-          {"ssr.sky_fallback", b(s.ssr.skyFallback)},
+          {"ssr.fallback", std::string(toString(s.ssr.fallback))},
           {"depth_layers", std::to_string(s.depthLayers)},
           {"tile_size", std::to_string(s.tileSize)},
           {"tile_capacity", std::to_string(s.tileCapacity)},

@@ -99,7 +99,11 @@ void settingsSection(PanelState& st, const PanelInfo& info) {
     c |= ImGui::SliderFloat("thickness", &s.ssr.thickness, 0.01f, 1.0f);
     c |= ImGui::Checkbox("diffuse only", &s.ssr.diffuseOnly);
     ImGui::SameLine();
-    c |= ImGui::Checkbox("sky fallback", &s.ssr.skyFallback);
+    int fallback = int(s.ssr.fallback);
+    if (ImGui::Combo("fallback", &fallback, "none\0sky\0probe\0")) {
+      s.ssr.fallback = gloam::SsrFallback(fallback);
+      c = true;
+    }
     // The second depth layer (docs/ssr.md, docs/ssao.md): SSAO and SSR read each surface's
     // thickness; the "depth_back" view shows the layer.
     bool twoLayers = s.depthLayers == 2;

@@ -23,6 +23,7 @@ GLOAM_NAMESPACE_BEGIN
 #define GLOAM_VIEW_CASCADES 13u
 #define GLOAM_VIEW_SHADOW_MAP 14u
 #define GLOAM_VIEW_DEPTH_BACK 15u
+#define GLOAM_VIEW_FALLBACK_WEIGHT 16u
 
 // World normal to colour: n * 0.5 + 0.5.
 GLOAM_FN vec3 viewNormal(vec3 n) {

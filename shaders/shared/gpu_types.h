@@ -222,8 +222,11 @@ GLOAM_ASSERT_SIZE(GpuTemporalPush, 32)
 GLOAM_STRUCT(GpuSsrPush) {
   vec4 params;   // x max ray length (world), y thickness (world), z roughness cutoff, w unused
   uvec4 extent;  // xy image size, z pyramid mips, w unused
+  // The probe fallback (SsrSettings::fallback): xyz its world position, w how far a ray
+  // marches through it (the drawn bounds' diagonal).
+  vec4 probe;
 };
-GLOAM_ASSERT_SIZE(GpuSsrPush, 32)
+GLOAM_ASSERT_SIZE(GpuSsrPush, 48)
 
 // Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
 #define GLOAM_TILE_HEADER_UINTS 4

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -245,50 +246,65 @@ Scene mirrorUnderABoxAboveTheView() {
   return s;
 }
 
-}  // namespace
 
 // SSR: mirror rays whose true hit is just outside the view. Without the band they leave the
 // image and fade out; with it they hit the box in the band. Scored as the bench scores its
 // off-screen case (docs/ssr.md): the share of those pixels whose reflected colour is within
 // 10 % of the Embree reference's (per channel, of its brightest channel, at least 0.1).
-TEST_F(GpuTest, GuardBandLetsSsrHitABoxJustOutsideTheView) {
-  const Scene s = mirrorUnderABoxAboveTheView();
+// The share of the mirror pixels whose Embree-traced ray lands off screen that SSR reflects
+// within 10 % (the bench's criterion), with `tweak` applied to the settings; `count` gets how
+// many such pixels there are.
+double offScreenShare(const std::shared_ptr<Context>& ctx, const Scene& s, const Camera& c,
+                      const std::function<void(Settings&)>& tweak, size_t* count) {
+  const reference::ReflectionTracer tracer(s);
+  Settings st;
+  st.width = kW;
+  st.height = kH;
+  st.ssao.enabled = false;
+  for (int k = 0; k < 3; ++k) st.ambientSky[k] = st.ambientGround[k] = 0.0f;  // as traced
+  st.aovs = AovSet::of({Aov::Reflection, Aov::Depth, Aov::Normal, Aov::Roughness});
+  tweak(st);
+  const Frame f = Renderer(ctx, st).render(s, c);
+  const reference::ReflectionReference ref =
+      tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+                   st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+  const ImageData& refl = *f.find(Aov::Reflection);
+  size_t n = 0, within = 0;
+  for (size_t i = 0; i < ref.cls.size(); ++i) {
+    for (size_t k = 0; k < 4; ++k) EXPECT_TRUE(std::isfinite(refl.pixels[i * 4 + k]));
+    if (ref.cls[i] != reference::ReflectionClass::HiddenHit || !ref.offScreen[i]) continue;
+    ++n;
+    const bool kept = refl.pixels[i * 4 + 3] > 0.0f;
+    double top = 0.1, worst = 0.0;
+    for (size_t k = 0; k < 3; ++k) top = std::max(top, double(ref.color.pixels[i * 3 + k]));
+    for (size_t k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs((kept ? double(refl.pixels[i * 4 + k]) : 0.0) -
+                                       ref.color.pixels[i * 3 + k]));
+    within += worst <= 0.1 * top;
+  }
+  *count = n;
+  return n ? double(within) / double(n) : 0.0;
+}
+
+Camera cameraOverTheMirror() {
   const float pitch = glm::radians(46.0f);
   const glm::vec3 eye(0, 1, 3);
-  const Camera c = Camera::lookAt(eye, eye + glm::vec3(0, -std::sin(pitch), -std::cos(pitch)));
-  const reference::ReflectionTracer tracer(s);
+  return Camera::lookAt(eye, eye + glm::vec3(0, -std::sin(pitch), -std::cos(pitch)));
+}
+
+}  // namespace
+
+TEST_F(GpuTest, GuardBandLetsSsrHitABoxJustOutsideTheView) {
+  const Scene s = mirrorUnderABoxAboveTheView();
+  const Camera c = cameraOverTheMirror();
   double share[3] = {};
   size_t offScreen = 0;
   const uint32_t bands[3] = {0, 16, kW / 4};
   for (int b = 0; b < 3; ++b) {
-    Settings st;
-    st.width = kW;
-    st.height = kH;
-    st.ssao.enabled = false;
-    for (int k = 0; k < 3; ++k) st.ambientSky[k] = st.ambientGround[k] = 0.0f;  // as traced
-    st.guardBand = bands[b];
-    st.aovs = AovSet::of({Aov::Reflection, Aov::Depth, Aov::Normal, Aov::Roughness});
-    const Frame f = Renderer(ctx, st).render(s, c);
-    const reference::ReflectionReference ref =
-        tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
-                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
-    const ImageData& refl = *f.find(Aov::Reflection);
-    size_t n = 0, within = 0;
-    for (size_t i = 0; i < ref.cls.size(); ++i) {
-      for (size_t k = 0; k < 4; ++k) ASSERT_TRUE(std::isfinite(refl.pixels[i * 4 + k]));
-      if (ref.cls[i] != reference::ReflectionClass::HiddenHit || !ref.offScreen[i]) continue;
-      ++n;
-      const bool kept = refl.pixels[i * 4 + 3] > 0.0f;
-      double top = 0.1, worst = 0.0;
-      for (size_t k = 0; k < 3; ++k) top = std::max(top, double(ref.color.pixels[i * 3 + k]));
-      for (size_t k = 0; k < 3; ++k)
-        worst = std::max(worst, std::abs((kept ? double(refl.pixels[i * 4 + k]) : 0.0) -
-                                         ref.color.pixels[i * 3 + k]));
-      within += worst <= 0.1 * top;
-    }
+    size_t n = 0;
+    share[b] = offScreenShare(ctx, s, c, [&](Settings& st) { st.guardBand = bands[b]; }, &n);
     if (b == 0) offScreen = n;
     EXPECT_EQ(n, offScreen) << "the view and its reference are the same at every band";
-    share[b] = n ? double(within) / double(n) : 0.0;
     std::printf("guard band %3u px: %zu off-screen mirror pixels, %.3f within 10 %%\n", bands[b],
                 n, share[b]);
   }
@@ -299,6 +315,26 @@ TEST_F(GpuTest, GuardBandLetsSsrHitABoxJustOutsideTheView) {
   EXPECT_GT(share[1], 0.15);
   EXPECT_GT(share[2], 0.5);
   EXPECT_GT(share[2], share[1]);
+}
+
+// The probe fallback (SsrSettings::fallback = Probe, docs/ssr.md) on the same case: the probe,
+// rendered from the camera, sees the box above the view, so the mirror rays that leave the
+// image find it by marching the probe's distances; the sky fallback finds nothing there.
+TEST_F(GpuTest, SsrProbeFallbackFindsABoxJustOutsideTheView) {
+  const Scene s = mirrorUnderABoxAboveTheView();
+  const Camera c = cameraOverTheMirror();
+  const SsrFallback modes[3] = {SsrFallback::None, SsrFallback::Sky, SsrFallback::Probe};
+  double share[3] = {};
+  for (int m = 0; m < 3; ++m) {
+    size_t n = 0;
+    share[m] = offScreenShare(ctx, s, c, [&](Settings& st) { st.ssr.fallback = modes[m]; }, &n);
+    ASSERT_GT(n, 200u);
+    std::printf("fallback %s: %zu off-screen mirror pixels, %.3f within 10 %%\n",
+                std::string(toString(modes[m])).c_str(), n, share[m]);
+  }
+  EXPECT_LT(share[0], 0.05);
+  EXPECT_LT(share[1], 0.05) << "the sky is not the box";
+  EXPECT_GT(share[2], 0.8);
 }
 
 // Motion vectors (the velocity AOV, asked for by name) of a moving draw are in the view's UV

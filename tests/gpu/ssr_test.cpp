@@ -499,34 +499,42 @@ TEST_F(GpuTest, DefaultSsaoAndSsrGiveTheSamePictureAtEveryScale) {
   }
 }
 
-// The sky fallback (SsrSettings::skyFallback) on the mirror floor looking at the box and the
+// The sky fallback (SsrSettings::fallback = Sky) on the mirror floor looking at the box and the
 // sky beyond it: where SSR finds nothing the reflection is the ambient hemisphere in the mirror
 // direction; where it hits inside the image it is exactly the hit (the sky is not added on top:
 // same colour, same weight); in the border band it blends from the hit to the sky by the
-// border fade; everything stays finite.
+// border fade; everything stays finite. The probe fallback leaves a hit without a doubt (weight
+// 1) exactly as it is too.
 TEST_F(GpuTest, SsrSkyFallbackFillsMissesAndNeverDoubleCountsHits) {
   Scene s = mirrorFloorAndBox();
   // The box at the left edge of the image, so some of its reflection lies in the border band.
   const Camera c = Camera::lookAt({0, 1, 4}, {1.9f, 0.3f, 0});
-  auto render = [&](bool sky) {
+  auto render = [&](SsrFallback fallback, View view = View::Beauty) {
     Settings st;
     st.width = kW;
     st.height = kH;
     st.ssao.enabled = false;
     st.ssr.readHits = true;
-    st.ssr.skyFallback = sky;
+    st.ssr.fallback = fallback;
     st.ambientSky[0] = 0.2f, st.ambientSky[1] = 0.4f, st.ambientSky[2] = 0.8f;
     st.ambientGround[0] = st.ambientGround[1] = st.ambientGround[2] = 0.05f;
     st.aovs = AovSet::of({Aov::Reflection, Aov::Depth});
+    st.view = view;
     return Renderer(ctx, st).render(s, c);
   };
-  const Frame off = render(false), on = render(true);
+  const Frame off = render(SsrFallback::None), on = render(SsrFallback::Sky);
+  const Frame probe = render(SsrFallback::Probe);
+  const ImageData& rp = *probe.find(Aov::Reflection);
+  // The fallback-weight view: the fallback's share of each reflection, grey.
+  const Frame shares = render(SsrFallback::Sky, View::FallbackWeight);
+  auto share = [&](size_t i) { return shares.ldrRgba8[i * 4]; };
+  size_t allSky = 0, noSky = 0;
   const ImageData& ro = *off.find(Aov::Reflection);
   const ImageData& rn = *on.find(Aov::Reflection);
   const ImageData& depth = *off.find(Aov::Depth);
   const glm::dvec3 sky(0.2, 0.4, 0.8), ground(0.05);
   const glm::dvec3 eye = glm::dvec3(c.position());
-  size_t misses = 0, inside = 0, band = 0;
+  size_t misses = 0, inside = 0, band = 0, certain = 0;
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x) {
       const size_t i = size_t(y) * kW + x;
@@ -539,6 +547,7 @@ TEST_F(GpuTest, SsrSkyFallbackFillsMissesAndNeverDoubleCountsHits) {
       const glm::vec2 hit(off.reflectionHits.pixels[i * 3], off.reflectionHits.pixels[i * 3 + 1]);
       if (hit.x < 0.0f) {
         ++misses;
+        allSky += share(i) == 255;
         EXPECT_FLOAT_EQ(ro.pixels[i * 4 + 3], 0.0f) << "no fallback: nothing";
         EXPECT_NEAR(rn.pixels[i * 4 + 3], 1.0f, 1e-6f) << x << "," << y;
         for (int k = 0; k < 3; ++k)
@@ -551,6 +560,16 @@ TEST_F(GpuTest, SsrSkyFallbackFillsMissesAndNeverDoubleCountsHits) {
       const float wBorder = t * t * (3.0f - 2.0f * t);
       if (!(ro.pixels[i * 4 + 3] > 0.0f)) continue;  // faded out by error or facing
       if (wBorder >= 1.0f) {
+        // Inside the image the probe keeps the hit's weight but for the length fade, which
+        // it blends into its own colour instead; where the ray did not run out (the weights
+        // agree) it keeps the hit's colour exactly: it is not added on top of a hit.
+        EXPECT_GE(rp.pixels[i * 4 + 3], ro.pixels[i * 4 + 3]) << x << "," << y;
+        if (rp.pixels[i * 4 + 3] == ro.pixels[i * 4 + 3]) {
+          ++certain;
+          for (int k = 0; k < 3; ++k)  // an fp16 weight of 1 - 2^-11 rounds to 1
+            EXPECT_NEAR(rp.pixels[i * 4 + k], ro.pixels[i * 4 + k], 2e-3 * ro.pixels[i * 4 + k]);
+        }
+        noSky += share(i) == 0;
         ++inside;
         for (int k = 0; k < 3; ++k) EXPECT_EQ(rn.pixels[i * 4 + k], ro.pixels[i * 4 + k]);
         EXPECT_EQ(rn.pixels[i * 4 + 3], ro.pixels[i * 4 + 3]);
@@ -568,6 +587,9 @@ TEST_F(GpuTest, SsrSkyFallbackFillsMissesAndNeverDoubleCountsHits) {
   EXPECT_GT(misses, 500u);
   EXPECT_GT(inside, 100u);
   EXPECT_GT(band, 0u);
+  EXPECT_GT(certain, inside / 2);
+  EXPECT_EQ(allSky, misses) << "the view shows 1 where the sky is all of the reflection";
+  EXPECT_EQ(noSky, inside) << "and 0 where a hit inside the image is all of it";
 }
 
 // The compacted trace (SsrSettings::compact: reflections/classify lists the pixels below the

@@ -105,6 +105,7 @@ TEST_F(GpuTest, EveryDebugViewMatchesItsDocumentedMapping) {
     if (View(v) == View::Cascades || View(v) == View::ShadowMap)
       continue;  // need shadow maps: tests/gpu/shadow_view_test.cpp
     if (View(v) == View::DepthBack) continue;  // needs depth layers 2: depth_layers_test.cpp
+    if (View(v) == View::FallbackWeight) continue;  // needs an SSR fallback: ssr_test.cpp
     s.view = View(v);
     r.setSettings(s);
     const Frame f = r.render(scene, cam);

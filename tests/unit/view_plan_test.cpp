@@ -42,6 +42,7 @@ TEST(ViewPlan, BeautyTonemapsAndAViewReplacesIt) {
     if (View(i) == View::History) continue;  // needs temporal reuse: temporal_plan_test.cpp
     if (View(i) == View::Cascades || View(i) == View::ShadowMap) continue;  // shadows: below
     if (View(i) == View::DepthBack) continue;  // needs depth layers 2: depth_layers_plan_test
+    if (View(i) == View::FallbackWeight) continue;  // needs an SSR fallback: below
     const PureFrame f = describeFrame(courtyardLike(), small(View(i)), lavapipeLimits());
     const FramePlan& p = f.plan;
     SCOPED_TRACE(std::string(toString(View(i))));
@@ -81,6 +82,22 @@ TEST(ViewPlan, AViewWithoutItsProducerIsAnErrorThatSaysWhy) {
   Settings bad = small(View::Beauty);
   bad.view = View(99);
   EXPECT_THROW(validate(bad, 16384), Error);
+}
+
+// The fallback-weight view needs an SSR fallback, and says so; with one it replaces the
+// tonemap and keeps the trace's hits image, which it reads.
+TEST(ViewPlan, FallbackWeightNeedsAFallback) {
+  try {
+    planFrame(courtyardLike(), small(View::FallbackWeight), lavapipeLimits());
+    FAIL() << "no fallback: the view cannot be shown";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--ssr-fallback"), std::string::npos) << e.what();
+  }
+  Settings s = small(View::FallbackWeight);
+  s.ssr.fallback = SsrFallback::Sky;
+  const PureFrame f = describeFrame(courtyardLike(), s, lavapipeLimits());
+  EXPECT_EQ(f.plan.passes.back(), PassId::View);
+  EXPECT_NE(f.image("frame.reflection_hits"), nullptr);
 }
 
 // The shadow views need shadow maps (and the cascades view a directional light's cascades);

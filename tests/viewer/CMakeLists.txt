@@ -69,8 +69,8 @@ gloam_viewer_test(shadow_panel
          "frame 2: shadows on, view shadow_map, [1-9][0-9]* shadow maps of 512, 2 cascades"
          "frame 3: shadows on, view cascades, [1-9][0-9]* shadow maps of 512, 2 cascades")
 gloam_viewer_test(cycle_views_shadows
-  ARGS --width;160;--height;90;--shadows;--depth-layers;2;--cycle-views;--view;cascades;--frames;4
-  EXPECT "frame 0: view cascades;frame 1: view shadow_map;frame 2: view depth_back;frame 3: view beauty")
+  ARGS --width;160;--height;90;--shadows;--depth-layers;2;--ssr-fallback;sky;--cycle-views;--view;cascades;--frames;5
+  EXPECT "frame 0: view cascades;frame 1: view shadow_map;frame 2: view depth_back;frame 3: view fallback_weight;frame 4: view beauty")
 # (b) Resizes (larger, odd, smaller), an iconify and restore, back to the start size; with
 # test_wm the iconify takes effect and the viewer must wait, not present, while minimised.
 set(resize_expect "swapchain recreated at 240x135;swapchain recreated at 81x46"

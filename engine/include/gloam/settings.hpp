@@ -57,6 +57,8 @@ enum class View : uint32_t {
   ShadowMap,         // the shadow atlas's depth, letterboxed (name "shadow_map")
   DepthBack,         // the second depth layer (--depth-layers 2) on the depth view's scale,
                      // blue where it equals the first (double-sided), black where empty
+  FallbackWeight,    // grey: the share of each reflection the SSR fallback supplies (1: all
+                     // of it, no hit; 0: a hit without a doubt), black where nothing is traced
   Count
 };
 std::string_view toString(View view);
@@ -145,6 +147,11 @@ struct SsaoSettings {
   bool operator==(const SsaoSettings&) const = default;
 };
 
+// What SSR reflects where the screen has no answer (SsrSettings::fallback).
+enum class SsrFallback { None, Sky, Probe };
+std::string_view toString(SsrFallback f);
+std::optional<SsrFallback> parseSsrFallback(std::string_view name);  // none, sky, probe
+
 // Screen-space reflections (docs/ssr.md). Mode, iterations and steps come from the preset.
 struct SsrSettings {
   bool enabled = true;
@@ -159,11 +166,17 @@ struct SsrSettings {
   // ambient): the specular part at the hit was shaded for the camera's view direction, not
   // the reflected ray's (docs/ssr.md). Costs one RGBA16F image written by shading.
   bool diffuseOnly = false;
-  // Where a ray finds nothing on screen (it leaves the image, stops at an occluder or misses):
-  // nothing (the reflection fades out), or the sky - the hemispherical ambient looked up in
-  // the ray's direction, blended in by how little the screen-space hit is trusted
-  // (docs/ssr.md, "Environment fallback").
-  bool skyFallback = false;
+  // Where a ray finds nothing on screen (it leaves the image, stops at an occluder or misses),
+  // blended in by how little the screen-space hit is trusted (docs/ssr.md, "What the screen
+  // lacks"): nothing (the reflection fades out), the sky (the hemispherical ambient looked up
+  // in the ray's direction), or a probe: six 90-degree views of the lit scene with their
+  // distances, rendered once from probePosition (or from the camera of the first frame that
+  // needs it), which the ray marches (distance impostors, Szirmay-Kalos et al. 2005); where
+  // the probe sees nothing the ray meets, the sky.
+  SsrFallback fallback = SsrFallback::None;
+  uint32_t probeSize = 128;       // texels per side of each of the probe's six faces (8..1024)
+  bool probeAtCamera = true;      // the probe stands at the camera of the frame that renders it
+  float probePosition[3] = {0.0f, 0.0f, 0.0f};  // world position when !probeAtCamera
   bool readHits = false;  // read back each ray's hit pixel and iterations (bench, tests)
   // Trace only the pixels below the roughness cutoff: a classification pass lists them and the
   // trace runs over the list in full work groups (an indirect dispatch, as FidelityFX SSSR

@@ -17,6 +17,7 @@
 #include "passes/ssr_pass.h"
 #include "passes/tonemap_pass.h"
 #include "shared/gpu_types.h"
+#include "shared/probe.h"
 #include "vk/resources.h"
 
 namespace gloam {
@@ -81,6 +82,8 @@ graph::ImageRef viewSource(View v, const FrameOutputs& o) {
       return o.aoTemporal ? o.aoTemporal : o.reflectionAge;
     case View::DepthBack:
       return o.depthBack;
+    case View::FallbackWeight:
+      return o.reflectionHits;
     default:
       return o.depth;  // the depth and lights views read depth (or nothing)
   }
@@ -249,8 +252,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     const SsrPass::Inputs ssrIn{
         in.camera,    out.depth,          out.gbuffer0, out.gbuffer1,
         out.gbuffer2, out.pyramidClosest, in.noise,     out.diffuse ? out.diffuse : out.hdr,
-        in.unusedHits, out.depthBack};
-    const SsrPass::Settings ssrSettings{w, h, s.ssr};
+        in.unusedHits, out.depthBack,       in.probe};
+    SsrPass::Settings ssrSettings{w, h, s.ssr, p.probe};
+    // The fallback-weight view reads the trace's hits image, whose w holds the fallback's share.
+    ssrSettings.ssr.readHits |= s.view == View::FallbackWeight;
     const SsrPass::Outputs r = SsrPass::addTrace(g, ssrIn, ssrSettings);
     out.reflection = r.reflection;
     out.reflectionHits = r.hits;
@@ -440,6 +445,12 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   in.unusedDiffuse = g.importImage({"unused_diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1}, {});
   in.unusedHits = g.importImage({"unused_hits", VK_FORMAT_R32G32B32A32_SFLOAT, 1, 1}, {});
   in.unusedShadow = g.importImage({"unused_shadow", VK_FORMAT_R16_SFLOAT, 1, 1}, {});
+  const bool probe = f.plan.has(PassId::Reflections) && settings.ssr.fallback == SsrFallback::Probe;
+  const uint32_t probeSize = probe ? settings.ssr.probeSize : 1;
+  const uint32_t probeLayers = probe ? uint32_t(GLOAM_PROBE_FACES) : 2u;
+  in.probe = g.importImage(
+      {"ssr.probe", VK_FORMAT_R16G16B16A16_SFLOAT, probeSize, probeSize, 1, probeLayers},
+      vk::SyncState(1, probeLayers));
   if (f.plan.has(PassId::History)) {
     const uint32_t w = settings.width, h = settings.height;
     if (f.plan.has(PassId::AoTemporal))

@@ -22,6 +22,8 @@ struct FrameImports {
   graph::ImageRef unusedDiffuse;  // bound when shading writes no diffuse image (RGBA16F)
   graph::ImageRef unusedHits;     // bound when SSR keeps no hits (RGBA32F)
   graph::ImageRef unusedShadow;   // bound when shading writes no shadow AOV (R16F)
+  // The SSR probe fallback's faces (SsrSettings::fallback = Probe), else a 1x1 placeholder.
+  graph::ImageRef probe;
   // A moving scene's world step (GpuScene::step): its staged records in the slot's upload
   // ring, copied into the scene's instances and materials by the scene-update pass. Null
   // while the scene has never changed (no pass). Read when the frame is recorded.
@@ -43,6 +45,7 @@ struct FrameParams {
   // This frame's shadow maps (frame/shadows.cpp), read when the frame is recorded.
   const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS>* shadowMaps = nullptr;
   const uint32_t* shadowMapCount = nullptr;
+  glm::vec4 probe{0.0f};  // the SSR probe's position and march distance (GpuSsrPush::probe)
 };
 
 // What the frame produced, for read-back, the host target and debug views.

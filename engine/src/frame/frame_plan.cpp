@@ -379,7 +379,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
           (s.ssr.hiz ? "hi-z, " + std::to_string(s.ssr.maxIterations) + " iterations"
                      : "linear, " + std::to_string(s.ssr.steps) + " steps") +
           (s.ssr.diffuseOnly ? ", diffuse only" : "") +
-          (s.ssr.skyFallback ? ", sky where the screen has no hit" : "") +
+          (s.ssr.fallback == SsrFallback::Sky     ? ", sky where the screen has no hit"
+           : s.ssr.fallback == SsrFallback::Probe ? ", a probe of the scene where the screen has no hit"
+                                                  : "") +
           because(f.smoothestMaterial));
     } else if (s.ssr.enabled) {
       char cutoff[64];
@@ -425,6 +427,9 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     if (s.view == View::DepthBack && !plan.has(PassId::DepthBack))
       throw Error("view 'depth_back' cannot be shown: no second depth layer (--depth-layers 2, "
                   "with full-resolution SSAO or SSR)");
+    if (s.view == View::FallbackWeight && s.ssr.fallback == SsrFallback::None)
+      throw Error("view 'fallback_weight' cannot be shown: no SSR fallback (--ssr-fallback sky "
+                  "or probe)");
     if (s.view == View::Cascades && plan.shadowCascades == 0)
       throw Error("view 'cascades' cannot be shown: no cascaded shadow map (shadows off: "
                   "--shadows, no directional light, or no surface to receive it)");

@@ -11,10 +11,13 @@
 #include <cstring>
 #include <optional>
 
+#include <glm/gtc/packing.hpp>
+
 #include "frame/frame_builder.h"
 #include "frame/frame_decode.h"
 #include "frame/host_target.h"
 #include "frame/lights.h"
+#include "frame/probe.h"
 #include "frame/shadows.h"
 #include "gloam/error.hpp"
 #include "graph/executor.h"
@@ -24,6 +27,7 @@
 #include "scene/gpu_scene.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
+#include "shared/probe.h"
 #include "vk/check.h"
 #include "vk/device.h"
 #include "vk/timestamps.h"
@@ -65,6 +69,7 @@ struct Renderer::Impl {
     uint32_t directionalLights = 0, lights = 0;
     float zNear = 0, zFar = 0;
     bool ortho = false;  // the camera's projection (the debug view's depth linearization)
+    uint64_t probe = 0;  // the SSR probe image bound (vk::Image::uid), 0: the placeholder
     VkBuffer lightsBuffer = VK_NULL_HANDLE, drawLightsBuffer = VK_NULL_HANDLE;
     uint64_t sceneUpload = 0;  // GpuScene::uploadId: which upload the imports name
     bool dynamic = false;      // the scene-update pass is declared
@@ -77,7 +82,8 @@ struct Renderer::Impl {
       const HostTarget &a = target, &b = o.target;
       return settings == o.settings && features == o.features && geometry == o.geometry &&
              directionalLights == o.directionalLights && lights == o.lights && zNear == o.zNear &&
-             zFar == o.zFar && ortho == o.ortho && lightsBuffer == o.lightsBuffer &&
+             zFar == o.zFar && ortho == o.ortho && probe == o.probe &&
+             lightsBuffer == o.lightsBuffer &&
              sceneUpload == o.sceneUpload && dynamic == o.dynamic &&
              uploadBuffer == o.uploadBuffer &&
              drawLightsBuffer == o.drawLightsBuffer && hostTarget == o.hostTarget &&
@@ -132,6 +138,21 @@ struct Renderer::Impl {
   uint64_t completedFrame = 0;
 
   vk::Image aoWhite, noise, unusedDiffuse, unusedHits, unusedVelocity, unusedShadow;
+
+  // The SSR probe fallback (SsrSettings::fallback = Probe): rendered once, when a frame first
+  // plans it, and again only when what it shows changes (the scene's geometry, the probe's
+  // place or size, the ambient); `unusedProbe` is bound in its place otherwise.
+  struct ProbeKey {
+    uint64_t geometry = 0;  // GpuScene::uploadId: a new or restructured scene
+    glm::vec3 position{0.0f};
+    uint32_t size = 0;
+    Settings settings;  // probeSettings() of the frame that rendered it
+    bool operator==(const ProbeKey&) const = default;
+  };
+  vk::Image probe, unusedProbe;
+  std::optional<ProbeKey> probeKey;
+  glm::vec4 probeParams{0.0f};  // GpuSsrPush::probe
+  double probeMs = 0.0;         // GPU time of its six renders
 
   // Temporal reuse (docs/temporal.md): the previous frame's camera, and whether the history
   // images hold that frame (recorded with temporal passes, these settings, no reset since).
@@ -226,6 +247,8 @@ struct Renderer::Impl {
                                       VK_IMAGE_USAGE_STORAGE_BIT});
     unusedVelocity = vk::Image(device, {"temporal.unused_velocity", TemporalPass::kVelocityFormat,
                                         1, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT});
+    unusedProbe = vk::Image(device, {"ssr.unused_probe", VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1, 1,
+                                     fill, 2});
     const std::array<uint8_t, 64> tile = SsaoPass::noiseTile();
     vk::Buffer staging(device, "ssao.noise_tile.staging", tile.size(),
                        VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
@@ -236,11 +259,15 @@ struct Renderer::Impl {
           vk::BarrierBatch b;
           aoWhite.use(b, vk::Use::TransferDst);
           noise.use(b, vk::Use::TransferDst);
+          unusedProbe.use(b, vk::Use::TransferDst);
           b.flush(cmd);
-          const VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
+          const VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}}, zero{{0.0f, 0.0f, 0.0f, 0.0f}};
           const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
           vkCmdClearColorImage(cmd, aoWhite.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &one, 1,
                                &range);
+          const VkImageSubresourceRange both{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 2};
+          vkCmdClearColorImage(cmd, unusedProbe.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               &zero, 1, &both);
           VkBufferImageCopy region{};
           region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
           region.imageExtent = {GLOAM_SSAO_NOISE_SIZE, GLOAM_SSAO_NOISE_SIZE, 1};
@@ -449,6 +476,7 @@ struct Renderer::Impl {
     in.unusedDiffuse = g.importImage(unusedDiffuse);
     in.unusedHits = g.importImage(unusedHits);
     in.unusedShadow = g.importImage(unusedShadow);
+    in.probe = g.importImage(usesProbe() ? probe : unusedProbe);
     if (plan.has(PassId::History)) {
       // Persistent: the history survives frames and is shared by every slot (the GPU runs the
       // frames in order, so frame k+1 reads what frame k stored).
@@ -515,7 +543,8 @@ struct Renderer::Impl {
     st.readbackBytes = slot.readback.bytes();
     st.bytesAllocated = executor.arenaBytes() + store.bytes() + aoWhite.bytes() + noise.bytes() +
                         unusedDiffuse.bytes() + unusedHits.bytes() + unusedVelocity.bytes() +
-                        unusedShadow.bytes();
+                        unusedShadow.bytes() + unusedProbe.bytes() +
+                        (usesProbe() ? probe.bytes() : 0);
     for (const Slot& s : slots)
       st.bytesAllocated += s.camera.bytes() + s.lights.bytes() + s.drawLights.bytes() +
                            s.readback.bytes() + s.upload.bytes();
@@ -532,6 +561,18 @@ struct Renderer::Impl {
       for (graph::ImageRef r : {o.depth, o.gbuffer0, o.gbuffer1, o.gbuffer2})
         bpp += vk::formatBytes(executor.graph().resource(r).image.format);
       st.counters["gbuffer_bytes_per_pixel"] = bpp;
+    }
+    if (usesProbe()) {
+      st.counters["ssr_probe_bytes"] = double(probe.bytes());
+      st.counters["ssr_probe_ms"] = probeMs;
+      char note[200];
+      const glm::vec3 at = probeKey->position;
+      std::snprintf(note, sizeof note,
+                    "ssr probe: 6 faces of %ux%u RGBA16F (%.0f KiB) rendered once from (%g, %g, "
+                    "%g) in %.1f ms of GPU time",
+                    probeKey->size, probeKey->size, double(probe.bytes()) / 1024.0,
+                    double(at.x) + 0.0, double(at.y) + 0.0, double(at.z) + 0.0, probeMs);
+      st.notes.push_back(note);
     }
     st.pipelinesBuilt = executor.counters().builtThisFrame;
     return st;
@@ -554,6 +595,7 @@ struct Renderer::Impl {
     p.translucentOrder = &translucentOrder;
     p.shadowMaps = &shadows.maps;
     p.shadowMapCount = &shadows.count;
+    p.probe = probeParams;
     slot.outputs = buildFrame(g, plan, settings, in, p);
     if (target) {
       addHostTarget(g, slot.outputs.ldr, *target, how, view);
@@ -566,6 +608,65 @@ struct Renderer::Impl {
                 g.importBuffer(slot.readback, graph::FinalState{VK_IMAGE_LAYOUT_UNDEFINED,
                                                                 VK_PIPELINE_STAGE_2_HOST_BIT,
                                                                 VK_ACCESS_2_HOST_READ_BIT}));
+  }
+
+  bool usesProbe() const {
+    return plan.has(PassId::Reflections) && settings.ssr.fallback == SsrFallback::Probe &&
+           probeKey.has_value();
+  }
+
+  // The SSR probe this frame reads: rendered when the plan first needs it, or when the scene's
+  // geometry, the probe's place or size or the settings it is lit with changed. The old one is
+  // retired (a frame in flight may read it). Its renders run on a renderer of their own and
+  // wait for the GPU (frame/probe.cpp).
+  void ensureProbe(const Scene& sc, const Camera& camera) {
+    if (!plan.has(PassId::Reflections) || settings.ssr.fallback != SsrFallback::Probe) return;
+    const SsrSettings& r = settings.ssr;
+    const glm::vec3 at = r.probeAtCamera && probeKey && probeKey->geometry == scene->uploadId()
+                             ? probeKey->position  // rendered once: it stays where it was
+                         : r.probeAtCamera ? camera.position()
+                                           : glm::vec3(r.probePosition[0], r.probePosition[1],
+                                                       r.probePosition[2]);
+    const ProbeKey key{scene->uploadId(), at, r.probeSize, probeSettings(settings)};
+    if (probeKey && *probeKey == key) return;
+    const ProbeFaces faces =
+        renderProbe(context, settings, sc, at, camera.orthographic ? 0.05f : camera.zNear);
+    const uint32_t n = faces.size;
+    vk::Image next(device, {"ssr.probe", VK_FORMAT_R16G16B16A16_SFLOAT, n, n, 1,
+                            VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                            GLOAM_PROBE_FACES});
+    const size_t count = faces.texels.size();
+    vk::Buffer staging(device, "ssr.probe.staging", count * sizeof(uint16_t),
+                       VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload);
+    uint16_t* dst = static_cast<uint16_t*>(staging.mapped());
+    for (size_t i = 0; i < count; ++i)
+      dst[i] = uint16_t(glm::packHalf1x16(
+          std::isfinite(faces.texels[i]) ? std::clamp(faces.texels[i], 0.0f, 65504.0f) : 0.0f));
+    staging.flush();
+    device.submitAndWait(
+        [&](VkCommandBuffer cmd) {
+          vk::BarrierBatch b;
+          next.use(b, vk::Use::TransferDst);
+          b.flush(cmd);
+          VkBufferImageCopy region{};
+          region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, GLOAM_PROBE_FACES};
+          region.imageExtent = {n, n, 1};
+          vkCmdCopyBufferToImage(cmd, staging.handle(), next.handle(),
+                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        },
+        "ssr probe upload");
+    if (probe) retire.retire(serial, std::move(probe));
+    probe = std::move(next);
+    probeKey = key;
+    probeMs = faces.ms;
+    // How far a ray marches through the probe: across the drawn bounds and the probe's place.
+    Bounds b;
+    for (const GpuScene::DrawRange& d : scene->draws) {
+      b.extend(d.boundsMin);
+      b.extend(d.boundsMax);
+    }
+    b.extend(at);
+    probeParams = glm::vec4(at, std::max(glm::length(b.max - b.min), 1e-6f));
   }
 
   // Everything before recording: plan, uploads, the frame graph, and what the executor makes
@@ -599,6 +700,7 @@ struct Renderer::Impl {
     try {
       features.moving = scene->dynamic();
       plan = planFrame(features, settings, limits);
+      ensureProbe(sc, camera);
       prepareGraph(slot, sc, camera, target, how, features, frame);
     } catch (...) {
       scene->invalidate();
@@ -626,6 +728,7 @@ struct Renderer::Impl {
                  camera.zNear,
                  camera.zFar,
                  camera.orthographic,
+                 usesProbe() ? probe.uid() : 0,
                  slot.lights.handle(),
                  slot.drawLights.handle(),
                  scene->uploadId(),

@@ -1,5 +1,6 @@
 #include "gloam/settings.hpp"
 
+#include <cmath>
 #include <array>
 #include <string>
 
@@ -14,7 +15,8 @@ constexpr std::array<std::string_view, size_t(Aov::Count)> kAovNames = {
 constexpr std::array<std::string_view, size_t(View::Count)> kViewNames = {
     "beauty",   "albedo",   "normal",  "depth",      "roughness",
     "metallic", "ao",       "ao_raw",  "reflection", "reflection_weight",
-    "lights",   "emissive", "history", "cascades",   "shadow_map", "depth_back"};
+    "lights",   "emissive", "history", "cascades",   "shadow_map", "depth_back",
+    "fallback_weight"};
 constexpr std::array<std::string_view, 4> kPresetNames = {"fast", "balanced", "quality",
                                                           "reference"};
 constexpr std::array<std::string_view, 4> kModeNames = {"forward", "deferred", "tiled",
@@ -72,6 +74,7 @@ Aov sourceAov(View v) {
       return Aov::AoRaw;
     case View::Reflection:
     case View::ReflectionWeight:
+    case View::FallbackWeight:  // the fallback is checked by planFrame
       return Aov::Reflection;
     case View::Lights:
       return Aov::Lights;
@@ -106,6 +109,15 @@ std::string_view toString(SsaoResolution r) {
 std::optional<SsaoResolution> parseSsaoResolution(std::string_view name) {
   if (name == "full") return SsaoResolution::Full;
   if (name == "half") return SsaoResolution::Half;
+  return std::nullopt;
+}
+std::string_view toString(SsrFallback f) {
+  return f == SsrFallback::Sky ? "sky" : f == SsrFallback::Probe ? "probe" : "none";
+}
+std::optional<SsrFallback> parseSsrFallback(std::string_view name) {
+  if (name == "none") return SsrFallback::None;
+  if (name == "sky") return SsrFallback::Sky;
+  if (name == "probe") return SsrFallback::Probe;
   return std::nullopt;
 }
 std::string_view toString(SpecularAa s) {
@@ -308,6 +320,14 @@ void validate(const Settings& s, uint32_t maxDimension) {
     throw Error(
         "SSR max distance and thickness must be positive and finite, the roughness "
         "cutoff in [0, 1]");
+  if (uint32_t(r.fallback) > uint32_t(SsrFallback::Probe))
+    throw Error("SSR fallback " + std::to_string(uint32_t(r.fallback)) +
+                " is not one of none, sky, probe");
+  if (r.probeSize < 8 || r.probeSize > 1024)
+    throw Error("SSR probe size must be 8..1024 texels per face (got " +
+                std::to_string(r.probeSize) + ")");
+  for (float c : r.probePosition)
+    if (!(std::abs(c) < 1e30f)) throw Error("SSR probe position must be finite");
   const SsaoSettings& a = s.ssao;
   if (a.rays < 1 || a.rays > 64 || a.steps < 1 || a.steps > 32)
     throw Error("SSAO rays must be 1..64 and steps 1..32 (got " + std::to_string(a.rays) + " x " +

@@ -23,7 +23,8 @@ static_assert(GLOAM_VIEW_EMISSIVE == uint32_t(View::Emissive));
 static_assert(GLOAM_VIEW_CASCADES == uint32_t(View::Cascades));
 static_assert(GLOAM_VIEW_SHADOW_MAP == uint32_t(View::ShadowMap));
 static_assert(GLOAM_VIEW_DEPTH_BACK == uint32_t(View::DepthBack));
-static_assert(uint32_t(View::Count) == 16);
+static_assert(GLOAM_VIEW_FALLBACK_WEIGHT == uint32_t(View::FallbackWeight));
+static_assert(uint32_t(View::Count) == 17);
 
 graph::ImageRef DebugViewPass::add(graph::FrameGraph& g, const Inputs& in, const Params& p) {
   graph::ImageRef ldr;

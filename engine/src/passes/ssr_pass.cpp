@@ -7,10 +7,12 @@
 namespace gloam {
 
 namespace {
-shared::GpuSsrPush push(uint32_t w, uint32_t h, uint32_t mips, const SsrSettings& s) {
+shared::GpuSsrPush push(uint32_t w, uint32_t h, uint32_t mips, const SsrSettings& s,
+                        glm::vec4 probe = glm::vec4(0.0f)) {
   shared::GpuSsrPush p{};
   p.params = glm::vec4(s.maxDistance, s.thickness, s.roughnessCutoff, 0.0f);
   p.extent = glm::uvec4(w, h, mips, 0);
+  p.probe = probe;
   return p;
 }
 }  // namespace
@@ -84,6 +86,7 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
     // The second depth layer: a hit lies between the front and the back depth.
     const bool back = bool(in.depthBack);
     if (back) b.sampled(9, in.depthBack);
+    b.sampled(10, in.probe);
     const spv::Blob blob = back ? (s.compact ? spv::ssr_comp_SSR_COMPACT_DEPTH_BACK
                                              : spv::ssr_comp_DEPTH_BACK)
                                 : (s.compact ? spv::ssr_comp_SSR_COMPACT : spv::ssr_comp);
@@ -96,9 +99,10 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
                                                {2, s.steps},
                                                {3, s.recover},
                                                {4, s.readHits ? 1u : 0u},
-                                               {5, s.skyFallback ? 1u : 0u}},
+                                               {5, uint32_t(s.fallback)}},
                                               sizeof(shared::GpuSsrPush)});
-    const shared::GpuSsrPush p = push(w, h, g.resource(in.pyramidClosest).image.mips, s);
+    const shared::GpuSsrPush p =
+        push(w, h, g.resource(in.pyramidClosest).image.mips, s, st.probe);
     if (!s.compact) {
       graph::dispatch8x8(b, prog, p, w, h);
       return;

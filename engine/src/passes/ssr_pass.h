@@ -1,4 +1,6 @@
 #pragma once
+#include <glm/glm.hpp>
+
 #include "gloam/settings.hpp"
 #include "graph/frame_graph.h"
 
@@ -15,6 +17,9 @@ struct SsrPass {
     graph::ImageRef reflected;   // what a hit reflects: the HDR image, or its diffuse part
     graph::ImageRef unusedHits;  // any RGBA32F storage image, bound when hits are not kept
     graph::ImageRef depthBack;   // the second depth layer (Settings::depthLayers = 2), or null
+    // The probe fallback's six faces (RGBA16F array, shared/probe.h), or a placeholder: always
+    // bound, read only when SsrSettings::fallback is Probe.
+    graph::ImageRef probe;
   };
   struct Outputs {
     graph::ImageRef reflection;  // RGBA16F: colour, weight
@@ -25,6 +30,7 @@ struct SsrPass {
   struct Settings {
     uint32_t width = 1, height = 1;
     SsrSettings ssr;
+    glm::vec4 probe{0.0f};  // GpuSsrPush::probe: the probe's position and march distance
   };
 
   // "reflections/clear" then "reflections/trace". Most pixels reflect nothing: clearing the

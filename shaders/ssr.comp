@@ -114,7 +114,10 @@ const int kProbeBisections = 5;
 const float kProbeTexels = 4.0;
 vec3 probeRadiance(vec3 P, vec3 R) {
   vec3 C = pc.probe.xyz;
-  float tMax = pc.probe.w;
+  // Where the ray leaves the box of everything drawn (and the probe): nothing lies beyond.
+  vec3 invR = 1.0 / mix(min(R, vec3(-1e-12)), max(R, vec3(1e-12)), step(vec3(0.0), R));
+  vec3 tFar = max((pc.probeBoxMin.xyz - P) * invR, (pc.probeBoxMax.xyz - P) * invR);
+  float tMax = min(pc.probe.w, max(min(tFar.x, min(tFar.y, tFar.z)), 0.0));
   float texel = 2.0 / float(textureSize(probeImage, 0).x);  // radians at a face's centre
   float tPrev = 0.0;
   for (int i = 0; i < kProbeSteps && tPrev < tMax; ++i) {

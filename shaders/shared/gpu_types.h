@@ -223,10 +223,13 @@ GLOAM_STRUCT(GpuSsrPush) {
   vec4 params;   // x max ray length (world), y thickness (world), z roughness cutoff, w unused
   uvec4 extent;  // xy image size, z pyramid mips, w unused
   // The probe fallback (SsrSettings::fallback): xyz its world position, w how far a ray
-  // marches through it (the drawn bounds' diagonal).
+  // marches through it at most (the diagonal of the drawn bounds and the probe); the box of
+  // those bounds (xyz of each; w unused), which a ray that leaves it never meets again.
   vec4 probe;
+  vec4 probeBoxMin;
+  vec4 probeBoxMax;
 };
-GLOAM_ASSERT_SIZE(GpuSsrPush, 48)
+GLOAM_ASSERT_SIZE(GpuSsrPush, 80)
 
 // Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
 #define GLOAM_TILE_HEADER_UINTS 4

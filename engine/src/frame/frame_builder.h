@@ -8,6 +8,7 @@
 #include "gloam/frame_plan.hpp"
 #include "graph/frame_graph.h"
 #include "passes/scene_raster.h"
+#include "passes/ssr_pass.h"
 #include "passes/temporal_pass.h"
 #include "passes/translucent_pass.h"
 
@@ -45,7 +46,7 @@ struct FrameParams {
   // This frame's shadow maps (frame/shadows.cpp), read when the frame is recorded.
   const std::array<shared::GpuShadowMap, GLOAM_MAX_SHADOW_MAPS>* shadowMaps = nullptr;
   const uint32_t* shadowMapCount = nullptr;
-  glm::vec4 probe{0.0f};  // the SSR probe's position and march distance (GpuSsrPush::probe)
+  ProbeParams probe;  // the SSR probe's position and box (GpuSsrPush::probe*)
 };
 
 // What the frame produced, for read-back, the host target and debug views.

@@ -151,7 +151,7 @@ struct Renderer::Impl {
   };
   vk::Image probe, unusedProbe;
   std::optional<ProbeKey> probeKey;
-  glm::vec4 probeParams{0.0f};  // GpuSsrPush::probe
+  ProbeParams probeParams;  // GpuSsrPush::probe*
   double probeMs = 0.0;         // GPU time of its six renders
 
   // Temporal reuse (docs/temporal.md): the previous frame's camera, and whether the history
@@ -666,7 +666,11 @@ struct Renderer::Impl {
       b.extend(d.boundsMax);
     }
     b.extend(at);
-    probeParams = glm::vec4(at, std::max(glm::length(b.max - b.min), 1e-6f));
+    const float diagonal = std::max(glm::length(b.max - b.min), 1e-6f);
+    probeParams.position = glm::vec4(at, diagonal);
+    // Padded, so that a ray along a face of the box (a floor at its bottom) stays inside it.
+    probeParams.boxMin = glm::vec4(b.min - 1e-3f * diagonal, 0.0f);
+    probeParams.boxMax = glm::vec4(b.max + 1e-3f * diagonal, 0.0f);
   }
 
   // Everything before recording: plan, uploads, the frame graph, and what the executor makes

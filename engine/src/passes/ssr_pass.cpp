@@ -8,11 +8,13 @@ namespace gloam {
 
 namespace {
 shared::GpuSsrPush push(uint32_t w, uint32_t h, uint32_t mips, const SsrSettings& s,
-                        glm::vec4 probe = glm::vec4(0.0f)) {
+                        const ProbeParams& probe = {}) {
   shared::GpuSsrPush p{};
   p.params = glm::vec4(s.maxDistance, s.thickness, s.roughnessCutoff, 0.0f);
   p.extent = glm::uvec4(w, h, mips, 0);
-  p.probe = probe;
+  p.probe = probe.position;
+  p.probeBoxMin = probe.boxMin;
+  p.probeBoxMax = probe.boxMax;
   return p;
 }
 }  // namespace

@@ -10,6 +10,12 @@ namespace gloam {
 // fades) and CompositePass (shaders/ssr_composite.comp: hdr += reflection x Fresnel x
 // weight). The mode, iteration cap, linear step count and occluder recovery are
 // specialization constants.
+// Where the SSR probe stands and what it covers (GpuSsrPush::probe*).
+struct ProbeParams {
+  glm::vec4 position{0.0f};  // xyz, w the longest march
+  glm::vec4 boxMin{0.0f}, boxMax{0.0f};
+};
+
 struct SsrPass {
   struct Inputs {
     graph::BufferRef camera;
@@ -30,7 +36,7 @@ struct SsrPass {
   struct Settings {
     uint32_t width = 1, height = 1;
     SsrSettings ssr;
-    glm::vec4 probe{0.0f};  // GpuSsrPush::probe: the probe's position and march distance
+    ProbeParams probe;
   };
 
   // "reflections/clear" then "reflections/trace". Most pixels reflect nothing: clearing the

@@ -204,7 +204,10 @@ std::optional<VelocitySource> parseVelocitySource(std::string_view name);
 struct TemporalSettings {
   bool ao = false;              // accumulate AO (the AO shading reads)
   bool ssr = false;             // accumulate reflections (colour and weight)
-  uint32_t maxHistory = 16;     // 1..256: the blend weight of a new frame is >= 1/maxHistory
+  // 1..256: the blend weight of a new frame is >= 1/maxHistory. 32: 16 left the static
+  // camera's shimmer at 3.0-3.4x below the jittered frames', 32 takes it to 4.4-4.9x with the
+  // same disocclusion recovery and orbit error (docs/temporal.md, "History length").
+  uint32_t maxHistory = 32;
   bool clampSsr = true;         // clamp SSR history to the new frame's 3x3 colour range
   // AO accumulates the raw AO, and the bilateral blur then runs over the accumulation with
   // a footprint that shrinks as history grows (none from shrinkAge frames on; 0: the full

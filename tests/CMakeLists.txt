@@ -290,6 +290,12 @@ add_test(NAME cli.render_small
           --stats ${GLOAM_TEST_OUTPUT_DIR}/cli_render.json)
 set_tests_properties(cli.render_small PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}"
   FAIL_REGULAR_EXPRESSION "validation;VUID;SYNC-HAZARD")
+# gloam reference --reflections (tests/cli/reference_reflections.cmake).
+add_test(NAME cli.reference_reflections
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli>
+          -DDIR=${GLOAM_TEST_OUTPUT_DIR}/reference_reflections
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/reference_reflections.cmake)
+set_tests_properties(cli.reference_reflections PROPERTIES LABELS cli ENVIRONMENT "${GLOAM_GPU_ENV}")
 # gloam render --shadows --stats: shadowed lights and cascade splits (tests/cli/shadow_stats.cmake).
 add_test(NAME cli.shadow_stats
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:gloam_cli> -DDIR=${GLOAM_TEST_OUTPUT_DIR}/shadow_stats

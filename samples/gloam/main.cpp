@@ -12,7 +12,10 @@
 #include "common.h"
 #include "graph_output.h"
 #include "options.h"
+#include "frame/lights.h"
+#include "metrics.h"
 #include "reference/ao_reference.h"
+#include "reference/reflection_reference.h"
 #include "reference/shadow_reference.h"
 #include "sweep.h"
 #include "temporal_bench.h"
@@ -89,6 +92,7 @@ struct ReferenceArgs {
   uint32_t width = 320, height = 180;
   bool ao = false;
   bool shadows = false;
+  bool reflections = false;
   uint32_t rays = 256;
   float radius = SsaoSettings{}.radius;
   std::string out = "reference.exr";
@@ -101,7 +105,8 @@ struct ReferenceArgs {
 
 // The ray-traced AO of the surfaces the G-buffer sees, as an EXR layer next to them.
 int runReference(const ReferenceArgs& a) {
-  if (!a.ao && !a.shadows) throw Error("gloam reference: say which reference (--ao, --shadows)");
+  if (!a.ao && !a.shadows && !a.reflections)
+    throw Error("gloam reference: say which reference (--ao, --shadows, --reflections)");
   checkRange("--rays", a.rays, 1, kMaxRays);
   checkPositive("--ao-radius", a.radius);
   checkRange("--width", a.width, 1, kMaxImageSide);
@@ -114,7 +119,7 @@ int runReference(const ReferenceArgs& a) {
   s.height = a.height;
   s.mode = LightingMode::Deferred;
   s.ssao.enabled = false;
-  s.aovs = AovSet::of({Aov::Depth, Aov::Normal});
+  s.aovs = AovSet::of({Aov::Depth, Aov::Normal, Aov::Roughness});
   // --shadows: the lights a shadowed frame (default shadow settings) gives maps to.
   s.shadows.enabled = a.shadows;
   validate(s, ~0u);
@@ -146,6 +151,19 @@ int runReference(const ReferenceArgs& a) {
         "gloam reference: ray-traced visibility of %zu shadowed lights of %s %ux%u -> "
         "%s\n",
         f.stats.shadowedLights.size(), scene.name.c_str(), a.width, a.height, a.out.c_str());
+  }
+  ImageData reflection;
+  if (a.reflections) {
+    // Mirror rays of the surfaces below the roughness cutoff, hits lit like a frame without
+    // shadows, misses shaded with the frame's ambient (docs/ssr.md).
+    reflection = reference::ReflectionTracer(scene)
+                     .trace(camera, *f.find(Aov::Depth), *f.find(Aov::Normal),
+                            *f.find(Aov::Roughness), s.ssr.roughnessCutoff,
+                            packLights(scene.lights, s.lightCutoff), referenceAmbient(s))
+                     .color;
+    layers.push_back(&reflection);
+    std::printf("gloam reference: ray-traced mirror reflections of %s %ux%u -> %s\n",
+                scene.name.c_str(), a.width, a.height, a.out.c_str());
   }
   writeExr(a.out, layers);
   return validationExitCode(*ctx);
@@ -274,7 +292,7 @@ int main(int argc, char** argv) {
 
   ReferenceArgs ref;
   CLI::App* fc = app.add_subcommand(
-      "reference", "CPU references (ray-traced AO and shadow visibility with Embree)");
+      "reference", "CPU references (ray-traced AO, shadow visibility and mirror reflections with Embree)");
   addSceneOptions(fc, ref.scene, true);
   fc->add_option("--width", ref.width, "image width");
   fc->add_option("--height", ref.height, "image height");
@@ -282,6 +300,9 @@ int main(int argc, char** argv) {
   fc->add_flag("--shadows", ref.shadows,
                "ray-traced visibility of the lights a --shadows frame shadows, weighted like "
                "the shadow AOV (layer shadow_reference.Y, docs/shadows.md)");
+  fc->add_flag("--reflections", ref.reflections,
+               "ray-traced mirror reflections of the surfaces below the SSR roughness cutoff, "
+               "misses shaded with the ambient sky (layer reflection_reference.RGB, docs/ssr.md)");
   fc->add_option("--rays", ref.rays, "cosine-weighted rays per pixel");
   fc->add_option("--ao-radius", ref.radius, "AO radius in world units");
   fc->add_option("--out", ref.out,

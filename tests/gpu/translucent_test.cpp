@@ -3,6 +3,8 @@
 // over a white wall must give a c + (1 - a) white.
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "gpu_fixture.h"
 
 using namespace gloam;
@@ -89,6 +91,26 @@ TEST_F(GpuTest, OverlappingPanesBlendBackToFrontInEitherSceneOrder) {
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(got[c], want[c], 1e-3f) << (redFirst ? "red listed first" : "blue first");
   }
+}
+
+// An orthographic camera: a near red pane far off the axis (its centre 10 units to the side,
+// so farther from the camera's position than the blue pane straight ahead but 2 units in
+// front of it) over the centre pixel. Sorted by distance, red would be drawn first and blue
+// over it; by depth along the view, blue first and red over it, as they lie.
+TEST_F(GpuTest, OrthographicPanesBlendByDepthNotByDistance) {
+  Scene s;
+  s.name = "ortho_panes";
+  addQuad(s, 40.0f, -8.0f, addMaterial(s, {1, 1, 1, 1}, AlphaMode::Opaque));
+  const uint32_t red = addMaterial(s, {1, 0, 0, 0.5f}, AlphaMode::Blend);
+  const uint32_t blue = addMaterial(s, {0, 0, 1, 0.5f}, AlphaMode::Blend);
+  addQuad(s, 11.0f, -3.0f, red);
+  s.draws.back().transform = glm::translate(glm::mat4(1.0f), glm::vec3(10.0f, 0.0f, 0.0f));
+  addQuad(s, 1.0f, -5.0f, blue);
+  const Camera c = Camera::ortho({0, 0, 0}, {0, 0, -1}, 2.0f, 0.05f, 20.0f);
+  const glm::vec3 behind = 0.5f * glm::vec3(0, 0, 1) + 0.5f * glm::vec3(1);
+  const glm::vec3 want = 0.5f * glm::vec3(1, 0, 0) + 0.5f * behind;
+  const glm::vec3 got = centre(render(ctx, s, 8, &c));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 1e-3f) << "channel " << k;
 }
 
 TEST_F(GpuTest, PaneBehindAnOpaqueBoxIsHidden) {

@@ -367,7 +367,7 @@ struct Renderer::Impl {
     translucentOrder.clear();
     std::vector<uint32_t> list;
     if (plan.has(PassId::Translucent))
-      translucentOrder = TranslucentPass::order(*scene, packed, camera.position(),
+      translucentOrder = TranslucentPass::order(*scene, packed, camera,
                                                 settings.translucentLights, list);
     const size_t bytes = std::max<size_t>(1, list.size()) * sizeof(uint32_t);
     ensure(slot.drawLights, "translucent.draw_lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,

@@ -12,10 +12,11 @@ namespace gloam {
 
 std::vector<TranslucentPass::DrawOrder> TranslucentPass::order(const GpuScene& scene,
                                                                const PackedLights& lights,
-                                                               glm::vec3 cameraPos, uint32_t k,
+                                                               const Camera& camera, uint32_t k,
                                                                std::vector<uint32_t>& lightList) {
   std::vector<DrawOrder> out;
-  std::vector<float> distance2;
+  std::vector<float> distance2;  // the sort key: squared distance, or depth (orthographic)
+  const glm::vec3 cameraPos = camera.position(), forward = camera.forward();
   std::vector<std::pair<float, uint32_t>> scored;
   for (uint32_t d = 0; d < scene.draws.size(); ++d) {
     const GpuScene::DrawRange& r = scene.draws[d];
@@ -44,7 +45,7 @@ std::vector<TranslucentPass::DrawOrder> TranslucentPass::order(const GpuScene& s
     for (size_t i = 0; i < keep; ++i) lightList.push_back(scored[i].second);
     out.push_back(o);
     const glm::vec3 c = 0.5f * (r.boundsMin + r.boundsMax) - cameraPos;
-    distance2.push_back(glm::dot(c, c));
+    distance2.push_back(camera.orthographic ? glm::dot(c, forward) : glm::dot(c, c));
   }
   // Back to front: the farthest bounds centre first.
   std::vector<size_t> idx(out.size());

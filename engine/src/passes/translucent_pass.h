@@ -37,8 +37,11 @@ struct TranslucentPass {
   // the K lights with the largest estimated contribution at the closest point of the
   // draw's bounds (peak colour x intensity x distance falloff; directional lights by
   // illuminance). K >= the number of lights keeps every light that can reach the draw.
+  // Back to front by the bounds centre's distance from the camera (perspective), or by its
+  // depth along the view direction (orthographic: the camera's position along its axis is
+  // arbitrary, and a distance to it orders by lateral offset as much as by depth).
   static std::vector<DrawOrder> order(const GpuScene& scene, const PackedLights& lights,
-                                      glm::vec3 cameraPos, uint32_t k,
+                                      const Camera& camera, uint32_t k,
                                       std::vector<uint32_t>& lightList);
 
   static void add(graph::FrameGraph& g, const Inputs& in);

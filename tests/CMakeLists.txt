@@ -162,7 +162,7 @@ gloam_cli_fail(bad_out_pattern_conversion "only %d, %0Nd (N 1..9) and %% are all
 gloam_cli_fail(unknown_specular_aa "unknown --specular-aa 'lean'" render;--specular-aa;lean)
 gloam_cli_fail(unknown_coverage_mips "unknown --coverage-mips 'yes'" render;--coverage-mips;yes)
 gloam_cli_fail(unknown_ssr_fallback "unknown --ssr-fallback 'cube'" render;--ssr-fallback;cube)
-gloam_cli_fail(bad_ssr_probe "--ssr-probe takes X,Y,Z" render;--ssr-fallback;probe;--ssr-probe;1,2)
+gloam_cli_fail(bad_ssr_probe "--ssr-probe '1,2': camera, centre or X,Y,Z" render;--ssr-fallback;probe;--ssr-probe;1,2)
 gloam_cli_fail(bad_ssr_probe_size "SSR probe size must be 8..1024"
                render;--ssr-fallback;probe;--ssr-probe-size;4)
 gloam_cli_fail(bad_depth_layers "--depth-layers 3 is not supported" render;--depth-layers;3)

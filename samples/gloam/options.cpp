@@ -42,12 +42,17 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   if (!fallback)
     throw Error("unknown --ssr-fallback '" + l.ssrFallback + "' (none, sky or probe)");
   s.ssr.fallback = *fallback;
-  if (!l.ssrProbe.empty()) {
-    if (l.ssrProbe.size() != 3)
-      throw Error("--ssr-probe takes X,Y,Z (three numbers), got " +
-                  std::to_string(l.ssrProbe.size()));
-    s.ssr.probeAtCamera = false;
-    for (size_t i = 0; i < 3; ++i) s.ssr.probePosition[i] = l.ssrProbe[i];
+  if (l.ssrProbe == "camera") {
+    s.ssr.probeAt = ProbeAt::Camera;
+  } else if (l.ssrProbe == "centre" || l.ssrProbe == "center") {
+    s.ssr.probeAt = ProbeAt::Centre;
+  } else {
+    float at[3];
+    char end = 0;
+    if (std::sscanf(l.ssrProbe.c_str(), "%f,%f,%f%c", &at[0], &at[1], &at[2], &end) != 3)
+      throw Error("--ssr-probe '" + l.ssrProbe + "': camera, centre or X,Y,Z (three numbers)");
+    s.ssr.probeAt = ProbeAt::Position;
+    for (size_t i = 0; i < 3; ++i) s.ssr.probePosition[i] = at[i];
   }
   if (l.ssrProbeSize) s.ssr.probeSize = *l.ssrProbeSize;
   if (l.depthLayers != 1 && l.depthLayers != 2)
@@ -152,9 +157,8 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
                   "environment in the ray's direction) or probe (six views of the scene rendered "
                   "once from the first frame's camera or --ssr-probe; docs/ssr.md)");
   cmd->add_option("--ssr-probe", l.ssrProbe,
-                  "X,Y,Z: where the SSR probe is rendered from (default: the first frame's "
-                  "camera)")
-      ->delimiter(',');
+                  "where the SSR probe is rendered from: camera (the first frame's, default), "
+                  "centre (of the drawn bounds) or X,Y,Z");
   cmd->add_option("--ssr-probe-size", l.ssrProbeSize,
                   "texels per side of each of the SSR probe's six faces (8..1024, default 128)");
   cmd->add_option("--depth-layers", l.depthLayers,

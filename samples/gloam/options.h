@@ -27,7 +27,7 @@ struct LightingArgs {
   bool ssrDiffuseOnly = false;
   bool noSsrCompact = false;
   std::string ssrFallback = "none";
-  std::vector<float> ssrProbe;  // --ssr-probe X,Y,Z (empty: the first frame's camera)
+  std::string ssrProbe = "camera";  // --ssr-probe camera|centre|X,Y,Z
   std::optional<uint32_t> ssrProbeSize;
   uint32_t depthLayers = 1;  // 1 or 2 (Settings::depthLayers)
   std::optional<float> aoRadius;      // absent: the default, scaled to the scene

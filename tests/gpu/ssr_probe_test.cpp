@@ -106,7 +106,7 @@ TEST_F(GpuTest, SsrProbeFacesSeeTheirDirectionsAtTheirDistances) {
 
 // The renderer renders the probe once, where the first frame's camera stands, and keeps it while
 // the camera moves; a new scene renders it again from the camera of that frame; a named position
-// renders it there. Every frame stays validation-clean; Stats name the probe and its bytes.
+// renders it there, and the centre placement at the drawn bounds' centre. Every frame stays validation-clean; Stats name the probe and its bytes.
 TEST_F(GpuTest, SsrProbeIsRenderedOnceUntilWhatItShowsChanges) {
   Scene room = glowingRoom();
   room.materials[3].metallic = 1.0f;  // a mirror floor, so that SSR is planned
@@ -130,11 +130,15 @@ TEST_F(GpuTest, SsrProbeIsRenderedOnceUntilWhatItShowsChanges) {
   addQuad(other, {-0.5f, -1.9f, -0.5f}, {1, 0, 0}, {0, 0, 1}, 0);  // new geometry
   r.render(other, Camera::lookAt({0.5f, 1, 1}, {0, -1, -1}));
   EXPECT_NE(probeNote().find("from (0.5, 1, 1)"), std::string::npos) << probeNote();
-  st.ssr.probeAtCamera = false;
+  st.ssr.probeAt = ProbeAt::Position;
   st.ssr.probePosition[0] = -1.0f;
   r.setSettings(st);
   r.render(other, first);
   EXPECT_NE(probeNote().find("from (-1, 0, 0)"), std::string::npos) << probeNote();
+  st.ssr.probeAt = ProbeAt::Centre;  // of the drawn bounds: the room's
+  r.setSettings(st);
+  r.render(other, first);
+  EXPECT_NE(probeNote().find("from (0, 0, 0)"), std::string::npos) << probeNote();
   st.ssr.fallback = SsrFallback::Sky;
   r.setSettings(st);
   r.render(other, first);
@@ -157,7 +161,7 @@ TEST_F(GpuTest, SsrProbeAtItsExtremesStaysFinite) {
       st.height = side == 1 ? 1 : 36;
       st.ssr.fallback = SsrFallback::Probe;
       st.ssr.probeSize = 8;
-      st.ssr.probeAtCamera = false;
+      st.ssr.probeAt = ProbeAt::Position;
       for (int k = 0; k < 3; ++k) st.ssr.probePosition[k] = at[k];
       st.aovs = AovSet::of({Aov::Reflection});
       const Frame f = Renderer(ctx, st).render(room, cam);

@@ -149,6 +149,11 @@ struct SsaoSettings {
 
 // What SSR reflects where the screen has no answer (SsrSettings::fallback).
 enum class SsrFallback { None, Sky, Probe };
+// Where the SSR probe stands: at the camera of the frame that first renders it (it sees what
+// the camera sees and what lies outside the view, not what the camera's view hides), at the
+// centre of the drawn bounds (it may see behind occluders, or stand inside an object), or at
+// SsrSettings::probePosition (docs/ssr.md, "The probe fallback").
+enum class ProbeAt { Camera, Centre, Position };
 std::string_view toString(SsrFallback f);
 std::optional<SsrFallback> parseSsrFallback(std::string_view name);  // none, sky, probe
 
@@ -170,13 +175,13 @@ struct SsrSettings {
   // blended in by how little the screen-space hit is trusted (docs/ssr.md, "What the screen
   // lacks"): nothing (the reflection fades out), the sky (the hemispherical ambient looked up
   // in the ray's direction), or a probe: six 90-degree views of the lit scene with their
-  // distances, rendered once from probePosition (or from the camera of the first frame that
-  // needs it), which the ray marches (distance impostors, Szirmay-Kalos et al. 2005); where
-  // the probe sees nothing the ray meets, the sky.
+  // distances, rendered once from where probeAt puts it, which the ray marches (distance
+  // impostors, Szirmay-Kalos et al. 2005); where the probe sees nothing the ray meets, the
+  // sky.
   SsrFallback fallback = SsrFallback::None;
   uint32_t probeSize = 128;       // texels per side of each of the probe's six faces (8..1024)
-  bool probeAtCamera = true;      // the probe stands at the camera of the frame that renders it
-  float probePosition[3] = {0.0f, 0.0f, 0.0f};  // world position when !probeAtCamera
+  ProbeAt probeAt = ProbeAt::Camera;            // where the probe stands
+  float probePosition[3] = {0.0f, 0.0f, 0.0f};  // world position for ProbeAt::Position
   bool readHits = false;  // read back each ray's hit pixel and iterations (bench, tests)
   // Trace only the pixels below the roughness cutoff: a classification pass lists them and the
   // trace runs over the list in full work groups (an indirect dispatch, as FidelityFX SSSR

@@ -622,11 +622,16 @@ struct Renderer::Impl {
   void ensureProbe(const Scene& sc, const Camera& camera) {
     if (!plan.has(PassId::Reflections) || settings.ssr.fallback != SsrFallback::Probe) return;
     const SsrSettings& r = settings.ssr;
-    const glm::vec3 at = r.probeAtCamera && probeKey && probeKey->geometry == scene->uploadId()
-                             ? probeKey->position  // rendered once: it stays where it was
-                         : r.probeAtCamera ? camera.position()
-                                           : glm::vec3(r.probePosition[0], r.probePosition[1],
-                                                       r.probePosition[2]);
+    Bounds drawn;
+    for (const GpuScene::DrawRange& d : scene->draws) {
+      drawn.extend(d.boundsMin);
+      drawn.extend(d.boundsMax);
+    }
+    glm::vec3 at(r.probePosition[0], r.probePosition[1], r.probePosition[2]);
+    if (r.probeAt == ProbeAt::Centre && !drawn.empty()) at = 0.5f * (drawn.min + drawn.max);
+    if (r.probeAt == ProbeAt::Camera)  // rendered once: it stays where the first frame put it
+      at = probeKey && probeKey->geometry == scene->uploadId() ? probeKey->position
+                                                               : camera.position();
     const ProbeKey key{scene->uploadId(), at, r.probeSize, probeSettings(settings)};
     if (probeKey && *probeKey == key) return;
     const ProbeFaces faces =
@@ -660,11 +665,7 @@ struct Renderer::Impl {
     probeKey = key;
     probeMs = faces.ms;
     // How far a ray marches through the probe: across the drawn bounds and the probe's place.
-    Bounds b;
-    for (const GpuScene::DrawRange& d : scene->draws) {
-      b.extend(d.boundsMin);
-      b.extend(d.boundsMax);
-    }
+    Bounds b = drawn;
     b.extend(at);
     const float diagonal = std::max(glm::length(b.max - b.min), 1e-6f);
     probeParams.position = glm::vec4(at, diagonal);

@@ -326,6 +326,9 @@ void validate(const Settings& s, uint32_t maxDimension) {
   if (r.probeSize < 8 || r.probeSize > 1024)
     throw Error("SSR probe size must be 8..1024 texels per face (got " +
                 std::to_string(r.probeSize) + ")");
+  if (uint32_t(r.probeAt) > uint32_t(ProbeAt::Position))
+    throw Error("SSR probe placement " + std::to_string(uint32_t(r.probeAt)) +
+                " is not one of camera, centre, position");
   for (float c : r.probePosition)
     if (!(std::abs(c) < 1e30f)) throw Error("SSR probe position must be finite");
   const SsaoSettings& a = s.ssao;

@@ -174,11 +174,58 @@ TEST_F(GpuTest, GuardBandZeroOrDroppedChangesNothing) {
   EXPECT_EQ(a.ldrRgba8, b.ldrRgba8);
   EXPECT_EQ(a.beauty.pixels, b.beauty.pixels);
   EXPECT_EQ(b.stats.guardBandBytes, 0u);
-  // Temporal reuse: dropped with its note.
-  Settings temporal = aoSettings(24, 96, 54);
-  temporal.temporal.ao = true;
-  const Frame t = Renderer(ctx, temporal).render(s, c);
-  EXPECT_TRUE(hasNote(t.stats, "guard band dropped: temporal reuse"));
+}
+
+// Temporal reuse with a band: the history covers the enlarged image, so a strafing camera's
+// pixels that enter the view from the band bring their history, and the crop's interior is
+// what it is without the band (the noise tile lines up: the band is a multiple of 4). Along 6
+// frames of a strafe over the box just outside the view:
+// - the interior (the view less 24 px on each side) agrees with the unbanded run;
+// - the right strip (the box's side) stays near the ray-traced AO with the band, and not
+//   without it;
+// - every history AOV and the AO stay finite, the crop W x H.
+TEST_F(GpuTest, GuardBandWithTemporalReuseKeepsHistoryInTheBand) {
+  Camera c;  // at the origin, looking down -Z
+  const Scene s = boxOutsideTheView(c);
+  const reference::AoReference tracer(s);
+  auto run = [&](uint32_t band) {
+    Settings st = aoSettings(band);
+    st.temporal.ao = true;
+    Renderer r(ctx, st);
+    Frame f;
+    for (int k = 0; k < 6; ++k) {
+      Camera ck = c;
+      ck.world = glm::translate(glm::mat4(1.0f), glm::vec3(-0.01f * float(k), 0.0f, 0.0f));
+      f = r.render(s, ck);
+      c = ck;
+    }
+    return f;
+  };
+  const Camera start = c;
+  const Frame off = run(0);
+  c = start;
+  const Frame on = run(16);
+  expectFinite(on, "band 16 with temporal");
+  EXPECT_TRUE(hasNote(on.stats, "guard band: 16 px"));
+  const ImageData& aoOff = *off.find(Aov::Ao);
+  const ImageData& aoOn = *on.find(Aov::Ao);
+  double interior = 0;
+  size_t n = 0;
+  for (uint32_t y = 24; y < kH - 24; ++y)
+    for (uint32_t x = 24; x < kW - 24; ++x, ++n)
+      interior += std::abs(double(aoOn.at(x, y, 0)) - aoOff.at(x, y, 0));
+  interior /= double(n);
+  const ImageData ref =
+      tracer.aoImage(c, *on.find(Aov::Depth), *on.find(Aov::Normal), 0.5f, 512);
+  const double stripOff = rightStripMae(aoOff, ref, 6), stripOn = rightStripMae(aoOn, ref, 6);
+  std::printf("temporal, 6 frames: interior |band - none| %.5f, right strip MAE %.4f -> %.4f\n",
+              interior, stripOff, stripOn);
+  // Measured: interior 0 (bit-identical), strip 0.212 -> 0.053. The strip's bound is looser
+  // than a single frame's (0.05 against its 0.032): by frame 6 the accumulated raw AO is
+  // barely blurred any more (shrinkAge), and 6 frames' rotations average less than the blur.
+  EXPECT_LT(interior, 2e-3);
+  EXPECT_GT(stripOff, 0.15);
+  EXPECT_LT(stripOn, 0.08);
 }
 
 // Extremes: 25 % of the view, odd sizes and bands, 1x1, half-resolution SSAO (band rounded up

@@ -90,12 +90,12 @@ TEST(GuardBandPlan, DroppedWithANoteWhereNothingReadsIt) {
   // SSR alone keeps it.
   s.ssr.enabled = true;
   EXPECT_EQ(planFrame(features(), s, lavapipeLimits()).guardBand, 16u);
-  // Temporal reuse: dropped (the history is the view's size).
+  // Temporal reuse keeps it: the history covers the enlarged image.
   s = banded(16);
   s.temporal.ao = true;
   p = planFrame(features(), s, lavapipeLimits());
-  EXPECT_EQ(p.guardBand, 0u);
-  EXPECT_TRUE(hasNote(p, "guard band dropped: temporal reuse"));
+  EXPECT_EQ(p.guardBand, 16u);
+  EXPECT_TRUE(p.has(PassId::AoTemporal));
   // The forward mode has neither pass.
   s = banded(16);
   s.mode = LightingMode::Forward;

@@ -452,7 +452,7 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
       {"ssr.probe", VK_FORMAT_R16G16B16A16_SFLOAT, probeSize, probeSize, 1, probeLayers},
       vk::SyncState(1, probeLayers));
   if (f.plan.has(PassId::History)) {
-    const uint32_t w = settings.width, h = settings.height;
+    const uint32_t w = f.plan.width(settings), h = f.plan.height(settings);
     if (f.plan.has(PassId::AoTemporal))
       in.history.ao = g.importImage({"history.ao", TemporalPass::kAoFormat, w, h}, {});
     if (f.plan.has(PassId::SsrTemporal)) {

@@ -208,15 +208,12 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
     // Half-resolution SSAO looks occluders up in the pyramid's first (half-size) mip.
     const bool ssao = s.ssao.enabled && s.ssao.radius > 0.0f;
     // Guard band: only where a pass looks past the view's border (SSAO's occluders, SSR's
-    // hits). Not with temporal reuse: the history is kept for the view's W x H pixels, and
-    // reprojecting an enlarged frame into it is not built (docs/ssao.md, "Guard band").
+    // hits). With temporal reuse the history is kept for the enlarged image too, so pixels
+    // that enter the view from the band bring their history (docs/ssao.md, "Guard band").
     if (s.guardBand > 0) {
       if (!ssao && !ssr) {
         plan.notes.push_back("guard band dropped: neither SSAO nor SSR runs (no pass reads past "
                              "the view)");
-      } else if (temporal) {
-        plan.notes.push_back("guard band dropped: temporal reuse is on (its history is the "
-                             "view's size; a band with temporal is not built)");
       } else {
         // Half-resolution SSAO crops its half-size AO at M / 2: the band is rounded up to even.
         plan.guardBand = s.ssao.resolution == SsaoResolution::Half && ssao

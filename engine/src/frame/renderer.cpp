@@ -479,8 +479,9 @@ struct Renderer::Impl {
     in.probe = g.importImage(usesProbe() ? probe : unusedProbe);
     if (plan.has(PassId::History)) {
       // Persistent: the history survives frames and is shared by every slot (the GPU runs the
-      // frames in order, so frame k+1 reads what frame k stored).
-      const uint32_t w = settings.width, h = settings.height;
+      // frames in order, so frame k+1 reads what frame k stored). The internal extent: with a
+      // guard band the band keeps history too.
+      const uint32_t w = plan.width(settings), h = plan.height(settings);
       const VkImageUsageFlags copied = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
       TemporalPass::History& hist = in.history;
       if (plan.has(PassId::AoTemporal))

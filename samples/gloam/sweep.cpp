@@ -194,6 +194,9 @@ int runSweep(const SweepArgs& a) {
         r.config.settings.height = spec.height;
         r.config.lights = demo ? sd.args.lights : uint32_t(scene0.lights.size());
         applyPreset(r.config.settings, p);
+        // The world-unit knobs follow the scene's size, as `gloam render` and `bench` set them
+        // (scaleToScene); an explicit ao_radius, and a swept knob, are kept as given.
+        gloam::scaleToScene(r.config.settings, features.size);
         if (sd.aoRadius > 0)
           r.config.settings.ssao.radius = r.config.settings.ssao.range = sd.aoRadius;
         for (const Knob& k : g.fixed) applyKnob(r.config, k.name, k.value);

@@ -3,7 +3,8 @@
 #   scripts/atlas.sh
 # 1. builds the release preset and runs `gloam bench --sweep bench/atlas.json` (320x180, the
 #    courtyard + three shared glTF scenes) -> docs/data/atlas_320x180.{json,csv,txt}, and
-#    bench/atlas_screen.json (guard band x depth layers) -> docs/data/atlas_screen_320x180.*;
+#    bench/atlas_screen.json (guard band x depth layers) -> docs/data/atlas_screen_320x180.*,
+#    plotted by scripts/screen_plots.sh;
 # 2. plots the CSV (scripts/plots.sh, gnuplot) -> docs/img/tradeoff_*.svg, docs/img/lights.svg;
 # 3. contact sheets with oiiotool (openimageio-tools) -> docs/img/contact_<scene>_{ao,ssr}.png:
 #    reference | fast | balanced | quality | |quality - reference| x 4 (reflections x 3).
@@ -30,6 +31,7 @@ scripts/plots.sh docs/data/atlas_320x180.csv docs/img
 # What the screen lacks (docs/tradeoffs.md): guard band and second depth layer as knobs.
 "$gloam" bench --sweep bench/atlas_screen.json --json docs/data/atlas_screen_320x180.json |
   tee docs/data/atlas_screen_320x180.txt
+scripts/screen_plots.sh docs/data/atlas_screen_320x180.csv docs/img
 
 # Contact sheets: one row per scene and effect, each tile labelled when a font is at hand.
 font=/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf

@@ -215,3 +215,29 @@ TEST_F(GpuTest, HostTargetsOfAGuardBandedFrameHoldTheView) {
     EXPECT_LE(worst, tol) << "largest difference in 8-bit steps";
   }
 }
+
+// The SSR probe fallback under record(): the first recorded frame renders the probe (six frames
+// of a renderer of its own, submitted and waited for before anything is recorded into the host's
+// command buffer) and writes what render() shows with the same settings and camera.
+TEST_F(GpuTest, HostTargetOfAProbeFallbackFrameHoldsWhatRenderShows) {
+  vk::Device& d = ctx->device();
+  Scene scene = Scene::demo("courtyard", {16, 1});
+  Settings s;
+  s.width = 96, s.height = 54;
+  s.ssr.fallback = SsrFallback::Probe;
+  s.ssr.probeSize = 16;
+  s.aovs = AovSet::of({Aov::Beauty});
+  const Camera cam = scene.cameras.at(0);
+  const Frame ref = Renderer(ctx, s).render(scene, cam);
+  Renderer r(ctx, s);
+  const std::vector<uint8_t> got =
+      recordInto(d, r, scene, cam, VK_FORMAT_R8G8B8A8_UNORM, 96, 54, VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  ASSERT_EQ(got.size(), ref.ldrRgba8.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < got.size(); i += 4)
+    for (int c = 0; c < 3; ++c) differ += got[i + c] != ref.ldrRgba8[i + c];
+  EXPECT_EQ(differ, 0u) << "bytes that differ from render()'s";
+  bool noted = false;
+  for (const std::string& n : r.lastStats().notes) noted |= n.rfind("ssr probe: ", 0) == 0;
+  EXPECT_TRUE(noted) << "the recorded frame's stats name its probe";
+}

@@ -280,6 +280,10 @@ int main(int argc, char** argv) {
       ->needs(to);
   bc->add_option("--frames", temporalBench.frames, "with --temporal: frames along the path (2..1000)")
       ->needs(to);
+  bc->add_option("--glossy-samples", temporalBench.glossySamples,
+                 "with --temporal: GGX samples per pixel of the glossy SSR reference (0: none; "
+                 "docs/temporal.md)")
+      ->needs(to);
   bc->add_option("--modes", bench.modes, "lighting modes, e.g. forward,deferred,tiled")
       ->delimiter(',');
   bc->add_option("--presets", bench.presets, "presets, e.g. fast,balanced,quality,reference")

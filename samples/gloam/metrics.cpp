@@ -141,4 +141,19 @@ SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
   return e;
 }
 
+double glossyRmse(const ImageData& reflection, const ImageData& glossy, const ImageData& roughness,
+                  float cutoff) {
+  double err = 0, norm = 0;
+  for (size_t i = 0; i < roughness.pixels.size(); ++i) {
+    const float r = roughness.pixels[i];
+    if (!(r > kMirrorRoughness && r < cutoff) || !(reflection.pixels[i * 4 + 3] > 0.0f)) continue;
+    for (size_t c = 0; c < 3; ++c) {
+      const double d = double(reflection.pixels[i * 4 + c]) - glossy.pixels[i * 3 + c];
+      err += d * d;
+      norm += double(glossy.pixels[i * 3 + c]) * glossy.pixels[i * 3 + c];
+    }
+  }
+  return norm > 0 ? std::sqrt(err / norm) : 0.0;
+}
+
 }  // namespace gloam::cli

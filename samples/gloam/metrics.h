@@ -52,5 +52,11 @@ reference::Ambient referenceAmbient(const Settings& s);
 const char* caseName(int c);
 SsrError ssrError(const Frame& f, const reference::ReflectionReference& ref,
                   const ImageData& roughness);
+// Relative RMSE (sqrt(sum d^2 / sum ref^2)) of SSR's reflected colour (the Reflection AOV)
+// against the glossy reference (ReflectionTracer::traceGlossy) over the rough reflective
+// pixels, 0.1 < roughness < cutoff, whose reflection has a weight > 0: how close the jittered
+// rays (averaged over frames with temporal reuse) come to the GGX lobe's radiance.
+double glossyRmse(const ImageData& reflection, const ImageData& glossy, const ImageData& roughness,
+                  float cutoff);
 
 }  // namespace gloam::cli

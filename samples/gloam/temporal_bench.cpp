@@ -29,6 +29,7 @@ struct FrameTruth {
   Frame geometry;  // depth, normal, roughness
   ImageData ao;
   reference::ReflectionReference reflection;
+  ImageData glossy;  // the glossy reflection reference (--glossy-samples), or empty
   std::vector<uint32_t> visibleFor;  // frames; 0: newly visible (disoccluded) in this frame
 };
 
@@ -74,7 +75,7 @@ struct Run {
   std::string preset, variant;
   bool temporal = false;
   std::vector<double> aoMae, aoRmse, frameMs, aoMs, ssrMs;
-  std::vector<double> recall, precision, colorRmse;
+  std::vector<double> recall, precision, colorRmse, glossyRmse;
   // Per k = 0..8: AO error over pixels that became visible k frames ago (all frames).
   std::vector<double> disSum = std::vector<double>(kDisocclusionBins, 0.0);
   std::vector<double> disCount = std::vector<double>(kDisocclusionBins, 0.0);
@@ -103,6 +104,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
   Settings unscaled = makeSettings(a.width, a.height, a.preset, a.hdr32, a.lighting);
   checkRange("--reference-rays", a.referenceRays, 1, kMaxRays);
   checkRange("--frames", t.frames, 2, 1000);
+  checkRange("--glossy-samples", t.glossySamples, 0, 65536);
   std::vector<Preset> presets;
   for (const std::string& p :
        a.presets.empty() ? std::vector<std::string>{"fast", "balanced", "quality"} : a.presets) {
@@ -155,6 +157,11 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
                                      *ft.geometry.find(Aov::Normal),
                                      *ft.geometry.find(Aov::Roughness), base.ssr.roughnessCutoff,
                                      lights, {});
+      if (base.ssr.enabled && t.glossySamples > 0)
+        ft.glossy = tracer.traceGlossy(ft.camera, *ft.geometry.find(Aov::Depth),
+                                       *ft.geometry.find(Aov::Normal),
+                                       *ft.geometry.find(Aov::Roughness), base.ssr.roughnessCutoff,
+                                       lights, referenceAmbient(base), t.glossySamples);
       trackVisibility(ft, i ? &truth[i - 1] : nullptr, w, h);
     }
   }
@@ -212,6 +219,11 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
           run.precision.push_back(e.precision);
           run.colorRmse.push_back(e.colorRmse);
         }
+        if (!ft.glossy.pixels.empty())
+          if (const ImageData* refl = f.find(Aov::Reflection))
+            run.glossyRmse.push_back(
+                glossyRmse(*refl, ft.glossy, *ft.geometry.find(Aov::Roughness),
+                           base.ssr.roughnessCutoff));
         run.frameMs.push_back(f.stats.frameMs);
         run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal"}));
         run.ssrMs.push_back(passMs(f, {"reflections", "ssr_temporal", "composite"}));
@@ -240,10 +252,11 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       const size_t half = q.aoMae.size() / 2;
       std::printf(
           "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
-          "colour %.3f  ms: frame %.1f ao %.1f ssr %.1f  shimmer %.4f  ghost %.2f%%\n",
+          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f ssr %.1f  shimmer %.4f  ghost %.2f%%\n",
           q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
           q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
-          mean(q.precision, half), mean(q.colorRmse, half), mean(q.frameMs, 1), mean(q.aoMs, 1),
+          mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
+          mean(q.frameMs, 1), mean(q.aoMs, 1),
           mean(q.ssrMs, 1), q.shimmer,
           q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
       std::fflush(stdout);
@@ -254,6 +267,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
   j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
   j.value("scene", scene.name).value("width", w).value("height", h);
   j.value("path", t.path).value("frames", t.frames).value("reference_rays", a.referenceRays);
+  j.value("glossy_samples", t.glossySamples);
   j.beginArray("runs");
   for (const Run& q : runs) {
     j.beginObject();
@@ -268,6 +282,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
     series("ssr_recall", q.recall);
     series("ssr_precision", q.precision);
     series("ssr_color_rmse", q.colorRmse);
+    series("ssr_glossy_rmse", q.glossyRmse);
     series("frame_ms", q.frameMs);
     series("ao_ms", q.aoMs);
     series("ssr_ms", q.ssrMs);

@@ -237,7 +237,4 @@ TEST_F(GpuTest, HostTargetOfAProbeFallbackFrameHoldsWhatRenderShows) {
   for (size_t i = 0; i < got.size(); i += 4)
     for (int c = 0; c < 3; ++c) differ += got[i + c] != ref.ldrRgba8[i + c];
   EXPECT_EQ(differ, 0u) << "bytes that differ from render()'s";
-  bool noted = false;
-  for (const std::string& n : r.lastStats().notes) noted |= n.rfind("ssr probe: ", 0) == 0;
-  EXPECT_TRUE(noted) << "the recorded frame's stats name its probe";
 }

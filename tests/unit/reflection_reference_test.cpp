@@ -281,6 +281,98 @@ TEST(ReflectionReference, RoughPixelsAreNotReflective) {
   for (float v : r.color.pixels) EXPECT_EQ(v, 0.0f);
 }
 
+// The glossy reference (traceGlossy): at roughness 0 every GGX sample is the mirror ray, so it
+// equals the mirror reference; under a uniform environment with nothing to hit it is that
+// colour at every roughness (the weights normalise); under the sky-over-ground hemisphere it
+// matches a quadrature of the lobe integral; and the pixels the mirror reference leaves out
+// stay 0.
+TEST(ReflectionReference, GlossyReference) {
+  Fixture fx;
+  const ReflectionTracer tracer(fx.scene);
+  const ReflectionReference mirror = fx.trace();
+  const ImageData g0 =
+      tracer.traceGlossy(fx.cam, fx.depth, fx.normal, fx.rough, 0.5f, fx.lights, fx.ambient, 16);
+  ASSERT_EQ(g0.layer, "reflection_glossy_reference");
+  ASSERT_EQ(g0.pixels.size(), mirror.color.pixels.size());
+  size_t floor = 0;
+  for (size_t i = 0; i < fx.face.size(); ++i) {
+    if (fx.face[i] != kFloor) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(g0.pixels[i * 3 + k], 0.0f);
+      continue;
+    }
+    ++floor;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(g0.pixels[i * 3 + k], mirror.color.pixels[i * 3 + k],
+                  1e-4 * mirror.color.pixels[i * 3 + k] + 1e-6)
+          << i;
+  }
+  ASSERT_GT(floor, 100u);
+
+  // No box, no lights: only the environment.
+  Fixture open;
+  open.scene.draws.resize(1);  // the floor
+  open.lights = gloam::PackedLights{};
+  const ReflectionTracer openTracer(open.scene);
+  for (size_t i = 0; i < open.face.size(); ++i)
+    if (open.face[i] == kFloor) open.rough.pixels[i] = 0.4f;
+  gloam::reference::Ambient uniform;
+  uniform.sky = uniform.ground = dvec3(0.3, 0.5, 0.7);
+  const ImageData u = openTracer.traceGlossy(open.cam, open.depth, open.normal, open.rough, 0.5f,
+                                             open.lights, uniform, 32);
+  for (size_t i = 0; i < open.face.size(); ++i) {
+    if (open.face[i] != kFloor) continue;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(u.pixels[i * 3 + k], uniform.sky[k], 1e-6) << i;
+  }
+
+  // Under the sky-over-ground hemisphere, against a quadrature of the same integral: the
+  // n.l-weighted mean of the environment over the directions l = reflect(v, h), h distributed
+  // as GGX's D(h) (n.h), i.e. l with density D (n.h) / (4 |v.h|), on a 512 x 1024 grid of the
+  // hemisphere.
+  gloam::reference::Ambient hemisphere;
+  hemisphere.sky = dvec3(0.2, 0.4, 0.8);
+  hemisphere.ground = dvec3(0.05);
+  const double kPi = 3.14159265358979323846;
+  for (const float r : {0.2f, 0.45f}) {
+    for (size_t i = 0; i < open.face.size(); ++i)
+      if (open.face[i] == kFloor) open.rough.pixels[i] = r;
+    const ImageData img = openTracer.traceGlossy(open.cam, open.depth, open.normal, open.rough,
+                                                 0.5f, open.lights, hemisphere, 1024);
+    const double alpha = double(r) * r, a2 = alpha * alpha;
+    for (const uint32_t x : {8u, 20u, 31u}) {
+      const uint32_t y = kH - 3;
+      const size_t i = size_t(y) * kW + x;
+      ASSERT_EQ(open.face[i], kFloor);
+      const dvec3 p =
+          gloam::reference::worldPosition(open.cam, kW, kH, x, y, open.depth.pixels[i]);
+      const dvec3 v = glm::normalize(p - dvec3(open.cam.position()));  // eye to surface
+      const dvec3 n(0, 1, 0);
+      double num = 0, den = 0;
+      const int nt = 512, np = 1024;
+      for (int it = 0; it < nt; ++it) {
+        const double th = (it + 0.5) / nt * 0.5 * kPi;
+        for (int ip = 0; ip < np; ++ip) {
+          const double ph = (ip + 0.5) / np * 2.0 * kPi;
+          const dvec3 l(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+          const dvec3 hv = glm::normalize(l - v);
+          const double noh = glm::dot(n, hv), voh = std::abs(glm::dot(-v, hv));
+          if (noh <= 0.0 || voh <= 0.0) continue;
+          const double dd = noh * noh * (a2 - 1.0) + 1.0;
+          const double d = a2 / (kPi * dd * dd);
+          const double w = l.y * d * noh / (4.0 * voh) * std::sin(th);
+          num += w * (hemisphere.ground.z + (hemisphere.sky.z - hemisphere.ground.z) *
+                                                std::clamp(l.y * 0.5 + 0.5, 0.0, 1.0));
+          den += w;
+        }
+      }
+      EXPECT_NEAR(img.pixels[i * 3 + 2], num / den, 5e-3 * num / den)
+          << "roughness " << r << " pixel " << x;
+    }
+  }
+  EXPECT_THROW(tracer.traceGlossy(fx.cam, fx.depth, fx.normal, fx.rough, 0.5f, fx.lights,
+                                  fx.ambient, 0),
+               gloam::Error);
+}
+
 TEST(ReflectionReference, MismatchedAovsThrow) {
   const Fixture fx;
   const ReflectionTracer tracer(fx.scene);

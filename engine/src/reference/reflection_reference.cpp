@@ -74,6 +74,55 @@ struct ReflectionTracer::Impl {
                        /*cornerAttributes=*/true}),
         materials(scene.materials),
         textures(scene.textures) {}
+
+  // The colour a ray along `r` brings back from its Embree hit `rh` at `hp`: the hit
+  // shaded as the reflecting point `p` sees it (base colour texture, material factors, every
+  // light, shadow rays for the lights the frame shadows).
+  glm::dvec3 shadeHit(const RTCRayHit& rh, glm::dvec3 r, glm::dvec3 hp, double depth,
+                      glm::dvec3 p, const PackedLights& lights, const Ambient& ambient,
+                      bool anyShadowed) const {
+    // Shade the hit as the reflecting point sees it.
+    const detail::EmbreeScene::Geometry& g = embree.geometry(rh.hit.geomID);
+    const Material& mat = materials[g.material];
+    const float u = rh.hit.u, bv = rh.hit.v;
+    glm::dvec3 sn = glm::dvec3(g.normalAt(rh.hit.primID, u, bv));
+    double snLen = glm::length(sn);
+    if (!(snLen > 0.0) || !std::isfinite(snLen)) {
+      sn = glm::dvec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);  // geometric normal
+      snLen = glm::length(sn);
+    }
+    sn = snLen > 0.0 ? sn / snLen : -r;
+    if (glm::dot(sn, r) > 0.0) sn = -sn;  // face the ray origin
+
+    Surface s;
+    s.position = hp;
+    s.normal = sn;
+    s.baseColor = glm::dvec3(glm::vec3(mat.baseColorFactor));
+    if (mat.baseColorTexture >= 0) {
+      const Texture& tex = textures[size_t(mat.baseColorTexture)];
+      const uint8_t* t = texel(tex, g.uvAt(rh.hit.primID, u, bv));
+      for (int k = 0; k < 3; ++k) {
+        const double cv = t[k] / 255.0;
+        s.baseColor[k] *= tex.srgb ? srgbDecode(cv) : cv;
+      }
+    }
+    // Material factors only: metallic-roughness (and normal, occlusion, emissive) textures
+    // are ignored by this reference.
+    s.metallic = mat.metallic;
+    s.roughness = mat.roughness;
+    s.emissive = glm::dvec3(mat.emissiveFactor) * double(mat.emissiveStrength);
+    // Shadow rays for the lights the frame shadows (spot.w > 0.5: markShadowedLights), so the
+    // reflected colour is shadowed exactly where the engine's lighting is.
+    std::vector<double> vis;
+    if (anyShadowed) {
+      vis.assign(lights.lights.size(), 1.0);
+      const double heps = 1e-4 * std::max(glm::length(hp), double(rh.ray.tfar) + depth);
+      for (size_t k = 0; k < lights.lights.size(); ++k)
+        if (lights.lights[k].spot.w > 0.5f)
+          vis[k] = detail::shadowRay(embree, lights.lights[k], hp, sn, heps, nullptr);
+    }
+    return shade(lights, ambient, s, p, 1.0, vis);
+  }
 };
 
 ReflectionTracer::ReflectionTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
@@ -166,51 +215,113 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     out.cls[i] = c;
     if (c == ReflectionClass::VisibleHit) out.hitPixel[i] = glm::vec2(px);
 
-    // Shade the hit as the reflecting point sees it.
-    const detail::EmbreeScene::Geometry& g = im.embree.geometry(rh.hit.geomID);
-    const Material& mat = im.materials[g.material];
-    const float u = rh.hit.u, bv = rh.hit.v;
-    glm::dvec3 sn = glm::dvec3(g.normalAt(rh.hit.primID, u, bv));
-    double snLen = glm::length(sn);
-    if (!(snLen > 0.0) || !std::isfinite(snLen)) {
-      sn = glm::dvec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);  // geometric normal
-      snLen = glm::length(sn);
-    }
-    sn = snLen > 0.0 ? sn / snLen : -r;
-    if (glm::dot(sn, r) > 0.0) sn = -sn;  // face the ray origin
-
-    Surface s;
-    s.position = hp;
-    s.normal = sn;
-    s.baseColor = glm::dvec3(glm::vec3(mat.baseColorFactor));
-    if (mat.baseColorTexture >= 0) {
-      const Texture& tex = im.textures[size_t(mat.baseColorTexture)];
-      const uint8_t* t = texel(tex, g.uvAt(rh.hit.primID, u, bv));
-      for (int k = 0; k < 3; ++k) {
-        const double cv = t[k] / 255.0;
-        s.baseColor[k] *= tex.srgb ? srgbDecode(cv) : cv;
-      }
-    }
-    // Material factors only: metallic-roughness (and normal, occlusion, emissive) textures
-    // are ignored by this reference.
-    s.metallic = mat.metallic;
-    s.roughness = mat.roughness;
-    s.emissive = glm::dvec3(mat.emissiveFactor) * double(mat.emissiveStrength);
-    // Shadow rays for the lights the frame shadows (spot.w > 0.5: markShadowedLights), so the
-    // reflected colour is shadowed exactly where the engine's lighting is.
-    std::vector<double> vis;
-    if (anyShadowed) {
-      vis.assign(lights.lights.size(), 1.0);
-      const double heps = 1e-4 * std::max(glm::length(hp), double(rh.ray.tfar) + depth);
-      for (size_t k = 0; k < lights.lights.size(); ++k)
-        if (lights.lights[k].spot.w > 0.5f)
-          vis[k] = detail::shadowRay(im.embree, lights.lights[k], hp, sn, heps, nullptr);
-    }
-    const glm::dvec3 col = shade(lights, ambient, s, p, 1.0, vis);
+    const glm::dvec3 col = im.shadeHit(rh, r, hp, depth, p, lights, ambient, anyShadowed);
     for (int k = 0; k < 3; ++k) out.color.pixels[i * 3 + k] = float(col[k]);
   };
 
   // Each pixel writes only its own outputs: the thread count cannot change the result.
+  forEachRowParallel(h, [&](uint32_t y) {
+    for (uint32_t x = 0; x < w; ++x) tracePixel(size_t(y) * w + x, x, y);
+  });
+  return out;
+}
+
+namespace {
+
+// Van der Corput's radical inverse in base 2: the second coordinate of Hammersley's points.
+double radicalInverse(uint32_t i) {
+  i = (i << 16u) | (i >> 16u);
+  i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
+  i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
+  i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
+  i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
+  return double(i) * 2.3283064365386963e-10;
+}
+
+// A per-pixel shift of the point set in [0, 1)^2 (Cranley-Patterson rotation), from a hash of
+// the pixel, so neighbouring pixels do not share the same sample directions.
+glm::dvec2 pixelShift(uint32_t x, uint32_t y) {
+  uint32_t hsh = x * 73856093u ^ y * 19349663u;
+  hsh ^= hsh >> 16u, hsh *= 0x7feb352du, hsh ^= hsh >> 15u, hsh *= 0x846ca68bu, hsh ^= hsh >> 16u;
+  return {double(hsh & 0xFFFFu) / 65536.0, double(hsh >> 16u) / 65536.0};
+}
+
+}  // namespace
+
+ImageData ReflectionTracer::traceGlossy(const Camera& cam, const ImageData& depthAov,
+                                        const ImageData& normalAov,
+                                        const ImageData& roughnessAov, float roughnessCutoff,
+                                        const PackedLights& lights, const Ambient& ambient,
+                                        uint32_t samples) const {
+  const uint32_t w = depthAov.width, h = depthAov.height;
+  checkAov(depthAov, w, h, 1, "depth");
+  checkAov(normalAov, w, h, 3, "normal");
+  checkAov(roughnessAov, w, h, 1, "roughness");
+  if (samples < 1 || samples > 65536)
+    throw Error("ReflectionTracer::traceGlossy: samples must be 1..65536, got " +
+                std::to_string(samples));
+  ImageData out;
+  out.layer = "reflection_glossy_reference";
+  out.width = w;
+  out.height = h;
+  out.channels = {"R", "G", "B"};
+  out.type = PixelType::Float;
+  out.pixels.assign(size_t(w) * h * 3, 0.0f);
+  const Impl& im = *impl_;
+  const glm::dvec3 camPos(cam.position());
+  const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
+                                       [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
+  auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
+    const double depth = depthAov.pixels[i];
+    if (!(depth > 0.0) || !std::isfinite(depth)) return;
+    const double roughness = roughnessAov.pixels[i];
+    if (!(roughness < roughnessCutoff)) return;
+    glm::dvec3 n(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
+                 normalAov.pixels[i * 3 + 2]);
+    const double len = glm::length(n);
+    if (!(len > 0.0) || !std::isfinite(len)) return;
+    n /= len;
+    const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
+    const glm::dvec3 v = cam.orthographic ? glm::dvec3(cam.forward()) : glm::normalize(p - camPos);
+    const double eps = 1e-4 * std::max(depth, glm::length(p));
+    const glm::dvec3 o = p + n * eps;
+    // GGX (alpha = roughness^2, the BRDF's) half vectors around n, the reflection of the view
+    // ray about each, weighted by n.l: the lobe-filtered radiance of Karis 2013's split sum,
+    // which the composite multiplies by the Fresnel term.
+    const double alpha = std::max(roughness * roughness, 1e-8);
+    const glm::dvec3 t = glm::normalize(std::abs(n.y) < 0.99 ? glm::cross(n, glm::dvec3(0, 1, 0))
+                                                            : glm::cross(n, glm::dvec3(1, 0, 0)));
+    const glm::dvec3 b = glm::cross(n, t);
+    const glm::dvec2 shift = pixelShift(x, y);
+    glm::dvec3 sum(0.0);
+    double weight = 0.0;
+    for (uint32_t k = 0; k < samples; ++k) {
+      const double u1 = std::fmod((double(k) + 0.5) / double(samples) + shift.x, 1.0);
+      const double u2 = std::fmod(radicalInverse(k) + shift.y, 1.0);
+      const double phi = 2.0 * 3.14159265358979323846 * u1;
+      const double cosT = std::sqrt((1.0 - u2) / (1.0 + (alpha * alpha - 1.0) * u2));
+      const double sinT = std::sqrt(std::max(0.0, 1.0 - cosT * cosT));
+      const glm::dvec3 hv = t * (sinT * std::cos(phi)) + b * (sinT * std::sin(phi)) + n * cosT;
+      const glm::dvec3 l = glm::reflect(v, hv);
+      const double nol = glm::dot(n, l);
+      if (!(nol > 0.0)) continue;
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      RTCRayHit rh = detail::rayHit(o, l, eps);
+      rtcIntersect1(im.embree.scene(), &context, &rh);
+      glm::dvec3 c;
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        c = glm::mix(ambient.ground, ambient.sky, std::clamp(l.y * 0.5 + 0.5, 0.0, 1.0));
+      } else {
+        c = im.shadeHit(rh, l, o + l * double(rh.ray.tfar), depth, p, lights, ambient,
+                        anyShadowed);
+      }
+      sum += nol * c;
+      weight += nol;
+    }
+    if (weight > 0.0)
+      for (int k = 0; k < 3; ++k) out.pixels[i * 3 + k] = float(sum[k] / weight);
+  };
   forEachRowParallel(h, [&](uint32_t y) {
     for (uint32_t x = 0; x < w; ++x) tracePixel(size_t(y) * w + x, x, y);
   });

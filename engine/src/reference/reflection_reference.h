@@ -60,6 +60,18 @@ class ReflectionTracer {
                             float roughnessCutoff, const PackedLights& lights,
                             const Ambient& ambient) const;
 
+  // The glossy reference (layer "reflection_glossy_reference", RGB, float): per pixel below the
+  // roughness cutoff, the radiance of `samples` rays drawn from the GGX lobe of the pixel's
+  // roughness (alpha = roughness^2, half vectors importance-sampled, Hammersley points shifted
+  // per pixel) and averaged with weight n.l, the prefiltered radiance of Karis 2013's split
+  // sum: what a rough surface's reflection converges to, and what SSR's jittered rays averaged
+  // over frames approximate. Misses take the ambient hemisphere in the ray's direction. 0
+  // elsewhere. Deterministic and independent of the thread count.
+  ImageData traceGlossy(const Camera& cam, const ImageData& depthAov, const ImageData& normalAov,
+                        const ImageData& roughnessAov, float roughnessCutoff,
+                        const PackedLights& lights, const Ambient& ambient,
+                        uint32_t samples) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "frame/probe.h"
 #include "gpu_fixture.h"
 #include "shared/probe.h"
@@ -139,6 +141,12 @@ TEST_F(GpuTest, SsrProbeIsRenderedOnceUntilWhatItShowsChanges) {
   r.setSettings(st);
   r.render(other, first);
   EXPECT_NE(probeNote().find("from (0, 0, 0)"), std::string::npos) << probeNote();
+  // A draw that moves (no new upload) leaves a centre probe where it was rendered, although
+  // the drawn bounds' centre moves with it (the +x wall, 0.5 further out).
+  const std::string centre = probeNote();
+  other.draws[0].transform = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, 0.0f, 0.0f));
+  r.render(other, first);
+  EXPECT_EQ(probeNote(), centre) << "a moved draw must not render the probe again";
   st.ssr.fallback = SsrFallback::Sky;
   r.setSettings(st);
   r.render(other, first);

@@ -142,9 +142,12 @@ struct Renderer::Impl {
   // The SSR probe fallback (SsrSettings::fallback = Probe): rendered once, when a frame first
   // plans it, and again only when what it shows changes (the scene's geometry, the probe's
   // place or size, the ambient); `unusedProbe` is bound in its place otherwise.
+  // The placement, not the place it resolves to: a camera or centre probe is not rendered
+  // again when the camera or a draw moves.
   struct ProbeKey {
     uint64_t geometry = 0;  // GpuScene::uploadId: a new or restructured scene
-    glm::vec3 position{0.0f};
+    ProbeAt placement = ProbeAt::Camera;
+    glm::vec3 named{0.0f};  // SsrSettings::probePosition, for ProbeAt::Position only
     uint32_t size = 0;
     Settings settings;  // probeSettings() of the frame that rendered it
     bool operator==(const ProbeKey&) const = default;
@@ -567,7 +570,7 @@ struct Renderer::Impl {
       st.counters["ssr_probe_bytes"] = double(probe.bytes());
       st.counters["ssr_probe_ms"] = probeMs;
       char note[200];
-      const glm::vec3 at = probeKey->position;
+      const glm::vec3 at = glm::vec3(probeParams.position);
       std::snprintf(note, sizeof note,
                     "ssr probe: 6 faces of %ux%u RGBA16F (%.0f KiB) rendered once from (%g, %g, "
                     "%g) in %.1f ms of GPU time",
@@ -617,26 +620,28 @@ struct Renderer::Impl {
   }
 
   // The SSR probe this frame reads: rendered when the plan first needs it, or when the scene's
-  // geometry, the probe's place or size or the settings it is lit with changed. The old one is
-  // retired (a frame in flight may read it). Its renders run on a renderer of their own and
-  // wait for the GPU (frame/probe.cpp).
+  // geometry, the probe's placement or size or the settings it is lit with changed (not when the
+  // camera or a draw moves). The old one is retired (a frame in flight may read it). Its renders
+  // run on a renderer of their own and wait for the GPU (frame/probe.cpp).
   void ensureProbe(const Scene& sc, const Camera& camera) {
     if (!plan.has(PassId::Reflections) || settings.ssr.fallback != SsrFallback::Probe) return;
     const SsrSettings& r = settings.ssr;
-    Bounds drawn;
-    for (const GpuScene::DrawRange& d : scene->draws) {
-      drawn.extend(d.boundsMin);
-      drawn.extend(d.boundsMax);
-    }
-    glm::vec3 at(r.probePosition[0], r.probePosition[1], r.probePosition[2]);
-    if (r.probeAt == ProbeAt::Centre && !drawn.empty()) at = 0.5f * (drawn.min + drawn.max);
-    if (r.probeAt == ProbeAt::Camera)  // rendered once: it stays where the first frame put it
-      at = probeKey && probeKey->geometry == scene->uploadId() ? probeKey->position
-                                                               : camera.position();
-    const ProbeKey key{scene->uploadId(), at, r.probeSize, probeSettings(settings)};
+    const glm::vec3 named = r.probeAt == ProbeAt::Position
+                                ? glm::vec3(r.probePosition[0], r.probePosition[1], r.probePosition[2])
+                                : glm::vec3(0.0f);
+    const ProbeKey key{scene->uploadId(), r.probeAt, named, r.probeSize, probeSettings(settings)};
     if (probeKey && *probeKey == key) return;
-    const ProbeFaces faces =
-        renderProbe(context, settings, sc, at, camera.orthographic ? 0.05f : camera.zNear);
+    // Where it stands, and the box of everything drawn (the march's extent).
+    Bounds box = collectDrawnBoxes();
+    const glm::vec3 at = r.probeAt == ProbeAt::Position              ? named
+                         : r.probeAt == ProbeAt::Centre && !box.empty() ? 0.5f * (box.min + box.max)
+                                                                        : camera.position();
+    box.extend(at);
+    const float diagonal = std::max(glm::length(box.max - box.min), 1e-6f);
+    // The faces' near plane: the camera's, or for an orthographic camera (whose near plane
+    // may be 0) a ten-thousandth of the scene.
+    const ProbeFaces faces = renderProbe(context, settings, sc, at,
+                                         camera.orthographic ? 1e-4f * diagonal : camera.zNear);
     const uint32_t n = faces.size;
     vk::Image next(device, {"ssr.probe", VK_FORMAT_R16G16B16A16_SFLOAT, n, n, 1,
                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
@@ -666,13 +671,10 @@ struct Renderer::Impl {
     probeKey = key;
     probeMs = faces.ms;
     // How far a ray marches through the probe: across the drawn bounds and the probe's place.
-    Bounds b = drawn;
-    b.extend(at);
-    const float diagonal = std::max(glm::length(b.max - b.min), 1e-6f);
     probeParams.position = glm::vec4(at, diagonal);
     // Padded, so that a ray along a face of the box (a floor at its bottom) stays inside it.
-    probeParams.boxMin = glm::vec4(b.min - 1e-3f * diagonal, 0.0f);
-    probeParams.boxMax = glm::vec4(b.max + 1e-3f * diagonal, 0.0f);
+    probeParams.boxMin = glm::vec4(box.min - 1e-3f * diagonal, 0.0f);
+    probeParams.boxMax = glm::vec4(box.max + 1e-3f * diagonal, 0.0f);
   }
 
   // Everything before recording: plan, uploads, the frame graph, and what the executor makes

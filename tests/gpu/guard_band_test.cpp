@@ -178,22 +178,24 @@ TEST_F(GpuTest, GuardBandZeroOrDroppedChangesNothing) {
 
 // Temporal reuse with a band: the history covers the enlarged image, so a strafing camera's
 // pixels that enter the view from the band bring their history, and the crop's interior is
-// what it is without the band (the noise tile lines up: the band is a multiple of 4). Along 6
-// frames of a strafe over the box just outside the view:
+// what it is without the band (the noise tile lines up: the band is a multiple of 4). Along 10
+// frames of a strafe over the box just outside the view (by frame 10 the accumulated AO has
+// converged past the blur it drops, shrinkAge 8):
 // - the interior (the view less 24 px on each side) agrees with the unbanded run;
-// - the right strip (the box's side) stays near the ray-traced AO with the band, and not
-//   without it;
+// - the right strip (the box's side) is within the single-frame test's bound (0.05) of the
+//   ray-traced AO with the band, and not without it;
 // - every history AOV and the AO stay finite, the crop W x H.
 TEST_F(GpuTest, GuardBandWithTemporalReuseKeepsHistoryInTheBand) {
   Camera c;  // at the origin, looking down -Z
   const Scene s = boxOutsideTheView(c);
   const reference::AoReference tracer(s);
+  constexpr int kFrames = 10;
   auto run = [&](uint32_t band) {
     Settings st = aoSettings(band);
     st.temporal.ao = true;
     Renderer r(ctx, st);
     Frame f;
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < kFrames; ++k) {
       Camera ck = c;
       ck.world = glm::translate(glm::mat4(1.0f), glm::vec3(-0.01f * float(k), 0.0f, 0.0f));
       f = r.render(s, ck);
@@ -218,14 +220,13 @@ TEST_F(GpuTest, GuardBandWithTemporalReuseKeepsHistoryInTheBand) {
   const ImageData ref =
       tracer.aoImage(c, *on.find(Aov::Depth), *on.find(Aov::Normal), 0.5f, 512);
   const double stripOff = rightStripMae(aoOff, ref, 6), stripOn = rightStripMae(aoOn, ref, 6);
-  std::printf("temporal, 6 frames: interior |band - none| %.5f, right strip MAE %.4f -> %.4f\n",
-              interior, stripOff, stripOn);
-  // Measured: interior 0 (bit-identical), strip 0.212 -> 0.053. The strip's bound is looser
-  // than a single frame's (0.05 against its 0.032): by frame 6 the accumulated raw AO is
-  // barely blurred any more (shrinkAge), and 6 frames' rotations average less than the blur.
+  std::printf("temporal, %d frames: interior |band - none| %.5f, right strip MAE %.4f -> %.4f\n",
+              kFrames, interior, stripOff, stripOn);
+  // Measured: interior 0 (bit-identical), strip 0.170 -> 0.030. (At frame 6 the band's strip
+  // was 0.053: the raw AO had lost most of its blur and not yet gained the frames.)
   EXPECT_LT(interior, 2e-3);
   EXPECT_GT(stripOff, 0.15);
-  EXPECT_LT(stripOn, 0.08);
+  EXPECT_LT(stripOn, 0.05);
 }
 
 // Extremes: 25 % of the view, odd sizes and bands, 1x1, half-resolution SSAO (band rounded up

@@ -16,20 +16,12 @@
 using namespace gloam;
 using gloam::test::addBox;
 using gloam::test::addQuad;
+using gloam::test::diffuse;
 using gloam::test::GpuTest;
 
 namespace {
 
 constexpr uint32_t kW = 160, kH = 90;
-
-// A closed box of six outward-facing quads.
-Material diffuse(glm::vec4 color) {
-  Material m;
-  m.baseColorFactor = color;
-  m.metallic = 0.0f;
-  m.roughness = 1.0f;
-  return m;
-}
 
 // A wall at z = -3 facing the camera and a 15 cm wide, 10 cm deep column 30 cm in front of
 // it: its front is within the AO range (0.5) of the wall, so with one layer the column darkens
@@ -131,10 +123,8 @@ namespace {
 Scene mirrorFloorBoxAndBar() {
   Scene s;
   s.name = "mirror_bar";
-  Material mirror;
-  mirror.metallic = 1.0f;
-  mirror.roughness = 0.0f;
-  s.materials = {mirror, diffuse({0.9f, 0.3f, 0.1f, 1.0f}), diffuse({0.1f, 0.9f, 0.1f, 1.0f})};
+  s.materials = {gloam::test::mirrorMaterial(), diffuse({0.9f, 0.3f, 0.1f, 1.0f}),
+                 diffuse({0.1f, 0.9f, 0.1f, 1.0f})};
   addQuad(s, {-50, 0, 50}, {100, 0, 0}, {0, 0, -100}, 0);  // floor y = 0, faces +Y
   addBox(s, {-0.5f, 0.5f, -0.5f}, {0.5f, 1.5f, 0.5f}, 1);
   addBox(s, {-2.0f, 0.46f, 1.56f}, {2.0f, 0.50f, 1.60f}, 2);  // the bar, green

@@ -125,6 +125,21 @@ Light mirrorSceneSun() {
   return sun;
 }
 
+Material diffuse(glm::vec4 color) {
+  Material m;
+  m.baseColorFactor = color;
+  m.metallic = 0.0f;
+  m.roughness = 1.0f;
+  return m;
+}
+
+Material mirrorMaterial() {
+  Material m;
+  m.metallic = 1.0f;
+  m.roughness = 0.0f;
+  return m;
+}
+
 bool rayPassesBehind(const ImageData& depth, glm::vec2 from, glm::vec2 to, float thickness,
                      const std::function<bool(uint32_t, uint32_t)>& inside) {
   const float invFrom = 1.0f / depth.at(uint32_t(from.x), uint32_t(from.y), 0);

@@ -49,6 +49,10 @@ Scene quadScene(float x0, float x1, float y0, float y1, float zPlane, const Mate
 
 // The sun of the SSR tests' mirror-floor scenes: from above, slightly behind the camera.
 Light mirrorSceneSun();
+// A rough dielectric of `color` (metallic 0, roughness 1), and a perfect metal mirror
+// (metallic 1, roughness 0).
+Material diffuse(glm::vec4 color);
+Material mirrorMaterial();
 
 // Whether the screen-space segment from pixel `from` to `to` passes behind an object (pixels
 // where `inside` holds) by more than `thickness`: along a projected ray 1 / view depth is

@@ -29,11 +29,7 @@ constexpr uint32_t kW = 160, kH = 90;
 Scene grey() {
   Scene s;
   s.name = "guard_band_test";
-  Material m;
-  m.baseColorFactor = {0.8f, 0.8f, 0.8f, 1.0f};
-  m.metallic = 0.0f;
-  m.roughness = 1.0f;
-  s.materials.push_back(m);
+  s.materials.push_back(gloam::test::diffuse({0.8f, 0.8f, 0.8f, 1.0f}));
   return s;
 }
 
@@ -271,26 +267,10 @@ namespace {
 Scene mirrorUnderABoxAboveTheView() {
   Scene s;
   s.name = "guard_band_mirror";
-  Material mirror;
-  mirror.metallic = 1.0f;
-  mirror.roughness = 0.0f;
-  Material box;
-  box.baseColorFactor = {0.9f, 0.3f, 0.1f, 1.0f};
-  box.metallic = 0.0f;
-  box.roughness = 1.0f;
-  s.materials = {mirror, box};
+  s.materials = {gloam::test::mirrorMaterial(), gloam::test::diffuse({0.9f, 0.3f, 0.1f, 1.0f})};
   addQuad(s, {-50, 0, 50}, {100, 0, 0}, {0, 0, -100}, 0);
-  const glm::vec3 lo(-3.0f, 0.0f, -0.5f), hi(3.0f, 0.9f, 0.5f), d = hi - lo;
-  addQuad(s, {lo.x, lo.y, hi.z}, {d.x, 0, 0}, {0, d.y, 0}, 1);   // front, +Z
-  addQuad(s, {hi.x, lo.y, lo.z}, {-d.x, 0, 0}, {0, d.y, 0}, 1);
-  addQuad(s, {hi.x, lo.y, hi.z}, {0, 0, -d.z}, {0, d.y, 0}, 1);
-  addQuad(s, {lo.x, lo.y, lo.z}, {0, 0, d.z}, {0, d.y, 0}, 1);
-  addQuad(s, {lo.x, hi.y, hi.z}, {d.x, 0, 0}, {0, 0, -d.z}, 1);
-  Light sun;
-  sun.type = LightType::Directional;
-  sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.4f));
-  sun.intensity = 2.0f;
-  s.lights.push_back(sun);
+  addBox(s, {-3.0f, 0.0f, -0.5f}, {3.0f, 0.9f, 0.5f}, 1);  // its bottom face lies on the floor
+  s.lights.push_back(gloam::test::mirrorSceneSun());
   return s;
 }
 

@@ -52,6 +52,17 @@ std::vector<float> expected(const std::vector<uint8_t>& ldr, uint32_t w, uint32_
   return out;
 }
 
+// The largest difference, in 8-bit steps over RGB, between a host target's bytes (RGBA) and
+// the expected values (RGB).
+float worstStep(const std::vector<uint8_t>& got, const std::vector<float>& want, uint32_t w,
+                uint32_t h) {
+  float worst = 0.0f;
+  for (size_t i = 0, n = size_t(w) * h; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(float(got[i * 4 + c]) - want[i * 3 + c]));
+  return worst;
+}
+
 bool bgra(VkFormat f) {
   return f == VK_FORMAT_B8G8R8A8_UNORM || f == VK_FORMAT_B8G8R8A8_SRGB;
 }
@@ -126,11 +137,7 @@ TEST_F(GpuTest, HostTargetsOfEveryFormatAndSizeHoldTheRenderedFrame) {
       // Same size: the bytes themselves (an SRGB attachment's decode and encode round-trips
       // 8-bit values exactly); another size: within one step of 8 bits plus the GPU's pow.
       const float tol = (z.w == s.width && z.h == s.height) ? 0.0f : 1.5f;
-      float worst = 0.0f;
-      for (size_t i = 0, n = size_t(z.w) * z.h; i < n; ++i)
-        for (int c = 0; c < 3; ++c)
-          worst = std::max(worst, std::abs(float(got[i * 4 + c]) - want[i * 3 + c]));
-      EXPECT_LE(worst, tol) << "largest difference in 8-bit steps";
+      EXPECT_LE(worstStep(got, want, z.w, z.h), tol) << "largest difference in 8-bit steps";
       for (size_t i = 0, n = size_t(z.w) * z.h; i < n; ++i) ASSERT_EQ(got[i * 4 + 3], 255);
     }
 }
@@ -208,11 +215,7 @@ TEST_F(GpuTest, HostTargetsOfAGuardBandedFrameHoldTheView) {
     const std::vector<uint8_t> got = recordInto(d, r, scene, cam, k.format, k.w, k.h, k.usage);
     const std::vector<float> want = expected(ref.ldrRgba8, s.width, s.height, k.w, k.h);
     const float tol = (k.w == s.width && k.h == s.height) ? 0.0f : 1.5f;
-    float worst = 0.0f;
-    for (size_t i = 0, n = size_t(k.w) * k.h; i < n; ++i)
-      for (int c = 0; c < 3; ++c)
-        worst = std::max(worst, std::abs(float(got[i * 4 + c]) - want[i * 3 + c]));
-    EXPECT_LE(worst, tol) << "largest difference in 8-bit steps";
+    EXPECT_LE(worstStep(got, want, k.w, k.h), tol) << "largest difference in 8-bit steps";
   }
 }
 

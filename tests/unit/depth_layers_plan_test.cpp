@@ -11,6 +11,7 @@
 #include "test_limits.h"
 
 using namespace gloam;
+using gloam::test::hasNote;
 using gloam::test::lavapipeLimits;
 
 namespace {
@@ -21,10 +22,6 @@ Settings small(uint32_t layers) {
   s.height = 90;
   s.depthLayers = layers;
   return s;
-}
-bool noteHas(const FramePlan& p, const std::string& text) {
-  return std::any_of(p.notes.begin(), p.notes.end(),
-                     [&](const std::string& n) { return n.find(text) != std::string::npos; });
 }
 std::string error(const Settings& s, const SceneFeatures& f = glossy()) {
   try {
@@ -40,7 +37,7 @@ TEST(DepthLayersPlan, OneLayerPlansNoSecondLayer) {
   const PureFrame f = describeFrame(glossy(), small(1), lavapipeLimits());
   EXPECT_FALSE(f.plan.has(PassId::DepthBack));
   EXPECT_EQ(f.image("frame.depth_back"), nullptr);
-  EXPECT_FALSE(noteHas(f.plan, "depth layers"));
+  EXPECT_FALSE(hasNote(f.plan, "depth layers"));
 }
 
 TEST(DepthLayersPlan, TwoLayersPlanTheBackFacePassAfterTheGBuffer) {
@@ -56,8 +53,8 @@ TEST(DepthLayersPlan, TwoLayersPlanTheBackFacePassAfterTheGBuffer) {
   ASSERT_NE(back, nullptr);
   EXPECT_EQ(back->image.format, VK_FORMAT_D32_SFLOAT);
   EXPECT_EQ(graph::estimateNeeds(*back, 0).size, 160u * 90 * 4);
-  EXPECT_TRUE(noteHas(f.plan, "depth layers 2: nearest back faces")) << f.plan.notes.front();
-  EXPECT_TRUE(noteHas(f.plan, "(57600 bytes) for SSAO and SSR"));
+  EXPECT_TRUE(hasNote(f.plan, "depth layers 2: nearest back faces")) << f.plan.notes.front();
+  EXPECT_TRUE(hasNote(f.plan, "(57600 bytes) for SSAO and SSR"));
   // Both readers bind it; the graph keeps the pass.
   bool ran = false;
   for (const graph::Pass& p : f.graph.passes()) ran |= p.name == "depth_back";
@@ -70,29 +67,29 @@ TEST(DepthLayersPlan, WithoutAReaderTheLayerIsANote) {
   s.ssr.enabled = false;
   FramePlan p = planFrame(glossy(), s, lavapipeLimits());
   EXPECT_FALSE(p.has(PassId::DepthBack));
-  EXPECT_TRUE(noteHas(p, "depth layers 2: no second layer (SSAO off, no SSR)"));
+  EXPECT_TRUE(hasNote(p, "depth layers 2: no second layer (SSAO off, no SSR)"));
   // Half-resolution SSAO marches the pyramid, not the layer: only SSR would read it.
   s.ssao.enabled = true;
   s.ssao.resolution = SsaoResolution::Half;
   p = planFrame(glossy(), s, lavapipeLimits());
   EXPECT_FALSE(p.has(PassId::DepthBack));
-  EXPECT_TRUE(noteHas(p, "SSAO at half resolution does not read it"));
+  EXPECT_TRUE(hasNote(p, "SSAO at half resolution does not read it"));
   s.ssr.enabled = true;
   p = planFrame(glossy(), s, lavapipeLimits());
   EXPECT_TRUE(p.has(PassId::DepthBack));
-  EXPECT_TRUE(noteHas(p, "for SSR (half-resolution SSAO keeps the constant range)"));
+  EXPECT_TRUE(hasNote(p, "for SSR (half-resolution SSAO keeps the constant range)"));
   // SSAO alone.
   Settings aoOnly = small(2);
   SceneFeatures rough = glossy();
   rough.minRoughness = 1.0f;
   p = planFrame(rough, aoOnly, lavapipeLimits());
   EXPECT_TRUE(p.has(PassId::DepthBack));
-  EXPECT_TRUE(noteHas(p, "for SSAO"));
+  EXPECT_TRUE(hasNote(p, "for SSAO"));
   Settings forward = small(2);
   forward.mode = LightingMode::Forward;
   p = planFrame(glossy(), forward, lavapipeLimits());
   EXPECT_FALSE(p.has(PassId::DepthBack));
-  EXPECT_TRUE(noteHas(p, "depth layers 2: not in the forward mode"));
+  EXPECT_TRUE(hasNote(p, "depth layers 2: not in the forward mode"));
 }
 
 TEST(DepthLayersPlan, BadValuesAndTheViewWithoutTheLayerAreErrorsThatSayWhy) {

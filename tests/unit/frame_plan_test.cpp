@@ -14,6 +14,7 @@
 #include "vk/resources.h"
 
 using namespace gloam;
+using gloam::test::hasNote;
 using gloam::test::lavapipeLimits;
 
 namespace {
@@ -23,11 +24,6 @@ SceneFeatures opaqueOnly(uint32_t lights = 4) {
   f.lights = lights;
   f.localLights = lights;
   return f;
-}
-bool hasNote(const FramePlan& p, const std::string& needle) {
-  for (const std::string& n : p.notes)
-    if (n.find(needle) != std::string::npos) return true;
-  return false;
 }
 FramePlan plan(const SceneFeatures& f, const Settings& s) {
   return planFrame(f, s, lavapipeLimits());

@@ -11,6 +11,7 @@
 #include "test_limits.h"
 
 using namespace gloam;
+using gloam::test::hasNote;
 using gloam::test::lavapipeLimits;
 
 namespace {
@@ -28,10 +29,6 @@ Settings banded(uint32_t band) {
   s.height = 90;
   s.guardBand = band;
   return s;
-}
-bool hasNote(const FramePlan& p, const std::string& needle) {
-  return std::any_of(p.notes.begin(), p.notes.end(),
-                     [&](const std::string& n) { return n.find(needle) != std::string::npos; });
 }
 }  // namespace
 

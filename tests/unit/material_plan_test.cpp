@@ -12,6 +12,7 @@
 #include "test_limits.h"
 
 using namespace gloam;
+using gloam::test::hasNote;
 using gloam::test::lavapipeLimits;
 
 namespace {
@@ -57,11 +58,6 @@ FramePlan planOf(const Scene& s, Settings settings = {}) {
   return planFrame(s.features(), settings, lavapipeLimits());
 }
 
-bool hasNote(const FramePlan& p, const std::string& needle) {
-  for (const std::string& n : p.notes)
-    if (n.find(needle) != std::string::npos) return true;
-  return false;
-}
 
 }  // namespace
 

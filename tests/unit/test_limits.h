@@ -1,7 +1,11 @@
 #pragma once
-// Device limits for pure planning tests: the values lavapipe (Mesa 22.3) reports, written
+// Helpers of the pure planning tests. Device limits: the values lavapipe (Mesa 22.3) reports, written
 // here in the tests rather than in the engine's public headers (planFrame takes the limits
 // of the device it plans for; Context::limits() gives the real ones).
+#include <algorithm>
+#include <string>
+#include <string_view>
+
 #include "gloam/frame_plan.hpp"
 #include "gloam/scene.hpp"
 
@@ -23,5 +27,11 @@ inline SceneFeatures glossyFeatures() {
   f.lights = f.localLights = 8;
   f.minRoughness = 0.1f;
   return f;
+}
+
+// Whether one of the plan's notes contains `needle`.
+inline bool hasNote(const FramePlan& p, std::string_view needle) {
+  return std::any_of(p.notes.begin(), p.notes.end(),
+                     [&](const std::string& n) { return n.find(needle) != std::string::npos; });
 }
 }  // namespace gloam::test

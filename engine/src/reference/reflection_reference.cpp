@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,37 @@ void checkAov(const ImageData& img, uint32_t w, uint32_t h, size_t channels, con
                 std::to_string(img.channelCount()) + " channels; expected " + std::to_string(w) +
                 "x" + std::to_string(h) + " with " + std::to_string(channels));
   }
+}
+
+// A reflecting pixel as both traces see it: its surface point, unit normal, the direction from
+// the eye to it (one direction for every pixel of an orthographic camera), and the ray origin
+// pushed off the surface by an epsilon relative to the point's magnitude and its view depth,
+// never to 1 world unit (a 1 cm scene once lost its reflections' first 1e-4, 1 % of the
+// scene, to this guard). Empty for sky, roughness at or above the cutoff, or an unusable
+// normal.
+struct PixelSurface {
+  glm::dvec3 p, n, v, o;
+  double depth = 0, eps = 0, roughness = 0;
+};
+std::optional<PixelSurface> pixelSurface(const Camera& cam, const ImageData& depthAov,
+                                         const ImageData& normalAov, const ImageData& roughnessAov,
+                                         float roughnessCutoff, size_t i, uint32_t x, uint32_t y) {
+  PixelSurface s;
+  s.depth = depthAov.pixels[i];
+  if (!(s.depth > 0.0) || !std::isfinite(s.depth)) return std::nullopt;
+  s.roughness = roughnessAov.pixels[i];
+  if (!(s.roughness < roughnessCutoff)) return std::nullopt;
+  s.n = glm::dvec3(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
+                   normalAov.pixels[i * 3 + 2]);
+  const double len = glm::length(s.n);
+  if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;
+  s.n /= len;
+  s.p = worldPosition(cam, depthAov.width, depthAov.height, x, y, s.depth);
+  s.v = cam.orthographic ? glm::dvec3(cam.forward())
+                         : glm::normalize(s.p - glm::dvec3(cam.position()));
+  s.eps = 1e-4 * std::max(s.depth, glm::length(s.p));
+  s.o = s.p + s.n * s.eps;
+  return s;
 }
 
 }  // namespace
@@ -153,7 +185,6 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   if (n == 0) return out;
 
   const Impl& im = *impl_;
-  const glm::dvec3 camPos(cam.position());
   const double aspect = double(w) / double(h);
   const glm::dmat4 view = glm::dmat4(cam.view());
   const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * view;
@@ -161,26 +192,17 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
                                        [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
-    const double depth = depthAov.pixels[i];
-    if (!(depth > 0.0) || !std::isfinite(depth)) return;
-    if (!(roughnessAov.pixels[i] < roughnessCutoff)) return;
-    glm::dvec3 nrm(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
-                   normalAov.pixels[i * 3 + 2]);
-    const double len = glm::length(nrm);
-    if (!(len > 0.0) || !std::isfinite(len)) return;  // no usable surface: NotReflective
-    nrm /= len;
-    const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
-    // From the eye to the surface; one direction for every pixel of an orthographic camera.
-    const glm::dvec3 v = cam.orthographic ? glm::dvec3(cam.forward()) : glm::normalize(p - camPos);
-    const glm::dvec3 r = glm::reflect(v, nrm);
-    if (!(glm::dot(r, nrm) > 0.0)) {
+    // No surface, too rough, or no usable normal: NotReflective.
+    const std::optional<PixelSurface> surface =
+        pixelSurface(cam, depthAov, normalAov, roughnessAov, roughnessCutoff, i, x, y);
+    if (!surface) return;
+    const double depth = surface->depth, eps = surface->eps;
+    const glm::dvec3 p = surface->p, o = surface->o;
+    const glm::dvec3 r = glm::reflect(surface->v, surface->n);
+    if (!(glm::dot(r, surface->n) > 0.0)) {
       out.cls[i] = ReflectionClass::Miss;  // grazing or back-facing: leaves into the surface
       return;
     }
-    // Relative to the point's magnitude and its view depth, never to 1 world unit: a 1 cm
-    // scene once lost its reflections' first 1e-4 (1 % of the scene) to this guard.
-    const double eps = 1e-4 * std::max(depth, glm::length(p));
-    const glm::dvec3 o = p + nrm * eps;
 
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -268,23 +290,14 @@ ImageData ReflectionTracer::traceGlossy(const Camera& cam, const ImageData& dept
   out.type = PixelType::Float;
   out.pixels.assign(size_t(w) * h * 3, 0.0f);
   const Impl& im = *impl_;
-  const glm::dvec3 camPos(cam.position());
   const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
                                        [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
-    const double depth = depthAov.pixels[i];
-    if (!(depth > 0.0) || !std::isfinite(depth)) return;
-    const double roughness = roughnessAov.pixels[i];
-    if (!(roughness < roughnessCutoff)) return;
-    glm::dvec3 n(normalAov.pixels[i * 3 + 0], normalAov.pixels[i * 3 + 1],
-                 normalAov.pixels[i * 3 + 2]);
-    const double len = glm::length(n);
-    if (!(len > 0.0) || !std::isfinite(len)) return;
-    n /= len;
-    const glm::dvec3 p = worldPosition(cam, w, h, x, y, depth);
-    const glm::dvec3 v = cam.orthographic ? glm::dvec3(cam.forward()) : glm::normalize(p - camPos);
-    const double eps = 1e-4 * std::max(depth, glm::length(p));
-    const glm::dvec3 o = p + n * eps;
+    const std::optional<PixelSurface> surface =
+        pixelSurface(cam, depthAov, normalAov, roughnessAov, roughnessCutoff, i, x, y);
+    if (!surface) return;
+    const double depth = surface->depth, eps = surface->eps, roughness = surface->roughness;
+    const glm::dvec3 p = surface->p, n = surface->n, v = surface->v, o = surface->o;
     // GGX (alpha = roughness^2, the BRDF's) half vectors around n, the reflection of the view
     // ray about each, weighted by n.l: the lobe-filtered radiance of Karis 2013's split sum,
     // which the composite multiplies by the Fresnel term.

@@ -90,6 +90,25 @@ std::optional<PixelSurface> pixelSurface(const Camera& cam, const ImageData& dep
   return s;
 }
 
+// Whether the frame shadows any light (spot.w > 0.5: markShadowedLights): hits then cast
+// shadow rays.
+bool anyShadowed(const PackedLights& lights) {
+  return std::any_of(lights.lights.begin(), lights.lights.end(),
+                     [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
+}
+
+// A w x h float RGB layer of zeros.
+ImageData rgbLayer(const char* layer, uint32_t w, uint32_t h) {
+  ImageData img;
+  img.layer = layer;
+  img.width = w;
+  img.height = h;
+  img.channels = {"R", "G", "B"};
+  img.type = PixelType::Float;
+  img.pixels.assign(size_t(w) * h * 3, 0.0f);
+  return img;
+}
+
 }  // namespace
 
 struct ReflectionTracer::Impl {
@@ -112,7 +131,7 @@ struct ReflectionTracer::Impl {
   // light, shadow rays for the lights the frame shadows).
   glm::dvec3 shadeHit(const RTCRayHit& rh, glm::dvec3 r, glm::dvec3 hp, double depth,
                       glm::dvec3 p, const PackedLights& lights, const Ambient& ambient,
-                      bool anyShadowed) const {
+                      bool shadowed) const {
     // Shade the hit as the reflecting point sees it.
     const detail::EmbreeScene::Geometry& g = embree.geometry(rh.hit.geomID);
     const Material& mat = materials[g.material];
@@ -146,7 +165,7 @@ struct ReflectionTracer::Impl {
     // Shadow rays for the lights the frame shadows (spot.w > 0.5: markShadowedLights), so the
     // reflected colour is shadowed exactly where the engine's lighting is.
     std::vector<double> vis;
-    if (anyShadowed) {
+    if (shadowed) {
       vis.assign(lights.lights.size(), 1.0);
       const double heps = 1e-4 * std::max(glm::length(hp), double(rh.ray.tfar) + depth);
       for (size_t k = 0; k < lights.lights.size(); ++k)
@@ -176,12 +195,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   out.cls.assign(n, ReflectionClass::NotReflective);
   out.hitPixel.assign(n, glm::vec2(-1.0f));
   out.offScreen.assign(n, 0);
-  out.color.layer = "reflection_reference";
-  out.color.width = w;
-  out.color.height = h;
-  out.color.channels = {"R", "G", "B"};
-  out.color.type = PixelType::Float;
-  out.color.pixels.assign(n * 3, 0.0f);
+  out.color = rgbLayer("reflection_reference", w, h);
   if (n == 0) return out;
 
   const Impl& im = *impl_;
@@ -189,8 +203,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
   const glm::dmat4 view = glm::dmat4(cam.view());
   const glm::dmat4 viewProj = glm::dmat4(cam.projection(float(aspect))) * view;
 
-  const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
-                                       [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
+  const bool shadowed = anyShadowed(lights);
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
     // No surface, too rough, or no usable normal: NotReflective.
     const std::optional<PixelSurface> surface =
@@ -237,7 +250,7 @@ ReflectionReference ReflectionTracer::trace(const Camera& cam, const ImageData& 
     out.cls[i] = c;
     if (c == ReflectionClass::VisibleHit) out.hitPixel[i] = glm::vec2(px);
 
-    const glm::dvec3 col = im.shadeHit(rh, r, hp, depth, p, lights, ambient, anyShadowed);
+    const glm::dvec3 col = im.shadeHit(rh, r, hp, depth, p, lights, ambient, shadowed);
     for (int k = 0; k < 3; ++k) out.color.pixels[i * 3 + k] = float(col[k]);
   };
 
@@ -282,16 +295,9 @@ ImageData ReflectionTracer::traceGlossy(const Camera& cam, const ImageData& dept
   if (samples < 1 || samples > 65536)
     throw Error("ReflectionTracer::traceGlossy: samples must be 1..65536, got " +
                 std::to_string(samples));
-  ImageData out;
-  out.layer = "reflection_glossy_reference";
-  out.width = w;
-  out.height = h;
-  out.channels = {"R", "G", "B"};
-  out.type = PixelType::Float;
-  out.pixels.assign(size_t(w) * h * 3, 0.0f);
+  ImageData out = rgbLayer("reflection_glossy_reference", w, h);
   const Impl& im = *impl_;
-  const bool anyShadowed = std::any_of(lights.lights.begin(), lights.lights.end(),
-                                       [](const shared::GpuLight& l) { return l.spot.w > 0.5f; });
+  const bool shadowed = anyShadowed(lights);
   auto tracePixel = [&](size_t i, uint32_t x, uint32_t y) {
     const std::optional<PixelSurface> surface =
         pixelSurface(cam, depthAov, normalAov, roughnessAov, roughnessCutoff, i, x, y);
@@ -327,7 +333,7 @@ ImageData ReflectionTracer::traceGlossy(const Camera& cam, const ImageData& dept
         c = glm::mix(ambient.ground, ambient.sky, std::clamp(l.y * 0.5 + 0.5, 0.0, 1.0));
       } else {
         c = im.shadeHit(rh, l, o + l * double(rh.ray.tfar), depth, p, lights, ambient,
-                        anyShadowed);
+                        shadowed);
       }
       sum += nol * c;
       weight += nol;

@@ -13,7 +13,10 @@
 // ascend a level; otherwise descend; at level 0 the pixel is tested. Otherwise (the linear
 // baseline) the ray advances kSteps equal steps. Both share the hit logic:
 //   - a sample whose surface is behind the ray within `thickness` (world) and faces the ray
-//     is a hit candidate; the candidate with the smallest depth error is kept;
+//     is a hit candidate, unless the ray crosses that pixel's tangent plane more than a pixel
+//     further on; the candidate with the smallest depth error of the first run of samples
+//     within the shell is kept (the ray stops when that run ends: a later surface does not
+//     replace the first one it crossed);
 //   - a surface more than `thickness` in front of the ray is an occluder: the ray stops,
 //     unless kRecover > 0 occluders may be passed (consecutive occluded samples are one
 //     occluder);
@@ -256,6 +259,7 @@ void tracePixel(ivec2 p) {
       // The farther end of the segment in the cell (reversed-Z: the smaller depth).
       float dRayFar = d0 + dd * (dd < 0.0 ? min(tNext, L) : t);
       if (dRayFar > closest) {  // the segment stays in front of everything in the cell
+        if (bestPix.x >= 0.0) break;  // the first crossing's run is over
         t = tNext;
         level = min(level + 1, maxLevel);
         inOccluder = false;
@@ -275,6 +279,7 @@ void tracePixel(ivec2 p) {
     // behind the surface exactly when its depth is smaller; only then linearize.
     float dRay = d0 + dd * t;
     bool occluded = false;
+    bool inShell = false;
     if (ds > 0.0 && dRay < ds) {
       float tSurface = viewDistance(ds);
       float tRay = viewDistance(max(dRay, 1e-30));
@@ -293,10 +298,22 @@ void tracePixel(ivec2 p) {
         if (passes) {
           // The object hides nothing the ray could hit behind it: the ray goes on.
         } else if (behind <= thickness) {
+          inShell = true;
           vec3 nh = octDecode(texelFetch(gbuffer1, qi, 0).rg);
-          if (dot(nh, R) < 0.0 && behind < bestError) {  // faces the ray
-            bestError = behind;
-            bestPix = q;
+          float facing = dot(nh, R);
+          if (facing < 0.0 && behind < bestError) {  // faces the ray
+            // Where the ray crosses the plane of the surface this pixel shows (its point and
+            // normal), as a distance along the screen ray from this sample: more than a pixel
+            // ahead, the ray only passes near the pixel's centre depth on its way to a crossing
+            // further on (curved or sloped surfaces seen at a slant), not a hit here.
+            vec3 Ph = worldAt(vec2(qi) + 0.5, ds);
+            float s = dot(Ph - P, nh) / facing;
+            vec4 ch = camera.viewProj * vec4(P + R * s, 1.0);
+            float ahead = dot((ch.xy / ch.w * 0.5 + 0.5) * vec2(size) - q, dir);
+            if (!(s > 0.0 && ch.w > 0.0) || ahead <= 1.0) {
+              bestError = behind;
+              bestPix = q;
+            }
           }
           if (bestError < 0.25 * thickness) break;  // good enough: stop searching
         } else {
@@ -308,6 +325,7 @@ void tracePixel(ivec2 p) {
       }
     }
     inOccluder = occluded;
+    if (bestPix.x >= 0.0 && !inShell) break;  // the first crossing's run is over
     // The last sample before the ray leaves the screen lies at the edge itself: a ray that
     // crosses a surface in its last pixel (rays along the last row or column) is not lost.
     t = (tNext >= tEnd && t < tEnd - 0.01) ? tEnd - 0.005 : tNext;

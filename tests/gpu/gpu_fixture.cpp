@@ -1,5 +1,6 @@
 #include "gpu_fixture.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -75,6 +76,28 @@ void addBox(Scene& s, glm::vec3 lo, glm::vec3 hi, uint32_t m) {
   addQuad(s, {lo.x, lo.y, lo.z}, {0, 0, d.z}, {0, d.y, 0}, m);   // -X
   addQuad(s, {lo.x, hi.y, hi.z}, {d.x, 0, 0}, {0, 0, -d.z}, m);  // +Y
   addQuad(s, {lo.x, lo.y, lo.z}, {d.x, 0, 0}, {0, 0, d.z}, m);   // -Y
+}
+
+void addSphere(Scene& s, glm::vec3 c, float r, uint32_t material, uint32_t slices,
+               uint32_t stacks) {
+  Mesh m;
+  m.name = "sphere" + std::to_string(s.meshes.size());
+  const float pi = 3.14159265358979f;
+  for (uint32_t i = 0; i <= stacks; ++i) {
+    const float th = pi * float(i) / float(stacks);  // 0 at +Y
+    for (uint32_t j = 0; j <= slices; ++j) {
+      const float ph = 2.0f * pi * float(j) / float(slices);
+      const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), -std::sin(th) * std::sin(ph));
+      m.vertices.push_back({c + r * n, n, {float(j) / float(slices), float(i) / float(stacks)}});
+    }
+  }
+  for (uint32_t i = 0; i < stacks; ++i)
+    for (uint32_t j = 0; j < slices; ++j) {
+      const uint32_t a = i * (slices + 1) + j, b = a + slices + 1;  // b: the row below a
+      m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  s.meshes.push_back(m);
+  s.draws.push_back({uint32_t(s.meshes.size() - 1), material, glm::mat4(1.0f)});
 }
 
 Scene quadScene(float x0, float x1, float y0, float y1, float z, const Material& m) {

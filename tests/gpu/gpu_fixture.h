@@ -43,6 +43,9 @@ void addQuad(Scene& s, glm::vec3 o, glm::vec3 u, glm::vec3 v, uint32_t material)
 // An axis-aligned box of six outward-facing quads (addQuad) from `lo` to `hi`.
 void addBox(Scene& s, glm::vec3 lo, glm::vec3 hi, uint32_t material = 0);
 
+// A UV sphere (smooth normals, counter-clockwise seen from outside) with one draw.
+void addSphere(Scene& s, glm::vec3 centre, float radius, uint32_t material, uint32_t slices = 48,
+               uint32_t stacks = 24);
 // A scene of one axis-aligned quad in the plane z = zPlane facing +Z, spanning
 // [x0,x1]x[y0,y1], with one material.
 Scene quadScene(float x0, float x1, float y0, float y1, float zPlane, const Material& m);

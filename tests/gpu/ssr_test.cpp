@@ -625,3 +625,42 @@ TEST_F(GpuTest, SsrCompactionTracesTheSamePixelsWithTheSameResults) {
   const Frame sky = renderSsr(ctx, mirror, Camera::lookAt({0, 1, 4}, {0, 30, 4.1f}), true);
   for (float v : sky.find(Aov::Reflection)->pixels) ASSERT_EQ(v, 0.0f);
 }
+
+// Curved mirrors: a grid of chrome and diffuse spheres before a wall, reflecting each other.
+// A ray leaving a sphere skims its neighbours: it passes close behind the centre depths of
+// pixels whose surface it crosses only further on, and, past the first surface it crosses,
+// it meets others with smaller depth errors. The hit is the first crossing, where the ray
+// meets that pixel's tangent plane (ssr.comp). Thickness 0.05 (a tenth of a radius).
+// Measured: hi-z balanced recall 0.780, precision 0.973; the linear reference 0.845 / 0.975.
+// The rule it replaced (the smallest depth error anywhere along the ray, no plane test) gave
+// 0.773 / 0.947 and 0.707 / 0.810, and fails here.
+TEST_F(GpuTest, SsrHitsOnCurvedSurfacesLieWhereTheReferenceSeesThem) {
+  Scene s;
+  s.name = "spheres";
+  s.materials = {gloam::test::mirrorMaterial(), gloam::test::diffuse({0.8f, 0.4f, 0.2f, 1.0f}),
+                 gloam::test::diffuse({0.3f, 0.6f, 0.9f, 1.0f})};
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -2; x <= 2; ++x)
+      gloam::test::addSphere(s, {1.05f * float(x), 1.05f * float(y), 0.0f}, 0.5f,
+                             (x + y) & 1 ? 0u : 1u);
+  addQuad(s, {-50, -50, -1.0f}, {100, 0, 0}, {0, 100, 0}, 2);  // a wall behind, faces +Z
+  s.lights.push_back(gloam::test::mirrorSceneSun());
+  const Camera c = Camera::lookAt({0.4f, 0.3f, 5.0f}, {0.0f, 0.0f, 0.0f});
+  Settings st;
+  const reference::ReflectionTracer tracer(s);
+  for (bool hiz : {true, false}) {
+    Frame f = renderSsr(ctx, s, c, hiz, hiz ? Preset::Balanced : Preset::Reference, 320, 180,
+                        [](SsrSettings& r) { r.thickness = 0.05f; });
+    const reference::ReflectionReference ref =
+        tracer.trace(c, *f.find(Aov::Depth), *f.find(Aov::Normal), *f.find(Aov::Roughness),
+                     st.ssr.roughnessCutoff, packLights(s.lights, st.lightCutoff), {});
+    const Score sc = score(f, ref);
+    std::printf("chrome spheres, %s: %zu visible reference hits, %zu SSR hits, recall %.3f, "
+                "precision %.3f\n",
+                hiz ? "hi-z balanced" : "linear reference", sc.visible, sc.ssrHits, sc.recall(),
+                sc.precision());
+    EXPECT_GT(sc.visible, 2000u);
+    EXPECT_GE(sc.precision(), 0.96) << (hiz ? "hi-z" : "linear");
+    EXPECT_GE(sc.recall(), hiz ? 0.75 : 0.8) << (hiz ? "hi-z" : "linear");
+  }
+}

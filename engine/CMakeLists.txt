@@ -36,6 +36,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssr.comp@SSR_COMPACT_DEPTH_BACK
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR
+    ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR_COMPACT
     ${PROJECT_SOURCE_DIR}/shaders/history_geometry.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32

@@ -369,15 +369,10 @@ void tracePixel(ivec2 p) {
 }
 
 #ifdef SSR_COMPACT
-// The pixels reflections/classify listed (ssr_classify.comp), 64 per group, each invocation
-// striding through the list by the dispatched groups' total.
-layout(set = 0, binding = 15, std430) readonly buffer List { uint listCount; uint listPixels[]; };
+// The pixels reflections/classify listed (ssr_classify.comp).
+#include "lib/pixel_list.glsl"
 void main() {
-  uint stride = gl_NumWorkGroups.x * 64u;
-  for (uint i = gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex; i < listCount; i += stride) {
-    uint packed = listPixels[i];
-    tracePixel(ivec2(packed & 0xFFFFu, packed >> 16u));
-  }
+  for (uint i = listFirst(); i < listCount; i += listStride()) tracePixel(listedPixel(i));
 }
 #else
 void main() { tracePixel(ivec2(gl_GlobalInvocationID.xy)); }

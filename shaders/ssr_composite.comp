@@ -50,13 +50,9 @@ void compositePixel(ivec2 p) {
 #ifdef SSR_COMPACT
 // Only the pixels the compacted trace listed (ssr_classify.comp): every other pixel's
 // reflection is the cleared 0, which adds nothing.
-layout(set = 0, binding = 15, std430) readonly buffer List { uint listCount; uint listPixels[]; };
+#include "lib/pixel_list.glsl"
 void main() {
-  uint stride = gl_NumWorkGroups.x * 64u;
-  for (uint i = gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex; i < listCount; i += stride) {
-    uint packed = listPixels[i];
-    compositePixel(ivec2(packed & 0xFFFFu, packed >> 16u));
-  }
+  for (uint i = listFirst(); i < listCount; i += listStride()) compositePixel(listedPixel(i));
 }
 #else
 void main() { compositePixel(ivec2(gl_GlobalInvocationID.xy)); }

@@ -19,6 +19,10 @@
 // Output values are always finite and AO within [0, 1], reflection weight within [0, 1].
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
+#ifdef TEMPORAL_SSR_COMPACT  // SSR over the pixels reflections/classify listed only
+#define TEMPORAL_SSR 1
+#define SSR_COMPACT 1
+#endif
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
@@ -70,8 +74,7 @@ void store(ivec2 p, Value v, float age) {
 #endif
 }
 
-void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+void resolvePixel(ivec2 p) {
   ivec2 size = ivec2(pc.extent.xy);
   if (any(greaterThanEqual(p, size))) return;
   Value cur = loadCurrent(p);
@@ -171,3 +174,16 @@ void main() {
 #endif
   store(p, v, age);
 }
+
+#ifdef SSR_COMPACT
+// SSR_COMPACT: only the pixels the trace listed (roughness below the cutoff, not the sky); every
+// other pixel keeps the cleared 0 (no reflection, age 0), whatever its reprojected history
+// held: a surface that does not reflect shows no reflection, even where its history texel
+// lies on a mirror of the same depth and normal.
+#include "lib/pixel_list.glsl"
+void main() {
+  for (uint i = listFirst(); i < listCount; i += listStride()) resolvePixel(listedPixel(i));
+}
+#else
+void main() { resolvePixel(ivec2(gl_GlobalInvocationID.xy)); }
+#endif

@@ -479,3 +479,59 @@ TEST_F(GpuTest, HistoryViewShowsTheAgeOnTheHeatRamp) {
   r.setSettings(off);
   EXPECT_THROW(r.render(s, c), Error);
 }
+
+// Temporal SSR resolves only the pixels the trace lists (roughness below the cutoff): a rough
+// tile of a floor whose reprojected history lands on a mirror tile of the same depth and
+// normal shows no reflection. The full-image resolve (SsrSettings::compact off, the only path
+// before) lets that history through: it is the leak this removes. Where both resolve, they
+// agree (the mirror tiles' history is the same but for texels beside a rough tile).
+TEST_F(GpuTest, TemporalSsrLeavesSurfacesThatDoNotReflectWithoutReflection) {
+  Scene s;
+  s.name = "tiles";
+  Material mirror = gloam::test::mirrorMaterial();
+  mirror.roughness = 0.05f;
+  s.materials = {mirror, gloam::test::diffuse({0.6f, 0.6f, 0.6f, 1.0f}),
+                 gloam::test::diffuse({0.9f, 0.3f, 0.1f, 1.0f})};
+  for (int z = 0; z < 8; ++z)
+    for (int x = 0; x < 8; ++x)
+      addQuad(s, {-4.0f + float(x), -1.0f, 2.0f - float(z)}, {1, 0, 0}, {0, 0, -1},
+              (x + z) & 1 ? 1u : 0u);
+  addBox(s, {-0.8f, -1.0f, -3.5f}, {0.6f, 0.4f, -2.5f}, 2);
+  Settings st = temporalSettings();
+  st.temporal.ao = false;
+  st.temporal.ssr = true;
+  st.aovs = AovSet::of({Aov::Reflection, Aov::Roughness});
+  std::vector<Frame> last;
+  for (bool compact : {true, false}) {
+    st.ssr.compact = compact;
+    Renderer r(ctx, st);
+    Frame f;
+    for (int k = 0; k < 8; ++k)  // strafing sideways, 0.13 units a frame
+      f = r.render(s, Camera::lookAt({-0.5f + 0.13f * float(k), 0.8f, 3.0f},
+                                     {-0.5f + 0.13f * float(k), -1.0f, -2.0f}));
+    last.push_back(std::move(f));
+  }
+  const ImageData& rough = *last[0].find(Aov::Roughness);
+  const ImageData& listed = *last[0].find(Aov::Reflection);
+  const ImageData& full = *last[1].find(Aov::Reflection);
+  uint32_t roughPixels = 0, leakListed = 0, leakFull = 0, mirrorPixels = 0;
+  double diff = 0.0;
+  for (uint32_t i = 0; i < kW * kH; ++i) {
+    if (rough.pixels[i] >= st.ssr.roughnessCutoff) {
+      ++roughPixels;
+      leakListed += listed.pixels[i * 4 + 3] > 0.0f;
+      leakFull += full.pixels[i * 4 + 3] > 0.0f;
+    } else {
+      ++mirrorPixels;
+      diff += std::abs(listed.pixels[i * 4 + 3] - full.pixels[i * 4 + 3]);
+    }
+  }
+  std::printf("tiles: %u rough pixels, with a reflection: %u listed, %u full-image resolve; "
+              "mean weight difference over %u mirror pixels %.4f\n",
+              roughPixels, leakListed, leakFull, mirrorPixels, diff / mirrorPixels);
+  ASSERT_GT(roughPixels, kW * kH / 5);
+  ASSERT_GT(mirrorPixels, kW * kH / 5);
+  EXPECT_EQ(leakListed, 0u);
+  EXPECT_GT(leakFull, 0u) << "the scene no longer shows the leak this test is about";
+  EXPECT_LT(diff / mirrorPixels, 0.02);
+}

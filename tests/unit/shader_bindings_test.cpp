@@ -105,6 +105,12 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.depthLayers = 2; });
   add([](Settings& s) { s.depthLayers = 2, s.ssr.hiz = false; });
   add([](Settings& s) { s.depthLayers = 2, s.ssr.compact = false; });
+  // Temporal SSR over every pixel (the per-pixel trace has no list to resolve over).
+  add([](Settings& s) { s.temporal.ssr = true, s.ssr.compact = false; });
+  add([](Settings& s) {
+    s.temporal.ssr = true, s.ssr.compact = false;
+    s.temporal.velocity = VelocitySource::Target;
+  });
   return out;
 }
 
@@ -146,7 +152,8 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
         "ssr_composite", "translucent", "tonemap", "debug_view", "gbuffer.opaque.velocity",
         "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
-        "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp", "ssao_blur.shrink8",
+        "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp",
+        "temporal.ssr.velocity.clamp.compact", "temporal.ssr.depth.clamp.compact", "ssao_blur.shrink8",
         "history.geometry", "shadows.depth", "shadows.depth_mask", "gbuffer.opaque.untextured",
         "forward.opaque.untextured", "ssr.hiz.compact", "ssr.linear.compact", "ssr.classify",
         "depth_back.opaque", "depth_back.mask", "ssao.back.4x3", "ssr.hiz.back.compact",

@@ -264,12 +264,12 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     if (plan.has(PassId::SsrTemporal))
       out.reflectionTemporal =
           TemporalPass::addSsr(g, temporalIn, out.reflection, in.history, temporalSettings,
-                               &out.reflectionAge);
+                               &out.reflectionAge, r.list, r.dispatch);
+    // Both the accumulated and the single-frame reflection are 0 outside the listed pixels.
     if (plan.has(PassId::Composite))
       SsrPass::addComposite(g, ssrIn, out.reflectionTemporal ? out.reflectionTemporal
                                                             : out.reflection,
-                            out.hdr, ssrSettings, s.hdr32,
-                            out.reflectionTemporal ? nullptr : &r);
+                            out.hdr, ssrSettings, s.hdr32, &r);
   }
 
   // History: this frame's depth and normals, after every pass that tested against the last

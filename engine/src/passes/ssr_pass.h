@@ -45,7 +45,7 @@ struct SsrPass {
   static Outputs addTrace(graph::FrameGraph& g, const Inputs& in, const Settings& s);
   // "composite": adds the reflection, weighted by Fresnel, to `hdr`; with `traced` (the
   // trace's list and dispatch) only over the listed pixels, whose reflection alone can be
-  // non-zero (not so with temporal SSR, whose history may hold other pixels').
+  // non-zero (temporal SSR resolves over the same list: TemporalPass::addSsr).
   static void addComposite(graph::FrameGraph& g, const Inputs& in, graph::ImageRef reflection,
                            graph::ImageRef hdr, const Settings& s, bool hdr32,
                            const Outputs* traced = nullptr);

@@ -19,7 +19,8 @@ shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
 // Bindings 0-7 both resolves share (shaders/temporal.comp): the frame's geometry and motion,
 // the new frame's value, its history, the history's geometry, and the resolved output.
 void resolveInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in, graph::ImageRef current,
-                   graph::ImageRef history, graph::ImageRef geometry, graph::ImageRef out) {
+                   graph::ImageRef history, graph::ImageRef geometry, graph::ImageRef out,
+                   graph::Coverage coverage = graph::Coverage::Full) {
   b.uniform(0, in.camera);
   b.sampled(1, in.depth);
   b.sampled(2, in.gbuffer1);
@@ -27,7 +28,7 @@ void resolveInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in, graph:
   b.sampled(4, current);
   b.sampled(5, history);
   b.sampled(6, geometry);
-  b.storage(7, out, vk::Use::StorageWriteCompute);
+  b.storage(7, out, vk::Use::StorageWriteCompute, {}, coverage);
 }
 
 // Whole-image copies from this frame's resolve into the history the next frame reads.
@@ -73,22 +74,55 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
 
 graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
                                      graph::ImageRef reflection, const History& h,
-                                     const Settings& s, graph::ImageRef* ageOut) {
+                                     const Settings& s, graph::ImageRef* ageOut,
+                                     graph::BufferRef list, graph::BufferRef dispatch) {
   graph::ImageRef out, age;
+  const bool listed = list && dispatch;
+  if (listed)
+    g.addPass("ssr_temporal/clear", [&](graph::PassBuilder& b) {
+      out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
+      age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
+      b.use(out, vk::Use::TransferDst);
+      b.use(age, vk::Use::TransferDst);
+      const graph::ImageRef outRef = out, ageRef = age;
+      b.execute([=](graph::PassContext& c) {
+        const VkImageSubresourceRange color{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+        for (const graph::ImageRef img : {outRef, ageRef})
+          vkCmdClearColorImage(c.cmd(), c.imageHandle(img), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               &zero, 1, &color);
+      });
+    });
   g.addPass("ssr_temporal/resolve", [&](graph::PassBuilder& b) {
-    out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
-    age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
-    resolveInputs(b, in, reflection, h.ssr, h.geometry, out);
+    if (!listed) {
+      out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
+      age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
+    }
+    const graph::Coverage coverage = listed ? graph::Coverage::Partial : graph::Coverage::Full;
+    resolveInputs(b, in, reflection, h.ssr, h.geometry, out, coverage);
     b.sampled(8, h.ssrAge);
-    b.storage(9, age, vk::Use::StorageWriteCompute);
+    b.storage(9, age, vk::Use::StorageWriteCompute, {}, coverage);
+    if (listed) {
+      b.storage(15, list, vk::Use::StorageBufferReadCompute);
+      b.use(dispatch, vk::Use::IndirectRead);
+    }
     const bool clamp = s.temporal.clampSsr;
     const graph::ProgramRef prog = b.program(
         {std::string("temporal.ssr.") + (s.velocityTarget ? "velocity" : "depth") +
-             (clamp ? ".clamp" : ""),
-         spv::temporal_comp_TEMPORAL_SSR,
+             (clamp ? ".clamp" : "") + (listed ? ".compact" : ""),
+         listed ? spv::temporal_comp_TEMPORAL_SSR_COMPACT : spv::temporal_comp_TEMPORAL_SSR,
          {{0, s.velocityTarget ? 1u : 0u}, {1, clamp ? 1u : 0u}},
          sizeof(shared::GpuTemporalPush)});
-    graph::dispatch8x8(b, prog, push(s), s.width, s.height);
+    if (!listed) {
+      graph::dispatch8x8(b, prog, push(s), s.width, s.height);
+      return;
+    }
+    const shared::GpuTemporalPush p = push(s);
+    b.execute([=](graph::PassContext& c) {
+      c.bind(prog);
+      c.push(prog, p);
+      vkCmdDispatchIndirect(c.cmd(), c.buffer(dispatch), 0);
+    });
   });
   addStore(g, "ssr_temporal/store", {{out, h.ssr}, {age, h.ssrAge}});
   if (ageOut) *ageOut = age;

@@ -41,9 +41,13 @@ struct TemporalPass {
   // "ssr_temporal/resolve" + "ssr_temporal/store": the accumulated reflection (colour, weight)
   // the composite adds in place of `reflection`.
   // `age` (optional) receives the resolved age image (the history AOV).
+  // With the compacted trace's pixel list and indirect dispatch (SsrPass::Outputs::list and
+  // dispatch), "ssr_temporal/clear" zeroes the outputs and the resolve runs over the listed
+  // pixels only: a pixel that does not reflect resolves to no reflection, age 0.
   static graph::ImageRef addSsr(graph::FrameGraph& g, const Inputs& in,
                                 graph::ImageRef reflection, const History& h, const Settings& s,
-                                graph::ImageRef* age = nullptr);
+                                graph::ImageRef* age = nullptr, graph::BufferRef list = {},
+                                graph::BufferRef dispatch = {});
   // "history/geometry": this frame's view distance and normal, for the next frame's tests.
   static void addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h,
                           const Settings& s);

@@ -43,6 +43,7 @@ layout(set = 0, binding = 6) uniform utexture2D historyGeometry;  // x view dist
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D resolved;
 layout(set = 0, binding = 8) uniform texture2D historyAge;
 layout(set = 0, binding = 9, r16f) uniform writeonly image2D resolvedAge;
+layout(set = 0, binding = 10) uniform texture2D gbuffer2;  // roughness
 #define Value vec4
 #else
 layout(set = 0, binding = 7, rg16f) uniform writeonly image2D resolved;  // x AO, y age
@@ -77,8 +78,17 @@ void store(ivec2 p, Value v, float age) {
 void resolvePixel(ivec2 p) {
   ivec2 size = ivec2(pc.extent.xy);
   if (any(greaterThanEqual(p, size))) return;
-  Value cur = loadCurrent(p);
   float d = texelFetch(depthImage, p, 0).r;
+#ifdef TEMPORAL_SSR
+  // The sky and a surface that does not reflect show no reflection, whatever the history
+  // holds (a texel of a mirror beside a rough surface, with the same depth and normal, passes
+  // the geometry tests): the pixels the compacted trace does not list, as it leaves them.
+  if (!(d > 0.0) || !(texelFetch(gbuffer2, p, 0).r < pc.params.w)) {
+    store(p, Value(0.0), 0.0);
+    return;
+  }
+#endif
+  Value cur = loadCurrent(p);
   if (!(d > 0.0)) {  // sky: nothing to accumulate
     store(p, cur, 1.0);
     return;
@@ -177,9 +187,7 @@ void resolvePixel(ivec2 p) {
 
 #ifdef SSR_COMPACT
 // SSR_COMPACT: only the pixels the trace listed (roughness below the cutoff, not the sky); every
-// other pixel keeps the cleared 0 (no reflection, age 0), whatever its reprojected history
-// held: a surface that does not reflect shows no reflection, even where its history texel
-// lies on a mirror of the same depth and normal.
+// other pixel keeps the cleared 0 (no reflection, age 0), what resolvePixel gives it.
 #include "lib/pixel_list.glsl"
 void main() {
   for (uint i = listFirst(); i < listCount; i += listStride()) resolvePixel(listedPixel(i));

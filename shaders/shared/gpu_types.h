@@ -208,7 +208,8 @@ GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
 
 // TemporalPass (push constants): AO or SSR history resolve (docs/temporal.md).
 GLOAM_STRUCT(GpuTemporalPush) {
-  vec4 params;   // x max history (frames), y relative depth tolerance, z normal cosine tolerance
+  vec4 params;   // x max history (frames), y relative depth tolerance, z normal cosine tolerance,
+                 // w the SSR roughness cutoff (the SSR resolve)
   uvec4 extent;  // xy image size
 };
 GLOAM_ASSERT_SIZE(GpuTemporalPush, 32)

@@ -480,11 +480,11 @@ TEST_F(GpuTest, HistoryViewShowsTheAgeOnTheHeatRamp) {
   EXPECT_THROW(r.render(s, c), Error);
 }
 
-// Temporal SSR resolves only the pixels the trace lists (roughness below the cutoff): a rough
-// tile of a floor whose reprojected history lands on a mirror tile of the same depth and
-// normal shows no reflection. The full-image resolve (SsrSettings::compact off, the only path
-// before) lets that history through: it is the leak this removes. Where both resolve, they
-// agree (the mirror tiles' history is the same but for texels beside a rough tile).
+// Temporal SSR: a rough tile of a floor whose reprojected history lands on a mirror tile of
+// the same depth and normal shows no reflection, in both dispatches of the resolve (over the
+// trace's pixel list, SsrSettings::compact, and over every pixel). Before the resolve tested
+// roughness, the every-pixel one let that history through: 35 rough pixels reflected here.
+// Both dispatches give the mirror tiles the same weights.
 TEST_F(GpuTest, TemporalSsrLeavesSurfacesThatDoNotReflectWithoutReflection) {
   Scene s;
   s.name = "tiles";
@@ -514,7 +514,7 @@ TEST_F(GpuTest, TemporalSsrLeavesSurfacesThatDoNotReflectWithoutReflection) {
   const ImageData& rough = *last[0].find(Aov::Roughness);
   const ImageData& listed = *last[0].find(Aov::Reflection);
   const ImageData& full = *last[1].find(Aov::Reflection);
-  uint32_t roughPixels = 0, leakListed = 0, leakFull = 0, mirrorPixels = 0;
+  uint32_t roughPixels = 0, leakListed = 0, leakFull = 0, mirrorPixels = 0, reflecting = 0;
   double diff = 0.0;
   for (uint32_t i = 0; i < kW * kH; ++i) {
     if (rough.pixels[i] >= st.ssr.roughnessCutoff) {
@@ -523,15 +523,16 @@ TEST_F(GpuTest, TemporalSsrLeavesSurfacesThatDoNotReflectWithoutReflection) {
       leakFull += full.pixels[i * 4 + 3] > 0.0f;
     } else {
       ++mirrorPixels;
-      diff += std::abs(listed.pixels[i * 4 + 3] - full.pixels[i * 4 + 3]);
+      reflecting += listed.pixels[i * 4 + 3] > 0.0f;
+      diff = std::max(diff, double(std::abs(listed.pixels[i * 4 + 3] - full.pixels[i * 4 + 3])));
     }
   }
-  std::printf("tiles: %u rough pixels, with a reflection: %u listed, %u full-image resolve; "
-              "mean weight difference over %u mirror pixels %.4f\n",
-              roughPixels, leakListed, leakFull, mirrorPixels, diff / mirrorPixels);
+  std::printf("tiles: %u rough pixels, with a reflection: %u listed, %u every-pixel resolve; "
+              "%u of %u mirror pixels reflect, largest weight difference %.2g\n",
+              roughPixels, leakListed, leakFull, reflecting, mirrorPixels, diff);
   ASSERT_GT(roughPixels, kW * kH / 5);
-  ASSERT_GT(mirrorPixels, kW * kH / 5);
+  ASSERT_GT(reflecting, 200u);  // measured 313: the box mirrored in the tiles
   EXPECT_EQ(leakListed, 0u);
-  EXPECT_GT(leakFull, 0u) << "the scene no longer shows the leak this test is about";
-  EXPECT_LT(diff / mirrorPixels, 0.02);
+  EXPECT_EQ(leakFull, 0u);
+  EXPECT_EQ(diff, 0.0);  // the same resolve of the same pixels
 }

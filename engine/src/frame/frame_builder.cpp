@@ -187,8 +187,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // before the blur (full resolution), the blur's footprint shrinks as history grows: an old
   // history already averaged the directions the blur would gather from its neighbours.
   const TemporalPass::Inputs temporalIn{in.camera, out.depth, out.gbuffer1,
-                                        out.velocity ? out.velocity : in.unusedVelocity};
-  const TemporalPass::Settings temporalSettings{w, h, s.temporal, plan.velocityTarget};
+                                        out.velocity ? out.velocity : in.unusedVelocity,
+                                        out.gbuffer2};
+  const TemporalPass::Settings temporalSettings{w, h, s.temporal, plan.velocityTarget,
+                                                s.ssr.roughnessCutoff};
   const bool temporalAo = plan.has(PassId::AoTemporal);
   const bool beforeBlur = temporalAo && plan.has(PassId::SsaoBlur) && s.temporal.aoBeforeBlur &&
                           s.ssao.resolution == SsaoResolution::Full;

@@ -11,7 +11,8 @@ namespace {
 shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
   shared::GpuTemporalPush p{};
   const TemporalSettings& t = s.temporal;
-  p.params = glm::vec4(float(t.maxHistory), t.depthTolerance, t.normalTolerance, 0.0f);
+  p.params = glm::vec4(float(t.maxHistory), t.depthTolerance, t.normalTolerance,
+                       s.roughnessCutoff);
   p.extent = glm::uvec4(s.width, s.height, 0, 0);
   return p;
 }
@@ -78,10 +79,14 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
                                      graph::BufferRef list, graph::BufferRef dispatch) {
   graph::ImageRef out, age;
   const bool listed = list && dispatch;
+  // The outputs belong to the first pass that writes them: the clear, when there is one.
+  const auto create = [&](graph::PassBuilder& b) {
+    out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
+    age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
+  };
   if (listed)
     g.addPass("ssr_temporal/clear", [&](graph::PassBuilder& b) {
-      out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
-      age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
+      create(b);
       b.use(out, vk::Use::TransferDst);
       b.use(age, vk::Use::TransferDst);
       const graph::ImageRef outRef = out, ageRef = age;
@@ -94,14 +99,12 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
       });
     });
   g.addPass("ssr_temporal/resolve", [&](graph::PassBuilder& b) {
-    if (!listed) {
-      out = b.createImage({"frame.reflection_temporal", kSsrFormat, s.width, s.height});
-      age = b.createImage({"frame.reflection_age", kAgeFormat, s.width, s.height});
-    }
+    if (!listed) create(b);
     const graph::Coverage coverage = listed ? graph::Coverage::Partial : graph::Coverage::Full;
     resolveInputs(b, in, reflection, h.ssr, h.geometry, out, coverage);
     b.sampled(8, h.ssrAge);
     b.storage(9, age, vk::Use::StorageWriteCompute, {}, coverage);
+    b.sampled(10, in.gbuffer2);
     if (listed) {
       b.storage(15, list, vk::Use::StorageBufferReadCompute);
       b.use(dispatch, vk::Use::IndirectRead);

@@ -15,6 +15,7 @@ struct TemporalPass {
     graph::BufferRef camera;
     graph::ImageRef depth, gbuffer1;
     graph::ImageRef velocity;  // the G-buffer's velocity target, or any RGBA16F image when unused
+    graph::ImageRef gbuffer2;  // roughness: the SSR resolve (a surface that does not reflect)
   };
   struct History {
     graph::ImageRef ao;         // RG16F: AO, age (frames)
@@ -26,6 +27,7 @@ struct TemporalPass {
     uint32_t width = 1, height = 1;
     TemporalSettings temporal;
     bool velocityTarget = false;  // read motion from Inputs::velocity (else rebuild from depth)
+    float roughnessCutoff = 1.0f;  // SsrSettings::roughnessCutoff: the SSR resolve's
   };
 
   static constexpr VkFormat kAoFormat = VK_FORMAT_R16G16_SFLOAT;
@@ -41,9 +43,10 @@ struct TemporalPass {
   // "ssr_temporal/resolve" + "ssr_temporal/store": the accumulated reflection (colour, weight)
   // the composite adds in place of `reflection`.
   // `age` (optional) receives the resolved age image (the history AOV).
-  // With the compacted trace's pixel list and indirect dispatch (SsrPass::Outputs::list and
-  // dispatch), "ssr_temporal/clear" zeroes the outputs and the resolve runs over the listed
-  // pixels only: a pixel that does not reflect resolves to no reflection, age 0.
+  // A pixel that does not reflect (roughness at or above the cutoff, or the sky) resolves to no
+  // reflection, age 0, whatever its reprojected history holds. With the compacted trace's pixel
+  // list and indirect dispatch (SsrPass::Outputs::list and dispatch), "ssr_temporal/clear"
+  // writes that and the resolve runs over the listed pixels only.
   static graph::ImageRef addSsr(graph::FrameGraph& g, const Inputs& in,
                                 graph::ImageRef reflection, const History& h, const Settings& s,
                                 graph::ImageRef* age = nullptr, graph::BufferRef list = {},

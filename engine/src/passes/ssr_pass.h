@@ -6,16 +6,16 @@
 
 namespace gloam {
 
-// ReflectionPass (shaders/ssr.comp: Hi-Z traversal or the linear baseline, best hit,
-// fades) and CompositePass (shaders/ssr_composite.comp: hdr += reflection x Fresnel x
-// weight). The mode, iteration cap, linear step count and occluder recovery are
-// specialization constants.
 // Where the SSR probe stands and what it covers (GpuSsrPush::probe*).
 struct ProbeParams {
   glm::vec4 position{0.0f};  // xyz, w the longest march
   glm::vec4 boxMin{0.0f}, boxMax{0.0f};
 };
 
+// ReflectionPass (shaders/ssr.comp: Hi-Z traversal or the linear baseline, the first
+// crossing's hit, fades) and CompositePass (shaders/ssr_composite.comp: hdr += reflection x
+// Fresnel x weight). The mode, iteration cap, linear step count, occluder recovery and
+// fallback are specialization constants.
 struct SsrPass {
   struct Inputs {
     graph::BufferRef camera;

@@ -171,3 +171,39 @@ TEST_F(GpuTest, GeometricSpecularAaWidensRoughnessByTheNormalsScreenSpaceChange)
     EXPECT_GT(expected, kRough + 4.0 / 255.0) << "the case must widen visibly";
   }
 }
+
+// The same bumpy metal seen at a grazing angle (the view 75 degrees from the normal, the light
+// at the mirror direction's azimuth, 60 degrees up), where Smith masking-shadowing is strongest:
+// the widened roughness serves the distribution and the masking term alike, and keeps the
+// energy there too. Widening the distribution alone (masking at the material's own roughness,
+// a second roughness in the G-buffer's spare alpha) overshot here by 15-16 % (docs/gltf.md), so
+// this test fails for that rule.
+TEST_F(GpuTest, SpecularAaAtGrazingViewsKeepsTheEnergyOfTheAveragedNormals) {
+  Renderer on(ctx, settings(SpecularAa::Toksvig));
+  Renderer ref(ctx, minificationReferenceSettings(settings(SpecularAa::Off), kK));
+  Material m;
+  m.name = "bumpy_metal";
+  m.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);
+  m.metallic = 1.0f;
+  m.roughness = 0.25f;
+  m.normalTexture = 0;
+  constexpr float kView = 1.309f;  // 75 degrees
+  for (float d : {2.0f, 8.0f}) {
+    const float half = 8.0f * d;
+    Scene s = gloam::test::quadScene(-half, half, -half, half, 0.0f, m);
+    for (Vertex& v : s.meshes[0].vertices) v.uv *= glm::vec2(2.0f * half) / kTile;
+    s.textures.push_back(bumps());
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = -glm::normalize(glm::vec3(0.0f, std::sin(1.05f), std::cos(1.05f)));
+    l.intensity = 3.0f;
+    s.lights.push_back(l);
+    const Camera c = Camera::lookAt(glm::vec3(0.0f, -d * std::sin(kView), d * std::cos(kView)),
+                                    glm::vec3(0.0f), glm::vec3(0, 0, 1), kYfov);
+    const ImageData reference = boxDownsample(ref.render(s, c).beauty, kK);
+    const MinificationError e = compareToReference(on.render(s, c).beauty, reference);
+    std::printf("grazing, distance %4.1f: energy ratio %.4f, relative RMSE %.4f\n", d,
+                e.energyRatio, e.relativeRmse);
+    EXPECT_NEAR(e.energyRatio, 1.0, kBound) << "distance " << d;
+  }
+}

@@ -20,6 +20,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@DEPTH_BACK
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
+    ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@BLUR_TILES
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag
     ${PROJECT_SOURCE_DIR}/shaders/refraction_mips.comp
     ${PROJECT_SOURCE_DIR}/shaders/light_volume.vert
@@ -37,6 +38,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR_COMPACT
+    ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_AO_TILES
     ${PROJECT_SOURCE_DIR}/shaders/history_geometry.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32

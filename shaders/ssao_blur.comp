@@ -21,6 +21,10 @@ layout(constant_id = 0) const bool kNormalWeights = true;
 // (RG), and the neighbours' weight shrinks with the centre's age, from 1 at age 1 to 0 at
 // kShrinkAge frames: history that already averaged that many direction sets needs no blur.
 layout(constant_id = 1) const uint kShrinkAge = 0;  // 0: a plain blur
+// BLUR_TILES (with kShrinkAge, TemporalSettings::blurTiles): the temporal resolve has written
+// every pixel's result whose footprint is none (age kShrinkAge or more: the blur is a copy
+// there) and listed the 8x8 tiles holding a younger pixel; this variant blurs only those,
+// one tile per work group iteration, striding through the list by the groups dispatched.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 #include "lib/camera.glsl"
@@ -34,45 +38,15 @@ const int kApron = 7;  // 4 half-size texels per 8 pixels + 3
 const int kApron = 11;  // 8 + 3: taps reach 2 texels left/up and 1 right/down
 #endif
 layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: output, raw AO size
+#ifdef BLUR_TILES
+layout(set = 0, binding = 12, std430) readonly buffer Tiles { uint tileCount; uint tiles[]; };
+#endif
 shared float sDepth[kApron * kApron];  // linear depth, 0 for sky
 shared vec3 sNormal[kApron * kApron];
 shared float sAo[kApron * kApron];
 
-void main() {
-#ifdef SSAO_HALF
-  ivec2 origin = ivec2(gl_WorkGroupID.xy) * 4 - 2;
-  ivec2 hi = ivec2(pc.extent.zw) - 1;
-  ivec2 full = ivec2(pc.extent.xy);
-#else
-  ivec2 origin = ivec2(gl_WorkGroupID.xy) * 8 - 2;
-  ivec2 hi = ivec2(pc.extent.xy) - 1;
-#endif
-  for (uint i = gl_LocalInvocationIndex; i < uint(kApron * kApron); i += 64u) {
-    ivec2 q = clamp(origin + ivec2(int(i) % kApron, int(i) / kApron), ivec2(0), hi);
-#ifdef SSAO_HALF
-    ivec2 src = 2 * q;
-    float d = -1.0;
-    for (int k = 0; k < 4; ++k) {
-      ivec2 s = min(2 * q + ivec2(k & 1, k >> 1), full - 1);
-      float ds = texelFetch(depthImage, s, 0).r;
-      if (ds > d) {
-        d = ds;
-        src = s;
-      }
-    }
-#else
-    ivec2 src = q;
-    float d = texelFetch(depthImage, q, 0).r;
-#endif
-    bool covered = d > 0.0;  // false for sky and NaN
-    sDepth[i] = covered ? viewDistance(d) : 0.0;
-    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, src, 0).rg) : vec3(0.0);
-    float ao = texelFetch(aoRaw, q, 0).r;
-    sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
-  }
-  barrier();
-
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+// One pixel's blurred AO from the shared texels of its tile (origin: the texels' first).
+void blurPixel(ivec2 p, ivec2 origin) {
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
 #ifdef SSAO_HALF
   ivec2 local = (p >> 1) - origin;
@@ -124,4 +98,54 @@ void main() {
   float own = sAo[c];
   float result = weight > 0.0 ? sum / weight : (own >= 0.0 ? own : 1.0);
   imageStore(aoOut, p, vec4(clamp(result, 0.0, 1.0)));
+}
+
+// The pixel of tile `group` that this invocation blurs, written to aoOut (none outside the
+// image). Runs in uniform control flow: every invocation reaches its barrier.
+void blurTile(uvec2 group) {
+#ifdef SSAO_HALF
+  ivec2 origin = ivec2(group) * 4 - 2;
+  ivec2 hi = ivec2(pc.extent.zw) - 1;
+  ivec2 full = ivec2(pc.extent.xy);
+#else
+  ivec2 origin = ivec2(group) * 8 - 2;
+  ivec2 hi = ivec2(pc.extent.xy) - 1;
+#endif
+  for (uint i = gl_LocalInvocationIndex; i < uint(kApron * kApron); i += 64u) {
+    ivec2 q = clamp(origin + ivec2(int(i) % kApron, int(i) / kApron), ivec2(0), hi);
+#ifdef SSAO_HALF
+    ivec2 src = 2 * q;
+    float d = -1.0;
+    for (int k = 0; k < 4; ++k) {
+      ivec2 s = min(2 * q + ivec2(k & 1, k >> 1), full - 1);
+      float ds = texelFetch(depthImage, s, 0).r;
+      if (ds > d) {
+        d = ds;
+        src = s;
+      }
+    }
+#else
+    ivec2 src = q;
+    float d = texelFetch(depthImage, q, 0).r;
+#endif
+    bool covered = d > 0.0;  // false for sky and NaN
+    sDepth[i] = covered ? viewDistance(d) : 0.0;
+    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, src, 0).rg) : vec3(0.0);
+    float ao = texelFetch(aoRaw, q, 0).r;
+    sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
+  }
+  barrier();
+  blurPixel(ivec2(group * 8u + gl_LocalInvocationID.xy), origin);
+}
+
+void main() {
+#ifdef BLUR_TILES
+  for (uint t = gl_WorkGroupID.x; t < tileCount; t += gl_NumWorkGroups.x) {
+    uint packed = tiles[t];
+    blurTile(uvec2(packed & 0xFFFFu, packed >> 16u));
+    barrier();  // the next tile's loads overwrite the shared texels
+  }
+#else
+  blurTile(gl_WorkGroupID.xy);
+#endif
 }

@@ -17,6 +17,11 @@
 //   surface (their history is found through the surface's motion, not the hit's). Colours
 //   blend premultiplied by their weights.
 // Output values are always finite and AO within [0, 1], reflection weight within [0, 1].
+// TEMPORAL_AO_TILES (AO accumulated before a blur whose footprint shrinks to none at
+// kShrinkAge, TemporalSettings::blurTiles): the blur would copy every pixel whose age reached
+// kShrinkAge, so this pass writes the blur's output for every pixel itself (the accumulated AO;
+// 1 for the sky, as the blur writes it) and lists the 8x8 tiles that hold a younger covered
+// pixel: the blur then runs over those tiles only (ssao_blur.comp's BLUR_TILES).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #ifdef TEMPORAL_SSR_COMPACT  // SSR over the pixels reflections/classify listed only
@@ -29,6 +34,7 @@
 
 layout(constant_id = 0) const bool kVelocityTarget = false;
 layout(constant_id = 1) const bool kClamp = true;
+layout(constant_id = 2) const uint kShrinkAge = 8u;  // TEMPORAL_AO_TILES: SsaoPass's shrinkAge
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -48,6 +54,14 @@ layout(set = 0, binding = 10) uniform texture2D gbuffer2;  // roughness
 #else
 layout(set = 0, binding = 7, rg16f) uniform writeonly image2D resolved;  // x AO, y age
 #define Value float
+#endif
+#ifdef TEMPORAL_AO_TILES
+layout(set = 0, binding = 11, r16f) uniform writeonly image2D aoFinal;  // the blur's output
+// count, then x | y << 16 per listed 8x8 tile (cleared to 0 before this pass).
+layout(set = 0, binding = 12, std430) buffer Tiles { uint tileCount; uint tiles[]; };
+// vkCmdDispatchIndirect's x, y, z for the blur (cleared to 0, 1, 1).
+layout(set = 0, binding = 13, std430) buffer TileArgs { uint tileGroups[3]; };
+shared uint sYoung;  // a covered pixel of this tile has an age below kShrinkAge
 #endif
 layout(push_constant, std430) uniform Push { GpuTemporalPush pc; };
 
@@ -72,6 +86,14 @@ void store(ivec2 p, Value v, float age) {
   imageStore(resolvedAge, p, vec4(age));
 #else
   imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
+#ifdef TEMPORAL_AO_TILES
+  // The blur's result where its footprint is none: the pixel's own AO. It reads the age as
+  // the RG16F image holds it, so the test is on the rounded age. The sky is stored by
+  // resolvePixel itself.
+  imageStore(aoFinal, p, vec4(v));
+  if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge))
+    atomicOr(sYoung, 1u);
+#endif
 #endif
 }
 
@@ -90,7 +112,12 @@ void resolvePixel(ivec2 p) {
 #endif
   Value cur = loadCurrent(p);
   if (!(d > 0.0)) {  // sky: nothing to accumulate
+#ifdef TEMPORAL_AO_TILES
+    imageStore(resolved, p, vec4(cur, 1.0, 0.0, 0.0));
+    imageStore(aoFinal, p, vec4(1.0));  // what the blur writes for the sky
+#else
     store(p, cur, 1.0);
+#endif
     return;
   }
   vec2 uv = (vec2(p) + 0.5) * camera.viewport.zw;
@@ -191,6 +218,20 @@ void resolvePixel(ivec2 p) {
 #include "lib/pixel_list.glsl"
 void main() {
   for (uint i = listFirst(); i < listCount; i += listStride()) resolvePixel(listedPixel(i));
+}
+#elif defined(TEMPORAL_AO_TILES)
+void main() {
+  if (gl_LocalInvocationIndex == 0u) sYoung = 0u;
+  barrier();
+  resolvePixel(ivec2(gl_GlobalInvocationID.xy));
+  barrier();
+  if (gl_LocalInvocationIndex == 0u && sYoung != 0u) {
+    uint slot = atomicAdd(tileCount, 1u);
+    tiles[slot] = gl_WorkGroupID.x | (gl_WorkGroupID.y << 16u);
+    // One blur group per listed tile, capped: the blur strides through the list by the
+    // groups dispatched, so any count fits the device's work-group limits.
+    atomicMax(tileGroups[0], min(slot + 1u, GLOAM_SSR_MAX_GROUPS));
+  }
 }
 #else
 void main() { resolvePixel(ivec2(gl_GlobalInvocationID.xy)); }

@@ -96,6 +96,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   checkRange("--blur-shrink-age", l.shrinkAge, 0, 256);
   s.temporal.aoBeforeBlur = !l.aoAfterBlur;
   s.temporal.shrinkAge = l.shrinkAge;
+  s.temporal.blurTiles = !l.noAoBlurTiles;
   auto vel = parseVelocitySource(l.velocity);
   if (!vel) throw Error("unknown --velocity '" + l.velocity + "' (auto, target, depth)");
   s.temporal.velocity = *vel;
@@ -221,6 +222,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
                 "temporal AO: accumulate the blurred AO (default: the raw AO, then the blur)");
   cmd->add_option("--blur-shrink-age", l.shrinkAge,
                   "temporal AO before the blur: history age at which the blur stops (0: never)");
+  cmd->add_flag("--no-ao-blur-tiles", l.noAoBlurTiles,
+                "temporal AO before the blur: blur every pixel (default: only the 8x8 tiles "
+                "holding a pixel younger than the shrink age; the same AO)");
   cmd->add_flag("--no-ssr-clamp", l.noSsrClamp,
                 "temporal SSR: no neighbourhood clamp of the history colour");
   cmd->add_option("--velocity", l.velocity,

@@ -45,6 +45,7 @@ struct LightingArgs {
   bool noSsrClamp = false;
   std::string velocity = "auto";
   bool aoAfterBlur = false;
+  bool noAoBlurTiles = false;
   uint32_t shrinkAge = TemporalSettings{}.shrinkAge;
   std::string specularAa = "toksvig";
   std::string coverageMips = "on";

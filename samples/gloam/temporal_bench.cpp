@@ -90,6 +90,15 @@ double mean(const std::vector<double>& v, size_t from) {
   return n ? s / double(n) : 0.0;
 }
 
+// The median of v[from..]: per-frame costs on a shared machine carry outliers.
+double median(const std::vector<double>& v, size_t from) {
+  if (from >= v.size()) return 0.0;
+  std::vector<double> w(v.begin() + std::ptrdiff_t(from), v.end());
+  std::sort(w.begin(), w.end());
+  const size_t n = w.size();
+  return n % 2 ? w[n / 2] : 0.5 * (w[n / 2 - 1] + w[n / 2]);
+}
+
 double passMs(const Frame& f, std::initializer_list<const char*> names) {
   double ms = 0;
   for (const PassTiming& t : f.stats.passes)
@@ -181,6 +190,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       s.temporal.ao = s.temporal.ssr = temporal;
       s.temporal.aoBeforeBlur = !a.lighting.aoAfterBlur;
       s.temporal.shrinkAge = a.lighting.shrinkAge;
+      s.temporal.blurTiles = !a.lighting.noAoBlurTiles;
       s.temporal.maxHistory = variant == 2 ? 1u : a.lighting.history;
       s.ssr.readHits = s.ssr.enabled;
       s.aovs = AovSet::of({Aov::Ao, Aov::Reflection, Aov::History});
@@ -252,11 +262,12 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       const size_t half = q.aoMae.size() / 2;
       std::printf(
           "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
-          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f ssr %.1f  shimmer %.4f  ghost %.2f%%\n",
+          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f) ssr %.1f  "
+          "shimmer %.4f  ghost %.2f%%\n",
           q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
           q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
           mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
-          mean(q.frameMs, 1), mean(q.aoMs, 1),
+          mean(q.frameMs, 1), mean(q.aoMs, 1), median(q.aoMs, 8),
           mean(q.ssrMs, 1), q.shimmer,
           q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
       std::fflush(stdout);

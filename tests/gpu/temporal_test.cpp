@@ -391,6 +391,47 @@ TEST_F(GpuTest, DisoccludedPixelsRejectTheirHistory) {
   EXPECT_LT(stayedLost, stayed / 50) << "visible wall pixels lost their history";
 }
 
+// The blur over the listed tiles only (TemporalSettings::blurTiles) gives the AO of the blur
+// over every pixel, bit for bit, in every frame: while all history is young (every tile
+// listed), once it is old (the resolve writes it, nothing listed but the edges), and after a
+// box moves off the wall (the uncovered pixels start again at age 1 beside old ones).
+TEST_F(GpuTest, BlurOverYoungTilesOnlyGivesTheFullBlursAo) {
+  Scene s = greyScene();
+  addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
+  addQuad(s, {-6, -1, 2}, {12, 0, 0}, {0, 0, -10}, 0);  // floor y = -1
+  addBox(s, {-1.0f, -1.0f, -4.0f}, {0.2f, 0.6f, -3.0f});
+  const size_t box = s.draws.size() - 6;
+  const Camera c = Camera::lookAt({0, 0.5f, 2}, {0, -0.5f, -6});
+  Settings st = temporalSettings(Preset::Balanced);
+  st.temporal.shrinkAge = 4;
+  ASSERT_TRUE(st.temporal.blurTiles);  // the default
+  Renderer tiles(ctx, st);
+  st.temporal.blurTiles = false;
+  Renderer every(ctx, st);
+  uint32_t young = 0, old = 0;
+  for (int k = 0; k < 8; ++k) {
+    if (k == 6)
+      for (size_t i = box; i < s.draws.size(); ++i)
+        s.draws[i].transform = glm::translate(glm::mat4(1.0f), glm::vec3(1.6f, 0, 0));
+    const Frame a = tiles.render(s, c), b = every.render(s, c);
+    const ImageData &aoA = *a.find(Aov::Ao), &aoB = *b.find(Aov::Ao);
+    const ImageData &age = *a.find(Aov::History), &depth = *a.find(Aov::Depth);
+    uint32_t differ = 0;
+    for (size_t i = 0; i < aoA.pixels.size(); ++i) differ += aoA.pixels[i] != aoB.pixels[i];
+    EXPECT_EQ(differ, 0u) << "frame " << k;
+    if (k == 6)
+      for (uint32_t i = 0; i < kW * kH; ++i) {
+        if (!(depth.pixels[i] > 0.0f)) continue;  // the sky
+        const float g = age.pixels[i * age.channelCount()];
+        young += g < 4.0f;
+        old += g >= 4.0f;
+      }
+  }
+  // Frame 7 held both: pixels the blur still widens and pixels it copies.
+  EXPECT_GT(young, 100u);
+  EXPECT_GT(old, 1000u);
+}
+
 // History starts again (age 1 everywhere) after resetHistory(), a camera cut, a settings
 // change and a resize; it keeps counting otherwise.
 TEST_F(GpuTest, HistoryResetsOnCutResizeAndSettings) {

@@ -101,6 +101,11 @@ std::vector<Settings> everyVariant() {
     s.temporal.velocity = VelocitySource::Depth;
     s.temporal.aoBeforeBlur = false;
   });
+  // The blur over every pixel after the resolve (the default lists the tiles left to blur).
+  add([](Settings& s) {
+    s.temporal.ao = true, s.temporal.blurTiles = false;
+    s.temporal.velocity = VelocitySource::Target;
+  });
   add([](Settings& s) { s.shadows.enabled = true; });
   add([](Settings& s) { s.depthLayers = 2; });
   add([](Settings& s) { s.depthLayers = 2, s.ssr.hiz = false; });
@@ -154,6 +159,7 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
         "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp",
         "temporal.ssr.velocity.clamp.compact", "temporal.ssr.depth.clamp.compact", "ssao_blur.shrink8",
+        "temporal.ao.velocity.tiles8", "ssao_blur.shrink8.tiles",
         "history.geometry", "shadows.depth", "shadows.depth_mask", "gbuffer.opaque.untextured",
         "forward.opaque.untextured", "ssr.hiz.compact", "ssr.linear.compact", "ssr.classify",
         "depth_back.opaque", "depth_back.mask", "ssao.back.4x3", "ssr.hiz.back.compact",

@@ -220,6 +220,11 @@ struct TemporalSettings {
   // accumulates after its upsampling blur). Chosen by measurement: docs/temporal.md.
   bool aoBeforeBlur = true;
   uint32_t shrinkAge = 8;
+  // With aoBeforeBlur and shrinkAge > 1: the resolve writes the blur's output where the
+  // footprint is none (the pixel's own AO) and the blur runs only over the 8x8 tiles holding a
+  // younger pixel (an indirect dispatch); the AO is the same bit for bit. false: the blur runs
+  // over every pixel (for comparison: docs/temporal.md, "Blurring only what is young").
+  bool blurTiles = true;
   float depthTolerance = 0.02f; // relative view-depth difference that rejects history
   float normalTolerance = 0.9f; // cosine between normals below which history is rejected
   VelocitySource velocity = VelocitySource::Auto;

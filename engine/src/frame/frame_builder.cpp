@@ -195,10 +195,16 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   const bool beforeBlur = temporalAo && plan.has(PassId::SsaoBlur) && s.temporal.aoBeforeBlur &&
                           s.ssao.resolution == SsaoResolution::Full;
   if (beforeBlur) {
-    out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history, temporalSettings);
     SsaoPass::Settings shrink = ssaoSettings;
     shrink.shrinkAge = std::max(s.temporal.shrinkAge, 1u);
-    out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoTemporal, shrink);
+    // Where the footprint has shrunk to none the blur is a copy: the resolve writes those
+    // pixels and lists the tiles left to blur (TemporalSettings::blurTiles).
+    TemporalPass::BlurTiles tiles{shrink.shrinkAge, {}, {}, {}};
+    const bool listed = s.temporal.blurTiles && shrink.shrinkAge > 1;
+    out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history, temporalSettings,
+                                         listed ? &tiles : nullptr);
+    const SsaoPass::Listed blurList{tiles.ao, tiles.list, tiles.dispatch};
+    out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoTemporal, shrink, listed ? &blurList : nullptr);
   } else {
     if (plan.has(PassId::SsaoBlur))
       out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);

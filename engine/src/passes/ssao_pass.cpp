@@ -75,7 +75,7 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
 }
 
 graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
-                                  const Settings& st) {
+                                  const Settings& st, const Listed* listed) {
   graph::ImageRef ao;
   // Floor (gloam bench --floor): 16 raw-AO taps (the 4x4 window), the centre depth and normal, R16F
   // stored.
@@ -83,18 +83,35 @@ graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph:
     const SsaoSettings& s = st.ssao;
     const bool half = s.resolution == SsaoResolution::Half;
     const uint32_t w = st.width, h = st.height;
-    ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, w, h});
     commonInputs(b, in, aoRaw);
-    b.storage(4, ao, vk::Use::StorageWriteCompute);
-    const graph::ProgramRef prog =
-        b.program({std::string(half ? "ssao_blur.half_upsample" : "ssao_blur") +
-                       (st.shrinkAge ? ".shrink" + std::to_string(st.shrinkAge) : ""),
-                   half ? spv::ssao_blur_comp_SSAO_HALF : spv::ssao_blur_comp,
-                   {{0, s.blurNormals ? 1u : 0u}, {1, st.shrinkAge}},
-                   sizeof(shared::GpuSsaoPush)});
+    if (listed) {
+      ao = listed->ao;
+      b.storage(4, ao, vk::Use::StorageWriteCompute, {}, graph::Coverage::Partial);
+      b.storage(12, listed->tiles, vk::Use::StorageBufferReadCompute);
+      b.use(listed->dispatch, vk::Use::IndirectRead);
+    } else {
+      ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, w, h});
+      b.storage(4, ao, vk::Use::StorageWriteCompute);
+    }
+    const graph::ProgramRef prog = b.program(
+        {std::string(half ? "ssao_blur.half_upsample" : "ssao_blur") +
+             (st.shrinkAge ? ".shrink" + std::to_string(st.shrinkAge) : "") +
+             (listed ? ".tiles" : ""),
+         half ? spv::ssao_blur_comp_SSAO_HALF : listed ? spv::ssao_blur_comp_BLUR_TILES : spv::ssao_blur_comp,
+         {{0, s.blurNormals ? 1u : 0u}, {1, st.shrinkAge}},
+         sizeof(shared::GpuSsaoPush)});
     const shared::GpuSsaoPush p =
         push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);
-    graph::dispatch8x8(b, prog, p, w, h);
+    if (!listed) {
+      graph::dispatch8x8(b, prog, p, w, h);
+      return;
+    }
+    const graph::BufferRef args = listed->dispatch;
+    b.execute([=](graph::PassContext& c) {
+      c.bind(prog);
+      c.push(prog, p);
+      vkCmdDispatchIndirect(c.cmd(), c.buffer(args), 0);
+    });
   });
   return ao;
 }

@@ -36,9 +36,16 @@ struct SsaoPass {
 
   // "ssao": the raw AO (R16F; half size, ceil, at half resolution).
   static graph::ImageRef addAo(graph::FrameGraph& g, const Inputs& in, const Settings& s);
-  // "ssao_blur": the blurred (and, at half resolution, upsampled) AO, R16F, full size.
+  // The tiles left to blur, listed by the temporal resolve (TemporalPass::BlurTiles), which
+  // has written the output image everywhere else.
+  struct Listed {
+    graph::ImageRef ao;
+    graph::BufferRef tiles, dispatch;
+  };
+  // "ssao_blur": the blurred (and, at half resolution, upsampled) AO, R16F, full size. With
+  // `listed` (full resolution, shrinkAge > 1): only the listed tiles, into listed->ao.
   static graph::ImageRef addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
-                                 const Settings& s);
+                                 const Settings& s, const Listed* listed = nullptr);
 };
 
 }  // namespace gloam

@@ -57,15 +57,38 @@ void addStore(graph::FrameGraph& g, const std::string& name,
 }  // namespace
 
 graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, graph::ImageRef ao,
-                                    const History& h, const Settings& s) {
+                                    const History& h, const Settings& s, BlurTiles* tiles) {
   graph::ImageRef out;
+  if (tiles)
+    g.addPass("ao_temporal/clear", [&](graph::PassBuilder& b) {
+      const uint64_t groups = uint64_t((s.width + 7) / 8) * ((s.height + 7) / 8);
+      tiles->list = b.createBuffer({"frame.ao_blur_tiles", 4 * (1 + groups)});
+      tiles->dispatch = b.createBuffer({"frame.ao_blur_dispatch", 16});
+      b.use(tiles->list, vk::Use::TransferDst);
+      b.use(tiles->dispatch, vk::Use::TransferDst);
+      const graph::BufferRef list = tiles->list, args = tiles->dispatch;
+      b.execute([=](graph::PassContext& c) {
+        vkCmdFillBuffer(c.cmd(), c.buffer(list), 0, 4, 0);  // the count
+        const uint32_t none[4] = {0, 1, 1, 0};              // x, y, z groups
+        vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(none), none);
+      });
+    });
   g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});
     resolveInputs(b, in, ao, h.ao, h.geometry, out);
+    if (tiles) {
+      tiles->ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, s.width, s.height});
+      b.storage(11, tiles->ao, vk::Use::StorageWriteCompute);
+      b.storage(12, tiles->list, vk::Use::StorageBufferReadWriteCompute);
+      b.storage(13, tiles->dispatch, vk::Use::StorageBufferReadWriteCompute);
+    }
+    const std::string name = std::string(s.velocityTarget ? "temporal.ao.velocity"
+                                                          : "temporal.ao.depth") +
+                             (tiles ? ".tiles" + std::to_string(tiles->shrinkAge) : "");
     const graph::ProgramRef prog =
-        b.program({s.velocityTarget ? "temporal.ao.velocity" : "temporal.ao.depth",
-                   spv::temporal_comp,
-                   {{0, s.velocityTarget ? 1u : 0u}, {1, 0u}},
+        b.program({name,
+                   tiles ? spv::temporal_comp_TEMPORAL_AO_TILES : spv::temporal_comp,
+                   {{0, s.velocityTarget ? 1u : 0u}, {1, 0u}, {2, tiles ? tiles->shrinkAge : 0u}},
                    sizeof(shared::GpuTemporalPush)});
     graph::dispatch8x8(b, prog, push(s), s.width, s.height);
   });

@@ -36,10 +36,19 @@ struct TemporalPass {
   static constexpr VkFormat kGeometryFormat = VK_FORMAT_R32G32_UINT;
   static constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
+  // The blur's work when the resolve lists its tiles (addAo's `tiles`).
+  struct BlurTiles {
+    uint32_t shrinkAge = 0;     // SsaoPass::Settings::shrinkAge (> 1)
+    graph::ImageRef ao;         // out: R16F, the blurred AO, written here where it is a copy
+    graph::BufferRef list;      // out: count, then x | y << 16 per 8x8 tile left to blur
+    graph::BufferRef dispatch;  // out: the blur's indirect dispatch (one group per tile)
+  };
   // "ao_temporal/resolve" + "ao_temporal/store": the accumulated AO (R: AO, G: age), which
-  // shading reads in place of `ao`.
+  // shading reads in place of `ao`. With `tiles` ("ao_temporal/clear" first): the resolve also
+  // writes the blur's output for every pixel whose age reached tiles->shrinkAge and the sky,
+  // and lists the 8x8 tiles holding a younger covered pixel, for SsaoPass::addBlur.
   static graph::ImageRef addAo(graph::FrameGraph& g, const Inputs& in, graph::ImageRef ao,
-                               const History& h, const Settings& s);
+                               const History& h, const Settings& s, BlurTiles* tiles = nullptr);
   // "ssr_temporal/resolve" + "ssr_temporal/store": the accumulated reflection (colour, weight)
   // the composite adds in place of `reflection`.
   // `age` (optional) receives the resolved age image (the history AOV).

@@ -49,13 +49,19 @@ Texture bumps() {
 // The plane z = -d filling the view, its UVs repeating every kTile world units, lit by one
 // directional light 60 degrees off the view axis (a flat mirror would show its highlight
 // outside the view).
-Scene plane(float d) {
+// Glossy metal with the bumps as its normal map (texture 0).
+Material bumpyMetal() {
   Material m;
   m.name = "bumpy_metal";
   m.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);
   m.metallic = 1.0f;
   m.roughness = 0.25f;
   m.normalTexture = 0;
+  return m;
+}
+
+Scene plane(float d) {
+  const Material m = bumpyMetal();
   const float hy = d * std::tan(kYfov / 2.0f) * 1.05f, hx = hy * float(kW) / float(kH);
   Scene s = gloam::test::quadScene(-hx, hx, -hy, hy, -d, m);
   for (Vertex& v : s.meshes[0].vertices) v.uv *= glm::vec2(2.0f * hx, 2.0f * hy) / kTile;
@@ -181,12 +187,7 @@ TEST_F(GpuTest, GeometricSpecularAaWidensRoughnessByTheNormalsScreenSpaceChange)
 TEST_F(GpuTest, SpecularAaAtGrazingViewsKeepsTheEnergyOfTheAveragedNormals) {
   Renderer on(ctx, settings(SpecularAa::Toksvig));
   Renderer ref(ctx, minificationReferenceSettings(settings(SpecularAa::Off), kK));
-  Material m;
-  m.name = "bumpy_metal";
-  m.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);
-  m.metallic = 1.0f;
-  m.roughness = 0.25f;
-  m.normalTexture = 0;
+  const Material m = bumpyMetal();
   constexpr float kView = 1.309f;  // 75 degrees
   for (float d : {2.0f, 8.0f}) {
     const float half = 8.0f * d;

@@ -103,6 +103,17 @@ void dispatch8x8(PassBuilder& b, ProgramRef program, const T& push, uint32_t w, 
   });
 }
 
+// The same with the group count read from `args` (vkCmdDispatchIndirect's x, y, z at offset
+// 0), written by an earlier pass of the frame: the compacted passes over a list.
+template <class T>
+void dispatchIndirect(PassBuilder& b, ProgramRef program, const T& push, BufferRef args) {
+  b.execute([=](PassContext& c) {
+    c.bind(program);
+    c.push(program, push);
+    vkCmdDispatchIndirect(c.cmd(), c.buffer(args), 0);
+  });
+}
+
 // Counters of what prepare() made, for the steady-state tests and Stats.
 struct ExecutorCounters {
   uint64_t layoutsRealized = 0;  // times the transient layout changed (new images, arena)

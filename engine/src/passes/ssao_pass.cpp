@@ -102,16 +102,10 @@ graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph:
          sizeof(shared::GpuSsaoPush)});
     const shared::GpuSsaoPush p =
         push(w, h, half ? rawSize(w, s.resolution) : 0, half ? rawSize(h, s.resolution) : 0, s);
-    if (!listed) {
+    if (listed)
+      graph::dispatchIndirect(b, prog, p, listed->dispatch);
+    else
       graph::dispatch8x8(b, prog, p, w, h);
-      return;
-    }
-    const graph::BufferRef args = listed->dispatch;
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      vkCmdDispatchIndirect(c.cmd(), c.buffer(args), 0);
-    });
   });
   return ao;
 }

@@ -105,16 +105,10 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
                                               sizeof(shared::GpuSsrPush)});
     const shared::GpuSsrPush p =
         push(w, h, g.resource(in.pyramidClosest).image.mips, s, st.probe);
-    if (!s.compact) {
+    if (s.compact)
+      graph::dispatchIndirect(b, prog, p, args);
+    else
       graph::dispatch8x8(b, prog, p, w, h);
-      return;
-    }
-    const graph::BufferRef argsRef = args;
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      vkCmdDispatchIndirect(c.cmd(), c.buffer(argsRef), 0);
-    });
   });
   out.list = list;
   out.dispatch = args;
@@ -145,16 +139,10 @@ void SsrPass::addComposite(graph::FrameGraph& g, const Inputs& in, graph::ImageR
         {std::string("ssr_composite") + (listed ? ".compact" : ""), blob, {}, sizeof(shared::GpuSsrPush)});
     const uint32_t w = st.width, h = st.height;
     const shared::GpuSsrPush p = push(w, h, 0, st.ssr);
-    if (!listed) {
+    if (listed)
+      graph::dispatchIndirect(b, prog, p, traced->dispatch);
+    else
       graph::dispatch8x8(b, prog, p, w, h);
-      return;
-    }
-    const graph::BufferRef args = traced->dispatch;
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      vkCmdDispatchIndirect(c.cmd(), c.buffer(args), 0);
-    });
   });
 }
 

@@ -139,16 +139,10 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
          listed ? spv::temporal_comp_TEMPORAL_SSR_COMPACT : spv::temporal_comp_TEMPORAL_SSR,
          {{0, s.velocityTarget ? 1u : 0u}, {1, clamp ? 1u : 0u}},
          sizeof(shared::GpuTemporalPush)});
-    if (!listed) {
+    if (listed)
+      graph::dispatchIndirect(b, prog, push(s), dispatch);
+    else
       graph::dispatch8x8(b, prog, push(s), s.width, s.height);
-      return;
-    }
-    const shared::GpuTemporalPush p = push(s);
-    b.execute([=](graph::PassContext& c) {
-      c.bind(prog);
-      c.push(prog, p);
-      vkCmdDispatchIndirect(c.cmd(), c.buffer(dispatch), 0);
-    });
   });
   addStore(g, "ssr_temporal/store", {{out, h.ssr}, {age, h.ssrAge}});
   if (ageOut) *ageOut = age;

@@ -38,7 +38,7 @@ void main() {
     localBase = atomicAdd(count, localCount);
     // Groups of 64 over the list, capped: the trace loops over the list with a stride of the
     // groups dispatched, so any count fits the device's work-group limits.
-    atomicMax(groups[0], min((localBase + localCount + 63u) / 64u, GLOAM_SSR_MAX_GROUPS));
+    atomicMax(groups[0], min((localBase + localCount + 63u) / 64u, GLOAM_LIST_MAX_GROUPS));
   }
   barrier();
   if (listed) pixels[localBase + slot] = uint(p.x) | (uint(p.y) << 16u);

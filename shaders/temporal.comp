@@ -230,7 +230,7 @@ void main() {
     tiles[slot] = gl_WorkGroupID.x | (gl_WorkGroupID.y << 16u);
     // One blur group per listed tile, capped: the blur strides through the list by the
     // groups dispatched, so any count fits the device's work-group limits.
-    atomicMax(tileGroups[0], min(slot + 1u, GLOAM_SSR_MAX_GROUPS));
+    atomicMax(tileGroups[0], min(slot + 1u, GLOAM_LIST_MAX_GROUPS));
   }
 }
 #else

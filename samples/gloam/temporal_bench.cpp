@@ -90,15 +90,6 @@ double mean(const std::vector<double>& v, size_t from) {
   return n ? s / double(n) : 0.0;
 }
 
-// The median of v[from..]: per-frame costs on a shared machine carry outliers.
-double median(const std::vector<double>& v, size_t from) {
-  if (from >= v.size()) return 0.0;
-  std::vector<double> w(v.begin() + std::ptrdiff_t(from), v.end());
-  std::sort(w.begin(), w.end());
-  const size_t n = w.size();
-  return n % 2 ? w[n / 2] : 0.5 * (w[n / 2 - 1] + w[n / 2]);
-}
-
 double passMs(const Frame& f, std::initializer_list<const char*> names) {
   double ms = 0;
   for (const PassTiming& t : f.stats.passes)
@@ -267,7 +258,8 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
           q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
           q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
           mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
-          mean(q.frameMs, 1), mean(q.aoMs, 1), median(q.aoMs, 8),
+          mean(q.frameMs, 1), mean(q.aoMs, 1),
+          q.aoMs.size() > 8 ? summarize({q.aoMs.begin() + 8, q.aoMs.end()}).median : 0.0,
           mean(q.ssrMs, 1), q.shimmer,
           q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
       std::fflush(stdout);

@@ -202,9 +202,10 @@ GLOAM_STRUCT(GpuSsaoPush) {
 };
 GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
 #define GLOAM_SSAO_NOISE_SIZE 4
-// SSR's compacted trace (SsrSettings::compact): at most this many 64-invocation groups are
-// dispatched; each invocation strides through the pixel list by the groups' total.
-#define GLOAM_SSR_MAX_GROUPS 4096u
+// The passes over a list (SSR's compacted trace, SsrSettings::compact, and the AO blur over
+// the tiles with young history, TemporalSettings::blurTiles): at most this many groups are
+// dispatched; each strides through its list by the groups' total.
+#define GLOAM_LIST_MAX_GROUPS 4096u
 
 // TemporalPass (push constants): AO or SSR history resolve (docs/temporal.md).
 GLOAM_STRUCT(GpuTemporalPush) {

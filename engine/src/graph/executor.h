@@ -103,6 +103,15 @@ void dispatch8x8(PassBuilder& b, ProgramRef program, const T& push, uint32_t w, 
   });
 }
 
+// Resets a list for an indirect pass: its count (the first word of `list`) to 0 and the
+// dispatch `args` to 0, 1, 1 groups (the pass that fills the list raises x). Call from a pass
+// that declares both buffers TransferDst.
+inline void clearList(const PassContext& c, BufferRef list, BufferRef args) {
+  vkCmdFillBuffer(c.cmd(), c.buffer(list), 0, 4, 0);
+  const uint32_t none[4] = {0, 1, 1, 0};
+  vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(none), none);
+}
+
 // The same with the group count read from `args` (vkCmdDispatchIndirect's x, y, z at offset
 // 0), written by an earlier pass of the frame: the compacted passes over a list.
 template <class T>

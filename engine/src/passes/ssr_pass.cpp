@@ -40,11 +40,7 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
     const graph::ImageRef reflection = out.reflection, hits = out.hits;
     const graph::BufferRef listRef = list, argsRef = args;
     b.execute([=](graph::PassContext& c) {
-      if (listRef) {
-        vkCmdFillBuffer(c.cmd(), c.buffer(listRef), 0, 4, 0);  // the count
-        const uint32_t none[4] = {0, 1, 1, 0};                 // x, y, z groups
-        vkCmdUpdateBuffer(c.cmd(), c.buffer(argsRef), 0, sizeof(none), none);
-      }
+      if (listRef) graph::clearList(c, listRef, argsRef);
       const VkImageSubresourceRange color{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       const VkClearColorValue none{{0.0f, 0.0f, 0.0f, 0.0f}};
       vkCmdClearColorImage(c.cmd(), c.imageHandle(reflection), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,

@@ -67,11 +67,7 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
       b.use(tiles->list, vk::Use::TransferDst);
       b.use(tiles->dispatch, vk::Use::TransferDst);
       const graph::BufferRef list = tiles->list, args = tiles->dispatch;
-      b.execute([=](graph::PassContext& c) {
-        vkCmdFillBuffer(c.cmd(), c.buffer(list), 0, 4, 0);  // the count
-        const uint32_t none[4] = {0, 1, 1, 0};              // x, y, z groups
-        vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(none), none);
-      });
+      b.execute([=](graph::PassContext& c) { graph::clearList(c, list, args); });
     });
   g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});

@@ -20,6 +20,13 @@ layout(constant_id = 4) const bool kWriteShadow = false;  // the `shadow` AOV
 // both sides of a branch it cannot prove uniform, so a per-light `no map: return 1` still paid
 // for the whole PCF lookup (2.4x the shading pass with one light, docs/benchmarks.md).
 layout(constant_id = 5) const bool kShadows = true;
+// Lights and tile lists read as uniform texel buffers (bindings 13, 14: views of the buffers
+// at 1 and 2), else as storage buffers. On llvmpipe a storage-buffer load runs lane by lane
+// behind a branch per lane (exec mask, bounds), while a texel fetch is one gather: the
+// texel reads took a quarter to a third off the courtyard's shading at 1280x720
+// (docs/benchmarks.md). The storage path is kept for devices whose maxTexelBufferElements
+// cannot hold the lists (planFrame's FramePlan::texelLightReads).
+layout(constant_id = 6) const bool kTexelReads = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -42,6 +49,25 @@ layout(set = 0, binding = 11) uniform texture2D noiseTile;
 // The `shadow` AOV (kWriteShadow): the shadowed lights' visibility, weighted by each one's
 // unshadowed irradiance (lightShadowWeight); 1 where no shadowed light reaches.
 layout(set = 0, binding = 12, r16f) uniform writeonly image2D shadowOut;
+layout(set = 0, binding = 13) uniform textureBuffer lightTexels;  // 5 RGBA32F texels a light
+layout(set = 0, binding = 14) uniform utextureBuffer listTexels;  // the Tiles buffer's words
+
+GpuLight loadLight(uint i) {
+  if (!kTexelReads) return lights[i];
+  GpuLight L;
+  const int t = int(5u * i);
+  L.positionRange = texelFetch(lightTexels, t);
+  L.directionType = texelFetch(lightTexels, t + 1);
+  L.colorIntensity = texelFetch(lightTexels, t + 2);
+  L.spot = texelFetch(lightTexels, t + 3);
+  L.cullSphere = texelFetch(lightTexels, t + 4);
+  return L;
+}
+
+// data[i] of the Tiles buffer (after its header).
+uint listWord(uint i) {
+  return kTexelReads ? texelFetch(listTexels, int(GLOAM_TILE_HEADER_UINTS + i)).r : data[i];
+}
 #include "lib/shadows.glsl"
 
 // Screen-space contact shadow: march from pos towards the light (l, at most `maxT` away)
@@ -136,16 +162,18 @@ void main() {
   if (kWriteDiffuse)
     diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
                                            camera.ambientGround.rgb, ao);
-  for (uint i = 0u; i < pc.lights.x; ++i) addLight(lights[i], true, pos, n, v, baseColor, rm, p);
+  for (uint i = 0u; i < pc.lights.x; ++i) addLight(loadLight(i), true, pos, n, v, baseColor, rm, p);
   if (kTiled) {
     uvec2 tile = uvec2(p) / kTileSize;
     uint tileIndex = tile.y * pc.extent.z + tile.x;
     uint tiles = pc.extent.z * pc.extent.w;
-    uint count = data[tileIndex];
+    uint count = listWord(tileIndex);
     uint base = tiles + tileIndex * pc.lights.z;
-    for (uint i = 0u; i < count; ++i) addLight(lights[data[base + i]], false, pos, n, v, baseColor, rm, p);
+    for (uint i = 0u; i < count; ++i)
+      addLight(loadLight(listWord(base + i)), false, pos, n, v, baseColor, rm, p);
   } else {
-    for (uint i = pc.lights.x; i < pc.lights.y; ++i) addLight(lights[i], false, pos, n, v, baseColor, rm, p);
+    for (uint i = pc.lights.x; i < pc.lights.y; ++i)
+      addLight(loadLight(i), false, pos, n, v, baseColor, rm, p);
   }
   imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
   if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));

@@ -252,6 +252,7 @@ DeviceLimits anyDeviceLimits() {
   l.maxStorageBufferRange = ~0ull;
   l.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[1] = ~0u;
   l.maxColorAttachments = 8;
+  l.maxTexelBufferElements = ~0u;
   return l;
 }
 

@@ -254,6 +254,45 @@ TEST_F(GpuTest, TighterCullingListsASubsetOfBoundsAndTheSameImage) {
   }
 }
 
+TEST_F(GpuTest, ShadingReadsTheSameLightsAsTexelsAsFromStorageBuffers) {
+  // The shading pass reads lights and tile lists through texel-buffer views where the device
+  // holds them (FramePlan::texelLightReads), else as storage buffers: a renderer told that
+  // views hold 16 texels takes the storage path. Both must light every pixel alike, tiled
+  // (the lists) and deferred (every light), spot and point lights and the sun.
+  const Scene scene = litCourtyard(96, 17, 0.5f, 6.0f);
+  const Camera cam = scene.cameras.at(0);
+  for (LightingMode mode : {LightingMode::Tiled, LightingMode::Deferred}) {
+    SCOPED_TRACE(std::string(toString(mode)));
+    Settings st;
+    st.width = 160;
+    st.height = 90;
+    st.hdr32 = true;
+    st.mode = mode;
+    st.aovs = AovSet::of({Aov::Depth});
+    Renderer texelRenderer(ctx, st);
+    const Frame texel = texelRenderer.render(scene, cam);
+    RendererOptions small;
+    small.maxTexelBufferElements = 16;
+    Renderer storageRenderer(ctx, st, small);
+    const Frame storage = storageRenderer.render(scene, cam);
+    EXPECT_TRUE(texelRenderer.plan().texelLightReads);
+    EXPECT_FALSE(storageRenderer.plan().texelLightReads);
+    ASSERT_EQ(texel.beauty.pixels.size(), storage.beauty.pixels.size());
+    // Tolerance: the same sums compiled from other loads (LLVM may fuse other multiply-adds),
+    // relative 1e-5 of the pixel's value; lit pixels must exist for the check to mean much.
+    double worst = 0.0, lit = 0.0;
+    for (size_t i = 0; i < texel.beauty.pixels.size(); ++i) {
+      const double a = texel.beauty.pixels[i], b = storage.beauty.pixels[i];
+      worst = std::max(worst, std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6));
+      lit += a;
+    }
+    EXPECT_GT(lit, 0.0);
+    EXPECT_LT(worst, 1e-5);
+    std::printf("%s: texel vs storage reads, worst relative difference %.3g\n",
+                std::string(toString(mode)).c_str(), worst);
+  }
+}
+
 TEST_F(GpuTest, MaskCullingBinsEveryPixelLikeTheCpu) {
   // The 32-bin depth mask of each tile against the same binning on the CPU, from the depth
   // AOV: bounds the tile's covered pixels' view depths, widened as the shader widens them

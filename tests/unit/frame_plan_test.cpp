@@ -216,6 +216,36 @@ TEST(FramePlan, DeviceLimitsAreTheOnesGiven) {
   EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
 }
 
+TEST(FramePlan, ShadingReadsTexelBuffersOnlyWhereTheDevicesViewsHoldTheLists) {
+  // Texel-buffer views hold at most maxTexelBufferElements texels: 5 a light, one per word of
+  // the tile lists. Past that the shading pass reads storage buffers instead, and says so.
+  const SceneFeatures f = test::glossyFeatures();
+  Settings s;
+  s.width = 1280;
+  s.height = 720;
+  DeviceLimits l = lavapipeLimits();
+  const FramePlan texel = planFrame(f, s, l);
+  ASSERT_TRUE(texel.tiledShading);
+  EXPECT_TRUE(texel.texelLightReads);
+  const uint64_t words = texel.tileBufferBytes / 4;
+  l.maxTexelBufferElements = uint32_t(words);  // exactly the lists: still texels
+  EXPECT_TRUE(planFrame(f, s, l).texelLightReads);
+  l.maxTexelBufferElements = uint32_t(words - 1);
+  const FramePlan storage = planFrame(f, s, l);
+  EXPECT_FALSE(storage.texelLightReads);
+  EXPECT_EQ(storage.passes, texel.passes);
+  const std::string note = "shading reads lights and tile lists as storage buffers: " +
+                           std::to_string(words) + " texels exceed this device's " +
+                           std::to_string(words - 1) + " texel-buffer elements";
+  EXPECT_NE(std::find(storage.notes.begin(), storage.notes.end(), note), storage.notes.end());
+  // Untiled: only the lights count (5 texels each).
+  s.mode = LightingMode::Deferred;
+  l.maxTexelBufferElements = 5 * f.lights;
+  EXPECT_TRUE(planFrame(f, s, l).texelLightReads);
+  l.maxTexelBufferElements = 5 * f.lights - 1;
+  EXPECT_FALSE(planFrame(f, s, l).texelLightReads);
+}
+
 TEST(FramePlan, LightLoopsLongerThanTheDevicesLoopLimitAreRefused) {
   // llvmpipe ends a shader invocation's loops after 65535 iterations in all: a pixel that
   // loops over more lights would skip the rest silently, so the plan refuses it by name.

@@ -47,7 +47,15 @@ Bindings reflect(spv::Blob blob) {
           spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationDescriptorSet);
       const uint32_t binding =
           spvc_compiler_get_decoration(compiler, list[i].id, SpvDecorationBinding);
-      out[{set, binding}] = type;
+      // A separate image of dimension Buffer is a uniform texel buffer (textureBuffer).
+      const spvc_type t = spvc_compiler_get_type_handle(compiler, list[i].type_id);
+      const bool texelBuffer = (kind == SPVC_RESOURCE_TYPE_SEPARATE_IMAGE ||
+                                kind == SPVC_RESOURCE_TYPE_STORAGE_IMAGE) &&
+                               spvc_type_get_image_dimension(t) == SpvDimBuffer;
+      out[{set, binding}] = !texelBuffer ? type
+                            : kind == SPVC_RESOURCE_TYPE_STORAGE_IMAGE
+                                ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     }
   }
   spvc_context_destroy(ctx);

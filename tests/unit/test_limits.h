@@ -17,6 +17,7 @@ inline DeviceLimits lavapipeLimits() {
   l.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[1] = 65535;
   l.maxColorAttachments = 8;
   l.maxShaderLoopIterations = 65535;  // LP_MAX_TGSI_LOOP_ITERATIONS
+  l.maxTexelBufferElements = 128u << 20;
   return l;
 }
 

@@ -47,6 +47,7 @@ struct DeviceLimits {
   // The most loop iterations one shader invocation may run in all, where the driver ends
   // loops beyond it (llvmpipe: 65535); 0: no such limit.
   uint32_t maxShaderLoopIterations = 0;
+  uint32_t maxTexelBufferElements = 0;  // texels one texel-buffer view may hold
 };
 
 struct FramePlan {
@@ -54,6 +55,9 @@ struct FramePlan {
   bool tiledShading = false;       // ShadingPass reads tile lists (else loops over all lights)
   uint32_t pyramidLevels = 0;      // mips of the depth pyramid; 0: no pyramid
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
+  // ShadingPass reads lights and tile lists as uniform texel buffers (they fit the device's
+  // maxTexelBufferElements), else as storage buffers.
+  bool texelLightReads = false;
   bool velocityTarget = false;     // the G-buffer pass writes motion vectors (docs/temporal.md)
   uint32_t refractionLevels = 0;   // levels of the refraction source (0: not planned)
   AovSet aovs;                     // what will be read back

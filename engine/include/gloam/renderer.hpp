@@ -48,6 +48,11 @@ struct RendererOptions {
   // the GPU runs frame k. Each slot has its own per-frame buffers, descriptor sets and
   // timestamp queries; the frame's images are shared (the GPU runs the frames in order).
   uint32_t framesInFlight = 2;
+  // Plan as if the device's texel-buffer views held at most this many texels (0: the
+  // device's maxTexelBufferElements; a larger value is capped at it). Tests use it to run
+  // the storage-buffer path a device with small views takes; an application may use it to
+  // render what such a device renders.
+  uint32_t maxTexelBufferElements = 0;
 };
 
 // Renders scenes with one Context. Owns the frame's images (allocated for the current

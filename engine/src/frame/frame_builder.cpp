@@ -243,7 +243,8 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
          // The volumes mode shades its point and spot lights in LightVolumePass.
          s.mode == LightingMode::Volumes ? p.directionalLights : p.lights,
          out.shadowAtlas ? s.shadows.contactSteps : 0u,
-         out.shadowAtlas && plan.aovs.has(Aov::Shadow), bool(out.shadowAtlas)});
+         out.shadowAtlas && plan.aovs.has(Aov::Shadow), bool(out.shadowAtlas),
+         plan.texelLightReads});
     out.diffuse = shaded.diffuse;
     out.shadow = shaded.shadow;
   }

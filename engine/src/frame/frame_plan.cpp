@@ -383,6 +383,19 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       }
     }
     plan.passes.push_back(PassId::Shading);
+    // The shading pass reads the lights and tile lists as texel buffers where the device's
+    // texel-buffer views hold them (5 RGBA32F texels a light, a word a list entry), else as
+    // storage buffers; both read the same bytes (docs/lighting.md).
+    {
+      const uint64_t lightTexels = 5ull * std::max<uint64_t>(1, f.lights);
+      const uint64_t listTexels = plan.tileBufferBytes / 4;
+      plan.texelLightReads = std::max(lightTexels, listTexels) <= limits.maxTexelBufferElements;
+      if (!plan.texelLightReads)
+        plan.notes.push_back(
+            "shading reads lights and tile lists as storage buffers: " +
+            std::to_string(std::max(lightTexels, listTexels)) + " texels exceed this device's " +
+            std::to_string(limits.maxTexelBufferElements) + " texel-buffer elements");
+    }
     if (s.mode == LightingMode::Volumes && localLights > 0)
       plan.passes.push_back(PassId::LightVolumes);
     // Reflections: the lit image seen in smooth surfaces, marched through the pyramid.

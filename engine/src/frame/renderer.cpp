@@ -187,6 +187,9 @@ struct Renderer::Impl {
         executor(device, retire),
         hostViews(device) {
     validate(settings, limits.maxImageDimension2D);
+    if (options.maxTexelBufferElements > 0)
+      limits.maxTexelBufferElements =
+          std::min(limits.maxTexelBufferElements, options.maxTexelBufferElements);
     if (options.framesInFlight < 1 || options.framesInFlight > 8)
       throw Error("RendererOptions::framesInFlight " + std::to_string(options.framesInFlight) +
                   " is out of range (1..8)");
@@ -335,7 +338,8 @@ struct Renderer::Impl {
     shadows = planShadows(packed, sc.lights, shadowView, iw / ih, drawn, settings.shadows, plan,
                           &drawnBoxes);
     const size_t bytes = std::max<size_t>(1, packed.lights.size()) * sizeof(shared::GpuLight);
-    ensure(slot.lights, "frame.lights", bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+    ensure(slot.lights, "frame.lights", bytes,
+           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
            vk::MemoryUsage::Upload);
     write(slot, slot.lights, slot.lightsShadow, packed.lights.data(),
           packed.lights.size() * sizeof(shared::GpuLight));

@@ -449,6 +449,11 @@ void Executor::resolveSets(uint32_t slot, uint64_t serial) {
         const VkBuffer buf = buffers_.at(b.resource)->handle();
         sig.push_back(buffers_.at(b.resource)->uid());  // ids: handles are reused (above)
         w.buffer(b.binding, b.type, buf);
+      } else if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+        vk::Buffer* buf = buffers_.at(b.resource);
+        sig.push_back(buf->uid());
+        sig.push_back(uint64_t(b.format));
+        w.texelBuffer(b.binding, buf->texelView(b.format));
       } else {
         const VkImageView view = viewFor(b);
         const VkImageLayout imageLayout = vk::useInfo(b.use).layout;

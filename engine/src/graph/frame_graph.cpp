@@ -127,6 +127,13 @@ void PassBuilder::uniform(uint32_t binding, BufferRef buffer) {
       {binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, buffer.id, {}, Use::UniformCompute});
 }
 
+void PassBuilder::texels(uint32_t binding, BufferRef buffer, VkFormat format) {
+  (void)vk::formatBytes(format);  // throws for a format without a known texel size
+  access(buffer.id, Use::TexelBufferReadCompute, {}, false, false);
+  pass_.bindings.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, buffer.id, {},
+                            Use::TexelBufferReadCompute, format});
+}
+
 void PassBuilder::storage(uint32_t binding, BufferRef buffer, Use use, Coverage coverage) {
   if (use != Use::StorageBufferReadCompute && use != Use::StorageBufferWriteCompute &&
       use != Use::StorageBufferReadWriteCompute)
@@ -380,6 +387,8 @@ uint32_t usageBits(bool image, Use u) {
     case Use::StorageBufferReadWriteCompute:
     case Use::StorageBufferReadGraphics:
       return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    case Use::TexelBufferReadCompute:
+      return VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     case Use::VertexInput:
       return VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
     case Use::IndirectRead:

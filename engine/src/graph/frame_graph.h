@@ -104,6 +104,7 @@ struct BindingDecl {
   uint32_t resource;
   SubRange range;  // the view: all mips, or one
   Use use;
+  VkFormat format = VK_FORMAT_UNDEFINED;  // a texel buffer's view format
 };
 
 enum class LoadOp { Clear, Load, DontCare };
@@ -177,6 +178,11 @@ class PassBuilder {
   void storage(uint32_t binding, ImageRef image, Use use, SubRange range = {},
                Coverage coverage = Coverage::Full);
   void uniform(uint32_t binding, BufferRef buffer);
+  // A uniform texel buffer (GLSL textureBuffer / utextureBuffer, read with texelFetch) over
+  // the buffer, viewed as `format` texels. The view covers the whole buffer, or the device's
+  // maxTexelBufferElements texels where the buffer holds more (the pass then must not read
+  // past them).
+  void texels(uint32_t binding, BufferRef buffer, VkFormat format);
   void storage(uint32_t binding, BufferRef buffer, Use use, Coverage coverage = Coverage::Full);
 
   // Raster attachments, colour in location order (makes this a graphics pass).

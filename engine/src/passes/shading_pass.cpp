@@ -19,6 +19,10 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(2, s.tiled ? in.tiles : in.lights, vk::Use::StorageBufferReadCompute);
+    // The same buffers as texels (kTexelReads): on llvmpipe a storage-buffer load runs lane by
+    // lane behind per-lane branches, a texel fetch is one gather (docs/benchmarks.md).
+    b.texels(13, in.lights, VK_FORMAT_R32G32B32A32_SFLOAT);
+    b.texels(14, s.tiled ? in.tiles : in.lights, VK_FORMAT_R32_UINT);
     b.sampled(3, in.depth);
     b.sampled(4, in.gbuffer0);
     b.sampled(5, in.gbuffer1);
@@ -32,14 +36,16 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
     const graph::ProgramRef prog =
         b.program({std::string(s.tiled ? "shading.tiled" : "shading.deferred") +
                        (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : "") +
-                       (s.writeShadow ? ".shadow_aov" : "") + (s.shadows ? ".shadows" : ""),
+                       (s.writeShadow ? ".shadow_aov" : "") + (s.shadows ? ".shadows" : "") +
+                       (s.texelReads ? "" : ".ssbo"),
                    s.hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp,
                    {{0, s.tileSize},
                     {1, s.tiled ? 1u : 0u},
                     {2, s.writeDiffuse ? 1u : 0u},
                     {3, s.contactSteps},
                     {4, s.writeShadow ? 1u : 0u},
-                    {5, s.shadows ? 1u : 0u}},
+                    {5, s.shadows ? 1u : 0u},
+                    {6, s.texelReads ? 1u : 0u}},
                    sizeof(shared::GpuShadingPush)});
     shared::GpuShadingPush push{};
     push.extent = glm::uvec4(s.width, s.height, (s.width + s.tileSize - 1) / s.tileSize,

@@ -30,6 +30,9 @@ struct ShadingPass {
     // Also write the `shadow` AOV (docs/shadows.md): the shadowed lights' visibility.
     bool writeShadow = false;
     bool shadows = false;  // the atlas holds maps (else the lookups are compiled out)
+    // Read the lights and the tile lists as uniform texel buffers (FramePlan::texelLightReads),
+    // else as storage buffers. Both are bound either way; a specialization constant picks.
+    bool texelReads = false;
   };
   struct Outputs {
     graph::ImageRef diffuse;  // writeDiffuse, else empty

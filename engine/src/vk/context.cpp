@@ -298,6 +298,7 @@ DeviceLimits Context::limits() const {
   d.maxComputeWorkGroupCount[0] = l.maxComputeWorkGroupCount[0];
   d.maxComputeWorkGroupCount[1] = l.maxComputeWorkGroupCount[1];
   d.maxColorAttachments = l.maxColorAttachments;
+  d.maxTexelBufferElements = l.maxTexelBufferElements;
   // llvmpipe ends every loop of a shader invocation once they have run 65535 iterations in
   // all (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS, one counter for all loops): a longer light loop
   // would silently skip the lights after it.

@@ -267,6 +267,7 @@ DescriptorPool::DescriptorPool(Device& device, const std::string& name, uint32_t
       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, maxSets * 8},  // a material set: 6 slots
       {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, maxSets * 8},
       {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, maxSets * 4},
+      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, maxSets * 2},
   };
   VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   info.flags = freeSets ? VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT : 0;
@@ -338,6 +339,13 @@ DescriptorWriter& DescriptorWriter::buffer(uint32_t binding, VkDescriptorType ty
   return *this;
 }
 
+DescriptorWriter& DescriptorWriter::texelBuffer(uint32_t binding, VkBufferView view) {
+  texelViews_.push_back(view);
+  pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, false,
+                      texelViews_.size() - 1});
+  return *this;
+}
+
 void DescriptorWriter::commit(Device& device) {
   std::vector<VkWriteDescriptorSet> writes;
   for (const Pending& p : pending_) {
@@ -348,6 +356,8 @@ void DescriptorWriter::commit(Device& device) {
     w.descriptorType = p.type;
     if (p.isImage)
       w.pImageInfo = &images_[p.index];
+    else if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER)
+      w.pTexelBufferView = &texelViews_[p.index];
     else
       w.pBufferInfo = &buffers_[p.index];
     writes.push_back(w);

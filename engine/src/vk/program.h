@@ -141,16 +141,18 @@ class DescriptorWriter {
                           VkImageLayout layout, VkSampler sampler = VK_NULL_HANDLE);
   DescriptorWriter& buffer(uint32_t binding, VkDescriptorType type, VkBuffer buffer,
                            VkDeviceSize range = VK_WHOLE_SIZE);
+  DescriptorWriter& texelBuffer(uint32_t binding, VkBufferView view);  // uniform texel buffer
   void commit(Device& device);
 
  private:
   VkDescriptorSet set_;
   std::vector<VkDescriptorImageInfo> images_;
   std::vector<VkDescriptorBufferInfo> buffers_;
+  std::vector<VkBufferView> texelViews_;
   struct Pending {
     uint32_t binding;
     VkDescriptorType type;
-    bool isImage;
+    bool isImage;  // else a buffer, or a texel buffer's view (type UNIFORM_TEXEL_BUFFER)
     size_t index;
   };
   std::vector<Pending> pending_;

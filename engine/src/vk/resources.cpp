@@ -278,12 +278,44 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;
     uid_ = std::exchange(o.uid_, 0);
+    texelViews_ = std::exchange(o.texelViews_, {});
   }
   return *this;
 }
 
+VkDeviceSize Buffer::texelCount(VkFormat format) const {
+  const VkDeviceSize texel = formatBytes(format);
+  const VkDeviceSize limit = device_ ? device_->properties().limits.maxTexelBufferElements : 0;
+  return std::min<VkDeviceSize>(size_ / texel, limit);
+}
+
+VkBufferView Buffer::texelView(VkFormat format) {
+  for (const auto& [f, view] : texelViews_)
+    if (f == format) return view;
+  const VkDeviceSize texels = texelCount(format);
+  if (texels == 0)
+    throw Error("buffer '" + name_ + "': too small for one texel of its texel buffer view");
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = buffer_;
+  info.format = format;
+  info.offset = 0;
+  info.range = texels * formatBytes(format);
+  VkBufferView view = VK_NULL_HANDLE;
+  const std::string name = name_ + ".texels" + std::to_string(texelViews_.size());
+  check(vkCreateBufferView(device_->handle(), &info, nullptr, &view), "vkCreateBufferView", name);
+  device_->objectCreated();
+  device_->name(view, VK_OBJECT_TYPE_BUFFER_VIEW, name);
+  texelViews_.emplace_back(format, view);
+  return view;
+}
+
 void Buffer::destroy() {
   if (!device_) return;
+  for (const auto& [f, view] : texelViews_) {
+    vkDestroyBufferView(device_->handle(), view, nullptr);
+    device_->objectDestroyed();
+  }
+  texelViews_.clear();
   if (buffer_) {
     vkDestroyBuffer(device_->handle(), buffer_, nullptr);
     device_->objectDestroyed();

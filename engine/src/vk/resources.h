@@ -109,6 +109,14 @@ class Buffer {
   SyncState& syncState() { return sync_; }
   const SyncState& syncState() const { return sync_; }
 
+  // A view of the buffer as `format` texels, for a uniform texel buffer descriptor (the
+  // buffer needs VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT). Made on first use and kept as
+  // long as the buffer; it covers the whole buffer, or the first maxTexelBufferElements
+  // texels of a larger one.
+  VkBufferView texelView(VkFormat format);
+  // How many `format` texels texelView(format) covers.
+  VkDeviceSize texelCount(VkFormat format) const;
+
  private:
   void create(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage);
   void destroy();
@@ -120,6 +128,7 @@ class Buffer {
   bool ownsMemory_ = true;
   SyncState sync_ = SyncState::forBuffer();
   uint64_t uid_ = 0;
+  std::vector<std::pair<VkFormat, VkBufferView>> texelViews_;
 };
 
 // A fresh process-wide id for a created image or buffer.

@@ -75,6 +75,11 @@ UseInfo useInfo(Use use) {
     case Use::StorageBufferReadGraphics:
       return {kGraphicsShaders, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
               false, T::Buffer};
+    case Use::TexelBufferReadCompute:
+      // A uniform texel buffer is read through the sampler path: a sampled read (the spec's
+      // VK_ACCESS_2_SHADER_SAMPLED_READ_BIT covers uniform texel buffers).
+      return {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+              VK_IMAGE_LAYOUT_UNDEFINED, false, T::Buffer};
     case Use::VertexInput:
       return {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT,
               VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_INDEX_READ_BIT,
@@ -128,6 +133,8 @@ std::string_view toString(Use use) {
       return "StorageBufferReadWriteCompute";
     case Use::StorageBufferReadGraphics:
       return "StorageBufferReadGraphics";
+    case Use::TexelBufferReadCompute:
+      return "TexelBufferReadCompute";
     case Use::VertexInput:
       return "VertexInput";
     case Use::HostRead:

@@ -32,6 +32,7 @@ enum class Use {
   StorageBufferWriteCompute,
   StorageBufferReadWriteCompute,
   StorageBufferReadGraphics,  // vertex and fragment shaders
+  TexelBufferReadCompute,     // texelFetch of a uniform texel buffer in a compute shader
   VertexInput,                // vertex and index buffers
   HostRead,                   // mapped and read on the host after the frame
   IndirectRead,               // vkCmdDispatchIndirect's arguments

@@ -3,6 +3,8 @@
 // index), bounding the projection of its range sphere: the 8 corners of the sphere's box
 // projected, min/max in NDC; the whole screen when a corner lies behind the near plane (the
 // camera inside or beside the sphere). Two triangles per rectangle, no vertex buffers.
+// The light itself goes to the fragment stage as flat outputs: read once per vertex here, not
+// once per fragment (on llvmpipe a storage-buffer load runs lane by lane, docs/benchmarks.md).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/gpu_types.h"
 
@@ -10,12 +12,18 @@ layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 layout(set = 0, binding = 1, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(push_constant, std430) uniform Push { GpuVolumePush pc; };
 
-layout(location = 0) flat out uint outLight;
+layout(location = 0) flat out vec4 outPositionRange;
+layout(location = 1) flat out vec4 outDirectionType;
+layout(location = 2) flat out vec4 outColorIntensity;
+layout(location = 3) flat out vec4 outSpot;
 
 void main() {
   uint index = uint(gl_InstanceIndex);
-  outLight = index;
   GpuLight l = lights[index];
+  outPositionRange = l.positionRange;
+  outDirectionType = l.directionType;
+  outColorIntensity = l.colorIntensity;
+  outSpot = l.spot;
   vec3 c = l.positionRange.xyz;
   float r = l.positionRange.w;
   vec2 lo = vec2(1.0), hi = vec2(-1.0);

@@ -41,9 +41,10 @@ layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: outp
 #ifdef BLUR_TILES
 layout(set = 0, binding = 12, std430) readonly buffer Tiles { uint tileCount; uint tiles[]; };
 #endif
-shared float sDepth[kApron * kApron];  // linear depth, 0 for sky
-shared vec3 sNormal[kApron * kApron];
-shared float sAo[kApron * kApron];
+// Per texel, one vec4: linear depth (0 for sky), raw AO (-1: unusable), the octahedral
+// normal as stored (decoded per tap). One shared load per tap: on llvmpipe each shared load
+// is a loop over the SIMD lanes, so three arrays cost three loops per tap (docs/benchmarks.md).
+shared vec4 sTexel[kApron * kApron];
 
 // One pixel's blurred AO from the shared texels of its tile (origin: the texels' first).
 void blurPixel(ivec2 p, ivec2 origin) {
@@ -61,12 +62,12 @@ void blurPixel(ivec2 p, ivec2 origin) {
 #else
   ivec2 local = ivec2(gl_LocalInvocationID.xy) + 2;
   int c = local.y * kApron + local.x;
-  float tc = sDepth[c];
+  float tc = sTexel[c].x;
   if (!(tc > 0.0)) {
     imageStore(aoOut, p, vec4(1.0));
     return;
   }
-  vec3 nc = sNormal[c];
+  vec3 nc = kNormalWeights ? octDecode(sTexel[c].zw) : vec3(0.0);
 #endif
   float shrink = 1.0;
 #ifndef SSAO_HALF
@@ -79,14 +80,15 @@ void blurPixel(ivec2 p, ivec2 origin) {
   for (int dy = -2; dy <= 1; ++dy) {
     for (int dx = -2; dx <= 1; ++dx) {
       int i = (local.y + dy) * kApron + local.x + dx;
-      float tq = sDepth[i];
-      float ao = sAo[i];
+      vec4 q = sTexel[i];
+      float tq = q.x;
+      float ao = q.y;
       if (!(tq > 0.0) || ao < 0.0) continue;
       // Depth: linear falloff to 0 at a 5 % relative depth difference. Normal: cos^8.
       float wd = max(1.0 - abs(tq - tc) / (0.05 * tc), 0.0);
       float wq = wd;
       if (kNormalWeights) {
-        float cs = max(dot(sNormal[i], nc), 0.0);
+        float cs = max(dot(octDecode(q.zw), nc), 0.0);
         float c2 = cs * cs, c4 = c2 * c2;
         wq *= c4 * c4;
       }
@@ -95,7 +97,7 @@ void blurPixel(ivec2 p, ivec2 origin) {
       weight += wq;
     }
   }
-  float own = sAo[c];
+  float own = sTexel[c].y;
   float result = weight > 0.0 ? sum / weight : (own >= 0.0 ? own : 1.0);
   imageStore(aoOut, p, vec4(clamp(result, 0.0, 1.0)));
 }
@@ -129,10 +131,10 @@ void blurTile(uvec2 group) {
     float d = texelFetch(depthImage, q, 0).r;
 #endif
     bool covered = d > 0.0;  // false for sky and NaN
-    sDepth[i] = covered ? viewDistance(d) : 0.0;
-    sNormal[i] = covered && kNormalWeights ? octDecode(texelFetch(gbuffer1, src, 0).rg) : vec3(0.0);
     float ao = texelFetch(aoRaw, q, 0).r;
-    sAo[i] = isnan(ao) ? -1.0 : ao;  // keep a bad texel local: -1 marks it unusable
+    sTexel[i] = vec4(covered ? viewDistance(d) : 0.0,
+                     isnan(ao) ? -1.0 : ao,  // keep a bad texel local: -1 marks it unusable
+                     covered && kNormalWeights ? texelFetch(gbuffer1, src, 0).rg : vec2(0.0));
   }
   barrier();
   blurPixel(ivec2(group * 8u + gl_LocalInvocationID.xy), origin);

@@ -33,7 +33,16 @@ layout(location = 4) out vec4 outVelocity;
 #endif
 
 void main() {
-  GpuMaterial m = materials[draw.materialIndex];
+  GpuMaterial m = materials[draw.materialIndex];  // the texture slots' fields
+  // The factors from the push constants (the same values): only the textured pipelines
+  // still load fields from the materials buffer.
+  m.baseColorFactor = draw.baseColorFactor;
+  m.emissive.rgb = draw.emissive.rgb;
+  m.transmission.x = draw.emissive.a;
+  m.metallic = draw.metallic;
+  m.roughness = draw.roughness;
+  m.alphaCutoff = draw.alphaCutoff;
+  m.flags = draw.flags;
   SurfaceSample s = sampleMaterial(m, inUv.xy, inUv.zw, inColor, inNormal, inTangent, gl_FrontFacing);
   if (kAlphaMask && s.baseColor.a < m.alphaCutoff) discard;
   outGBuffer0 = vec4(srgbEncode(s.baseColor.rgb), clamp(s.occlusion, 0.0, 1.0));

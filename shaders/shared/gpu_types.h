@@ -123,8 +123,17 @@ GLOAM_STRUCT(GpuDrawPush) {
   uint materialIndex;
   uint lightListOffset;  // TranslucentPass: first index of this draw's lights in its list
   uint lightCount;       // TranslucentPass: how many (the restricted light set)
+  // The draw's material factors, as in its GpuMaterial: the G-buffer's fragments read them
+  // here, not from the materials buffer (on llvmpipe a storage-buffer load runs lane by lane
+  // per fragment, a push constant is one scalar load; docs/gbuffer.md).
+  vec4 baseColorFactor;
+  vec4 emissive;  // rgb emissive, a the transmission factor
+  float metallic;
+  float roughness;
+  float alphaCutoff;
+  uint flags;
 };
-GLOAM_ASSERT_SIZE(GpuDrawPush, 16)
+GLOAM_ASSERT_SIZE(GpuDrawPush, 64)
 
 // Placeholder shading (until the Lighting issue lands): albedo x one directional light.
 GLOAM_STRUCT(GpuPreviewPush) {

@@ -72,10 +72,17 @@ void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s) {
   b.storage(GLOAM_BINDING_INSTANCES, s.instances, vk::Use::StorageBufferReadCompute);  // its graphics twin in a raster pass
 }
 
-shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d) {
+shared::GpuDrawPush drawPush(const GpuScene& scene, const GpuScene::DrawRange& d) {
   shared::GpuDrawPush push{};
   push.instance = d.instance;
   push.materialIndex = d.material;
+  const shared::GpuMaterial& m = scene.material(d.material);
+  push.baseColorFactor = m.baseColorFactor;
+  push.emissive = glm::vec4(glm::vec3(m.emissive), m.transmission.x);
+  push.metallic = m.metallic;
+  push.roughness = m.roughness;
+  push.alphaCutoff = m.alphaCutoff;
+  push.flags = m.flags;
   return push;
 }
 
@@ -128,7 +135,7 @@ void drawScene(VkCommandBuffer cmd, const GpuScene& scene, const ScenePrograms& 
       bound = program;
     }
     program->bindSet(cmd, 1, scene.materialSets[d.material]);
-    drawRange(cmd, *program, d, drawPush(d), backFaces);
+    drawRange(cmd, *program, d, drawPush(scene, d), backFaces);
   }
 }
 

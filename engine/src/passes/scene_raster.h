@@ -26,7 +26,7 @@ vk::SetLayout materialSetLayout();
 void useSceneGeometry(graph::PassBuilder& b, const SceneBuffers& s);
 
 // The per-draw push constants: instance (placement) and material.
-shared::GpuDrawPush drawPush(const GpuScene::DrawRange& d);
+shared::GpuDrawPush drawPush(const GpuScene& scene, const GpuScene::DrawRange& d);
 
 // The state every scene draw loop starts from: full viewport and scissor, counter-clockwise
 // front faces, the scene's vertex and index buffers.

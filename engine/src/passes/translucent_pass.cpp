@@ -83,7 +83,7 @@ void TranslucentPass::add(graph::FrameGraph& g, const Inputs& in) {
       for (const DrawOrder& o : *order) {
         const GpuScene::DrawRange& d = scene->draws[o.draw];
         program.bindSet(c.cmd(), 1, scene->materialSets[d.material]);
-        shared::GpuDrawPush push = drawPush(d);
+        shared::GpuDrawPush push = drawPush(*scene, d);
         push.lightListOffset = o.lightOffset;
         push.lightCount = o.lightCount;
         drawRange(c.cmd(), program, d, push);

@@ -93,6 +93,8 @@ struct GpuScene {
   // The staged changes of the last step will not run (the frame failed before recording):
   // the GPU copy is no longer known, so matches() fails from now on and it is uploaded again.
   void invalidate() { stale_ = true; }
+  // Material i as the GPU's copy holds it (or will, once the staged copies run).
+  const shared::GpuMaterial& material(uint32_t i) const { return materialMirror_.at(i); }
 
  private:
   vk::Device* device_ = nullptr;

@@ -52,6 +52,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_shading.comp
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_blur.comp
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_shading.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_culling.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)

@@ -12,8 +12,10 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(constant_id = 0) const int kLights = 1;
-// Two vec4 per light: position (xyz, in the kernel's [-1,1]^2 x depth space) + range, colour.
-layout(set = 0, binding = 0, std430) readonly buffer Lights { vec4 lights[]; };
+// Two RGBA32F texels per light: position (xyz, in the kernel's [-1,1]^2 x depth space) +
+// range, colour. A uniform texel buffer, as the real pass reads its lights (a storage-buffer
+// load would run lane by lane on llvmpipe and raise the floor).
+layout(set = 0, binding = 0) uniform textureBuffer lights;
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer0;
 layout(set = 0, binding = 3) uniform texture2D gbuffer1;
@@ -38,11 +40,11 @@ void main() {
   vec3 c = imageLoad(hdr, p).rgb + albedo * (0.03 * ao);
   vec3 diffuse = albedo * (1.0 - rm.g) * (1.0 - 0.5 * rm.r);
   for (int i = 0; i < kLights; ++i) {
-    vec4 lp = lights[2 * i];
+    vec4 lp = texelFetch(lights, 2 * i);
     vec3 L = lp.xyz - P;
     float d2 = max(dot(L, L), 1e-4);
     float window = clamp(1.0 - d2 / (lp.w * lp.w), 0.0, 1.0);
-    c += lights[2 * i + 1].rgb * diffuse * (max(dot(n, L), 0.0) * inversesqrt(d2) * window / d2);
+    c += texelFetch(lights, 2 * i + 1).rgb * diffuse * (max(dot(n, L), 0.0) * inversesqrt(d2) * window / d2);
   }
   imageStore(hdr, p, vec4(c, 1.0));
 }

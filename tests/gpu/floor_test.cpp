@@ -111,6 +111,69 @@ TEST_F(GpuTest, FloorTapsKernelGathersItsWindowAndWritesBothOutputs) {
   EXPECT_NEAR(out[0] - tapsReference({{a, ga}}, 0, 0), b00, 1e-4f);
 }
 
+TEST_F(GpuTest, FloorBlurStagesItsWindowAndAveragesSixteenTaps) {
+  // 19x13 (partial work groups at the right and bottom): raw AO in eighths 1..8 (exact in
+  // R16F, never 0, so a dropped tap moves the mean by at least 1/128), depth and normals
+  // random; out = the mean of the 4x4 window at offsets -2..+1 (clamped) + depth + both
+  // normal channels at the centre. Tolerance 4e-3: the R16F output's rounding below 4.
+  vk::Device& device = ctx->device();
+  const uint32_t w = 19, h = 13, px = w * h;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> eighth(1, 8);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<uint16_t> ao(px);
+  std::vector<float> aoValue(px), depth(px);
+  std::vector<uint32_t> normals(px);
+  for (uint32_t i = 0; i < px; ++i) {
+    aoValue[i] = float(eighth(rng)) / 8.0f;
+    ao[i] = uint16_t(glm::packHalf1x16(aoValue[i]));
+    depth[i] = u(rng);
+    normals[i] = glm::packSnorm2x16(glm::vec2(u(rng) * 2.0f - 1.0f, u(rng) * 2.0f - 1.0f));
+  }
+  std::vector<char> bytes(2 * px + 4 * px + 4 * px + 16);
+  const size_t depthAt = (2 * px + 15) & ~size_t(15), normalsAt = depthAt + 4 * px;
+  bytes.resize(normalsAt + 4 * px);
+  std::memcpy(bytes.data(), ao.data(), 2 * px);
+  std::memcpy(bytes.data() + depthAt, depth.data(), 4 * px);
+  std::memcpy(bytes.data() + normalsAt, normals.data(), 4 * px);
+  vk::Buffer upload(device, "test.floor_upload", bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                    vk::MemoryUsage::Upload);
+  std::memcpy(upload.mapped(), bytes.data(), bytes.size());
+  vk::Image iao(device, {"test.floor_ao_raw", VK_FORMAT_R16_SFLOAT, w, h, 1, kInputUsage});
+  vk::Image idepth(device, {"test.floor_depth", VK_FORMAT_R32_SFLOAT, w, h, 1, kInputUsage});
+  vk::Image inormals(device, {"test.floor_normals", VK_FORMAT_R16G16_SNORM, w, h, 1, kInputUsage});
+  vk::Image iout(device, {"test.floor_ao", VK_FORMAT_R16_SFLOAT, w, h, 1, kOutputUsage});
+  vk::Buffer readback(device, "test.floor_readback", 2 * px, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
+  graph::FrameGraph g;
+  const graph::BufferRef up = g.importBuffer(upload);
+  const graph::ImageRef rao = g.importImage(iao), rdepth = g.importImage(idepth),
+                        rnormals = g.importImage(inormals), rout = g.importImage(iout);
+  test::addUpload(g, rao, up, 0);
+  test::addUpload(g, rdepth, up, depthAt);
+  test::addUpload(g, rnormals, up, normalsAt);
+  floors::addBlur(g, "floor/test_blur", rao, rdepth, rnormals, rout);
+  test::addDownload(g, rout, 0, test::importReadback(g, readback), 0);
+  test::runGraph(device, std::move(g), "floor blur test");
+  readback.invalidate();
+  const uint16_t* got = static_cast<const uint16_t*>(readback.mapped());
+  size_t bad = 0;
+  for (int y = 0; y < int(h); ++y)
+    for (int x = 0; x < int(w); ++x) {
+      float sum = 0.0f;
+      for (int dy = -2; dy <= 1; ++dy)
+        for (int dx = -2; dx <= 1; ++dx) {
+          const int qx = std::clamp(x + dx, 0, int(w) - 1), qy = std::clamp(y + dy, 0, int(h) - 1);
+          sum += aoValue[size_t(qy) * w + size_t(qx)];
+        }
+      const size_t i = size_t(y) * w + size_t(x);
+      const glm::vec2 n = glm::unpackSnorm2x16(normals[i]);
+      const float want = sum / 16.0f + depth[i] + n.x + n.y;
+      bad += std::abs(glm::unpackHalf1x16(got[i]) - want) > 4e-3f;
+    }
+  EXPECT_EQ(bad, 0u);
+}
+
 TEST_F(GpuTest, FloorCullingCountsTheLightsThatReachEachTilesDepthBounds) {
   vk::Device& device = ctx->device();
   const uint32_t tx = 5, ty = 3, lights = 40;
@@ -242,7 +305,7 @@ TEST_F(GpuTest, FloorShadingDecodesTheGBufferAndAddsEveryLight) {
                     vk::MemoryUsage::Upload);
   std::memcpy(upload.mapped(), bytes.data(), bytes.size());
   vk::Buffer lightBuffer(device, "test.floor_lights", 16 * lights.size(),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload);
+                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, vk::MemoryUsage::Upload);
   std::memcpy(lightBuffer.mapped(), lights.data(), 16 * lights.size());
   vk::Buffer readback(device, "test.floor_readback", 16 * px, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       vk::MemoryUsage::Readback);

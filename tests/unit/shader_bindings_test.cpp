@@ -229,6 +229,8 @@ TEST(ShaderBindings, EveryFloorKernelDeclaresExactlyWhatItsShaderBinds) {
                        4);
   }
   floors::addCulling(g, "floor/culling", buffer("spheres"), 4, pyramid, pyramid2, 1, 2, 1);
+  floors::addBlur(g, "floor/blur", image("ao_raw", VK_FORMAT_R16_SFLOAT), depth,
+                  image("normals", VK_FORMAT_R16G16_SNORM), image("ao", VK_FORMAT_R16_SFLOAT));
   std::set<std::string> checked;
   for (const graph::Pass& p : g.passes())
     for (const vk::ComputeProgramDesc& d : p.computePrograms) {
@@ -240,6 +242,6 @@ TEST(ShaderBindings, EveryFloorKernelDeclaresExactlyWhatItsShaderBinds) {
     }
   for (const char* name : {"floor_taps.r16f", "floor_taps.r32f", "floor_taps.rgba16f",
                            "floor_taps.rgba8", "floor_gbuffer", "floor_gbuffer.hdr32",
-                           "floor_shading.4", "floor_shading.hdr32", "floor_culling"})
+                           "floor_shading.4", "floor_shading.hdr32", "floor_culling", "floor_blur"})
     EXPECT_TRUE(checked.count(name)) << name << " was not checked";
 }

@@ -250,17 +250,19 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
         bytes = in.bytes(depth) + in.bytes(normals) + in.bytes(out);
         ops = uint64_t(aw) * ah * (ao.rays * ao.steps + 1 + 1 + 1 + 1);
       });
-  // The bilateral blur: the 4x4 window of raw AO, the centre depth and normal (the real pass
-  // stages depth and normals through shared memory, so each is read about once per pixel).
-  add(PassId::SsaoBlur, "16 AO taps (the 4x4 window), 1 depth + 1 normal tap, R16F written",
+  // The bilateral blur: the 4x4 window of raw AO, the centre depth and normal, staged through
+  // shared memory as the real pass does (on llvmpipe 16 image fetches per pixel cost more
+  // than the staged pass: a gathering floor measured 0.8x of the real blur).
+  add(PassId::SsaoBlur,
+      "11x11 texels of AO + depth + normal staged per 8x8 group, 16 shared AO taps per pixel, "
+      "R16F written",
       [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef raw = in.image("ao_raw", VK_FORMAT_R16_SFLOAT, aw, ah);
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef normals = in.image("gbuffer1", VK_FORMAT_R16G16_SNORM, w, h);
         const graph::ImageRef out = in.image("ao", VK_FORMAT_R16_SFLOAT, w, h);
         in.commit("ssao_blur");
-        addTaps(g, "floor/ssao_blur",
-                {{in(raw), 16, 1, 1}, {in(depth), 1, 1, 1}, {in(normals), 1, 1, 1}}, {in(out)});
+        addBlur(g, "floor/ssao_blur", in(raw), in(depth), in(normals), in(out));
         bytes = in.bytes(raw) + in.bytes(depth) + in.bytes(normals) + in.bytes(out);
         ops = uint64_t(w) * h * (16 + 1 + 1 + 1);
       });

@@ -107,7 +107,7 @@ GBufferImages addGBuffer(graph::FrameGraph& g, const std::string& name, uint32_t
 void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInputs& in,
                 uint32_t lights) {
   g.addPass(name, [&](graph::PassBuilder& b) {
-    b.storage(0, in.lightData, vk::Use::StorageBufferReadCompute);
+    b.texels(0, in.lightData, VK_FORMAT_R32G32B32A32_SFLOAT);
     b.sampled(1, in.depth);
     b.sampled(2, in.gbuffer0);
     b.sampled(3, in.gbuffer1);
@@ -123,6 +123,23 @@ void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInpu
          sizeof(shared::GpuFloorPush)});
     shared::GpuFloorPush push{};
     push.extent = glm::uvec4(info.width, info.height, lights, 0);
+    b.sideEffect();
+    graph::dispatch8x8(b, prog, push, info.width, info.height);
+  });
+}
+
+void addBlur(graph::FrameGraph& g, const std::string& name, graph::ImageRef aoRaw,
+             graph::ImageRef depth, graph::ImageRef gbuffer1, graph::ImageRef out) {
+  g.addPass(name, [&](graph::PassBuilder& b) {
+    b.sampled(0, aoRaw);
+    b.sampled(1, depth);
+    b.sampled(2, gbuffer1);
+    b.storage(3, out, vk::Use::StorageWriteCompute);
+    const graph::ImageInfo info = g.resource(out).image;
+    const graph::ProgramRef prog =
+        b.program({"floor_blur", spv::floor_blur_comp, {}, sizeof(shared::GpuFloorPush)});
+    shared::GpuFloorPush push{};
+    push.extent = glm::uvec4(info.width, info.height, 0, 0);
     b.sideEffect();
     graph::dispatch8x8(b, prog, push, info.width, info.height);
   });

@@ -53,6 +53,13 @@ struct ShadingInputs {
 void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInputs& in,
                 uint32_t lights);
 
+// The SSAO blur's floor (floor_blur.comp): per 8x8 group the 11x11 texels of raw AO, depth
+// and normal its windows touch, staged in shared memory once; per pixel the mean of its 16
+// AO taps (offsets -2..+1, clamped to the image) plus the centre's depth and both normal
+// channels, written to `out` (R16F, the images' size).
+void addBlur(graph::FrameGraph& g, const std::string& name, graph::ImageRef aoRaw,
+             graph::ImageRef depth, graph::ImageRef gbuffer1, graph::ImageRef out);
+
 // The light-culling floor: per tile of a tilesX x tilesY grid, the closest and farthest
 // texel at `level` of the pyramid, then `lights` sphere-box tests (1 vec4 each in
 // `spheres`); returns the R32_UINT image of the counts.

@@ -69,6 +69,18 @@ Scene litCourtyard(uint32_t count, uint32_t seed, float minRange, float maxRange
   return scene;
 }
 
+// The largest difference between two images of one size, relative to each pixel's value
+// (+1e-6, so that black pixels compare absolutely).
+double worstRelativeDifference(const ImageData& a, const ImageData& b) {
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i) {
+    const double x = a.pixels[i], y = b.pixels[i];
+    worst = std::max(worst, std::abs(x - y) / (std::max(std::abs(x), std::abs(y)) + 1e-6));
+  }
+  return worst;
+}
+
 struct CullResult {
   size_t falseNegatives = 0, listed = 0, falsePositives = 0, reachingPairs = 0;
 };
@@ -242,12 +254,7 @@ TEST_F(GpuTest, TighterCullingListsASubsetOfBoundsAndTheSameImage) {
     EXPECT_GT(droppedPairs, 0u) << "nothing dropped: the comparison proves nothing";
     // Tolerance: float sums of up to a few hundred terms in another order, relative 1e-5 of the
     // pixel's value (measured worst: printed below).
-    double worst = 0.0;
-    for (size_t i = 0; i < mask.beauty.pixels.size(); ++i) {
-      const double a = bounds.beauty.pixels[i], b = mask.beauty.pixels[i];
-      const double err = std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6);
-      worst = std::max(worst, err);
-    }
+    const double worst = worstRelativeDifference(bounds.beauty, mask.beauty);
     EXPECT_LT(worst, 1e-5);
     std::printf("%s vs bounds: %zu light-tile pairs dropped, worst relative difference %.3g\n",
                 std::string(toString(mode)).c_str(), droppedPairs, worst);
@@ -277,16 +284,12 @@ TEST_F(GpuTest, ShadingReadsTheSameLightsAsTexelsAsFromStorageBuffers) {
     const Frame storage = storageRenderer.render(scene, cam);
     EXPECT_TRUE(texelRenderer.plan().texelLightReads);
     EXPECT_FALSE(storageRenderer.plan().texelLightReads);
-    ASSERT_EQ(texel.beauty.pixels.size(), storage.beauty.pixels.size());
     // Tolerance: the same sums compiled from other loads (LLVM may fuse other multiply-adds),
     // relative 1e-5 of the pixel's value; lit pixels must exist for the check to mean much.
-    double worst = 0.0, lit = 0.0;
-    for (size_t i = 0; i < texel.beauty.pixels.size(); ++i) {
-      const double a = texel.beauty.pixels[i], b = storage.beauty.pixels[i];
-      worst = std::max(worst, std::abs(a - b) / (std::max(std::abs(a), std::abs(b)) + 1e-6));
-      lit += a;
-    }
+    double lit = 0.0;
+    for (float v : texel.beauty.pixels) lit += v;
     EXPECT_GT(lit, 0.0);
+    const double worst = worstRelativeDifference(texel.beauty, storage.beauty);
     EXPECT_LT(worst, 1e-5);
     std::printf("%s: texel vs storage reads, worst relative difference %.3g\n",
                 std::string(toString(mode)).c_str(), worst);

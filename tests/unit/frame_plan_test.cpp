@@ -235,7 +235,7 @@ TEST(FramePlan, ShadingReadsTexelBuffersOnlyWhereTheDevicesViewsHoldTheLists) {
   EXPECT_FALSE(storage.texelLightReads);
   EXPECT_EQ(storage.passes, texel.passes);
   const std::string note = "shading reads lights and tile lists as storage buffers: " +
-                           std::to_string(words) + " texels exceed this device's " +
+                           std::to_string(words) + " texels of tile lists exceed this device's " +
                            std::to_string(words - 1) + " texel-buffer elements";
   EXPECT_NE(std::find(storage.notes.begin(), storage.notes.end(), note), storage.notes.end());
   // Untiled: only the lights count (5 texels each).
@@ -243,7 +243,13 @@ TEST(FramePlan, ShadingReadsTexelBuffersOnlyWhereTheDevicesViewsHoldTheLists) {
   l.maxTexelBufferElements = 5 * f.lights;
   EXPECT_TRUE(planFrame(f, s, l).texelLightReads);
   l.maxTexelBufferElements = 5 * f.lights - 1;
-  EXPECT_FALSE(planFrame(f, s, l).texelLightReads);
+  const FramePlan lights = planFrame(f, s, l);
+  EXPECT_FALSE(lights.texelLightReads);
+  const std::string lightNote = "shading reads lights and tile lists as storage buffers: " +
+                                std::to_string(5 * f.lights) + " texels of lights exceed this " +
+                                "device's " + std::to_string(5 * f.lights - 1) +
+                                " texel-buffer elements";
+  EXPECT_NE(std::find(lights.notes.begin(), lights.notes.end(), lightNote), lights.notes.end());
 }
 
 TEST(FramePlan, LightLoopsLongerThanTheDevicesLoopLimitAreRefused) {

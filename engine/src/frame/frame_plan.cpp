@@ -393,7 +393,8 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       if (!plan.texelLightReads)
         plan.notes.push_back(
             "shading reads lights and tile lists as storage buffers: " +
-            std::to_string(std::max(lightTexels, listTexels)) + " texels exceed this device's " +
+            std::to_string(std::max(lightTexels, listTexels)) + " texels of " +
+            (listTexels > lightTexels ? "tile lists" : "lights") + " exceed this device's " +
             std::to_string(limits.maxTexelBufferElements) + " texel-buffer elements");
     }
     if (s.mode == LightingMode::Volumes && localLights > 0)

@@ -114,10 +114,10 @@ class Buffer {
   // long as the buffer; it covers the whole buffer, or the first maxTexelBufferElements
   // texels of a larger one.
   VkBufferView texelView(VkFormat format);
-  // How many `format` texels texelView(format) covers.
-  VkDeviceSize texelCount(VkFormat format) const;
 
  private:
+  // How many `format` texels texelView(format) covers.
+  VkDeviceSize texelCount(VkFormat format) const;
   void create(Device& device, const std::string& name, VkDeviceSize size, VkBufferUsageFlags usage);
   void destroy();
   Device* device_ = nullptr;

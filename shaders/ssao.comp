@@ -104,14 +104,36 @@ void main() {
   // Height above the tangent plane below which a surface is P's own (float noise, normal
   // quantization): a fraction of the radius plus a relative term for depth precision.
   float bias = pc.params.z * radius + 1e-4 * tPixel;
+  // A sample's height above P's tangent plane, dot(X - P, N) for the point X = h.xyz / h.w
+  // rebuilt from its pixel (h = invViewProj x (ndc, depth, 1)), is dot(h, plane) / h.w with
+  // plane = (N, -dot(N, P)), and dot(h, plane) = dot((ndc, depth, 1), transpose(invViewProj) x
+  // plane): one product per pixel here, two dot products per step below instead of the
+  // matrix product, the divide of three coordinates and the subtraction.
+  vec4 planeClip = vec4(N, -dot(N, P)) * camera.invViewProj;
+  vec4 wRow = vec4(camera.invViewProj[0][3], camera.invViewProj[1][3], camera.invViewProj[2][3],
+                   camera.invViewProj[3][3]);
+#ifndef DEPTH_BACK
+  // One layer compares depths, not view distances (reversed-Z: nearer is larger), so a step
+  // needs no linearization of the depth it reads: "the surface is nearer than the sample" is
+  // ds > the sample's depth, and the range check's "more than `range` nearer than P" is
+  // ds > dRange, the depth of view distance tPixel - range.
+  float dRange = depthOfViewDistance(tPixel - range, camera.depthParams.x, camera.depthParams.y,
+                                     camera.depthParams.z);
+#endif
   uint occluded = 0u;
   vec4 clipP = camera.viewProj * vec4(P, 1.0);
+  // Ray k's azimuth is rotation + k x the golden angle: one cosine and sine per pixel, then
+  // each ray turns the previous one's (cos, sin) by the golden angle (a rotation by constants),
+  // where a cosine and a sine per ray are polynomials each on llvmpipe.
+  vec2 azimuth = vec2(cos(rotation), sin(rotation));
+  const vec2 kGoldenTurn = vec2(cos(kGoldenAngle), sin(kGoldenAngle));
   for (uint k = 0u; k < kRays; ++k) {
     // Cosine-weighted: a uniform disc point lifted onto the hemisphere (Malley's method).
     float u = (float(k) + 0.5) / float(kRays);
-    float phi = float(k) * kGoldenAngle + rotation;
     float r = sqrt(u);
-    vec3 dir = T * (r * cos(phi)) + B * (r * sin(phi)) + N * sqrt(max(1.0 - u, 0.0));
+    vec3 dir = T * (r * azimuth.x) + B * (r * azimuth.y) + N * sqrt(max(1.0 - u, 0.0));
+    azimuth = vec2(azimuth.x * kGoldenTurn.x - azimuth.y * kGoldenTurn.y,
+                   azimuth.y * kGoldenTurn.x + azimuth.x * kGoldenTurn.y);
     // The projection is linear: the step's clip position is clipP + dist x clipDir.
     vec4 clipDir = camera.viewProj * vec4(dir, 0.0);
 #ifdef DEPTH_BACK
@@ -121,12 +143,17 @@ void main() {
     for (uint s = 0u; s < kSteps; ++s) {
       float dist = radius * (float(s) + noise.y) / float(kSteps);
       vec4 clip = clipP + clipDir * dist;
-      float tSample = clipViewDistance(clip);  // view distance of the sample
 #ifdef DEPTH_BACK
+      float tSample = clipViewDistance(clip);  // view distance of the sample
       float tFrom = tPrev < 0.0 ? tSample : tPrev;  // the first sample stands alone
       tPrev = tSample;
-#endif
       if (!(tSample > zNear)) break;  // behind the camera (or the near plane): off screen
+#else
+      // Behind the camera or the near plane: off screen. The sample's view distance is beyond
+      // the near plane where its depth clip.z / clip.w is below 1 with clip.w > 0, for both
+      // projections (perspective clip.w is the view distance, orthographic 1).
+      if (!(clip.w > 0.0 && clip.z < clip.w)) break;
+#endif
       vec2 q = clip.xy / clip.w;
       if (any(greaterThan(abs(q), vec2(1.0)))) break;  // border check: ignore the ray
       ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(full)), full - 1);
@@ -148,11 +175,13 @@ void main() {
       if (!(ds > 0.0)) prevSolid = vec2(-1.0);
 #endif
       if (!(ds > 0.0)) continue;  // sky at that pixel: open
+#ifdef DEPTH_BACK
       float tScene = viewDistance(ds);
+#endif
       // The surface seen at that pixel, rebuilt at the pixel's centre.
       vec2 qc = centre * camera.viewport.zw * 2.0 - 1.0;
-      vec4 ws = camera.invViewProj * vec4(qc, ds, 1.0);
-      float height = dot(ws.xyz / ws.w - P, N);
+      vec4 sc = vec4(qc, ds, 1.0);
+      float height = dot(sc, planeClip) / dot(sc, wRow);
 #ifdef DEPTH_BACK
       // Where the surface's back face is known (strictly behind it) and the sample is nearer
       // the camera than P, the surface is an object in front of P, a solid of that thickness:
@@ -180,13 +209,15 @@ void main() {
         occluded += 1u;
         break;
       }
+      bool nearerThanRange = tPixel - tScene > range;
 #else
-      bool inside = tScene < tSample;
+      bool inside = ds > clip.z / clip.w;  // the sample's depth (clip.w = 1 orthographic)
+      bool nearerThanRange = ds > dRange;
 #endif
       if (inside && height > bias) {
         // Range check: an occluder far in front of the pixel is another object. With the
         // second layer it still bounds an open mesh, whose "back face" may be another object.
-        if (kRangeCheck && tPixel - tScene > range) continue;
+        if (kRangeCheck && nearerThanRange) continue;
         occluded += 1u;
         break;
       }

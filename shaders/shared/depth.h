@@ -30,6 +30,16 @@ GLOAM_FN float linearizeDepth(float d, float zNear, float zFar, float ortho) {
   return ortho > 0.5 ? linearizeOrthoZ(d, zNear, zFar) : linearizeReversedZ(d, zNear, zFar);
 }
 
+// The inverse of linearizeDepth: the reversed-Z depth of view distance t (nearer is larger,
+// for both projections). A perspective distance at or behind the eye (t <= 0) has no depth:
+// it gives 3.0e38, above every depth, so the test "depth > depthOfViewDistance(t)" (a
+// surface nearer than t) fails for it.
+GLOAM_FN float depthOfViewDistance(float t, float zNear, float zFar, float ortho) {
+  if (ortho > 0.5) return (zFar - t) / (zFar - zNear);
+  if (!(t > 0.0)) return 3.0e38f;
+  if (zFar <= 0.0) return zNear / t;
+  return zNear * (zFar - t) / (t * (zFar - zNear));
+}
 // The two projection-matrix terms that produce reversed-Z: with t = -z_view,
 // clip.w = t and clip.z = A t + B, so d = A + B / t.
 // Finite: A = -n / (f - n), B = n f / (f - n); infinite: A = 0, B = n.

@@ -103,3 +103,42 @@ TEST(ReversedZ, OrthographicIsLinearAndInvertedByLinearizeOrthoZ) {
     EXPECT_NEAR(c.y, 1.5f / 2.0f, 1e-6f);  // clip y points down
   }
 }
+
+// depthOfViewDistance inverts linearizeDepth for the three projections (perspective with an
+// infinite and a finite far plane, orthographic) and equals the projection's own depth
+// clip.z / clip.w; SSAO's depth-space tests rely on that. At and behind the eye a perspective
+// distance has no depth: it gives a value above every depth, so "a surface nearer than it"
+// never holds.
+TEST(ReversedZ, DepthOfViewDistanceInvertsTheLinearization) {
+  using gloam::shared::depthOfViewDistance;
+  using gloam::shared::linearizeDepth;
+  const gloam::Camera persp = gloam::Camera::lookAt({0, 0, 0}, {0, 0, -1});
+  const gloam::Camera ortho = gloam::Camera::ortho({0, 0, 0}, {0, 0, -1}, 2.0f, 0.5f, 50.5f);
+  struct Case {
+    float zNear, zFar, isOrtho;
+    glm::mat4 proj;
+  };
+  gloam::Camera finite = persp;
+  finite.zFar = 200.0f;
+  const Case cases[] = {{persp.zNear, 0.0f, 0.0f, persp.projection(1.5f)},
+                        {finite.zNear, 200.0f, 0.0f, finite.projection(1.5f)},
+                        {0.5f, 50.5f, 1.0f, ortho.projection(1.5f)}};
+  for (const Case& c : cases) {
+    for (float t : {c.zNear, 0.75f, 3.0f, 47.0f, 50.5f, 1.0e4f}) {
+      if (c.zFar > 0.0f && t > c.zFar) continue;
+      const float d = depthOfViewDistance(t, c.zNear, c.zFar, c.isOrtho);
+      const glm::vec4 clip = c.proj * glm::vec4(0.0f, 0.0f, -t, 1.0f);
+      EXPECT_NEAR(d, clip.z / clip.w, 1e-6f * std::max(1.0f, std::abs(d))) << "t " << t;
+      EXPECT_NEAR(linearizeDepth(d, c.zNear, c.zFar, c.isOrtho), t, 2e-6f * t) << "t " << t;
+    }
+    if (c.isOrtho < 0.5f) {
+      for (float t : {0.0f, -1.0f, -INFINITY, NAN})
+        EXPECT_GT(depthOfViewDistance(t, c.zNear, c.zFar, 0.0f), 1.0e38f) << "t " << t;
+    }
+  }
+  // Nearer is larger: the order of distances reverses.
+  EXPECT_GT(depthOfViewDistance(1.0f, 0.1f, 0.0f, 0.0f),
+            depthOfViewDistance(2.0f, 0.1f, 0.0f, 0.0f));
+  EXPECT_GT(depthOfViewDistance(1.0f, 0.5f, 50.5f, 1.0f),
+            depthOfViewDistance(2.0f, 0.5f, 50.5f, 1.0f));
+}

@@ -1,12 +1,15 @@
 #version 460
 // TemporalPass, history geometry: what the next frame's temporal passes test their history
-// against (docs/temporal.md): per pixel this frame's view distance and octahedral normal
-// (RG32_UINT: x the float's bits, y packSnorm2x16; 0 where nothing was drawn, which no
-// surface matches).
+// against (docs/temporal.md): per pixel this frame's view distance and normal (RG32_UINT: x
+// the float's bits, y the normal as three 10-bit signed integers, packNormal10 in
+// shared/normal10.h, so the resolve's four taps read it without an octahedral decode each; 0
+// where nothing was drawn, which no surface matches).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
+#include "shared/octahedral.h"
+#include "shared/normal10.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -24,6 +27,6 @@ void main() {
     imageStore(geometry, p, uvec4(0u));
     return;
   }
-  vec2 n = texelFetch(gbuffer1, p, 0).rg;
-  imageStore(geometry, p, uvec4(floatBitsToUint(viewDistance(d)), packSnorm2x16(n), 0u, 0u));
+  vec3 n = octDecode(texelFetch(gbuffer1, p, 0).rg);
+  imageStore(geometry, p, uvec4(floatBitsToUint(viewDistance(d)), packNormal10(n), 0u, 0u));
 }

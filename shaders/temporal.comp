@@ -31,6 +31,7 @@
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
+#include "shared/normal10.h"
 
 layout(constant_id = 0) const bool kVelocityTarget = false;
 layout(constant_id = 1) const bool kClamp = true;
@@ -145,29 +146,39 @@ void resolvePixel(ivec2 p) {
     vec2 t = prevUv * vec2(size) - 0.5;
     ivec2 base = ivec2(floor(t));
     vec2 f = t - vec2(base);
+    float depthTolerance = pc.params.y * prevDepth;
     for (int k = 0; k < 4; ++k) {
       ivec2 o = ivec2(k & 1, k >> 1);
       ivec2 q = base + o;
-      if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) continue;
+      // A texel outside the image weighs nothing; it is read at the clamped texel (texelFetch
+      // outside the image is undefined), as llvmpipe runs every tap's code anyway.
+      bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+      q = clamp(q, ivec2(0), size - 1);
       float bw = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
-      if (!(bw > 0.0)) continue;
       uvec2 g = texelFetch(historyGeometry, q, 0).rg;
-      float gd = uintBitsToFloat(g.x);
-      if (!(abs(gd - prevDepth) <= pc.params.y * prevDepth)) continue;  // also rejects NaN
-      if (!(dot(octDecode(unpackSnorm2x16(g.y)), N) >= pc.params.z)) continue;
       vec4 h = texelFetch(history, q, 0);
+      bool same = inside && bw > 0.0 &&
+                  abs(uintBitsToFloat(g.x) - prevDepth) <= depthTolerance &&  // also rejects NaN
+                  dot(unpackNormal10(g.y), N) >= pc.params.z;
 #ifdef TEMPORAL_SSR
       float a = texelFetch(historyAge, q, 0).r;
-      if (!finite4(h) || !(a >= 0.0 && a <= 4096.0)) continue;  // NaN or Inf never enter history
-      h.a = clamp(h.a, 0.0, 1.0);
-      hist += bw * vec4(h.rgb * h.a, h.a);  // premultiplied, as the blend below
+      // NaN or Inf never enter history.
+      if (same && finite4(h) && a >= 0.0 && a <= 4096.0) {
+        h.a = clamp(h.a, 0.0, 1.0);
+        hist += bw * vec4(h.rgb * h.a, h.a);  // premultiplied, as the blend below
+        histAge += bw * a;
+        weight += bw;
+      }
 #else
+      // The history is what this pass wrote: AO in [0, 1], an age in [1, maxHistory]. The
+      // range tests also reject NaN and Inf.
       float a = h.g;
-      if (!finite4(h) || !(a >= 0.0 && a <= 4096.0)) continue;
-      hist += bw * h.r;
+      if (same && h.r >= 0.0 && h.r <= 1.0 && a >= 0.0 && a <= 4096.0) {
+        hist += bw * h.r;
+        histAge += bw * a;
+        weight += bw;
+      }
 #endif
-      histAge += bw * a;
-      weight += bw;
     }
   }
   if (!(weight > 1e-3)) {  // disoccluded, off-screen, reset: the new frame alone

@@ -75,6 +75,7 @@ struct Run {
   std::string preset, variant;
   bool temporal = false;
   std::vector<double> aoMae, aoRmse, frameMs, aoMs, ssrMs;
+  std::vector<double> ssaoMs, resolveMs;  // parts of aoMs: the SSAO pass, the AO resolve
   std::vector<double> recall, precision, colorRmse, glossyRmse;
   // Per k = 0..8: AO error over pixels that became visible k frames ago (all frames).
   std::vector<double> disSum = std::vector<double>(kDisocclusionBins, 0.0);
@@ -227,6 +228,8 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
                            base.ssr.roughnessCutoff));
         run.frameMs.push_back(f.stats.frameMs);
         run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal"}));
+        run.ssaoMs.push_back(passMs(f, {"ssao"}));
+        run.resolveMs.push_back(passMs(f, {"ao_temporal"}));
         run.ssrMs.push_back(passMs(f, {"reflections", "ssr_temporal", "composite"}));
       }
       // Shimmer: per-pixel standard deviation of the AO over the second half of a static run.
@@ -251,15 +254,19 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       runs.push_back(std::move(run));
       const Run& q = runs.back();
       const size_t half = q.aoMae.size() / 2;
+      const auto late = [](const std::vector<double>& v) {  // the median of frames 9+
+        return v.size() > 8 ? summarize({v.begin() + 8, v.end()}).median : 0.0;
+      };
       std::printf(
           "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
-          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f) ssr %.1f  "
+          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f, ssao %.1f, "
+          "resolve %.1f) ssr %.1f  "
           "shimmer %.4f  ghost %.2f%%\n",
           q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
           q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
           mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
           mean(q.frameMs, 1), mean(q.aoMs, 1),
-          q.aoMs.size() > 8 ? summarize({q.aoMs.begin() + 8, q.aoMs.end()}).median : 0.0,
+          late(q.aoMs), late(q.ssaoMs), late(q.resolveMs),
           mean(q.ssrMs, 1), q.shimmer,
           q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
       std::fflush(stdout);
@@ -288,6 +295,8 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
     series("ssr_glossy_rmse", q.glossyRmse);
     series("frame_ms", q.frameMs);
     series("ao_ms", q.aoMs);
+    series("ssao_ms", q.ssaoMs);
+    series("ao_resolve_ms", q.resolveMs);
     series("ssr_ms", q.ssrMs);
     j.beginArray("ao_mae_by_frames_visible");
     for (uint32_t k = 0; k < kDisocclusionBins; ++k)

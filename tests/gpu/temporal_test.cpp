@@ -15,6 +15,7 @@
 #include "shared/debug_view.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
+#include "shared/normal10.h"
 #include "shared/octahedral.h"
 #include "vk/device.h"
 
@@ -209,8 +210,7 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
     std::memcpy(u + oCur + i * 2, &cur, 2);
     const uint16_t hist[2] = {glm::packHalf1x16(in.history[i]), glm::packHalf1x16(in.age[i])};
     std::memcpy(u + oHist + i * 4, hist, 4);
-    const glm::vec2 ge = shared::octEncode(in.geometryNormal[i]);
-    const uint32_t geom[2] = {0, glm::packSnorm2x16(ge)};
+    const uint32_t geom[2] = {0, shared::packNormal10(in.geometryNormal[i])};
     std::memcpy(u + oGeom + i * 8, &in.geometryDepth[i], 4);
     std::memcpy(u + oGeom + i * 8 + 4, &geom[1], 4);
   }

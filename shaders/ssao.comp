@@ -109,9 +109,17 @@ void main() {
   // plane = (N, -dot(N, P)), and dot(h, plane) = dot((ndc, depth, 1), transpose(invViewProj) x
   // plane): one product per pixel here, two dot products per step below instead of the
   // matrix product, the divide of three coordinates and the subtraction.
+  // ndc = centre x 2 / size - 1 for a pixel centre in pixels, folded in here too: a step dots
+  // (centre, depth, 1) with these two.
   vec4 planeClip = vec4(N, -dot(N, P)) * camera.invViewProj;
   vec4 wRow = vec4(camera.invViewProj[0][3], camera.invViewProj[1][3], camera.invViewProj[2][3],
                    camera.invViewProj[3][3]);
+  vec2 toNdc = 2.0 * camera.viewport.zw;
+  vec4 planeAt = vec4(planeClip.xy * toNdc, planeClip.z, planeClip.w - planeClip.x - planeClip.y);
+  vec4 wAt = vec4(wRow.xy * toNdc, wRow.z, wRow.w - wRow.x - wRow.y);
+  // Clip positions in pixel units: x' = (x + w) x size / 2, so x' / w is the pixel coordinate
+  // (ndc x 0.5 + 0.5) x size; z and w stay.
+  vec2 halfSize = 0.5 * vec2(full);
 #ifndef DEPTH_BACK
   // One layer compares depths, not view distances (reversed-Z: nearer is larger), so a step
   // needs no linearization of the depth it reads: "the surface is nearer than the sample" is
@@ -122,6 +130,7 @@ void main() {
 #endif
   uint occluded = 0u;
   vec4 clipP = camera.viewProj * vec4(P, 1.0);
+  clipP.xy = (clipP.xy + clipP.w) * halfSize;
   // Ray k's azimuth is rotation + k x the golden angle: one cosine and sine per pixel, then
   // each ray turns the previous one's (cos, sin) by the golden angle (a rotation by constants),
   // where a cosine and a sine per ray are polynomials each on llvmpipe.
@@ -136,6 +145,7 @@ void main() {
                    azimuth.y * kGoldenTurn.x + azimuth.x * kGoldenTurn.y);
     // The projection is linear: the step's clip position is clipP + dist x clipDir.
     vec4 clipDir = camera.viewProj * vec4(dir, 0.0);
+    clipDir.xy = (clipDir.xy + clipDir.w) * halfSize;
 #ifdef DEPTH_BACK
     float tPrev = -1.0;  // the view distance of the ray's previous sample (none at first)
     vec2 prevSolid = vec2(-1.0);  // the previous sample's pixel's [surface, back face], if known
@@ -154,9 +164,11 @@ void main() {
       // projections (perspective clip.w is the view distance, orthographic 1).
       if (!(clip.w > 0.0 && clip.z < clip.w)) break;
 #endif
-      vec2 q = clip.xy / clip.w;
-      if (any(greaterThan(abs(q), vec2(1.0)))) break;  // border check: ignore the ray
-      ivec2 pix = min(ivec2((q * 0.5 + 0.5) * vec2(full)), full - 1);
+      float invW = 1.0 / clip.w;
+      vec2 q = clip.xy * invW;  // in pixels
+      // Border check: ignore the ray.
+      if (any(lessThan(q, vec2(0.0))) || any(greaterThan(q, vec2(full)))) break;
+      ivec2 pix = min(ivec2(q), full - 1);
 #ifdef SSAO_HALF
       pix >>= 1;
       float ds = texelFetch(pyramidClosest, pix, 0).r;
@@ -179,9 +191,8 @@ void main() {
       float tScene = viewDistance(ds);
 #endif
       // The surface seen at that pixel, rebuilt at the pixel's centre.
-      vec2 qc = centre * camera.viewport.zw * 2.0 - 1.0;
-      vec4 sc = vec4(qc, ds, 1.0);
-      float height = dot(sc, planeClip) / dot(sc, wRow);
+      vec4 sc = vec4(centre, ds, 1.0);
+      float height = dot(sc, planeAt) / dot(sc, wAt);
 #ifdef DEPTH_BACK
       // Where the surface's back face is known (strictly behind it) and the sample is nearer
       // the camera than P, the surface is an object in front of P, a solid of that thickness:
@@ -211,7 +222,7 @@ void main() {
       }
       bool nearerThanRange = tPixel - tScene > range;
 #else
-      bool inside = ds > clip.z / clip.w;  // the sample's depth (clip.w = 1 orthographic)
+      bool inside = ds > clip.z * invW;  // the sample's depth (clip.w = 1 orthographic)
       bool nearerThanRange = ds > dRange;
 #endif
       if (inside && height > bias) {

@@ -130,6 +130,7 @@ void main() {
 #endif
   uint occluded = 0u;
   vec4 clipP = camera.viewProj * vec4(P, 1.0);
+  float stepLength = radius / float(kSteps);
   clipP.xy = (clipP.xy + clipP.w) * halfSize;
   // Ray k's azimuth is rotation + k x the golden angle: one cosine and sine per pixel, then
   // each ray turns the previous one's (cos, sin) by the golden angle (a rotation by constants),
@@ -143,16 +144,18 @@ void main() {
     vec3 dir = T * (r * azimuth.x) + B * (r * azimuth.y) + N * sqrt(max(1.0 - u, 0.0));
     azimuth = vec2(azimuth.x * kGoldenTurn.x - azimuth.y * kGoldenTurn.y,
                    azimuth.y * kGoldenTurn.x + azimuth.x * kGoldenTurn.y);
-    // The projection is linear: the step's clip position is clipP + dist x clipDir.
+    // The projection is linear: step s, at radius x (s + offset) / steps along the ray, has
+    // the clip position clipFirst + s x clipStep (no multiply and divide of its distance).
     vec4 clipDir = camera.viewProj * vec4(dir, 0.0);
     clipDir.xy = (clipDir.xy + clipDir.w) * halfSize;
+    vec4 clipStep = clipDir * stepLength;
+    vec4 clipFirst = clipP + clipDir * (noise.y * stepLength);
 #ifdef DEPTH_BACK
     float tPrev = -1.0;  // the view distance of the ray's previous sample (none at first)
     vec2 prevSolid = vec2(-1.0);  // the previous sample's pixel's [surface, back face], if known
 #endif
     for (uint s = 0u; s < kSteps; ++s) {
-      float dist = radius * (float(s) + noise.y) / float(kSteps);
-      vec4 clip = clipP + clipDir * dist;
+      vec4 clip = clipFirst + clipStep * float(s);
 #ifdef DEPTH_BACK
       float tSample = clipViewDistance(clip);  // view distance of the sample
       float tFrom = tPrev < 0.0 ? tSample : tPrev;  // the first sample stands alone

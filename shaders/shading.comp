@@ -23,8 +23,9 @@ layout(constant_id = 5) const bool kShadows = true;
 // Lights and tile lists read as uniform texel buffers (bindings 13, 14: views of the buffers
 // at 1 and 2), else as storage buffers. On llvmpipe a storage-buffer load runs lane by lane
 // behind a branch per lane (exec mask, bounds), while a texel fetch is one gather: the
-// texel reads took 27-45 % off the courtyard's shading at 1280x720 (docs/lighting.md). The storage path is kept for devices whose maxTexelBufferElements
-// cannot hold the lists (planFrame's FramePlan::texelLightReads).
+// texel reads took 27-45 % off the courtyard's shading at 1280x720 (docs/lighting.md). The
+// storage path is kept for devices whose maxTexelBufferElements cannot hold the lists
+// (planFrame's FramePlan::texelLightReads).
 layout(constant_id = 6) const bool kTexelReads = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 

@@ -77,7 +77,6 @@ void main() {
     imageStore(aoRaw, p, vec4(1.0));  // sky, or a zero radius: nothing occludes
     return;
   }
-  float zNear = camera.depthParams.x;
   vec2 ndc = (vec2(src) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 P = w.xyz / w.w;
@@ -160,7 +159,8 @@ void main() {
       float tSample = clipViewDistance(clip);  // view distance of the sample
       float tFrom = tPrev < 0.0 ? tSample : tPrev;  // the first sample stands alone
       tPrev = tSample;
-      if (!(tSample > zNear)) break;  // behind the camera (or the near plane): off screen
+      // Behind the camera (or the near plane): off screen.
+      if (!(tSample > camera.depthParams.x)) break;
 #else
       // Behind the camera or the near plane: off screen. The sample's view distance is beyond
       // the near plane where its depth clip.z / clip.w is below 1 with clip.w > 0, for both

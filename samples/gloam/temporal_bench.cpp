@@ -75,7 +75,8 @@ struct Run {
   std::string preset, variant;
   bool temporal = false;
   std::vector<double> aoMae, aoRmse, frameMs, aoMs, ssrMs;
-  std::vector<double> ssaoMs, resolveMs;  // parts of aoMs: the SSAO pass, the AO resolve
+  // Parts of aoMs: the SSAO pass, the AO resolve, the history geometry pass.
+  std::vector<double> ssaoMs, resolveMs, historyMs;
   std::vector<double> recall, precision, colorRmse, glossyRmse;
   // Per k = 0..8: AO error over pixels that became visible k frames ago (all frames).
   std::vector<double> disSum = std::vector<double>(kDisocclusionBins, 0.0);
@@ -168,6 +169,9 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
   }
 
   std::vector<Run> runs;
+  const auto late = [](const std::vector<double>& v) {  // the median of frames 9+
+    return v.size() > 8 ? summarize({v.begin() + 8, v.end()}).median : 0.0;
+  };
   // Per preset: single frames, and temporal reuse; on a static camera also "jittered" (the
   // per-frame sequence without accumulation, maxHistory 1): the shimmer accumulation removes.
   for (Preset preset : presets)
@@ -227,9 +231,12 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
                 glossyRmse(*refl, ft.glossy, *ft.geometry.find(Aov::Roughness),
                            base.ssr.roughnessCutoff));
         run.frameMs.push_back(f.stats.frameMs);
-        run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal"}));
+        // Temporal AO's cost includes the history geometry pass ("history"), which exists
+        // only for temporal reuse: all of it, though temporal SSR (on here too) reads it.
+        run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal", "history"}));
         run.ssaoMs.push_back(passMs(f, {"ssao"}));
         run.resolveMs.push_back(passMs(f, {"ao_temporal"}));
+        run.historyMs.push_back(passMs(f, {"history"}));
         run.ssrMs.push_back(passMs(f, {"reflections", "ssr_temporal", "composite"}));
       }
       // Shimmer: per-pixel standard deviation of the AO over the second half of a static run.
@@ -254,23 +261,29 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       runs.push_back(std::move(run));
       const Run& q = runs.back();
       const size_t half = q.aoMae.size() / 2;
-      const auto late = [](const std::vector<double>& v) {  // the median of frames 9+
-        return v.size() > 8 ? summarize({v.begin() + 8, v.end()}).median : 0.0;
-      };
       std::printf(
           "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
           "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f, ssao %.1f, "
-          "resolve %.1f) ssr %.1f  "
+          "resolve %.1f, history %.1f) ssr %.1f  "
           "shimmer %.4f  ghost %.2f%%\n",
           q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
           q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
           mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
           mean(q.frameMs, 1), mean(q.aoMs, 1),
-          late(q.aoMs), late(q.ssaoMs), late(q.resolveMs),
+          late(q.aoMs), late(q.ssaoMs), late(q.resolveMs), late(q.historyMs),
           mean(q.ssrMs, 1), q.shimmer,
           q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
       std::fflush(stdout);
     }
+
+  // Each run's AO cost against quality's single frames of this run (the target of
+  // docs/temporal.md: fast with temporal reuse at <= 0.6x), medians of frames 9+.
+  for (const Run& qs : runs)
+    if (qs.preset == "quality" && qs.variant == "single" && late(qs.aoMs) > 0.0)
+      for (const Run& q : runs)
+        if (q.variant == "temporal")
+          std::printf("%s temporal: AO ms %.3fx quality single's (frames 9+)\n", q.preset.c_str(),
+                      late(q.aoMs) / late(qs.aoMs));
 
   JsonWriter j;
   j.beginObject();
@@ -297,6 +310,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
     series("ao_ms", q.aoMs);
     series("ssao_ms", q.ssaoMs);
     series("ao_resolve_ms", q.resolveMs);
+    series("history_ms", q.historyMs);
     series("ssr_ms", q.ssrMs);
     j.beginArray("ao_mae_by_frames_visible");
     for (uint32_t k = 0; k < kDisocclusionBins; ++k)

@@ -37,7 +37,7 @@ string(JSON runs LENGTH "${json}" runs)
 if(NOT runs EQUAL 3)  # single, temporal, jittered on the static path
   message(FATAL_ERROR "expected 3 runs, got ${runs}")
 endif()
-foreach(series ao_mae frame_ms)
+foreach(series ao_mae frame_ms ao_ms ssao_ms ao_resolve_ms history_ms)
   string(JSON n LENGTH "${json}" runs 1 ${series})
   if(NOT n EQUAL 3)
     message(FATAL_ERROR "${series}: ${n} values for 3 frames")

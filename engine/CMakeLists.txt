@@ -40,7 +40,6 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_SSR_COMPACT
     ${PROJECT_SOURCE_DIR}/shaders/temporal.comp@TEMPORAL_AO_TILES
-    ${PROJECT_SOURCE_DIR}/shaders/history_geometry.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/ssr_composite.comp@SSR_COMPACT

@@ -5,10 +5,11 @@
 //   from the G-buffer's velocity target (kVelocityTarget: right for moving draws) or rebuilt
 //   from depth with the previous camera (static geometry).
 // - Rejection: the history is read with bilinear weights over its 4 nearest texels, and a
-//   texel counts only when the surface stored there (history geometry: view distance and
-//   normal of the previous frame) is this surface: view distance within depthTolerance
-//   (relative) of the expected one, normals within normalTolerance (cosine). Texels outside
-//   the image, a reset (camera.frame.y == 0) and non-finite values count as rejected.
+//   texel counts only when the surface stored there (the previous frame's depth, linearized
+//   with its camera, and its G-buffer normal: copies the frame kept) is this surface: view
+//   distance within depthTolerance (relative) of the expected one, normals within
+//   normalTolerance (cosine). Texels outside the image, a reset (camera.frame.y == 0) and
+//   non-finite values count as rejected.
 // - Blend: an exponential blend whose weight for the new frame is 1/age, age = the accepted
 //   history's age + 1, at most maxHistory; a rejected pixel starts again at age 1 (the new
 //   frame alone). The first maxHistory frames are therefore a plain average.
@@ -31,7 +32,6 @@
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
-#include "shared/normal10.h"
 
 layout(constant_id = 0) const bool kVelocityTarget = false;
 layout(constant_id = 1) const bool kClamp = true;
@@ -45,7 +45,8 @@ layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D velocity;  // xy UV motion, z previous view distance
 layout(set = 0, binding = 4) uniform texture2D current;
 layout(set = 0, binding = 5) uniform texture2D history;
-layout(set = 0, binding = 6) uniform utexture2D historyGeometry;  // x view distance, y normal
+layout(set = 0, binding = 6) uniform texture2D historyDepth;    // the previous frame's depth
+layout(set = 0, binding = 16) uniform texture2D historyNormal;  // ... and its gbuffer1 normal
 #ifdef TEMPORAL_SSR
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D resolved;
 layout(set = 0, binding = 8) uniform texture2D historyAge;
@@ -155,11 +156,13 @@ void resolvePixel(ivec2 p) {
       bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
       q = clamp(q, ivec2(0), size - 1);
       float bw = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
-      uvec2 g = texelFetch(historyGeometry, q, 0).rg;
+      float hd = texelFetch(historyDepth, q, 0).r;  // 0 where nothing was drawn
+      float gd = prevViewDistance(hd);
+      vec3 gn = octDecode(texelFetch(historyNormal, q, 0).rg);
       vec4 h = texelFetch(history, q, 0);
-      bool same = inside && bw > 0.0 &&
-                  abs(uintBitsToFloat(g.x) - prevDepth) <= depthTolerance &&  // also rejects NaN
-                  dot(unpackNormal10(g.y), N) >= pc.params.z;
+      bool same = inside && bw > 0.0 && hd > 0.0 &&
+                  abs(gd - prevDepth) <= depthTolerance &&  // also rejects NaN
+                  dot(gn, N) >= pc.params.z;
 #ifdef TEMPORAL_SSR
       float a = texelFetch(historyAge, q, 0).r;
       // NaN or Inf never enter history.

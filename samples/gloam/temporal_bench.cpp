@@ -75,7 +75,7 @@ struct Run {
   std::string preset, variant;
   bool temporal = false;
   std::vector<double> aoMae, aoRmse, frameMs, aoMs, ssrMs;
-  // Parts of aoMs: the SSAO pass, the AO resolve, the history geometry pass.
+  // Parts of aoMs: the SSAO pass, the AO resolve, the history's copies of depth and normals.
   std::vector<double> ssaoMs, resolveMs, historyMs;
   std::vector<double> recall, precision, colorRmse, glossyRmse;
   // Per k = 0..8: AO error over pixels that became visible k frames ago (all frames).
@@ -231,8 +231,9 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
                 glossyRmse(*refl, ft.glossy, *ft.geometry.find(Aov::Roughness),
                            base.ssr.roughnessCutoff));
         run.frameMs.push_back(f.stats.frameMs);
-        // Temporal AO's cost includes the history geometry pass ("history"), which exists
-        // only for temporal reuse: all of it, though temporal SSR (on here too) reads it.
+        // Temporal AO's cost includes the history's copies of depth and normals ("history"),
+        // which exist only for temporal reuse: all of it, though temporal SSR (on here too)
+        // reads them.
         run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal", "history"}));
         run.ssaoMs.push_back(passMs(f, {"ssao"}));
         run.resolveMs.push_back(passMs(f, {"ao_temporal"}));

@@ -16,6 +16,12 @@ float viewDistance(float d) {
   return linearizeDepth(d, camera.depthParams.x, camera.depthParams.y, camera.depthParams.z);
 }
 
+// View distance t of a reversed-Z depth the previous frame's camera wrote (its history).
+float prevViewDistance(float d) {
+  return linearizeDepth(d, camera.prevDepthParams.x, camera.prevDepthParams.y,
+                        camera.prevDepthParams.z);
+}
+
 // View distance of a clip-space position (perspective: clip.w = t; orthographic: clip.w = 1
 // and clip.z is the depth itself).
 float clipViewDistance(vec4 clip) {

@@ -50,6 +50,7 @@ GLOAM_STRUCT(GpuCamera) {
   // sequence.xy the shift frame k adds (mod 1) to every noise-tile texel's two values.
   mat4 prevView;
   mat4 prevViewProj;
+  vec4 prevDepthParams;  // the previous camera's depthParams (its depth linearizes with them)
   uvec4 frame;
   vec4 sequence;
   // Shadows: x normal bias (texels), y slope bias (texels), z PCF width (texels), w unused.
@@ -59,7 +60,7 @@ GLOAM_STRUCT(GpuCamera) {
   vec4 contactParams;  // contact shadows: x length, y thickness (world units)
   GpuShadowMap shadowMaps[GLOAM_MAX_SHADOW_MAPS];
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 6 * 64 + 11 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
+GLOAM_ASSERT_SIZE(GpuCamera, 6 * 64 + 12 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
 
 // ShadowPass (push constants): the map's matrix and the draw's placement.
 GLOAM_STRUCT(GpuShadowPush) {

@@ -15,7 +15,6 @@
 #include "shared/debug_view.h"
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
-#include "shared/normal10.h"
 #include "shared/octahedral.h"
 #include "vk/device.h"
 
@@ -174,7 +173,10 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
   vk::Image current(device, {"test.ao", VK_FORMAT_R16_SFLOAT, kRw, kRh, 1, up});
   vk::Image history(device, {"test.history", TemporalPass::kAoFormat, kRw, kRh, 1,
                              up | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
-  vk::Image geometry(device, {"test.geometry", TemporalPass::kGeometryFormat, kRw, kRh, 1, up});
+  // The previous frame's depth and normals, as the frame copies them into the history.
+  vk::Image prevDepth(device, {"test.history_depth", VK_FORMAT_D32_SFLOAT, kRw, kRh, 1,
+                               up | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT});
+  vk::Image prevNormals(device, {"test.history_normals", VK_FORMAT_R16G16_SNORM, kRw, kRh, 1, up});
   Camera cam;
   cam.zNear = 0.1f;
   shared::GpuCamera c{};
@@ -182,7 +184,7 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
   c.proj = cam.projection(float(kRw) / kRh);
   c.viewProj = c.prevViewProj = c.proj * c.view;
   c.invViewProj = glm::inverse(c.viewProj);
-  c.depthParams = glm::vec4(cam.zNear, cam.zFar, 0, 0);
+  c.depthParams = c.prevDepthParams = glm::vec4(cam.zNear, cam.zFar, 0, 0);
   c.viewport = glm::vec4(kRw, kRh, 1.0f / kRw, 1.0f / kRh);
   c.frame = glm::uvec4(5, in.historyValid ? 1u : 0u, 1u, 0u);
   vk::Buffer camera(device, "test.camera", sizeof(c), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -191,9 +193,9 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
   camera.flush();
 
   // Upload layout: depth f32, normals 2 x i16, velocity 4 x f16, current f16, history 2 x f16,
-  // geometry 2 x u32.
+  // the history's depth f32 and normals 2 x i16.
   const size_t oDepth = 0, oNormal = n * 4, oVel = n * 8, oCur = n * 16, oHist = n * 18,
-               oGeom = n * 22, total = n * 30;
+               oPrevDepth = n * 22, oPrevNormal = n * 26, total = n * 30;
   vk::Buffer upload(device, "test.upload", total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                     vk::MemoryUsage::Upload);
   char* u = static_cast<char*>(upload.mapped());
@@ -210,9 +212,11 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
     std::memcpy(u + oCur + i * 2, &cur, 2);
     const uint16_t hist[2] = {glm::packHalf1x16(in.history[i]), glm::packHalf1x16(in.age[i])};
     std::memcpy(u + oHist + i * 4, hist, 4);
-    const uint32_t geom[2] = {0, shared::packNormal10(in.geometryNormal[i])};
-    std::memcpy(u + oGeom + i * 8, &in.geometryDepth[i], 4);
-    std::memcpy(u + oGeom + i * 8 + 4, &geom[1], 4);
+    const float prevD = 0.1f / in.geometryDepth[i];  // view distance t -> d = n / t
+    std::memcpy(u + oPrevDepth + i * 4, &prevD, 4);
+    const glm::vec2 pe = shared::octEncode(in.geometryNormal[i]);
+    const int16_t pn[2] = {int16_t(std::lround(pe.x * 32767)), int16_t(std::lround(pe.y * 32767))};
+    std::memcpy(u + oPrevNormal + i * 4, pn, 4);
   }
   upload.flush();
   vk::Buffer readback(device, "test.readback", n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -224,14 +228,16 @@ std::vector<glm::vec2> runResolve(vk::Device& device, const ResolveCase& in,
                                     g.importImage(normals), g.importImage(velocity)};
   TemporalPass::History h;
   h.ao = g.importImage(history);
-  h.geometry = g.importImage(geometry);
+  h.depth = g.importImage(prevDepth);
+  h.normal = g.importImage(prevNormals);
   const graph::ImageRef cur = g.importImage(current);
   test::addUpload(g, inputs.depth, staging, oDepth);
   test::addUpload(g, inputs.gbuffer1, staging, oNormal);
   test::addUpload(g, inputs.velocity, staging, oVel);
   test::addUpload(g, cur, staging, oCur);
   test::addUpload(g, h.ao, staging, oHist);
-  test::addUpload(g, h.geometry, staging, oGeom);
+  test::addUpload(g, h.depth, staging, oPrevDepth);
+  test::addUpload(g, h.normal, staging, oPrevNormal);
   const graph::ImageRef out =
       TemporalPass::addAo(g, inputs, cur, h, {kRw, kRh, ts, in.velocityTarget});
   const graph::BufferRef rb = test::importReadback(g, readback);

@@ -9,7 +9,6 @@
 #include <sstream>
 #include <vector>
 
-#include "shared/normal10.h"
 #include "shared/octahedral.h"
 
 using gloam::shared::octDecode;
@@ -122,34 +121,4 @@ TEST(Octahedral, EncodingStaysInSquare) {
     ASSERT_LE(std::abs(e.x), 1.0f);
     ASSERT_LE(std::abs(e.y), 1.0f);
   }
-}
-
-// The temporal history's 10-bit normals (shared/normal10.h): over the dense sphere, the axes
-// and the extremes (components of exactly +-1), the decoded vector's length stays within
-// 0.2 % of 1 and its dot product with the exact normal within 0.002 of 1, as that header states;
-// every component survives the round trip to within half a step (1/1022).
-TEST(Normal10, RoundTripStaysWithinItsStatedBounds) {
-  using gloam::shared::packNormal10;
-  using gloam::shared::unpackNormal10;
-  std::vector<glm::vec3> dirs = testDirections();
-  for (glm::vec3 a : {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), glm::vec3(0, 1, 0),
-                      glm::vec3(0, -1, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1)})
-    dirs.push_back(a);
-  double worstDot = 0.0, worstLen = 0.0, worstComponent = 0.0;
-  for (glm::vec3 d : dirs) {
-    const glm::vec3 n = unpackNormal10(packNormal10(d));
-    worstDot = std::max(worstDot, 1.0 - double(glm::dot(n, d)));
-    worstLen = std::max(worstLen, std::abs(double(glm::length(n)) - 1.0));
-    for (int c = 0; c < 3; ++c)
-      worstComponent = std::max(worstComponent, std::abs(double(n[c]) - double(d[c])));
-  }
-  std::printf("normal10: worst 1 - dot %.6f, |length - 1| %.6f, component %.6f\n", worstDot,
-              worstLen, worstComponent);
-  EXPECT_LE(worstDot, 0.002);
-  EXPECT_LE(worstLen, 0.002);
-  EXPECT_LE(worstComponent, 0.5 / 511.0 + 1e-6);
-  // The extremes decode exactly, and the fields do not bleed into each other.
-  EXPECT_EQ(unpackNormal10(packNormal10({-1, 1, -1})), glm::vec3(-1, 1, -1));
-  EXPECT_EQ(unpackNormal10(packNormal10({0, 0, 0})), glm::vec3(0, 0, 0));
-  EXPECT_EQ(packNormal10({2, -2, 0}), packNormal10({1, -1, 0}));  // clamped to the unit cube
 }

@@ -168,7 +168,7 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp",
         "temporal.ssr.velocity.clamp.compact", "temporal.ssr.depth.clamp.compact", "ssao_blur.shrink8",
         "temporal.ao.velocity.tiles8", "ssao_blur.shrink8.tiles",
-        "history.geometry", "shadows.depth", "shadows.depth_mask", "gbuffer.opaque.untextured",
+        "shadows.depth", "shadows.depth_mask", "gbuffer.opaque.untextured",
         "forward.opaque.untextured", "ssr.hiz.compact", "ssr.linear.compact", "ssr.classify",
         "depth_back.opaque", "depth_back.mask", "ssao.back.4x3", "ssr.hiz.back.compact",
         "ssr.linear.back.compact", "ssr.hiz.back", "ssr_composite.compact"})

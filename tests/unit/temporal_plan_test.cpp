@@ -86,13 +86,18 @@ TEST(TemporalPlan, HistoryImagesAndTheVelocityTargetInTheGraph) {
   Settings s = small();
   s.temporal.ao = s.temporal.ssr = true;
   const PureFrame frame = describeFrame(f, s, lavapipeLimits());
-  for (const char* name : {"history.ao", "history.ssr", "history.ssr_age", "history.geometry",
-                           "frame.velocity", "frame.ao_temporal", "frame.reflection_temporal"})
+  for (const char* name : {"history.ao", "history.ssr", "history.ssr_age", "history.depth",
+                           "history.normal", "frame.velocity", "frame.ao_temporal",
+                           "frame.reflection_temporal"})
     EXPECT_NE(frame.image(name), nullptr) << name;
+  // The history's geometry is the frame's own depth and normals, copied: their formats.
+  EXPECT_EQ(frame.image("history.depth")->image.format, frame.image("frame.depth")->image.format);
+  EXPECT_EQ(frame.image("history.normal")->image.format,
+            frame.image("frame.gbuffer1")->image.format);
   EXPECT_EQ(frame.image("frame.velocity")->image.format, VK_FORMAT_R16G16B16A16_SFLOAT);
   // Off: none of them.
   const PureFrame off = describeFrame(f, small(), lavapipeLimits());
-  for (const char* name : {"history.ao", "history.geometry", "frame.velocity"})
+  for (const char* name : {"history.ao", "history.depth", "history.normal", "frame.velocity"})
     EXPECT_EQ(off.image(name), nullptr) << name;
 }
 

@@ -284,7 +284,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // History: this frame's depth and normals, after every pass that tested against the last
   // frame's, for the next frame's temporal passes.
   if (plan.has(PassId::History))
-    TemporalPass::addGeometry(g, temporalIn, in.history, temporalSettings);
+    TemporalPass::addGeometry(g, temporalIn, in.history);
 
   // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the lit
   // opaque image, depth-tested against it.
@@ -468,8 +468,9 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
       in.history.ssr = g.importImage({"history.ssr", TemporalPass::kSsrFormat, w, h}, {});
       in.history.ssrAge = g.importImage({"history.ssr_age", TemporalPass::kAgeFormat, w, h}, {});
     }
-    in.history.geometry =
-        g.importImage({"history.geometry", TemporalPass::kGeometryFormat, w, h}, {});
+    in.history.depth = g.importImage({"history.depth", GBufferPass::kDepthFormat, w, h}, {});
+    in.history.normal = g.importImage(
+        {"history.normal", GBufferPass::layout(settings.gbuffer).formats[1], w, h}, {});
     in.unusedVelocity =
         g.importImage({"unused_velocity", TemporalPass::kVelocityFormat, 1, 1}, {});
   }

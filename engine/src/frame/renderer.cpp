@@ -21,6 +21,7 @@
 #include "frame/shadows.h"
 #include "gloam/error.hpp"
 #include "graph/executor.h"
+#include "passes/gbuffer_pass.h"
 #include "passes/ssao_pass.h"
 #include "passes/temporal_pass.h"
 #include "passes/translucent_pass.h"
@@ -161,6 +162,7 @@ struct Renderer::Impl {
   // images hold that frame (recorded with temporal passes, these settings, no reset since).
   struct PrevCamera {
     glm::mat4 view{1.0f}, viewProj{1.0f};
+    glm::vec4 depthParams{0.0f};  // GpuCamera::depthParams
     glm::vec3 position{0.0f}, forward{0.0f, 0.0f, -1.0f};
     bool ortho = false;
   };
@@ -434,6 +436,8 @@ struct Renderer::Impl {
     const bool temporal = plan.has(PassId::History);
     c.prevView = historyReadable ? prevCamera->view : c.view;
     c.prevViewProj = historyReadable ? prevCamera->viewProj : c.viewProj;
+    c.depthParams = glm::vec4(camera.zNear, camera.zFar, camera.orthographic ? 1.0f : 0.0f, 0.0f);
+    c.prevDepthParams = historyReadable ? prevCamera->depthParams : c.depthParams;
     const uint32_t k = temporal ? uint32_t(temporalIndex % 65536) : 0u;
     const uint32_t advances = (plan.has(PassId::AoTemporal) ? 1u : 0u) |
                               (plan.has(PassId::SsrTemporal) ? 2u : 0u);
@@ -444,6 +448,7 @@ struct Renderer::Impl {
     PrevCamera next;
     next.view = c.view;
     next.viewProj = c.viewProj;
+    next.depthParams = c.depthParams;
     next.position = camera.position();
     const glm::vec3 forward = -glm::vec3(camera.world[2]);
     next.forward = glm::length(forward) > 0.0f ? glm::normalize(forward) : glm::vec3(0, 0, -1);
@@ -451,7 +456,6 @@ struct Renderer::Impl {
     prevCamera = next;
     c.invViewProj = glm::inverse(c.viewProj);
     c.position = glm::vec4(camera.position(), 1.0f);
-    c.depthParams = glm::vec4(camera.zNear, camera.zFar, camera.orthographic ? 1.0f : 0.0f, 0.0f);
     const uint32_t iw = plan.width(settings), ih = plan.height(settings);  // the internal extent
     c.viewport = glm::vec4(iw, ih, 1.0f / iw, 1.0f / ih);
     c.ambientSky = glm::vec4(vec3Of(settings.ambientSky), 0.0f);
@@ -498,8 +502,11 @@ struct Renderer::Impl {
         store.declare(g, {"history.ssr_age", TemporalPass::kAgeFormat, w, h}, copied, frame,
                       hist.ssrAge);
       }
-      store.declare(g, {"history.geometry", TemporalPass::kGeometryFormat, w, h},
-                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT, frame, hist.geometry);
+      store.declare(g, {"history.depth", GBufferPass::kDepthFormat, w, h}, copied, frame,
+                    hist.depth);
+      store.declare(g,
+                    {"history.normal", GBufferPass::layout(settings.gbuffer).formats[1], w, h},
+                    copied, frame, hist.normal);
       in.unusedVelocity = g.importImage(unusedVelocity);
     }
     return in;

@@ -17,10 +17,11 @@ shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
   return p;
 }
 
-// Bindings 0-7 both resolves share (shaders/temporal.comp): the frame's geometry and motion,
-// the new frame's value, its history, the history's geometry, and the resolved output.
+// Bindings 0-7 and 16 both resolves share (shaders/temporal.comp): the frame's geometry and
+// motion, the new frame's value, its history, the previous frame's depth and normals, and the
+// resolved output.
 void resolveInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in, graph::ImageRef current,
-                   graph::ImageRef history, graph::ImageRef geometry, graph::ImageRef out,
+                   graph::ImageRef history, const TemporalPass::History& h, graph::ImageRef out,
                    graph::Coverage coverage = graph::Coverage::Full) {
   b.uniform(0, in.camera);
   b.sampled(1, in.depth);
@@ -28,11 +29,13 @@ void resolveInputs(graph::PassBuilder& b, const TemporalPass::Inputs& in, graph:
   b.sampled(3, in.velocity);
   b.sampled(4, current);
   b.sampled(5, history);
-  b.sampled(6, geometry);
+  b.sampled(6, h.depth);
+  b.sampled(16, h.normal);
   b.storage(7, out, vk::Use::StorageWriteCompute, {}, coverage);
 }
 
-// Whole-image copies from this frame's resolve into the history the next frame reads.
+// Whole-image copies from this frame into the history the next frame reads (colour, or the
+// depth aspect of a depth image).
 void addStore(graph::FrameGraph& g, const std::string& name,
               std::initializer_list<std::pair<graph::ImageRef, graph::ImageRef>> copies) {
   g.addPass(name, [&](graph::PassBuilder& b) {
@@ -45,7 +48,9 @@ void addStore(graph::FrameGraph& g, const std::string& name,
       for (const auto& [src, dst] : list) {
         const vk::Image& img = c.image(src);
         VkImageCopy copy{};
-        copy.srcSubresource = copy.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        const VkImageAspectFlags aspect =
+            vk::isDepthFormat(img.format()) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+        copy.srcSubresource = copy.dstSubresource = {aspect, 0, 0, 1};
         copy.extent = {img.width(), img.height(), 1};
         vkCmdCopyImage(c.cmd(), c.imageHandle(src), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                        c.imageHandle(dst), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
@@ -71,7 +76,7 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
     });
   g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});
-    resolveInputs(b, in, ao, h.ao, h.geometry, out);
+    resolveInputs(b, in, ao, h.ao, h, out);
     if (tiles) {
       tiles->ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, s.width, s.height});
       b.storage(11, tiles->ao, vk::Use::StorageWriteCompute);
@@ -120,7 +125,7 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
   g.addPass("ssr_temporal/resolve", [&](graph::PassBuilder& b) {
     if (!listed) create(b);
     const graph::Coverage coverage = listed ? graph::Coverage::Partial : graph::Coverage::Full;
-    resolveInputs(b, in, reflection, h.ssr, h.geometry, out, coverage);
+    resolveInputs(b, in, reflection, h.ssr, h, out, coverage);
     b.sampled(8, h.ssrAge);
     b.storage(9, age, vk::Use::StorageWriteCompute, {}, coverage);
     b.sampled(10, in.gbuffer2);
@@ -145,17 +150,8 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
   return out;
 }
 
-void TemporalPass::addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h,
-                               const Settings& s) {
-  g.addPass("history/geometry", [&](graph::PassBuilder& b) {
-    b.uniform(0, in.camera);
-    b.sampled(1, in.depth);
-    b.sampled(2, in.gbuffer1);
-    b.storage(3, h.geometry, vk::Use::StorageWriteCompute);
-    const graph::ProgramRef prog = b.program(
-        {"history.geometry", spv::history_geometry_comp, {}, sizeof(shared::GpuTemporalPush)});
-    graph::dispatch8x8(b, prog, push(s), s.width, s.height);
-  });
+void TemporalPass::addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h) {
+  addStore(g, "history/store", {{in.depth, h.depth}, {in.gbuffer1, h.normal}});
 }
 
 }  // namespace gloam

@@ -9,7 +9,7 @@ namespace gloam {
 // whose surface differs, blends, and copies the result into the history for the next frame
 // (a resolve cannot write the image it reads at reprojected positions). The history images
 // are persistent resources the Renderer declares (History); the geometry they are tested
-// against is written by addGeometry at the end of the frame.
+// against, the frame's depth and normals, is copied by addGeometry at the end of the frame.
 struct TemporalPass {
   struct Inputs {
     graph::BufferRef camera;
@@ -21,7 +21,9 @@ struct TemporalPass {
     graph::ImageRef ao;         // RG16F: AO, age (frames)
     graph::ImageRef ssr;        // RGBA16F: reflection colour, weight
     graph::ImageRef ssrAge;     // R16F: frames
-    graph::ImageRef geometry;   // RG32UI: view distance (float bits), packSnorm2x16 normal
+    // The previous frame's depth (GBufferPass::kDepthFormat; linearized with
+    // GpuCamera::prevDepthParams) and G-buffer normals (gbuffer1's format).
+    graph::ImageRef depth, normal;
   };
   struct Settings {
     uint32_t width = 1, height = 1;
@@ -33,7 +35,6 @@ struct TemporalPass {
   static constexpr VkFormat kAoFormat = VK_FORMAT_R16G16_SFLOAT;
   static constexpr VkFormat kSsrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
   static constexpr VkFormat kAgeFormat = VK_FORMAT_R16_SFLOAT;
-  static constexpr VkFormat kGeometryFormat = VK_FORMAT_R32G32_UINT;
   static constexpr VkFormat kVelocityFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
   // The blur's work when the resolve lists its tiles (addAo's `tiles`).
@@ -60,9 +61,9 @@ struct TemporalPass {
                                 graph::ImageRef reflection, const History& h, const Settings& s,
                                 graph::ImageRef* age = nullptr, graph::BufferRef list = {},
                                 graph::BufferRef dispatch = {});
-  // "history/geometry": this frame's view distance and normal, for the next frame's tests.
-  static void addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h,
-                          const Settings& s);
+  // "history/store": this frame's depth and normals copied into History::depth and normal,
+  // for the next frame's tests.
+  static void addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h);
 };
 
 }  // namespace gloam

@@ -468,6 +468,40 @@ TEST_F(GpuTest, HistoryResetsOnCutResizeAndSettings) {
   EXPECT_EQ(maxAge(r.render(s, c)), 2.0f);
 }
 
+// The history's geometry is the previous frame's own depth and normals, linearized with the
+// previous camera: a static view whose near plane moves every frame keeps its history (each
+// depth is linearized with the near plane it was rendered with; with this frame's instead,
+// every view distance would be off by the change, 20 %, and rejected), with the compact and
+// the high-precision G-buffer's normal formats alike.
+TEST_F(GpuTest, HistorySurvivesANearPlaneChangeInBothGBufferPrecisions) {
+  const Scene s = roomScene();
+  for (GBufferPrecision precision : {GBufferPrecision::Compact, GBufferPrecision::High}) {
+    Settings st = temporalSettings();
+    st.gbuffer = precision;
+    st.temporal.ssr = true;
+    Renderer r(ctx, st);
+    Camera c = Camera::lookAt({0, 1, 3}, {0, 0, -4});
+    Frame f;
+    for (int k = 0; k < 4; ++k) {
+      c.zNear = 0.1f * std::pow(1.2f, float(k));
+      f = r.render(s, c);
+    }
+    const ImageData& h = *f.find(Aov::History);
+    const ImageData& depth = *f.find(Aov::Depth);
+    uint32_t covered = 0, kept = 0;
+    for (uint32_t y = 0; y < kH; ++y)
+      for (uint32_t x = 0; x < kW; ++x) {
+        if (!(depth.at(x, y, 0) > 0.0f)) continue;
+        ++covered;
+        kept += std::abs(h.at(x, y, 0) - 4.0f) < 0.05f;
+      }
+    ASSERT_GT(covered, kW * kH / 2);
+    EXPECT_GE(kept, covered * 98 / 100)
+        << (precision == GBufferPrecision::High ? "high" : "compact")
+        << " G-buffer: pixels whose history was rejected after near-plane changes";
+  }
+}
+
 // Temporal SSR over 8 frames on a rough mirror: reflection weights stay within [0, 1] and
 // colours finite, and the accumulated reflection of a static camera stays within the range
 // of the single frames (the clamp keeps it inside the new frame's neighbourhood).

@@ -128,7 +128,7 @@ size_t heapInUse() {
 
 struct MovingResult {
   size_t rss0 = 0, rss1 = 0, heap0 = 0, heap1 = 0;
-  std::vector<size_t> heapSamples;  // heap in use every 25 frames after the warm-up
+  std::vector<size_t> heapSamples;  // every 25 frames after the warm-up: its last 5 frames' least
   int64_t objects0 = 0, objects1 = 0, writes = 0;
   uint64_t maxBytes = 0, minBytes = ~0ull;
   int pipelineFrames = 0;
@@ -162,6 +162,7 @@ MovingResult moving(const std::shared_ptr<Context>& context, int frames, int war
   // raises the smallest value too.
   out.rss0 = out.heap0 = SIZE_MAX;
   out.rss1 = out.heap1 = SIZE_MAX;
+  size_t windowHeap = SIZE_MAX;
   for (int i = warmup; i < frames; ++i) {
     const Frame f = step(i);
     if (i < warmup + 20) {
@@ -172,7 +173,14 @@ MovingResult moving(const std::shared_ptr<Context>& context, int frames, int war
       out.rss1 = std::min(out.rss1, residentBytes());
       out.heap1 = std::min(out.heap1, heapInUse());
     }
-    if ((i - warmup) % 25 == 0) out.heapSamples.push_back(heapInUse());
+    // One sample per 25 frames: the smallest of its last 5 (a single frame's value can sit a
+    // transient 14-36 MiB of llvmpipe's above its neighbours; CI once saw that in most
+    // samples, a median step of 14 MiB with no growth in all). A per-frame leak raises the
+    // smallest value of every window.
+    const int phase = (i - warmup) % 25;
+    if (phase == 20) windowHeap = SIZE_MAX;
+    if (phase >= 20) windowHeap = std::min(windowHeap, heapInUse());
+    if (phase == 24) out.heapSamples.push_back(windowHeap);
     out.maxBytes = std::max<uint64_t>(out.maxBytes, f.stats.bytesUploaded);
     out.minBytes = std::min<uint64_t>(out.minBytes, f.stats.bytesUploaded);
     if (!f.stats.pipelinesBuilt.empty()) ++out.pipelineFrames;
@@ -215,7 +223,10 @@ TEST(Soak, AThousandDrawsMovingEveryFrameDoNotGrowResidentMemory) {
   // 25 frames. A leak grows the heap in every interval; once, in a CI run beside other tests,
   // the heap instead stepped up by 14 MiB (llvmpipe's own allocations, not reproduced alone or
   // under a CPU hog, where it stays flat to 0.1 MiB). So the bound is on the median growth per
-  // 25 frames, which a step in one interval does not move and a per-frame leak does.
+  // 25 frames, which a step in one interval does not move and a per-frame leak does; each
+  // sample is the least heap of its interval's last 5 frames, so transient spikes within a
+  // frame do not move it either (a CI run of 2026-12-25 saw a median step of 14 MiB from
+  // single-frame samples, with 0.0 MiB of growth in all).
   std::vector<double> steps;
   for (size_t k = 1; k < m.heapSamples.size(); ++k)
     steps.push_back(double(m.heapSamples[k]) - double(m.heapSamples[k - 1]));

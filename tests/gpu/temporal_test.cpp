@@ -478,7 +478,7 @@ TEST_F(GpuTest, HistorySurvivesANearPlaneChangeInBothGBufferPrecisions) {
   for (GBufferPrecision precision : {GBufferPrecision::Compact, GBufferPrecision::High}) {
     Settings st = temporalSettings();
     st.gbuffer = precision;
-    st.temporal.ssr = true;
+    st.temporal.ssr = true;  // its resolve reads the same history, under validation too
     Renderer r(ctx, st);
     Camera c = Camera::lookAt({0, 1, 3}, {0, 0, -4});
     Frame f;
@@ -496,7 +496,9 @@ TEST_F(GpuTest, HistorySurvivesANearPlaneChangeInBothGBufferPrecisions) {
         kept += std::abs(h.at(x, y, 0) - 4.0f) < 0.05f;
       }
     ASSERT_GT(covered, kW * kH / 2);
-    EXPECT_GE(kept, covered * 98 / 100)
+    std::printf("%s G-buffer: %u of %u covered pixels at age 4\n",
+                precision == GBufferPrecision::High ? "high" : "compact", kept, covered);
+    EXPECT_GE(kept, covered * 995 / 1000)  // all 13,506 on lavapipe
         << (precision == GBufferPrecision::High ? "high" : "compact")
         << " G-buffer: pixels whose history was rejected after near-plane changes";
   }

@@ -284,7 +284,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // History: this frame's depth and normals, after every pass that tested against the last
   // frame's, for the next frame's temporal passes.
   if (plan.has(PassId::History))
-    TemporalPass::addGeometry(g, temporalIn, in.history);
+    TemporalPass::addGeometryStore(g, temporalIn, in.history);
 
   // Translucency: blended surfaces the G-buffer cannot hold, back to front, over the lit
   // opaque image, depth-tested against it.

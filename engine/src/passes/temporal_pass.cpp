@@ -150,7 +150,8 @@ graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,
   return out;
 }
 
-void TemporalPass::addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h) {
+void TemporalPass::addGeometryStore(graph::FrameGraph& g, const Inputs& in,
+                                    const History& h) {
   addStore(g, "history/store", {{in.depth, h.depth}, {in.gbuffer1, h.normal}});
 }
 

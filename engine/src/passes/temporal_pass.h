@@ -9,7 +9,8 @@ namespace gloam {
 // whose surface differs, blends, and copies the result into the history for the next frame
 // (a resolve cannot write the image it reads at reprojected positions). The history images
 // are persistent resources the Renderer declares (History); the geometry they are tested
-// against, the frame's depth and normals, is copied by addGeometry at the end of the frame.
+// against, the frame's depth and normals, is copied by addGeometryStore at the end of the
+// frame.
 struct TemporalPass {
   struct Inputs {
     graph::BufferRef camera;
@@ -63,7 +64,7 @@ struct TemporalPass {
                                 graph::BufferRef dispatch = {});
   // "history/store": this frame's depth and normals copied into History::depth and normal,
   // for the next frame's tests.
-  static void addGeometry(graph::FrameGraph& g, const Inputs& in, const History& h);
+  static void addGeometryStore(graph::FrameGraph& g, const Inputs& in, const History& h);
 };
 
 }  // namespace gloam

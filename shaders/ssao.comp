@@ -22,6 +22,11 @@
 // seen at a grazing angle: two values cannot tell them apart) the farthest is used, which
 // never stands in front of a plane: such a block never invents an occluder, at the price of
 // missing one within a pixel of its own silhouette. SsaoBlurPass upsamples.
+// SSAO_TEMPORAL (temporal AO accumulated before the blur, at full resolution, with one depth
+// layer: TemporalSettings::fusedResolve): this pass also runs TemporalPass's AO resolve
+// (temporal.comp's TEMPORAL_AO_TILES) at the pixel it has just traced, reusing its depth,
+// normal and position: it writes the accumulated AO and its age, the blur's output where the
+// blur would copy, and lists the tiles left to blur; the raw AO is not stored.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #include "shared/depth.h"
@@ -39,7 +44,25 @@ layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
 layout(set = 0, binding = 1) uniform texture2D depthImage;
 layout(set = 0, binding = 2) uniform texture2D gbuffer1;
 layout(set = 0, binding = 3) uniform texture2D noiseTile;
+#ifdef SSAO_TEMPORAL
+layout(constant_id = 4) const bool kVelocityTarget = false;
+layout(constant_id = 5) const uint kShrinkAge = 8u;  // the blur's TemporalSettings::shrinkAge
+layout(set = 0, binding = 4, rg16f) uniform writeonly image2D resolved;  // x AO, y age
+layout(set = 0, binding = 7) uniform texture2D velocity;  // xy UV motion, z previous distance
+layout(set = 0, binding = 8) uniform texture2D history;   // the resolved image of last frame
+layout(set = 0, binding = 9) uniform texture2D historyDepth;   // the previous frame's depth
+layout(set = 0, binding = 10) uniform texture2D historyNormal; // ... and its gbuffer1 normal
+layout(set = 0, binding = 11, r16f) uniform writeonly image2D aoFinal;  // the blur's output
+// The blur's tile list: count, then x | y << 16 per listed tile; its indirect dispatch; one
+// flag per tile (all cleared before this pass).
+layout(set = 0, binding = 12, std430) buffer Tiles { uint tileCount; uint tiles[]; };
+layout(set = 0, binding = 13, std430) buffer TileArgs { uint tileGroups[3]; };
+layout(set = 0, binding = 14, std430) buffer TileFlags { uint tileFlags[]; };
+#define TEMPORAL_AO_TILES 1
+#define Value float
+#else
 layout(set = 0, binding = 4, r16f) uniform writeonly image2D aoRaw;
+#endif
 #ifdef SSAO_HALF
 layout(set = 0, binding = 5) uniform texture2D pyramidClosest;   // mip 0: half size
 layout(set = 0, binding = 6) uniform texture2D pyramidFarthest;  // 2.0: nothing drawn
@@ -49,7 +72,30 @@ layout(set = 0, binding = 6) uniform texture2D pyramidFarthest;  // 2.0: nothing
 // pixel's visible surface; 0 where none, equal to the depth where the surface is double-sided.
 layout(set = 0, binding = 5) uniform texture2D depthBack;
 #endif
+#ifdef SSAO_TEMPORAL
+layout(push_constant, std430) uniform Push { GpuSsaoTemporalPush pc; };
+#include "lib/temporal_history.glsl"
+
+// TemporalPass's AO resolve of pixel p (at P, normal N), whose new AO is `cur`.
+void resolveAo(ivec2 p, vec3 P, vec3 N, float cur) {
+  ivec2 size = ivec2(pc.extent.xy);
+  vec2 prevUv;
+  float prevDepth;
+  previousPosition(p, P, prevUv, prevDepth);
+  float hist, histAge;
+  float weight = readHistory(size, prevUv, prevDepth, N, pc.temporal.y, pc.temporal.z, hist,
+                             histAge);
+  float age;
+  float v = blendAo(cur, hist, histAge, weight, pc.temporal.x, age);
+  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
+  // The blur's result where its footprint is none: the pixel's own AO. The test is on the age
+  // as the RG16F image holds it, which the blur reads.
+  imageStore(aoFinal, p, vec4(v));
+  if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge)) listYoungTile(p, size);
+}
+#else
 layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: AO size, full size
+#endif
 
 const float kGoldenAngle = 2.39996323;
 
@@ -73,10 +119,18 @@ void main() {
   ivec2 src = p;
   float d = texelFetch(depthImage, p, 0).r;
 #endif
+#ifdef SSAO_TEMPORAL
+  if (!(d > 0.0)) {  // the sky: nothing occludes, nothing accumulates (as the resolve writes it)
+    imageStore(resolved, p, vec4(1.0, 1.0, 0.0, 0.0));
+    imageStore(aoFinal, p, vec4(1.0));
+    return;
+  }
+#else
   if (!(d > 0.0) || !(pc.params.x > 0.0)) {
     imageStore(aoRaw, p, vec4(1.0));  // sky, or a zero radius: nothing occludes
     return;
   }
+#endif
   vec2 ndc = (vec2(src) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
   vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec3 P = w.xyz / w.w;
@@ -238,5 +292,9 @@ void main() {
     }
   }
   float ao = 1.0 - float(occluded) / float(kRays);
+#ifdef SSAO_TEMPORAL
+  resolveAo(p, P, N, pc.params.x > 0.0 ? ao : 1.0);  // a zero radius: nothing occludes
+#else
   imageStore(aoRaw, p, vec4(ao));
+#endif
 }

@@ -22,7 +22,10 @@
 // kShrinkAge, TemporalSettings::blurTiles): the blur would copy every pixel whose age reached
 // kShrinkAge, so this pass writes the blur's output for every pixel itself (the accumulated AO;
 // 1 for the sky, as the blur writes it) and lists the 8x8 tiles that hold a younger covered
-// pixel: the blur then runs over those tiles only (ssao_blur.comp's BLUR_TILES).
+// pixel: the blur then runs over those tiles only (ssao_blur.comp's BLUR_TILES). At full
+// resolution SsaoPass runs this resolve itself (ssao.comp's SSAO_TEMPORAL); this variant
+// serves the resolve of a blurred or half-resolution AO and the tests.
+// The history reads are lib/temporal_history.glsl's, shared with ssao.comp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 #ifdef TEMPORAL_SSR_COMPACT  // SSR over the pixels reflections/classify listed only
@@ -63,13 +66,11 @@ layout(set = 0, binding = 11, r16f) uniform writeonly image2D aoFinal;  // the b
 layout(set = 0, binding = 12, std430) buffer Tiles { uint tileCount; uint tiles[]; };
 // vkCmdDispatchIndirect's x, y, z for the blur (cleared to 0, 1, 1).
 layout(set = 0, binding = 13, std430) buffer TileArgs { uint tileGroups[3]; };
-shared uint sYoung;  // a covered pixel of this tile has an age below kShrinkAge
+// One flag per 8x8 tile: listed already (cleared to 0).
+layout(set = 0, binding = 14, std430) buffer TileFlags { uint tileFlags[]; };
 #endif
 layout(push_constant, std430) uniform Push { GpuTemporalPush pc; };
-
-bool finite4(vec4 v) {
-  return !any(isnan(v)) && !any(isinf(v));
-}
+#include "lib/temporal_history.glsl"
 
 // A new frame's value, made safe: a non-finite one is "nothing known" (AO 1, no reflection).
 Value loadCurrent(ivec2 q) {
@@ -94,7 +95,7 @@ void store(ivec2 p, Value v, float age) {
   // resolvePixel itself.
   imageStore(aoFinal, p, vec4(v));
   if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge))
-    atomicOr(sYoung, 1u);
+    listYoungTile(p, ivec2(pc.extent.xy));
 #endif
 #endif
 }
@@ -122,80 +123,23 @@ void resolvePixel(ivec2 p) {
 #endif
     return;
   }
-  vec2 uv = (vec2(p) + 0.5) * camera.viewport.zw;
+  vec2 ndc = (vec2(p) + 0.5) * camera.viewport.zw * 2.0 - 1.0;
+  vec4 w = camera.invViewProj * vec4(ndc, d, 1.0);
   vec2 prevUv;
   float prevDepth;
-  if (kVelocityTarget) {
-    vec4 v = texelFetch(velocity, p, 0);
-    prevUv = uv - v.xy;
-    prevDepth = v.z;
-  } else {
-    vec4 w = camera.invViewProj * vec4(uv * 2.0 - 1.0, d, 1.0);
-    vec3 P = w.xyz / w.w;
-    vec4 prevClip = camera.prevViewProj * vec4(P, 1.0);
-    prevUv = prevClip.xy / prevClip.w * 0.5 + 0.5;
-    prevDepth = -(camera.prevView * vec4(P, 1.0)).z;
-  }
+  previousPosition(p, w.xyz / w.w, prevUv, prevDepth);
   vec3 N = octDecode(texelFetch(gbuffer1, p, 0).rg);
-
-  Value hist = Value(0.0);
-  float histAge = 0.0, weight = 0.0;
-  bool usable = camera.frame.y != 0u && prevDepth > 0.0 && !isnan(prevUv.x) &&
-                !isnan(prevUv.y) && !isinf(prevUv.x) && !isinf(prevUv.y) &&
-                all(greaterThanEqual(prevUv, vec2(0.0))) && all(lessThanEqual(prevUv, vec2(1.0)));
-  if (usable) {
-    vec2 t = prevUv * vec2(size) - 0.5;
-    ivec2 base = ivec2(floor(t));
-    vec2 f = t - vec2(base);
-    float depthTolerance = pc.params.y * prevDepth;
-    for (int k = 0; k < 4; ++k) {
-      ivec2 o = ivec2(k & 1, k >> 1);
-      ivec2 q = base + o;
-      // A texel outside the image weighs nothing; it is read at the clamped texel (texelFetch
-      // outside the image is undefined), as llvmpipe runs every tap's code anyway.
-      bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
-      q = clamp(q, ivec2(0), size - 1);
-      float bw = (o.x == 1 ? f.x : 1.0 - f.x) * (o.y == 1 ? f.y : 1.0 - f.y);
-      float hd = texelFetch(historyDepth, q, 0).r;  // 0 where nothing was drawn
-      float gd = prevViewDistance(hd);
-      vec3 gn = octDecode(texelFetch(historyNormal, q, 0).rg);
-      vec4 h = texelFetch(history, q, 0);
-      bool same = inside && bw > 0.0 && hd > 0.0 &&
-                  abs(gd - prevDepth) <= depthTolerance &&  // also rejects NaN
-                  dot(gn, N) >= pc.params.z;
+  Value hist;
+  float histAge;
+  float weight = readHistory(size, prevUv, prevDepth, N, pc.params.y, pc.params.z, hist, histAge);
 #ifdef TEMPORAL_SSR
-      float a = texelFetch(historyAge, q, 0).r;
-      // NaN or Inf never enter history.
-      if (same && finite4(h) && a >= 0.0 && a <= 4096.0) {
-        h.a = clamp(h.a, 0.0, 1.0);
-        hist += bw * vec4(h.rgb * h.a, h.a);  // premultiplied, as the blend below
-        histAge += bw * a;
-        weight += bw;
-      }
-#else
-      // The history is what this pass wrote: AO in [0, 1], an age in [1, maxHistory]. The
-      // range tests also reject NaN and Inf.
-      float a = h.g;
-      if (same && h.r >= 0.0 && h.r <= 1.0 && a >= 0.0 && a <= 4096.0) {
-        hist += bw * h.r;
-        histAge += bw * a;
-        weight += bw;
-      }
-#endif
-    }
-  }
   if (!(weight > 1e-3)) {  // disoccluded, off-screen, reset: the new frame alone
     store(p, cur, 1.0);
     return;
   }
-  hist /= weight;
-  histAge /= weight;
-#ifdef TEMPORAL_SSR
   hist.rgb = hist.a > 0.0 ? hist.rgb / hist.a : vec3(0.0);
-#endif
   float age = min(histAge + 1.0, pc.params.x);
   float alpha = 1.0 / age;
-#ifdef TEMPORAL_SSR
   if (kClamp) {
     // The colour range of the new frame's reflecting neighbours (a texel that reflects
     // nothing this frame has no colour to bound it with) and the range of their weights.
@@ -220,10 +164,12 @@ void resolvePixel(ivec2 p) {
   vec3 rgb = mix(hist.rgb * hist.a, cur.rgb * cur.a, alpha) / max(a, 1e-6);
   Value v = a > 0.0 ? vec4(clamp(rgb, vec3(0.0), vec3(GLOAM_HDR_MAX)), clamp(a, 0.0, 1.0))
                     : vec4(0.0);
-#else
-  Value v = clamp(mix(hist, cur, alpha), 0.0, 1.0);
-#endif
   store(p, v, age);
+#else
+  float age;
+  float v = blendAo(cur, hist, histAge, weight, pc.params.x, age);
+  store(p, v, age);
+#endif
 }
 
 #ifdef SSR_COMPACT
@@ -232,20 +178,6 @@ void resolvePixel(ivec2 p) {
 #include "lib/pixel_list.glsl"
 void main() {
   for (uint i = listFirst(); i < listCount; i += listStride()) resolvePixel(listedPixel(i));
-}
-#elif defined(TEMPORAL_AO_TILES)
-void main() {
-  if (gl_LocalInvocationIndex == 0u) sYoung = 0u;
-  barrier();
-  resolvePixel(ivec2(gl_GlobalInvocationID.xy));
-  barrier();
-  if (gl_LocalInvocationIndex == 0u && sYoung != 0u) {
-    uint slot = atomicAdd(tileCount, 1u);
-    tiles[slot] = gl_WorkGroupID.x | (gl_WorkGroupID.y << 16u);
-    // One blur group per listed tile, capped: the blur strides through the list by the
-    // groups dispatched, so any count fits the device's work-group limits.
-    atomicMax(tileGroups[0], min(slot + 1u, GLOAM_LIST_MAX_GROUPS));
-  }
 }
 #else
 void main() { resolvePixel(ivec2(gl_GlobalInvocationID.xy)); }

@@ -97,6 +97,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.temporal.aoBeforeBlur = !l.aoAfterBlur;
   s.temporal.shrinkAge = l.shrinkAge;
   s.temporal.blurTiles = !l.noAoBlurTiles;
+  s.temporal.fusedResolve = !l.noFusedResolve;
   auto vel = parseVelocitySource(l.velocity);
   if (!vel) throw Error("unknown --velocity '" + l.velocity + "' (auto, target, depth)");
   s.temporal.velocity = *vel;
@@ -225,6 +226,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_flag("--no-ao-blur-tiles", l.noAoBlurTiles,
                 "temporal AO before the blur: blur every pixel (default: only the 8x8 tiles "
                 "holding a pixel younger than the shrink age; the same AO)");
+  cmd->add_flag("--no-fused-resolve", l.noFusedResolve,
+                "temporal AO: resolve in a pass of its own (default: in the SSAO pass, at full "
+                "resolution with one depth layer; the same AO)");
   cmd->add_flag("--no-ssr-clamp", l.noSsrClamp,
                 "temporal SSR: no neighbourhood clamp of the history colour");
   cmd->add_option("--velocity", l.velocity,

@@ -46,6 +46,7 @@ struct LightingArgs {
   std::string velocity = "auto";
   bool aoAfterBlur = false;
   bool noAoBlurTiles = false;
+  bool noFusedResolve = false;
   uint32_t shrinkAge = TemporalSettings{}.shrinkAge;
   std::string specularAa = "toksvig";
   std::string coverageMips = "on";

@@ -187,6 +187,7 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       s.temporal.aoBeforeBlur = !a.lighting.aoAfterBlur;
       s.temporal.shrinkAge = a.lighting.shrinkAge;
       s.temporal.blurTiles = !a.lighting.noAoBlurTiles;
+      s.temporal.fusedResolve = !a.lighting.noFusedResolve;
       s.temporal.maxHistory = variant == 2 ? 1u : a.lighting.history;
       s.ssr.readHits = s.ssr.enabled;
       s.aovs = AovSet::of({Aov::Ao, Aov::Reflection, Aov::History});

@@ -211,6 +211,14 @@ GLOAM_STRUCT(GpuSsaoPush) {
   uvec4 extent;  // xy image size
 };
 GLOAM_ASSERT_SIZE(GpuSsaoPush, 32)
+// SsaoPass with the temporal AO resolve fused in (ssao.comp's SSAO_TEMPORAL): GpuSsaoPush's
+// fields, then GpuTemporalPush's params.
+GLOAM_STRUCT(GpuSsaoTemporalPush) {
+  vec4 params;    // as GpuSsaoPush
+  uvec4 extent;   // xy image size
+  vec4 temporal;  // x max history (frames), y relative depth tolerance, z normal cosine
+};
+GLOAM_ASSERT_SIZE(GpuSsaoTemporalPush, 48)
 #define GLOAM_SSAO_NOISE_SIZE 4
 // The passes over a list (SSR's compacted trace, SsrSettings::compact, and the AO blur over
 // the tiles with young history, TemporalSettings::blurTiles): at most this many groups are

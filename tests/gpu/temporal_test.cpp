@@ -438,6 +438,63 @@ TEST_F(GpuTest, BlurOverYoungTilesOnlyGivesTheFullBlursAo) {
   EXPECT_GT(old, 1000u);
 }
 
+// The resolve fused into the SSAO pass (TemporalSettings::fusedResolve) gives the AO and the
+// ages of the resolve pass of its own, in every frame and while a box moves off the wall: bit
+// for bit with 4 rays (the raw AO, multiples of 1/4, is exact in half floats), within the raw
+// AO's half-float rounding (2^-11 relative, so 5e-4 for AO in [0, 1]) with 3 rays.
+TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
+  Scene s = greyScene();
+  addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
+  addQuad(s, {-6, -1, 2}, {12, 0, 0}, {0, 0, -10}, 0);  // floor y = -1
+  addBox(s, {-1.0f, -1.0f, -4.0f}, {0.2f, 0.6f, -3.0f});
+  const size_t box = s.draws.size() - 6;
+  const Camera c = Camera::lookAt({0, 0.5f, 2}, {0, -0.5f, -6});
+  for (const uint32_t rays : {4u, 3u}) {
+    Scene moving = s;
+    Settings st = temporalSettings(Preset::Balanced);
+    st.ssao.rays = rays;
+    st.temporal.shrinkAge = 4;
+    ASSERT_TRUE(st.temporal.fusedResolve);  // the default
+    Renderer fused(ctx, st);
+    st.temporal.fusedResolve = false;
+    Renderer apart(ctx, st);
+    const float tolerance = rays == 4 ? 0.0f : 5e-4f;
+    // The pipelines the first frame built: the fused SSAO program, or the resolve's.
+    const auto built = [](const Frame& f, const std::string& prefix) {
+      for (const std::string& p : f.stats.pipelinesBuilt)
+        if (p.rfind(prefix, 0) == 0) return true;
+      return false;
+    };
+    for (int k = 0; k < 7; ++k) {
+      if (k == 5)
+        for (size_t i = box; i < moving.draws.size(); ++i)
+          moving.draws[i].transform = glm::translate(glm::mat4(1.0f), glm::vec3(1.6f, 0, 0));
+      const Frame a = fused.render(moving, c), b = apart.render(moving, c);
+      if (k == 0) {
+        const std::string ssao = "ssao." + std::to_string(rays) + "x3.temporal.";
+        EXPECT_TRUE(built(a, ssao)) << "not fused";
+        EXPECT_FALSE(built(a, "temporal.ao."));
+        EXPECT_TRUE(built(b, "temporal.ao."));
+        EXPECT_FALSE(built(b, ssao));
+      }
+      for (const Aov aov : {Aov::Ao, Aov::History}) {
+        const ImageData &x = *a.find(aov), &y = *b.find(aov);
+        ASSERT_EQ(x.pixels.size(), y.pixels.size());
+        float worst = 0.0f;
+        uint32_t differ = 0;
+        for (size_t i = 0; i < x.pixels.size(); ++i) {
+          const float e = std::abs(x.pixels[i] - y.pixels[i]);
+          worst = std::max(worst, e);
+          differ += e > 0.0f;
+        }
+        EXPECT_LE(worst, aov == Aov::History ? 0.0f : tolerance)
+            << rays << " rays, frame " << k << ", " << toString(aov) << ": " << differ
+            << " values differ";
+      }
+    }
+  }
+}
+
 // History starts again (age 1 everywhere) after resetHistory(), a camera cut, a settings
 // change and a resize; it keeps counting otherwise.
 TEST_F(GpuTest, HistoryResetsOnCutResizeAndSettings) {

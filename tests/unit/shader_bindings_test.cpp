@@ -109,6 +109,11 @@ std::vector<Settings> everyVariant() {
     s.temporal.velocity = VelocitySource::Depth;
     s.temporal.aoBeforeBlur = false;
   });
+  // The resolve in a pass of its own (the default runs it in the SSAO pass).
+  add([](Settings& s) {
+    s.temporal.ao = true, s.temporal.fusedResolve = false;
+    s.temporal.velocity = VelocitySource::Target;
+  });
   // The blur over every pixel after the resolve (the default lists the tiles left to blur).
   add([](Settings& s) {
     s.temporal.ao = true, s.temporal.blurTiles = false;

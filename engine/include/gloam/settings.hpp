@@ -225,6 +225,11 @@ struct TemporalSettings {
   // younger pixel (an indirect dispatch); the AO is the same bit for bit. false: the blur runs
   // over every pixel (for comparison: docs/temporal.md, "Blurring only what is young").
   bool blurTiles = true;
+  // With blurTiles, full-resolution AO and one depth layer: the AO pass runs the resolve at
+  // each pixel it has just traced (one pass, which reuses the pixel's depth, normal and
+  // position and stores no raw AO); the same AO up to the raw AO's half-float rounding. false:
+  // a resolve pass of its own (for comparison: docs/temporal.md, "Fusing the resolve").
+  bool fusedResolve = true;
   float depthTolerance = 0.02f; // relative view-depth difference that rejects history
   float normalTolerance = 0.9f; // cosine between normals below which history is rejected
   VelocitySource velocity = VelocitySource::Auto;

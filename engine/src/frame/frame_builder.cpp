@@ -180,7 +180,6 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
                                 in.noise,  out.pyramidClosest, out.pyramidFarthest,
                                 out.depthBack};
   const SsaoPass::Settings ssaoSettings{w, h, s.ssao};
-  if (plan.has(PassId::Ssao)) out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
 
   // Temporal AO: this frame's AO blended with its reprojected history, so a few rays per frame
   // add up over frames; disoccluded pixels start again from this frame alone. Accumulated
@@ -201,11 +200,20 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     // pixels and lists the tiles left to blur (TemporalSettings::blurTiles).
     TemporalPass::BlurTiles tiles{shrink.shrinkAge, {}, {}, {}};
     const bool listed = s.temporal.blurTiles && shrink.shrinkAge > 1;
-    out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history, temporalSettings,
-                                         listed ? &tiles : nullptr);
+    // The resolve fused into the AO pass, unless the raw AO is an output of its own.
+    if (listed && s.temporal.fusedResolve && SsaoPass::fusedResolvePossible(ssaoIn, shrink) &&
+        !plan.aovs.has(Aov::AoRaw)) {
+      out.aoTemporal = SsaoPass::addAoResolved(g, ssaoIn, shrink, temporalIn, in.history,
+                                               temporalSettings, tiles);
+    } else {
+      out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
+      out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history,
+                                           temporalSettings, listed ? &tiles : nullptr);
+    }
     const SsaoPass::Listed blurList{tiles.ao, tiles.list, tiles.dispatch};
     out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoTemporal, shrink, listed ? &blurList : nullptr);
   } else {
+    if (plan.has(PassId::Ssao)) out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
     if (plan.has(PassId::SsaoBlur))
       out.ao = SsaoPass::addBlur(g, ssaoIn, out.aoRaw, ssaoSettings);
     if (temporalAo)

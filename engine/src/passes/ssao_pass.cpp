@@ -74,6 +74,53 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
   return aoRaw;
 }
 
+graph::ImageRef SsaoPass::addAoResolved(graph::FrameGraph& g, const Inputs& in,
+                                        const Settings& st, const TemporalPass::Inputs& tin,
+                                        const TemporalPass::History& h,
+                                        const TemporalPass::Settings& ts,
+                                        TemporalPass::BlurTiles& tiles) {
+  TemporalPass::addTileClear(g, ts, tiles);
+  graph::ImageRef out;
+  // Floor (gloam bench --floor): that of "ssao" (the resolve's taps are not in it).
+  g.addPass("ssao", [&](graph::PassBuilder& b) {
+    const SsaoSettings& s = st.ssao;
+    const uint32_t w = st.width, h2 = st.height;
+    out = b.createImage({"frame.ao_temporal", TemporalPass::kAoFormat, w, h2});
+    tiles.ao = b.createImage({"frame.ao", VK_FORMAT_R16_SFLOAT, w, h2});
+    commonInputs(b, in, in.noise);
+    b.storage(4, out, vk::Use::StorageWriteCompute);
+    b.sampled(7, tin.velocity);
+    b.sampled(8, h.ao);
+    b.sampled(9, h.depth);
+    b.sampled(10, h.normal);
+    b.storage(11, tiles.ao, vk::Use::StorageWriteCompute);
+    b.storage(12, tiles.list, vk::Use::StorageBufferReadWriteCompute);
+    b.storage(13, tiles.dispatch, vk::Use::StorageBufferReadWriteCompute);
+    b.storage(14, tiles.flags, vk::Use::StorageBufferReadWriteCompute);
+    const graph::ProgramRef prog = b.program(
+        {"ssao." + std::to_string(s.rays) + "x" + std::to_string(s.steps) + ".temporal." +
+             (ts.velocityTarget ? "velocity" : "depth") + ".tiles" +
+             std::to_string(tiles.shrinkAge),
+         spv::ssao_comp_SSAO_TEMPORAL,
+         {{0, s.rays},
+          {1, s.steps},
+          {2, s.noise ? 1u : 0u},
+          {3, s.rangeCheck ? 1u : 0u},
+          {4, ts.velocityTarget ? 1u : 0u},
+          {5, tiles.shrinkAge}},
+         sizeof(shared::GpuSsaoTemporalPush)});
+    const shared::GpuSsaoPush sp = push(w, h2, 0, 0, s);
+    const shared::GpuTemporalPush tp = TemporalPass::push(ts);
+    shared::GpuSsaoTemporalPush p{};
+    p.params = sp.params;
+    p.extent = sp.extent;
+    p.temporal = tp.params;
+    graph::dispatch8x8(b, prog, p, w, h2);
+  });
+  TemporalPass::addAoStore(g, out, h);
+  return out;
+}
+
 graph::ImageRef SsaoPass::addBlur(graph::FrameGraph& g, const Inputs& in, graph::ImageRef aoRaw,
                                   const Settings& st, const Listed* listed) {
   graph::ImageRef ao;

@@ -4,6 +4,7 @@
 
 #include "gloam/settings.hpp"
 #include "graph/frame_graph.h"
+#include "passes/temporal_pass.h"
 
 namespace gloam {
 
@@ -36,6 +37,19 @@ struct SsaoPass {
 
   // "ssao": the raw AO (R16F; half size, ceil, at half resolution).
   static graph::ImageRef addAo(graph::FrameGraph& g, const Inputs& in, const Settings& s);
+  // "ssao" with the temporal AO resolve fused in (TemporalSettings::fusedResolve; ssao.comp's
+  // SSAO_TEMPORAL), then "ao_temporal/store": what TemporalPass::addAo with `tiles` returns
+  // for the raw AO addAo would write (the accumulated AO, R: AO, G: age), with tiles' outputs
+  // filled ("ao_temporal/clear" first). Full resolution and one depth layer only
+  // (fusedResolvePossible).
+  static graph::ImageRef addAoResolved(graph::FrameGraph& g, const Inputs& in, const Settings& s,
+                                       const TemporalPass::Inputs& tin,
+                                       const TemporalPass::History& h,
+                                       const TemporalPass::Settings& ts,
+                                       TemporalPass::BlurTiles& tiles);
+  static bool fusedResolvePossible(const Inputs& in, const Settings& s) {
+    return s.ssao.resolution == SsaoResolution::Full && !in.depthBack;
+  }
   // The tiles left to blur, listed by the temporal resolve (TemporalPass::BlurTiles), which
   // has written the output image everywhere else.
   struct Listed {

@@ -6,9 +6,7 @@
 
 namespace gloam {
 
-namespace {
-
-shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
+shared::GpuTemporalPush TemporalPass::push(const Settings& s) {
   shared::GpuTemporalPush p{};
   const TemporalSettings& t = s.temporal;
   p.params = glm::vec4(float(t.maxHistory), t.depthTolerance, t.normalTolerance,
@@ -16,6 +14,8 @@ shared::GpuTemporalPush push(const TemporalPass::Settings& s) {
   p.extent = glm::uvec4(s.width, s.height, 0, 0);
   return p;
 }
+
+namespace {
 
 // Bindings 0-7 and 16 both resolves share (shaders/temporal.comp): the frame's geometry and
 // motion, the new frame's value, its history, the previous frame's depth and normals, and the
@@ -64,16 +64,7 @@ void addStore(graph::FrameGraph& g, const std::string& name,
 graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, graph::ImageRef ao,
                                     const History& h, const Settings& s, BlurTiles* tiles) {
   graph::ImageRef out;
-  if (tiles)
-    g.addPass("ao_temporal/clear", [&](graph::PassBuilder& b) {
-      const uint64_t groups = uint64_t((s.width + 7) / 8) * ((s.height + 7) / 8);
-      tiles->list = b.createBuffer({"frame.ao_blur_tiles", 4 * (1 + groups)});
-      tiles->dispatch = b.createBuffer({"frame.ao_blur_dispatch", 16});
-      b.use(tiles->list, vk::Use::TransferDst);
-      b.use(tiles->dispatch, vk::Use::TransferDst);
-      const graph::BufferRef list = tiles->list, args = tiles->dispatch;
-      b.execute([=](graph::PassContext& c) { graph::clearList(c, list, args); });
-    });
+  if (tiles) addTileClear(g, s, *tiles);
   g.addPass("ao_temporal/resolve", [&](graph::PassBuilder& b) {
     out = b.createImage({"frame.ao_temporal", kAoFormat, s.width, s.height});
     resolveInputs(b, in, ao, h.ao, h, out);
@@ -82,6 +73,7 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
       b.storage(11, tiles->ao, vk::Use::StorageWriteCompute);
       b.storage(12, tiles->list, vk::Use::StorageBufferReadWriteCompute);
       b.storage(13, tiles->dispatch, vk::Use::StorageBufferReadWriteCompute);
+      b.storage(14, tiles->flags, vk::Use::StorageBufferReadWriteCompute);
     }
     const std::string name = std::string(s.velocityTarget ? "temporal.ao.velocity"
                                                           : "temporal.ao.depth") +
@@ -93,8 +85,29 @@ graph::ImageRef TemporalPass::addAo(graph::FrameGraph& g, const Inputs& in, grap
                    sizeof(shared::GpuTemporalPush)});
     graph::dispatch8x8(b, prog, push(s), s.width, s.height);
   });
-  addStore(g, "ao_temporal/store", {{out, h.ao}});
+  addAoStore(g, out, h);
   return out;
+}
+
+void TemporalPass::addTileClear(graph::FrameGraph& g, const Settings& s, BlurTiles& tiles) {
+  g.addPass("ao_temporal/clear", [&](graph::PassBuilder& b) {
+    const uint64_t groups = uint64_t((s.width + 7) / 8) * ((s.height + 7) / 8);
+    tiles.list = b.createBuffer({"frame.ao_blur_tiles", 4 * (1 + groups)});
+    tiles.dispatch = b.createBuffer({"frame.ao_blur_dispatch", 16});
+    tiles.flags = b.createBuffer({"frame.ao_blur_tile_flags", 4 * groups});
+    b.use(tiles.list, vk::Use::TransferDst);
+    b.use(tiles.dispatch, vk::Use::TransferDst);
+    b.use(tiles.flags, vk::Use::TransferDst);
+    const graph::BufferRef list = tiles.list, args = tiles.dispatch, flags = tiles.flags;
+    b.execute([=](graph::PassContext& c) {
+      graph::clearList(c, list, args);
+      vkCmdFillBuffer(c.cmd(), c.buffer(flags), 0, VK_WHOLE_SIZE, 0);
+    });
+  });
+}
+
+void TemporalPass::addAoStore(graph::FrameGraph& g, graph::ImageRef resolved, const History& h) {
+  addStore(g, "ao_temporal/store", {{resolved, h.ao}});
 }
 
 graph::ImageRef TemporalPass::addSsr(graph::FrameGraph& g, const Inputs& in,

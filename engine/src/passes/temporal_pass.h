@@ -1,6 +1,7 @@
 #pragma once
 #include "gloam/settings.hpp"
 #include "graph/frame_graph.h"
+#include "shared/gpu_types.h"
 
 namespace gloam {
 
@@ -44,7 +45,15 @@ struct TemporalPass {
     graph::ImageRef ao;         // out: R16F, the blurred AO, written here where it is a copy
     graph::BufferRef list;      // out: count, then x | y << 16 per 8x8 tile left to blur
     graph::BufferRef dispatch;  // out: the blur's indirect dispatch (one group per tile)
+    graph::BufferRef flags;     // out: one word per tile, set once the tile is listed
   };
+  // "ao_temporal/clear": creates tiles' list, dispatch and flags and clears them (count 0,
+  // dispatch 0 x 1 x 1, no tile flagged), for the resolve that lists the tiles.
+  static void addTileClear(graph::FrameGraph& g, const Settings& s, BlurTiles& tiles);
+  // "ao_temporal/store": the resolved AO copied into the history the next frame reads.
+  static void addAoStore(graph::FrameGraph& g, graph::ImageRef resolved, const History& h);
+  // The resolve's push constants: max history, tolerances, roughness cutoff, size.
+  static shared::GpuTemporalPush push(const Settings& s);
   // "ao_temporal/resolve" + "ao_temporal/store": the accumulated AO (R: AO, G: age), which
   // shading reads in place of `ao`. With `tiles` ("ao_temporal/clear" first): the resolve also
   // writes the blur's output for every pixel whose age reached tiles->shrinkAge and the sky,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 
 #include "camera_path.h"
 #include "frame/lights.h"
@@ -168,12 +169,22 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
     }
   }
 
-  std::vector<Run> runs;
   const auto late = [](const std::vector<double>& v) {  // the median of frames 9+
     return v.size() > 8 ? summarize({v.begin() + 8, v.end()}).median : 0.0;
   };
   // Per preset: single frames, and temporal reuse; on a static camera also "jittered" (the
   // per-frame sequence without accumulation, maxHistory 1): the shimmer accumulation removes.
+  // Every run's renderer exists at once and the runs take turns frame by frame, so each run's
+  // frame k is timed within the same second as the others': the cost ratios (fast with
+  // temporal reuse over quality single) compare frames measured side by side, not runs
+  // minutes apart on a host whose load drifts.
+  struct Job {
+    Settings s;
+    Run run;
+    std::unique_ptr<Renderer> r;
+    std::vector<ImageData> aoFrames;
+  };
+  std::vector<Job> jobs;
   for (Preset preset : presets)
     for (int variant = 0; variant < (staticPath ? 3 : 2); ++variant) {
       const bool temporal = variant > 0;
@@ -192,100 +203,116 @@ int runTemporalBench(const BenchArgs& a, const TemporalBenchArgs& t) {
       s.ssr.readHits = s.ssr.enabled;
       s.aovs = AovSet::of({Aov::Ao, Aov::Reflection, Aov::History});
       s.aovs.bits |= AovSet::kAllAvailable;
-      Run run;
-      run.preset = std::string(toString(preset));
-      run.temporal = temporal;
-      run.variant = variant == 0 ? "single" : variant == 1 ? "temporal" : "jittered";
-      Renderer r(ctx, s);
-      std::vector<ImageData> aoFrames;
-      for (uint32_t i = 0; i < t.frames; ++i) {
-        const FrameTruth& ft = truth[i];
-        const Frame f = r.render(scene, ft.camera);
-        const ImageData& depth = *ft.geometry.find(Aov::Depth);
-        if (const ImageData* ao = f.find(Aov::Ao)) {
-          const reference::AoError e = reference::aoError(*ao, ft.ao, depth);
-          run.aoMae.push_back(e.mae);
-          run.aoRmse.push_back(e.rmse);
-          const ImageData* hist = f.find(Aov::History);
-          for (size_t p = 0; p < size_t(w) * h; ++p) {
-            if (!(depth.pixels[p] > 0.0f)) continue;
-            const double err = std::abs(double(ao->pixels[p]) - ft.ao.pixels[p]);
-            const uint32_t k = ft.visibleFor[p];
-            if (i > 0 && k < kDisocclusionBins) run.disSum[k] += err, run.disCount[k] += 1;
-            // Ghosting: history was kept (age > 1) where the truth says the surface is new.
-            if (temporal && hist && i > 0) {
-              run.coveredPixels += 1;
-              if (k == 0 && hist->pixels[p * 2] > 1.5f) run.ghostPixels += 1, run.ghostErr += err;
-            }
-          }
-          if (staticPath) aoFrames.push_back(*ao);
-        }
-        if (s.ssr.enabled && !ft.reflection.cls.empty() && !f.reflectionHits.pixels.empty()) {
-          const SsrError e = ssrError(f, ft.reflection, *ft.geometry.find(Aov::Roughness));
-          run.recall.push_back(e.recall);
-          run.precision.push_back(e.precision);
-          run.colorRmse.push_back(e.colorRmse);
-        }
-        if (!ft.glossy.pixels.empty())
-          if (const ImageData* refl = f.find(Aov::Reflection))
-            run.glossyRmse.push_back(
-                glossyRmse(*refl, ft.glossy, *ft.geometry.find(Aov::Roughness),
-                           base.ssr.roughnessCutoff));
-        run.frameMs.push_back(f.stats.frameMs);
-        // Temporal AO's cost includes the history's copies of depth and normals ("history"),
-        // which exist only for temporal reuse: all of it, though temporal SSR (on here too)
-        // reads them.
-        run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal", "history"}));
-        run.ssaoMs.push_back(passMs(f, {"ssao"}));
-        run.resolveMs.push_back(passMs(f, {"ao_temporal"}));
-        run.historyMs.push_back(passMs(f, {"history"}));
-        run.ssrMs.push_back(passMs(f, {"reflections", "ssr_temporal", "composite"}));
-      }
-      // Shimmer: per-pixel standard deviation of the AO over the second half of a static run.
-      if (staticPath && aoFrames.size() >= 4) {
-        const size_t from = aoFrames.size() / 2, n = aoFrames.size() - from;
-        const ImageData& depth = *truth[0].geometry.find(Aov::Depth);
-        double sum = 0;
-        size_t px = 0;
+      Job job;
+      job.s = s;
+      job.run.preset = std::string(toString(preset));
+      job.run.temporal = temporal;
+      job.run.variant = variant == 0 ? "single" : variant == 1 ? "temporal" : "jittered";
+      job.r = std::make_unique<Renderer>(ctx, s);
+      jobs.push_back(std::move(job));
+    }
+  for (uint32_t i = 0; i < t.frames; ++i)
+    for (Job& job : jobs) {
+      const Settings& s = job.s;
+      Run& run = job.run;
+      const bool temporal = run.temporal;
+      const FrameTruth& ft = truth[i];
+      const Frame f = job.r->render(scene, ft.camera);
+      const ImageData& depth = *ft.geometry.find(Aov::Depth);
+      if (const ImageData* ao = f.find(Aov::Ao)) {
+        const reference::AoError e = reference::aoError(*ao, ft.ao, depth);
+        run.aoMae.push_back(e.mae);
+        run.aoRmse.push_back(e.rmse);
+        const ImageData* hist = f.find(Aov::History);
         for (size_t p = 0; p < size_t(w) * h; ++p) {
           if (!(depth.pixels[p] > 0.0f)) continue;
-          double m = 0, m2 = 0;
-          for (size_t k = from; k < aoFrames.size(); ++k) {
-            const double v = aoFrames[k].pixels[p];
-            m += v, m2 += v * v;
+          const double err = std::abs(double(ao->pixels[p]) - ft.ao.pixels[p]);
+          const uint32_t k = ft.visibleFor[p];
+          if (i > 0 && k < kDisocclusionBins) run.disSum[k] += err, run.disCount[k] += 1;
+          // Ghosting: history was kept (age > 1) where the truth says the surface is new.
+          if (temporal && hist && i > 0) {
+            run.coveredPixels += 1;
+            if (k == 0 && hist->pixels[p * 2] > 1.5f) run.ghostPixels += 1, run.ghostErr += err;
           }
-          m /= double(n);
-          sum += std::sqrt(std::max(0.0, m2 / double(n) - m * m));
-          ++px;
         }
-        run.shimmer = px ? sum / double(px) : 0.0;
+        if (staticPath) job.aoFrames.push_back(*ao);
       }
-      runs.push_back(std::move(run));
-      const Run& q = runs.back();
-      const size_t half = q.aoMae.size() / 2;
-      std::printf(
-          "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
-          "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f, ssao %.1f, "
-          "resolve %.1f, history %.1f) ssr %.1f  "
-          "shimmer %.4f  ghost %.2f%%\n",
-          q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
-          q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
-          mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
-          mean(q.frameMs, 1), mean(q.aoMs, 1),
-          late(q.aoMs), late(q.ssaoMs), late(q.resolveMs), late(q.historyMs),
-          mean(q.ssrMs, 1), q.shimmer,
-          q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
-      std::fflush(stdout);
+      if (s.ssr.enabled && !ft.reflection.cls.empty() && !f.reflectionHits.pixels.empty()) {
+        const SsrError e = ssrError(f, ft.reflection, *ft.geometry.find(Aov::Roughness));
+        run.recall.push_back(e.recall);
+        run.precision.push_back(e.precision);
+        run.colorRmse.push_back(e.colorRmse);
+      }
+      if (!ft.glossy.pixels.empty())
+        if (const ImageData* refl = f.find(Aov::Reflection))
+          run.glossyRmse.push_back(glossyRmse(*refl, ft.glossy, *ft.geometry.find(Aov::Roughness),
+                                              base.ssr.roughnessCutoff));
+      run.frameMs.push_back(f.stats.frameMs);
+      // Temporal AO's cost includes the history's copies of depth and normals ("history"),
+      // which exist only for temporal reuse: all of it, though temporal SSR (on here too)
+      // reads them. With the resolve fused into the SSAO pass, "ssao" holds it.
+      run.aoMs.push_back(passMs(f, {"ssao", "ssao_blur", "ao_temporal", "history"}));
+      run.ssaoMs.push_back(passMs(f, {"ssao"}));
+      run.resolveMs.push_back(passMs(f, {"ao_temporal"}));
+      run.historyMs.push_back(passMs(f, {"history"}));
+      run.ssrMs.push_back(passMs(f, {"reflections", "ssr_temporal", "composite"}));
     }
+  std::vector<Run> runs;
+  for (Job& job : jobs) {
+    job.r.reset();
+    Run& run = job.run;
+    const std::vector<ImageData>& aoFrames = job.aoFrames;
+    // Shimmer: per-pixel standard deviation of the AO over the second half of a static run.
+    if (staticPath && aoFrames.size() >= 4) {
+      const size_t from = aoFrames.size() / 2, n = aoFrames.size() - from;
+      const ImageData& depth = *truth[0].geometry.find(Aov::Depth);
+      double sum = 0;
+      size_t px = 0;
+      for (size_t p = 0; p < size_t(w) * h; ++p) {
+        if (!(depth.pixels[p] > 0.0f)) continue;
+        double m = 0, m2 = 0;
+        for (size_t k = from; k < aoFrames.size(); ++k) {
+          const double v = aoFrames[k].pixels[p];
+          m += v, m2 += v * v;
+        }
+        m /= double(n);
+        sum += std::sqrt(std::max(0.0, m2 / double(n) - m * m));
+        ++px;
+      }
+      run.shimmer = px ? sum / double(px) : 0.0;
+    }
+    runs.push_back(std::move(run));
+    const Run& q = runs.back();
+    const size_t half = q.aoMae.size() / 2;
+    std::printf(
+        "%-9s %-8s ao_mae first %.4f after 8 %.4f steady %.4f  ssr recall %.3f precision %.3f "
+        "colour %.3f glossy %.3f  ms: frame %.1f ao %.1f (frames 9+: median %.1f, ssao %.1f, "
+        "resolve %.1f, history %.1f) ssr %.1f  "
+        "shimmer %.4f  ghost %.2f%%\n",
+        q.preset.c_str(), q.variant.c_str(), q.aoMae.empty() ? 0 : q.aoMae[0],
+        q.aoMae.size() > 7 ? q.aoMae[7] : 0.0, mean(q.aoMae, half), mean(q.recall, half),
+        mean(q.precision, half), mean(q.colorRmse, half), mean(q.glossyRmse, half),
+        mean(q.frameMs, 1), mean(q.aoMs, 1), late(q.aoMs), late(q.ssaoMs), late(q.resolveMs),
+        late(q.historyMs), mean(q.ssrMs, 1), q.shimmer,
+        q.coveredPixels > 0 ? 100.0 * q.ghostPixels / q.coveredPixels : 0.0);
+  }
+  std::fflush(stdout);
 
   // Each run's AO cost against quality's single frames of this run (the target of
-  // docs/temporal.md: fast with temporal reuse at <= 0.6x), medians of frames 9+.
+  // docs/temporal.md: fast with temporal reuse at <= 0.6x): the ratio of the medians of frames
+  // 9+, and the median of the frame-by-frame ratios (frame k of each, timed side by side).
   for (const Run& qs : runs)
     if (qs.preset == "quality" && qs.variant == "single" && late(qs.aoMs) > 0.0)
       for (const Run& q : runs)
-        if (q.variant == "temporal")
-          std::printf("%s temporal: AO ms %.3fx quality single's (frames 9+)\n", q.preset.c_str(),
-                      late(q.aoMs) / late(qs.aoMs));
+        if (q.variant == "temporal") {
+          std::vector<double> paired;
+          for (size_t k = 8; k < std::min(q.aoMs.size(), qs.aoMs.size()); ++k)
+            if (qs.aoMs[k] > 0.0) paired.push_back(q.aoMs[k] / qs.aoMs[k]);
+          std::printf("%s temporal: AO ms %.3fx quality single's (frames 9+; frame by frame "
+                      "%.3fx)\n",
+                      q.preset.c_str(), late(q.aoMs) / late(qs.aoMs),
+                      paired.empty() ? 0.0 : summarize(paired).median);
+        }
 
   JsonWriter j;
   j.beginObject();

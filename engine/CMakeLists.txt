@@ -21,6 +21,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@DEPTH_BACK
     ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_TEMPORAL
+    ${PROJECT_SOURCE_DIR}/shaders/ssao.comp@SSAO_TEMPORAL_RAW
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@SSAO_HALF
     ${PROJECT_SOURCE_DIR}/shaders/ssao_blur.comp@BLUR_TILES
     ${PROJECT_SOURCE_DIR}/shaders/translucent.frag

@@ -26,9 +26,14 @@
 // layer: TemporalSettings::fusedResolve): this pass also runs TemporalPass's AO resolve
 // (temporal.comp's TEMPORAL_AO_TILES) at the pixel it has just traced, reusing its depth,
 // normal and position: it writes the accumulated AO and its age, the blur's output where the
-// blur would copy, and lists the tiles left to blur; the raw AO is not stored.
+// blur would copy, and lists the tiles left to blur; the raw AO is stored only where it is an
+// output (SSAO_TEMPORAL_RAW, the same with the raw AO stored).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
+#ifdef SSAO_TEMPORAL_RAW
+#define SSAO_TEMPORAL 1
+#define SSAO_STORE_RAW 1
+#endif
 #include "shared/depth.h"
 #include "shared/gpu_types.h"
 #include "shared/octahedral.h"
@@ -47,6 +52,9 @@ layout(set = 0, binding = 3) uniform texture2D noiseTile;
 #ifdef SSAO_TEMPORAL
 layout(constant_id = 4) const bool kVelocityTarget = false;
 layout(constant_id = 5) const uint kShrinkAge = 8u;  // the blur's TemporalSettings::shrinkAge
+#ifdef SSAO_STORE_RAW
+layout(set = 0, binding = 15, r16f) uniform writeonly image2D aoRaw;
+#endif
 layout(set = 0, binding = 4, rg16f) uniform writeonly image2D resolved;  // x AO, y age
 layout(set = 0, binding = 7) uniform texture2D velocity;  // xy UV motion, z previous distance
 layout(set = 0, binding = 8) uniform texture2D history;   // the resolved image of last frame
@@ -123,6 +131,9 @@ void main() {
   if (!(d > 0.0)) {  // the sky: nothing occludes, nothing accumulates (as the resolve writes it)
     imageStore(resolved, p, vec4(1.0, 1.0, 0.0, 0.0));
     imageStore(aoFinal, p, vec4(1.0));
+#ifdef SSAO_STORE_RAW
+    imageStore(aoRaw, p, vec4(1.0));
+#endif
     return;
   }
 #else
@@ -293,7 +304,11 @@ void main() {
   }
   float ao = 1.0 - float(occluded) / float(kRays);
 #ifdef SSAO_TEMPORAL
-  resolveAo(p, P, N, pc.params.x > 0.0 ? ao : 1.0);  // a zero radius: nothing occludes
+  if (!(pc.params.x > 0.0)) ao = 1.0;  // a zero radius: nothing occludes
+#ifdef SSAO_STORE_RAW
+  imageStore(aoRaw, p, vec4(ao));
+#endif
+  resolveAo(p, P, N, ao);
 #else
   imageStore(aoRaw, p, vec4(ao));
 #endif

@@ -441,7 +441,8 @@ TEST_F(GpuTest, BlurOverYoungTilesOnlyGivesTheFullBlursAo) {
 // The resolve fused into the SSAO pass (TemporalSettings::fusedResolve) gives the AO and the
 // ages of the resolve pass of its own, in every frame and while a box moves off the wall: bit
 // for bit with 4 rays (the raw AO, multiples of 1/4, is exact in half floats), within the raw
-// AO's half-float rounding (2^-11 relative, so 5e-4 for AO in [0, 1]) with 3 rays.
+// AO's half-float rounding (2^-11 relative, so 5e-4 for AO in [0, 1]) with 3 rays. Asked
+// for, the raw AO is the same bit for bit; the ao_raw debug view without the AOV shows it too.
 TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
   Scene s = greyScene();
   addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
@@ -454,6 +455,7 @@ TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
     Settings st = temporalSettings(Preset::Balanced);
     st.ssao.rays = rays;
     st.temporal.shrinkAge = 4;
+    st.aovs.add(Aov::AoRaw);
     ASSERT_TRUE(st.temporal.fusedResolve);  // the default
     Renderer fused(ctx, st);
     st.temporal.fusedResolve = false;
@@ -477,7 +479,9 @@ TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
         EXPECT_TRUE(built(b, "temporal.ao."));
         EXPECT_FALSE(built(b, ssao));
       }
-      for (const Aov aov : {Aov::Ao, Aov::History}) {
+      for (const Aov aov : {Aov::Ao, Aov::History, Aov::AoRaw}) {
+        ASSERT_NE(a.find(aov), nullptr) << toString(aov);
+        ASSERT_NE(b.find(aov), nullptr) << toString(aov);
         const ImageData &x = *a.find(aov), &y = *b.find(aov);
         ASSERT_EQ(x.pixels.size(), y.pixels.size());
         float worst = 0.0f;
@@ -487,11 +491,22 @@ TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
           worst = std::max(worst, e);
           differ += e > 0.0f;
         }
-        EXPECT_LE(worst, aov == Aov::History ? 0.0f : tolerance)
+        EXPECT_LE(worst, aov == Aov::Ao ? tolerance : 0.0f)
             << rays << " rays, frame " << k << ", " << toString(aov) << ": " << differ
             << " values differ";
       }
     }
+  }
+  // The ao_raw debug view with no ao_raw AOV: the fused pass stores the raw AO for it.
+  Settings st = temporalSettings(Preset::Balanced);
+  st.view = View::AoRaw;
+  st.aovs = AovSet::of({Aov::Beauty});
+  Renderer viewFused(ctx, st);
+  st.temporal.fusedResolve = false;
+  Renderer viewApart(ctx, st);
+  for (int k = 0; k < 2; ++k) {
+    const Frame a = viewFused.render(s, c), b = viewApart.render(s, c);
+    ASSERT_EQ(a.find(Aov::Beauty)->pixels, b.find(Aov::Beauty)->pixels) << "frame " << k;
   }
 }
 

@@ -109,6 +109,11 @@ std::vector<Settings> everyVariant() {
     s.temporal.velocity = VelocitySource::Depth;
     s.temporal.aoBeforeBlur = false;
   });
+  // The fused resolve also storing the raw AO (the ao_raw AOV).
+  add([](Settings& s) {
+    s.temporal.ao = true;
+    s.aovs.add(Aov::AoRaw);
+  });
   // The resolve in a pass of its own (the default runs it in the SSAO pass).
   add([](Settings& s) {
     s.temporal.ao = true, s.temporal.fusedResolve = false;

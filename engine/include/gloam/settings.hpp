@@ -227,8 +227,9 @@ struct TemporalSettings {
   bool blurTiles = true;
   // With blurTiles, full-resolution AO and one depth layer: the AO pass runs the resolve at
   // each pixel it has just traced (one pass, which reuses the pixel's depth, normal and
-  // position and stores no raw AO); the same AO up to the raw AO's half-float rounding. false:
-  // a resolve pass of its own (for comparison: docs/temporal.md, "Fusing the resolve").
+  // position and stores the raw AO only for the ao_raw AOV or view); the same AO up to the raw
+  // AO's half-float rounding. false: a resolve pass of its own (for comparison:
+  // docs/temporal.md, "Fusing the resolve into the SSAO pass").
   bool fusedResolve = true;
   float depthTolerance = 0.02f; // relative view-depth difference that rejects history
   float normalTolerance = 0.9f; // cosine between normals below which history is rejected

@@ -200,11 +200,12 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     // pixels and lists the tiles left to blur (TemporalSettings::blurTiles).
     TemporalPass::BlurTiles tiles{shrink.shrinkAge, {}, {}, {}};
     const bool listed = s.temporal.blurTiles && shrink.shrinkAge > 1;
-    // The resolve fused into the AO pass, unless the raw AO is an output of its own.
-    if (listed && s.temporal.fusedResolve && SsaoPass::fusedResolvePossible(ssaoIn, shrink) &&
-        !plan.aovs.has(Aov::AoRaw)) {
+    // The resolve fused into the AO pass, which stores the raw AO only where it is shown: the
+    // ao_raw AOV or debug view.
+    if (listed && s.temporal.fusedResolve && SsaoPass::fusedResolvePossible(ssaoIn, shrink)) {
+      const bool raw = plan.aovs.has(Aov::AoRaw) || s.view == View::AoRaw;
       out.aoTemporal = SsaoPass::addAoResolved(g, ssaoIn, shrink, temporalIn, in.history,
-                                               temporalSettings, tiles);
+                                               temporalSettings, tiles, raw ? &out.aoRaw : nullptr);
     } else {
       out.aoRaw = SsaoPass::addAo(g, ssaoIn, ssaoSettings);
       out.aoTemporal = TemporalPass::addAo(g, temporalIn, out.aoRaw, in.history,

@@ -78,7 +78,7 @@ graph::ImageRef SsaoPass::addAoResolved(graph::FrameGraph& g, const Inputs& in,
                                         const Settings& st, const TemporalPass::Inputs& tin,
                                         const TemporalPass::History& h,
                                         const TemporalPass::Settings& ts,
-                                        TemporalPass::BlurTiles& tiles) {
+                                        TemporalPass::BlurTiles& tiles, graph::ImageRef* raw) {
   TemporalPass::addTileClear(g, ts, tiles);
   graph::ImageRef out;
   // Floor (gloam bench --floor): that of "ssao" (the resolve's taps are not in it).
@@ -97,11 +97,15 @@ graph::ImageRef SsaoPass::addAoResolved(graph::FrameGraph& g, const Inputs& in,
     b.storage(12, tiles.list, vk::Use::StorageBufferReadWriteCompute);
     b.storage(13, tiles.dispatch, vk::Use::StorageBufferReadWriteCompute);
     b.storage(14, tiles.flags, vk::Use::StorageBufferReadWriteCompute);
+    if (raw) {
+      *raw = b.createImage({"frame.ao_raw", VK_FORMAT_R16_SFLOAT, w, h2});
+      b.storage(15, *raw, vk::Use::StorageWriteCompute);
+    }
     const graph::ProgramRef prog = b.program(
         {"ssao." + std::to_string(s.rays) + "x" + std::to_string(s.steps) + ".temporal." +
              (ts.velocityTarget ? "velocity" : "depth") + ".tiles" +
-             std::to_string(tiles.shrinkAge),
-         spv::ssao_comp_SSAO_TEMPORAL,
+             std::to_string(tiles.shrinkAge) + (raw ? ".raw" : ""),
+         raw ? spv::ssao_comp_SSAO_TEMPORAL_RAW : spv::ssao_comp_SSAO_TEMPORAL,
          {{0, s.rays},
           {1, s.steps},
           {2, s.noise ? 1u : 0u},

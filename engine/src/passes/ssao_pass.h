@@ -41,12 +41,14 @@ struct SsaoPass {
   // SSAO_TEMPORAL), then "ao_temporal/store": what TemporalPass::addAo with `tiles` returns
   // for the raw AO addAo would write (the accumulated AO, R: AO, G: age), with tiles' outputs
   // filled ("ao_temporal/clear" first). Full resolution and one depth layer only
-  // (fusedResolvePossible).
+  // (fusedResolvePossible). With `raw`, the raw AO is stored too, into *raw (R16F), as
+  // addAo writes it.
   static graph::ImageRef addAoResolved(graph::FrameGraph& g, const Inputs& in, const Settings& s,
                                        const TemporalPass::Inputs& tin,
                                        const TemporalPass::History& h,
                                        const TemporalPass::Settings& ts,
-                                       TemporalPass::BlurTiles& tiles);
+                                       TemporalPass::BlurTiles& tiles,
+                                       graph::ImageRef* raw = nullptr);
   static bool fusedResolvePossible(const Inputs& in, const Settings& s) {
     return s.ssao.resolution == SsaoResolution::Full && !in.depthBack;
   }

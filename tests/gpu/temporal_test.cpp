@@ -397,17 +397,27 @@ TEST_F(GpuTest, DisoccludedPixelsRejectTheirHistory) {
   EXPECT_LT(stayedLost, stayed / 50) << "visible wall pixels lost their history";
 }
 
+namespace {
+// A wall (z = -6) and a floor (y = -1) with a box before the wall, its six faces the last
+// draws, seen by boxBeforeWallCamera(): the scene of the tests that move the box off the wall.
+Scene boxBeforeWallScene() {
+  Scene s = greyScene();
+  addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
+  addQuad(s, {-6, -1, 2}, {12, 0, 0}, {0, 0, -10}, 0);  // floor y = -1
+  addBox(s, {-1.0f, -1.0f, -4.0f}, {0.2f, 0.6f, -3.0f});
+  return s;
+}
+Camera boxBeforeWallCamera() { return Camera::lookAt({0, 0.5f, 2}, {0, -0.5f, -6}); }
+}  // namespace
+
 // The blur over the listed tiles only (TemporalSettings::blurTiles) gives the AO of the blur
 // over every pixel, bit for bit, in every frame: while all history is young (every tile
 // listed), once it is old (the resolve writes it, nothing listed but the edges), and after a
 // box moves off the wall (the uncovered pixels start again at age 1 beside old ones).
 TEST_F(GpuTest, BlurOverYoungTilesOnlyGivesTheFullBlursAo) {
-  Scene s = greyScene();
-  addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
-  addQuad(s, {-6, -1, 2}, {12, 0, 0}, {0, 0, -10}, 0);  // floor y = -1
-  addBox(s, {-1.0f, -1.0f, -4.0f}, {0.2f, 0.6f, -3.0f});
-  const size_t box = s.draws.size() - 6;
-  const Camera c = Camera::lookAt({0, 0.5f, 2}, {0, -0.5f, -6});
+  Scene s = boxBeforeWallScene();
+  const size_t box = s.draws.size() - 6;  // the box's six faces, drawn last
+  const Camera c = boxBeforeWallCamera();
   Settings st = temporalSettings(Preset::Balanced);
   st.temporal.shrinkAge = 4;
   ASSERT_TRUE(st.temporal.blurTiles);  // the default
@@ -444,12 +454,9 @@ TEST_F(GpuTest, BlurOverYoungTilesOnlyGivesTheFullBlursAo) {
 // AO's half-float rounding (2^-11 relative, so 5e-4 for AO in [0, 1]) with 3 rays. Asked
 // for, the raw AO is the same bit for bit; the ao_raw debug view without the AOV shows it too.
 TEST_F(GpuTest, FusedAoResolveGivesTheResolvePassesAo) {
-  Scene s = greyScene();
-  addQuad(s, {-6, -4, -6}, {12, 0, 0}, {0, 8, 0}, 0);  // wall z = -6
-  addQuad(s, {-6, -1, 2}, {12, 0, 0}, {0, 0, -10}, 0);  // floor y = -1
-  addBox(s, {-1.0f, -1.0f, -4.0f}, {0.2f, 0.6f, -3.0f});
-  const size_t box = s.draws.size() - 6;
-  const Camera c = Camera::lookAt({0, 0.5f, 2}, {0, -0.5f, -6});
+  Scene s = boxBeforeWallScene();
+  const size_t box = s.draws.size() - 6;  // the box's six faces, drawn last
+  const Camera c = boxBeforeWallCamera();
   for (const uint32_t rays : {4u, 3u}) {
     Scene moving = s;
     Settings st = temporalSettings(Preset::Balanced);

@@ -95,11 +95,7 @@ void resolveAo(ivec2 p, vec3 P, vec3 N, float cur) {
                              histAge);
   float age;
   float v = blendAo(cur, hist, histAge, weight, pc.temporal.x, age);
-  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
-  // The blur's result where its footprint is none: the pixel's own AO. The test is on the age
-  // as the RG16F image holds it, which the blur reads.
-  imageStore(aoFinal, p, vec4(v));
-  if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge)) listYoungTile(p, size);
+  storeAoTiles(p, v, age, size);
 }
 #else
 layout(push_constant, std430) uniform Push { GpuSsaoPush pc; };  // extent: AO size, full size
@@ -129,8 +125,7 @@ void main() {
 #endif
 #ifdef SSAO_TEMPORAL
   if (!(d > 0.0)) {  // the sky: nothing occludes, nothing accumulates (as the resolve writes it)
-    imageStore(resolved, p, vec4(1.0, 1.0, 0.0, 0.0));
-    imageStore(aoFinal, p, vec4(1.0));
+    storeSkyTiles(p, 1.0);
 #ifdef SSAO_STORE_RAW
     imageStore(aoRaw, p, vec4(1.0));
 #endif

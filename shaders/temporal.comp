@@ -22,9 +22,10 @@
 // kShrinkAge, TemporalSettings::blurTiles): the blur would copy every pixel whose age reached
 // kShrinkAge, so this pass writes the blur's output for every pixel itself (the accumulated AO;
 // 1 for the sky, as the blur writes it) and lists the 8x8 tiles that hold a younger covered
-// pixel: the blur then runs over those tiles only (ssao_blur.comp's BLUR_TILES). At full
-// resolution SsaoPass runs this resolve itself (ssao.comp's SSAO_TEMPORAL); this variant
-// serves the resolve of a blurred or half-resolution AO and the tests.
+// pixel: the blur then runs over those tiles only (ssao_blur.comp's BLUR_TILES). By default
+// SsaoPass runs this resolve itself (ssao.comp's SSAO_TEMPORAL, TemporalSettings::fusedResolve);
+// this variant serves two depth layers and fusedResolve off. The plain AO variant resolves
+// AO accumulated after the blur (aoBeforeBlur off, half resolution, blurTiles off).
 // The history reads are lib/temporal_history.glsl's, shared with ssao.comp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
@@ -88,14 +89,10 @@ void store(ivec2 p, Value v, float age) {
   imageStore(resolved, p, v);
   imageStore(resolvedAge, p, vec4(age));
 #else
-  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
 #ifdef TEMPORAL_AO_TILES
-  // The blur's result where its footprint is none: the pixel's own AO. It reads the age as
-  // the RG16F image holds it, so the test is on the rounded age. The sky is stored by
-  // resolvePixel itself.
-  imageStore(aoFinal, p, vec4(v));
-  if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge))
-    listYoungTile(p, ivec2(pc.extent.xy));
+  storeAoTiles(p, v, age, ivec2(pc.extent.xy));  // the sky: resolvePixel's storeSkyTiles
+#else
+  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
 #endif
 #endif
 }
@@ -116,8 +113,7 @@ void resolvePixel(ivec2 p) {
   Value cur = loadCurrent(p);
   if (!(d > 0.0)) {  // sky: nothing to accumulate
 #ifdef TEMPORAL_AO_TILES
-    imageStore(resolved, p, vec4(cur, 1.0, 0.0, 0.0));
-    imageStore(aoFinal, p, vec4(1.0));  // what the blur writes for the sky
+    storeSkyTiles(p, cur);
 #else
     store(p, cur, 1.0);
 #endif

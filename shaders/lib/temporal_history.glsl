@@ -5,9 +5,10 @@
 // previous view distance), `history`, `historyDepth` (the previous frame's depth) and
 // `historyNormal` (its gbuffer1), with TEMPORAL_SSR also `historyAge`, and defines Value
 // (float: AO; vec4: reflection colour and weight).
-// With TEMPORAL_AO_TILES the includer also declares the blur's tile list (`tileCount`,
-// `tiles[]`), its indirect arguments (`tileGroups[3]`) and one flag per 8x8 tile
-// (`tileFlags[]`, all cleared before the pass), for listYoungTile.
+// With TEMPORAL_AO_TILES the includer also declares the resolved image `resolved` (RG16F: AO,
+// age), the blur's output `aoFinal` (R16F), the blur's tile list (`tileCount`, `tiles[]`), its
+// indirect arguments (`tileGroups[3]`), one flag per 8x8 tile (`tileFlags[]`, all cleared
+// before the pass) and the constant kShrinkAge, for storeAoTiles and storeSkyTiles.
 #ifndef GLOAM_LIB_TEMPORAL_HISTORY_GLSL
 #define GLOAM_LIB_TEMPORAL_HISTORY_GLSL
 
@@ -123,6 +124,21 @@ void listYoungTile(ivec2 p, ivec2 size) {
     // groups dispatched, so any count fits the device's work-group limits.
     atomicMax(tileGroups[0], min(slot + 1u, GLOAM_LIST_MAX_GROUPS));
   }
+}
+
+// A covered pixel's accumulated AO `v` of age `age`: the resolved image, and the blur's result
+// where its footprint is none (the pixel's own AO), else the pixel's tile is listed for the
+// blur. The test is on the age as the RG16F image holds it, which the blur reads.
+void storeAoTiles(ivec2 p, float v, float age, ivec2 size) {
+  imageStore(resolved, p, vec4(v, age, 0.0, 0.0));
+  imageStore(aoFinal, p, vec4(v));
+  if (unpackHalf2x16(packHalf2x16(vec2(age, 0.0))).x < float(kShrinkAge)) listYoungTile(p, size);
+}
+
+// The sky: AO `cur` at age 1 (nothing accumulates), and 1 as the blur's output, as it writes it.
+void storeSkyTiles(ivec2 p, float cur) {
+  imageStore(resolved, p, vec4(cur, 1.0, 0.0, 0.0));
+  imageStore(aoFinal, p, vec4(1.0));
 }
 #endif
 

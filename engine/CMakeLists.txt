@@ -6,6 +6,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag@VELOCITY
     ${PROJECT_SOURCE_DIR}/shaders/forward.frag
     ${PROJECT_SOURCE_DIR}/shaders/depth_pyramid.comp
+    ${PROJECT_SOURCE_DIR}/shaders/depth_pyramid.comp@PYRAMID_FULL_RES
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp@CULL_GROUPS
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp@CULL_MASK

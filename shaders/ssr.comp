@@ -7,10 +7,10 @@
 // projected. Along the projected segment both screen position and reversed-Z depth are
 // affine, so the ray is a line in (x, y, d).
 //
-// kHiZ: the traversal steps through the closest-depth pyramid (level 0 = the depth buffer,
-// level k = pyramid mip k-1, 2^k px cells): if the segment of the ray inside the current
-// cell stays in front of the cell's closest surface, the cell is empty: skip to its exit and
-// ascend a level; otherwise descend; at level 0 the pixel is tested. Otherwise (the linear
+// kHiZ: the traversal steps through the closest-depth pyramid (level 0 = the depth buffer or
+// its copy, level k = pyramid level k-1, 2^k px cells): if the segment of the ray inside the
+// current cell stays in front of the cell's closest surface, the cell is empty: skip to its
+// exit and ascend a level; otherwise descend; at level 0 the pixel is tested. Otherwise (the linear
 // baseline) the ray advances kSteps equal steps. Both share the hit logic:
 //   - a sample whose surface is behind the ray within `thickness` (world) and faces the ray
 //     is a hit candidate, unless the ray crosses that pixel's tangent plane more than a pixel
@@ -49,6 +49,10 @@ layout(constant_id = 4) const bool kWriteHits = false;
 // answer reflects the sky or the probe, blended by the hit's own weight; the roughness fade
 // still applies to the whole.
 layout(constant_id = 5) const int kFallback = 0;
+// 1: the closest chain's mip 0 is a copy of the depth buffer (FramePlan::pyramidFullRes), so
+// level k is its mip k and every Hi-Z iteration fetches one image; 0: level 0 is the depth
+// buffer and level k the chain's mip k - 1 (a divergent row then runs both fetches).
+layout(constant_id = 6) const uint kPyramidBase = 0;
 const bool kAnyFallback = kFallback != 0;  // any fallback
 const bool kProbe = kFallback == 2;
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -172,8 +176,10 @@ vec3 worldAt(vec2 pix, float d) {
   return w.xyz / w.w;
 }
 
-// Closest depth of the level-`level` cell containing pixel p (level 0: the depth buffer).
+// Closest depth of the level-`level` cell containing pixel p (level 0: the depth buffer, or
+// its copy in the chain's mip 0).
 float closestAt(ivec2 p, int level) {
+  if (kPyramidBase == 1u) return texelFetch(pyramidClosest, p >> level, level).r;
   if (level == 0) return texelFetch(depthImage, p, 0).r;
   return texelFetch(pyramidClosest, p >> level, level - 1).r;
 }

@@ -38,6 +38,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssr.enabled = !l.noSsr;
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
   s.ssr.compact = !l.noSsrCompact;
+  s.ssr.fullResPyramid = l.ssrFullResPyramid;
   const std::optional<SsrFallback> fallback = parseSsrFallback(l.ssrFallback);
   if (!fallback)
     throw Error("unknown --ssr-fallback '" + l.ssrFallback + "' (none, sky or probe)");
@@ -171,6 +172,10 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_flag("--no-ssr-compact", l.noSsrCompact,
                 "SSR: trace from every pixel's invocation instead of a list of the pixels below "
                 "the roughness cutoff (the same hits; for comparing their cost)");
+  cmd->add_flag("--ssr-full-res-pyramid", l.ssrFullResPyramid,
+                "SSR Hi-Z: one fetch per iteration from a full-resolution copy of the depth in "
+                "the pyramid's closest chain, instead of the depth buffer at level 0 (the same "
+                "hits, more memory; docs/ssr.md)");
   cmd->add_option_function<float>(
       "--ao-radius", [&l](const float& v) { l.aoRadius = v; },
       "SSAO radius and range check in world units (> 0; default: 0.5 x the scene's bounds "

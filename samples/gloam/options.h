@@ -26,6 +26,7 @@ struct LightingArgs {
   uint32_t refractionLevels = 7;
   bool ssrDiffuseOnly = false;
   bool noSsrCompact = false;
+  bool ssrFullResPyramid = false;
   std::string ssrFallback = "none";
   std::string ssrProbe = "camera";  // --ssr-probe camera|centre|X,Y,Z
   std::optional<uint32_t> ssrProbeSize;

@@ -43,8 +43,10 @@ CpuPyramid reduce(const std::vector<float>& depth, uint32_t w, uint32_t h, uint3
   return p;
 }
 
-void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
-  SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+// With `fullRes` the closest chain's mip 0 must equal the depth buffer texel for texel and its
+// mip k + 1 the pyramid's level k.
+void checkSize(vk::Device& device, uint32_t w, uint32_t h, bool fullRes = false) {
+  SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + (fullRes ? " full res" : ""));
   std::mt19937 rng(w * 7919u + h);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::vector<float> depth(size_t(w) * h);
@@ -66,18 +68,22 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
     offsets.push_back(readBytes);
     readBytes += size_t(lw) * lh * 4 * 2;
   }
+  const size_t copyOffset = readBytes;
+  if (fullRes) readBytes += depth.size() * 4;
   vk::Buffer readback(device, "test.pyramid_readback", readBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       vk::MemoryUsage::Readback);
 
   graph::FrameGraph g;
   const graph::ImageRef d = g.importImage(depthImage);
   test::addUpload(g, d, g.importBuffer(upload), 0);
-  const DepthPyramidPass::Outputs pyr = DepthPyramidPass::add(g, d, w, h, levels);
+  const DepthPyramidPass::Outputs pyr = DepthPyramidPass::add(g, d, w, h, levels, fullRes);
+  EXPECT_EQ(pyr.closestBase, fullRes ? 1u : 0u);
   const graph::BufferRef rb = test::importReadback(g, readback);
+  if (fullRes) test::addDownload(g, pyr.closest, 0, rb, copyOffset, w, h);
   for (uint32_t k = 0; k < levels; ++k) {
     // The images are the power-of-two base; each mip's first lw x lh texels are the pyramid's.
     const auto [lw, lh] = ref.sizes[k];
-    test::addDownload(g, pyr.closest, k, rb, offsets[k], lw, lh);
+    test::addDownload(g, pyr.closest, k + pyr.closestBase, rb, offsets[k], lw, lh);
     test::addDownload(g, pyr.farthest, k, rb, offsets[k] + size_t(lw) * lh * 4, lw, lh);
   }
   test::runGraph(device, std::move(g), "pyramid test");
@@ -92,6 +98,12 @@ void checkSize(vk::Device& device, uint32_t w, uint32_t h) {
       bad += c[i] != ref.closest[k][i] || f[i] != ref.farthest[k][i];
     EXPECT_EQ(bad, 0u) << "mip " << k << " (" << lw << "x" << lh << ")";
   }
+  if (fullRes) {
+    const float* c = data + copyOffset / 4;
+    size_t bad = 0;
+    for (size_t i = 0; i < depth.size(); ++i) bad += c[i] != depth[i];
+    EXPECT_EQ(bad, 0u) << "full-resolution mip 0 (" << w << "x" << h << ")";
+  }
 }
 
 }  // namespace
@@ -100,6 +112,13 @@ TEST_F(GpuTest, DepthPyramidMatchesCpuReductionAtOddAndTinySizes) {
   for (auto [w, h] :
        {std::pair{1u, 1u}, {2u, 2u}, {7u, 5u}, {17u, 9u}, {320u, 180u}, {1921u, 1079u}})
     checkSize(ctx->device(), w, h);
+}
+
+// The Hi-Z march's closest chain (FramePlan::pyramidFullRes): the same levels one mip up, and
+// the depth buffer itself in mip 0, at odd and tiny sizes (a 1x1 image gets a 2x2 base).
+TEST_F(GpuTest, FullResolutionClosestChainHoldsTheDepthAndThePyramid) {
+  for (auto [w, h] : {std::pair{1u, 1u}, {2u, 2u}, {7u, 5u}, {17u, 9u}, {320u, 180u}})
+    checkSize(ctx->device(), w, h, true);
 }
 
 TEST(DepthPyramid, LevelSizesAreCeilHalvings) {

@@ -626,6 +626,55 @@ TEST_F(GpuTest, SsrCompactionTracesTheSamePixelsWithTheSameResults) {
   for (float v : sky.find(Aov::Reflection)->pixels) ASSERT_EQ(v, 0.0f);
 }
 
+// One fetch per Hi-Z iteration (SsrSettings::fullResPyramid: the closest chain's mip 0 is a
+// copy of the depth buffer, and the pyramid's levels sit one mip up) traces exactly what the
+// march over the depth buffer and the half-size chain traces: the same hits, iterations,
+// reflections and beauty, compacted and per-pixel, on the mirror floor and the courtyard at
+// an odd size. On the courtyard the culling (16 px tiles, local lights) and half-resolution
+// SSAO read the shifted chain from its second mip: their AO and beauty must not move either.
+TEST_F(GpuTest, SsrFullResolutionPyramidTracesWhatTheDepthBufferTraces) {
+  const Scene courtyard = Scene::demo("courtyard");
+  const Scene mirror = mirrorFloorAndBox();
+  const std::pair<const Scene*, Camera> cases[] = {
+      {&mirror, Camera::lookAt({0, 1, 4}, {0, 0.3f, 0})},
+      {&courtyard, courtyard.cameras.at(0)}};
+  for (const auto& [scene, cam] : cases) {
+    for (const bool compact : {true, false}) {
+      SCOPED_TRACE(std::string(scene == &courtyard ? "courtyard" : "mirror floor") +
+                   (compact ? ", compacted" : ", per pixel"));
+      auto render = [&](bool fullRes) {
+        Settings st;
+        st.width = 161;
+        st.height = 91;
+        applyPreset(st, Preset::Balanced);
+        st.ssr.compact = compact;
+        st.ssr.fullResPyramid = fullRes;
+        st.ssr.readHits = true;
+        st.ssao.resolution = SsaoResolution::Half;
+        st.aovs = AovSet::all();
+        Renderer r(ctx, st);
+        Frame f = r.render(*scene, cam);
+        EXPECT_EQ(r.plan().pyramidFullRes, fullRes);
+        return f;
+      };
+      const Frame off = render(false);
+      const Frame on = render(true);
+      size_t traced = 0, hit = 0;
+      for (size_t i = 0; i < off.reflectionHits.pixels.size(); i += 3) {
+        traced += off.reflectionHits.pixels[i + 2] > 0.0f;
+        hit += off.reflectionHits.pixels[i] >= 0.0f;
+      }
+      std::printf("%zu pixels marched, %zu hits\n", traced, hit);
+      EXPECT_GT(traced, 100u);
+      EXPECT_GT(hit, 50u);
+      EXPECT_EQ(on.reflectionHits.pixels, off.reflectionHits.pixels);
+      EXPECT_EQ(on.find(Aov::Reflection)->pixels, off.find(Aov::Reflection)->pixels);
+      EXPECT_EQ(on.find(Aov::Ao)->pixels, off.find(Aov::Ao)->pixels);
+      EXPECT_EQ(on.beauty.pixels, off.beauty.pixels);
+    }
+  }
+}
+
 // Curved mirrors: a grid of chrome and diffuse spheres before a wall, reflecting each other.
 // A ray leaving a sphere skims its neighbours: it passes close behind the centre depths of
 // pixels whose surface it crosses only further on, and, past the first surface it crosses,

@@ -369,13 +369,35 @@ TEST(FramePlan, ReflectionsOnlyForSmoothSurfacesAndWithTheFullPyramid) {
   EXPECT_EQ(none.image("frame.pyramid_closest"), nullptr);  // no culling, no SSR: no pyramid
   SceneFeatures smooth = rough;
   smooth.minRoughness = 0.1f;
+  EXPECT_EQ(frame(smooth, s).image("frame.pyramid_closest")->image.mips, 11u);  // 961x540 .. 1x1
+  s.ssr.fullResPyramid = true;
   const PureFrame p = frame(smooth, s);
   ASSERT_TRUE(p.plan.has(PassId::Reflections));
   ASSERT_TRUE(p.plan.has(PassId::Composite));
   ASSERT_TRUE(p.plan.has(PassId::DepthPyramid));
   EXPECT_FALSE(p.plan.has(PassId::LightCulling));                // no local lights
-  EXPECT_EQ(p.image("frame.pyramid_closest")->image.mips, 11u);  // 961x540 .. 1x1
+  // The pyramid is 961x540 .. 1x1 (11 levels); the Hi-Z march's closest chain has the
+  // full-resolution copy of the depth below it (2048x2048 base, 12 mips), the farthest not.
+  EXPECT_TRUE(p.plan.pyramidFullRes);
+  EXPECT_EQ(p.plan.pyramidLevels, 11u);
+  EXPECT_EQ(p.image("frame.pyramid_closest")->image.mips, 12u);
+  EXPECT_EQ(p.image("frame.pyramid_closest")->image.width, 2048u);
+  EXPECT_EQ(p.image("frame.pyramid_farthest")->image.mips, 11u);
+  EXPECT_EQ(p.image("frame.pyramid_farthest")->image.width, 1024u);
   EXPECT_EQ(p.image("frame.reflection")->image.format, VK_FORMAT_R16G16B16A16_SFLOAT);
+  // The linear march reads the depth buffer alone: no full-resolution copy for it.
+  s.ssr.hiz = false;
+  const PureFrame linear = frame(smooth, s);
+  EXPECT_FALSE(linear.plan.pyramidFullRes);
+  EXPECT_EQ(linear.image("frame.pyramid_closest")->image.mips, 11u);
+  s.ssr.hiz = true;
+  // A device whose images cannot hold the copy: the march reads the depth buffer at level 0.
+  DeviceLimits narrow = lavapipeLimits();
+  narrow.maxImageDimension2D = 2047;
+  const PureFrame fallback = describeFrame(smooth, s, narrow);
+  EXPECT_FALSE(fallback.plan.pyramidFullRes);
+  EXPECT_EQ(fallback.image("frame.pyramid_closest")->image.mips, 11u);
+  EXPECT_TRUE(fallback.plan.has(PassId::Reflections));
   s.ssr.enabled = false;
   EXPECT_FALSE(plan(smooth, s).has(PassId::Reflections));
   s.ssr.enabled = true;

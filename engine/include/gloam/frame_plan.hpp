@@ -54,6 +54,9 @@ struct FramePlan {
   std::vector<PassId> passes;
   bool tiledShading = false;       // ShadingPass reads tile lists (else loops over all lights)
   uint32_t pyramidLevels = 0;      // mips of the depth pyramid; 0: no pyramid
+  // The closest chain has a full-resolution mip 0 below the pyramid (a copy of the depth):
+  // planned for the Hi-Z march, which then fetches one image per iteration (docs/ssr.md).
+  bool pyramidFullRes = false;
   uint64_t tileBufferBytes = 0;    // per-tile light lists; 0 when culling is not planned
   // ShadingPass reads lights and tile lists as uniform texel buffers (they fit the device's
   // maxTexelBufferElements), else as storage buffers.

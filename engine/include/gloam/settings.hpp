@@ -188,6 +188,14 @@ struct SsrSettings {
   // does), instead of every pixel's invocation testing its roughness (docs/ssr.md). The same
   // hits either way; off is the per-pixel dispatch, kept for the benchmark's comparison.
   bool compact = true;
+  // The Hi-Z march reads one image at every level: the closest chain gets a full-resolution
+  // mip 0, a copy of the depth buffer written by the pyramid's first dispatch (4 B per pixel
+  // of the power-of-two base, FramePlan::pyramidFullRes). Off: level 0 is the depth buffer
+  // itself, so a row whose lanes sit at different levels runs both fetches. The same hits
+  // either way. Off by default: on lavapipe the march gains 3.5 % and the pyramid's copy
+  // costs about as much, for 14 % more frame memory at 1280x720 (docs/ssr.md, "One fetch per
+  // iteration"); a GPU, where a divergent row pays for both fetches' latency, may differ.
+  bool fullResPyramid = false;
   bool operator==(const SsrSettings&) const = default;
 };
 

@@ -182,13 +182,20 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
 
   // Depth pyramid: per level the 2x2 texels below of both chains (the depth at mip 0), two
   // R32F writes: the real 2x2 reduction without its sky test.
-  add(PassId::DepthPyramid, "per level: 2x2 taps of both chains below, 2 x R32F written",
+  add(PassId::DepthPyramid,
+      std::string("per level: 2x2 taps of both chains below, 2 x R32F written") +
+          (f.plan.pyramidFullRes ? "; the depth copied to a full-resolution R32F (Hi-Z)" : ""),
       [&](graph::FrameGraph& g, Inputs& in, uint64_t& bytes, uint64_t& ops) {
         const graph::ImageRef depth = in.image("depth", VK_FORMAT_R32_SFLOAT, w, h);
         const graph::ImageRef closest =
             in.image("pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
         const graph::ImageRef farthest =
             in.image("pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels);
+        // The Hi-Z march's full-resolution copy (FramePlan::pyramidFullRes): the real pass
+        // stores it from mip 0's dispatch; here a copy of its own (one tap, one store).
+        const graph::ImageRef copy =
+            f.plan.pyramidFullRes ? in.image("pyramid_closest_full", VK_FORMAT_R32_SFLOAT, w, h)
+                                  : graph::ImageRef{};
         in.commit("depth_pyramid");
         bytes = in.bytes(depth);
         for (uint32_t l = 0; l < levels; ++l) {
@@ -203,6 +210,11 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
                   {in(farthest), l, dw, dh});
           bytes += 2 * in.bytes(closest, 0, dw, dh) * (l == 0 ? 1 : 2);
           ops += uint64_t(dw) * dh * (l == 0 ? 4 + 2 : 8 + 2);
+        }
+        if (f.plan.pyramidFullRes) {
+          addTaps(g, "floor/depth_pyramid/copy", {{in(depth), 1, 1, 1, 0}}, {in(copy), 0, w, h});
+          bytes += in.bytes(copy);
+          ops += uint64_t(w) * h;
         }
       });
 

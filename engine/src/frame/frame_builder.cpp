@@ -161,9 +161,10 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   // and the Hi-Z chain reflections march.
   if (plan.has(PassId::DepthPyramid)) {
     const DepthPyramidPass::Outputs pyr =
-        DepthPyramidPass::add(g, out.depth, w, h, plan.pyramidLevels);
+        DepthPyramidPass::add(g, out.depth, w, h, plan.pyramidLevels, plan.pyramidFullRes);
     out.pyramidClosest = pyr.closest;
     out.pyramidFarthest = pyr.farthest;
+    out.pyramidClosestBase = pyr.closestBase;
   }
 
   // Light culling: each tile keeps only the lights that can reach its depth range, so
@@ -171,14 +172,16 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
   if (plan.has(PassId::LightCulling))
     out.tiles =
         LightCullingPass::add(
-            g, {in.camera, in.lights, out.pyramidClosest, out.pyramidFarthest, out.depth},
+            g,
+            {in.camera, in.lights, out.pyramidClosest, out.pyramidFarthest, out.depth,
+             out.pyramidClosestBase},
             {w, h, s.tileSize, s.tileCapacity, p.directionalLights, p.lights, s.culling});
 
   // SSAO: how much ambient light reaches each pixel, from the depth buffer alone; the blur
   // averages the 16 direction sets of the noise tile without crossing silhouettes.
   const SsaoPass::Inputs ssaoIn{in.camera, out.depth,          out.gbuffer1,
                                 in.noise,  out.pyramidClosest, out.pyramidFarthest,
-                                out.depthBack};
+                                out.depthBack, out.pyramidClosestBase};
   const SsaoPass::Settings ssaoSettings{w, h, s.ssao};
 
   // Temporal AO: this frame's AO blended with its reprojected history, so a few rays per frame
@@ -270,7 +273,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
     const SsrPass::Inputs ssrIn{
         in.camera,    out.depth,          out.gbuffer0, out.gbuffer1,
         out.gbuffer2, out.pyramidClosest, in.noise,     out.diffuse ? out.diffuse : out.hdr,
-        in.unusedHits, out.depthBack,       in.probe};
+        in.unusedHits, out.depthBack,       in.probe,     out.pyramidClosestBase};
     SsrPass::Settings ssrSettings{w, h, s.ssr, p.probe};
     // The fallback-weight view reads the trace's hits image, whose w holds the fallback's share.
     ssrSettings.ssr.readHits |= s.view == View::FallbackWeight;

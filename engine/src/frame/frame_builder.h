@@ -53,6 +53,7 @@ struct FrameParams {
 struct FrameOutputs {
   graph::ImageRef depth, gbuffer0, gbuffer1, gbuffer2, hdr, ldr;
   graph::ImageRef emissive, pyramidClosest, pyramidFarthest, aoRaw, ao, diffuse;
+  uint32_t pyramidClosestBase = 0;  // DepthPyramidPass::Outputs::closestBase
   graph::ImageRef reflection, reflectionHits;
   graph::ImageRef velocity, aoTemporal, reflectionTemporal, reflectionAge;
   graph::ImageRef aoFinal;  // the AO shading reads (the AO AOV and view): one of the above

@@ -287,6 +287,23 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                            (ssr    ? " (full chain for reflections)"
                             : cull ? " (culling only)"
                                    : " (half-resolution SSAO only)"));
+      // The Hi-Z march's one fetch per iteration: the closest chain from full resolution, a
+      // copy of the depth below the pyramid (2x the base size per axis), where it fits.
+      if (ssr && s.ssr.hiz && s.ssr.fullResPyramid) {
+        const uint32_t fw = DepthPyramidPass::fullResSize(w),
+                       fh = DepthPyramidPass::fullResSize(h);
+        plan.pyramidFullRes =
+            fw <= limits.maxImageDimension2D && fh <= limits.maxImageDimension2D;
+        plan.notes.push_back(
+            plan.pyramidFullRes
+                ? "depth pyramid: closest chain from full resolution for the Hi-Z march (" +
+                      std::to_string(fw) + "x" + std::to_string(fh) + " R32F mip 0, " +
+                      std::to_string(uint64_t(fw) * fh * 4) + " bytes)"
+                : "depth pyramid: a full-resolution closest chain (" + std::to_string(fw) + "x" +
+                      std::to_string(fh) + ") exceeds this device's " +
+                      std::to_string(limits.maxImageDimension2D) +
+                      " per side: the Hi-Z march reads the depth buffer at level 0 instead");
+      }
     }
     if (cull) {
       plan.passes.push_back(PassId::LightCulling);

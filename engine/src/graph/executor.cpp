@@ -407,7 +407,10 @@ VkImageView Executor::viewFor(const BindingDecl& b) const {
   const SubRange r = img->syncState().resolve(b.range);
   if (r.baseMip == 0 && r.mipCount == img->mipLevels()) return img->view();
   if (r.mipCount == 1) return img->mipView(r.baseMip);
-  throw Error("frame graph: image '" + img->name() + "' has views of all mips or one mip only");
+  if (r.baseMip + r.mipCount == img->mipLevels() && (img->usage() & VK_IMAGE_USAGE_STORAGE_BIT))
+    return img->tailView(r.baseMip);
+  throw Error("frame graph: image '" + img->name() +
+              "' has views of all mips, one mip, or a storage chain's mips to its last only");
 }
 
 VkDescriptorSet Executor::allocateSet(VkDescriptorSetLayout layout, const std::string& name,

@@ -25,8 +25,10 @@ uint32_t DepthPyramidPass::baseSize(uint32_t size) {
 }
 
 DepthPyramidPass::Outputs DepthPyramidPass::add(graph::FrameGraph& g, graph::ImageRef depth,
-                                                uint32_t w, uint32_t h, uint32_t levels) {
+                                                uint32_t w, uint32_t h, uint32_t levels,
+                                                bool fullResClosest) {
   Outputs out;
+  const uint32_t base = out.closestBase = fullResClosest ? 1 : 0;
   uint32_t srcW = w, srcH = h;
   for (uint32_t l = 0; l < levels; ++l) {
     // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): per level
@@ -34,20 +36,24 @@ DepthPyramidPass::Outputs DepthPyramidPass::add(graph::FrameGraph& g, graph::Ima
     g.addPass("depth_pyramid/mip" + std::to_string(l), [&](graph::PassBuilder& b) {
       if (l == 0) {
         const uint32_t pw = baseSize(w), ph = baseSize(h);
-        out.closest =
-            b.createImage({"frame.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw, ph, levels});
+        out.closest = b.createImage({"frame.pyramid_closest", VK_FORMAT_R32_SFLOAT, pw << base,
+                                     ph << base, levels + base});
         out.farthest =
             b.createImage({"frame.pyramid_farthest", VK_FORMAT_R32_SFLOAT, pw, ph, levels});
         b.sampled(0, depth);
         b.sampled(1, depth);
       } else {
-        b.sampled(0, out.closest, vk::SubRange::mip(l - 1));
+        b.sampled(0, out.closest, vk::SubRange::mip(base + l - 1));
         b.sampled(1, out.farthest, vk::SubRange::mip(l - 1));
       }
-      b.storage(2, out.closest, vk::Use::StorageWriteCompute, vk::SubRange::mip(l));
+      b.storage(2, out.closest, vk::Use::StorageWriteCompute, vk::SubRange::mip(base + l));
       b.storage(3, out.farthest, vk::Use::StorageWriteCompute, vk::SubRange::mip(l));
-      const graph::ProgramRef prog =
-          b.program({"depth_pyramid", spv::depth_pyramid_comp, {}, sizeof(shared::GpuPyramidPush)});
+      const bool copy = l == 0 && fullResClosest;  // this dispatch also fills the copy
+      if (copy) b.storage(4, out.closest, vk::Use::StorageWriteCompute, vk::SubRange::mip(0));
+      const graph::ProgramRef prog = b.program(
+          {copy ? "depth_pyramid.full_res" : "depth_pyramid",
+           copy ? spv::depth_pyramid_comp_PYRAMID_FULL_RES : spv::depth_pyramid_comp, {},
+           sizeof(shared::GpuPyramidPush)});
       const uint32_t dstW = levelSize(w, l), dstH = levelSize(h, l);
       shared::GpuPyramidPush push{};
       // Every source is a single-mip view, so the shader reads its level 0.

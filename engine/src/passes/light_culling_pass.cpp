@@ -42,7 +42,7 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(2, tiles, vk::Use::StorageBufferReadWriteCompute);
-    b.sampled(3, in.pyramidClosest);
+    b.sampled(3, in.pyramidClosest, {in.pyramidClosestBase, vk::kAll, 0, vk::kAll});
     b.sampled(4, in.pyramidFarthest);
     // The mask bins every pixel's depth: the pyramid's bounds alone cannot say where between
     // them the tile's surfaces are.
@@ -61,7 +61,7 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
          sizeof(shared::GpuCullPush)});
     const uint32_t tx = (s.width + s.tileSize - 1) / s.tileSize;
     const uint32_t ty = (s.height + s.tileSize - 1) / s.tileSize;
-    const uint32_t mips = g.resource(in.pyramidClosest).image.mips;
+    const uint32_t mips = g.resource(in.pyramidFarthest).image.mips;  // the pyramid's levels
     uint32_t level = pyramidLevelFor(s.tileSize);
     uint32_t wholeImage = 0;
     if (level >= mips) {

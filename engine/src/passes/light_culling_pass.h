@@ -13,6 +13,7 @@ struct LightCullingPass {
     graph::BufferRef camera, lights;
     graph::ImageRef pyramidClosest, pyramidFarthest;
     graph::ImageRef depth;  // the full-resolution depth, read by CullingMode::Mask only
+    uint32_t pyramidClosestBase = 0;  // DepthPyramidPass::Outputs::closestBase
   };
   struct Settings {
     uint32_t width = 1, height = 1;

@@ -55,7 +55,7 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
     commonInputs(b, in, in.noise);
     b.storage(4, aoRaw, vk::Use::StorageWriteCompute);
     if (half) {
-      b.sampled(5, in.pyramidClosest);
+      b.sampled(5, in.pyramidClosest, {in.pyramidClosestBase, vk::kAll, 0, vk::kAll});
       b.sampled(6, in.pyramidFarthest);
     }
     // The second depth layer (full resolution only: planFrame does not plan it for half).

@@ -18,6 +18,7 @@ struct SsaoPass {
     graph::ImageRef depth, gbuffer1, noise;
     graph::ImageRef pyramidClosest, pyramidFarthest;  // half resolution: mip 0 is half-size depth
     graph::ImageRef depthBack;  // the second depth layer (full resolution), or null
+    uint32_t pyramidClosestBase = 0;  // DepthPyramidPass::Outputs::closestBase
   };
   struct Settings {
     uint32_t width = 1, height = 1;

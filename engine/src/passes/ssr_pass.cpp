@@ -97,10 +97,11 @@ SsrPass::Outputs SsrPass::addTrace(graph::FrameGraph& g, const Inputs& in, const
                                                {2, s.steps},
                                                {3, s.recover},
                                                {4, s.readHits ? 1u : 0u},
-                                               {5, uint32_t(s.fallback)}},
+                                               {5, uint32_t(s.fallback)},
+                                               {6, in.pyramidClosestBase}},
                                               sizeof(shared::GpuSsrPush)});
     const shared::GpuSsrPush p =
-        push(w, h, g.resource(in.pyramidClosest).image.mips, s, st.probe);
+        push(w, h, g.resource(in.pyramidClosest).image.mips - in.pyramidClosestBase, s, st.probe);
     if (s.compact)
       graph::dispatchIndirect(b, prog, p, args);
     else

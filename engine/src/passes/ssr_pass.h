@@ -26,6 +26,9 @@ struct SsrPass {
     // The probe fallback's six faces (RGBA16F array, shared/probe.h), or a placeholder: always
     // bound, read only when SsrSettings::fallback is Probe.
     graph::ImageRef probe;
+    // DepthPyramidPass::Outputs::closestBase. 1: the closest chain has a full-resolution mip 0,
+    // and the Hi-Z march reads it at level 0 (one image at every level).
+    uint32_t pyramidClosestBase = 0;
   };
   struct Outputs {
     graph::ImageRef reflection;  // RGBA16F: colour, weight

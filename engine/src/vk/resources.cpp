@@ -151,6 +151,16 @@ void Image::createViews() {
       mipViews_.push_back(v);
       device_->name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc_.name + ".mip" + std::to_string(m));
     }
+    if (desc_.usage & VK_IMAGE_USAGE_STORAGE_BIT) {
+      for (uint32_t m = 1; m < desc_.mipLevels; ++m) {
+        vi.subresourceRange = {aspect(), m, desc_.mipLevels - m, 0, desc_.layers};
+        VkImageView v = VK_NULL_HANDLE;
+        check(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView", desc_.name);
+        device_->objectCreated();
+        tailViews_.push_back(v);
+        device_->name(v, VK_OBJECT_TYPE_IMAGE_VIEW, desc_.name + ".from_mip" + std::to_string(m));
+      }
+    }
   } else {
     mipViews_.push_back(view_);
   }
@@ -169,6 +179,8 @@ Image& Image::operator=(Image&& o) noexcept {
     view_ = std::exchange(o.view_, VK_NULL_HANDLE);
     mipViews_ = std::move(o.mipViews_);
     o.mipViews_.clear();
+    tailViews_ = std::move(o.tailViews_);
+    o.tailViews_.clear();
     alloc_ = std::exchange(o.alloc_, {});
     ownsMemory_ = o.ownsMemory_;
     sync_ = o.sync_;
@@ -185,6 +197,11 @@ void Image::destroy() {
       device_->objectDestroyed();
     }
   mipViews_.clear();
+  for (VkImageView v : tailViews_) {
+    vkDestroyImageView(device_->handle(), v, nullptr);
+    device_->objectDestroyed();
+  }
+  tailViews_.clear();
   if (view_) {
     vkDestroyImageView(device_->handle(), view_, nullptr);
     device_->objectDestroyed();

@@ -46,6 +46,9 @@ class Image {
   uint64_t uid() const { return uid_; }
   VkImageView view() const { return view_; }  // all mips and layers
   VkImageView mipView(uint32_t level) const { return mipViews_.at(level); }
+  // Mips `base` to the last (base 0: view()). Made for storage images with a mip chain only
+  // (a frame graph's chains: a pass may read a chain without its first mips).
+  VkImageView tailView(uint32_t base) const { return base == 0 ? view_ : tailViews_.at(base - 1); }
   uint32_t mipLevels() const { return desc_.mipLevels; }
   uint32_t layers() const { return desc_.layers; }
   VkFormat format() const { return desc_.format; }
@@ -73,6 +76,7 @@ class Image {
   VkImage image_ = VK_NULL_HANDLE;
   VkImageView view_ = VK_NULL_HANDLE;
   std::vector<VkImageView> mipViews_;  // one per level, for storage writes of a mip chain
+  std::vector<VkImageView> tailViews_;  // mips k..last for k >= 1 (tailView)
   Allocation alloc_;
   bool ownsMemory_ = true;
   SyncState sync_;

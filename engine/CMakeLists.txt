@@ -52,6 +52,8 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp@FLOOR_RGBA16F
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_taps.comp@FLOOR_RGBA8
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_raster.vert
+    ${PROJECT_SOURCE_DIR}/shaders/floor/floor_raster.frag
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_gbuffer.comp@HDR32
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/floor/floor_blur.comp

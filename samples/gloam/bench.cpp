@@ -303,7 +303,8 @@ int runBench(const BenchArgs& a) {
           // The floors run right after the frames, in this process, with the same repeats.
           std::map<std::string, FloorRow> floors;
           if (a.floor)
-            floors = measureFloors(*ctx, renderer, settings, last, scene, a.repeats, bandwidth);
+            floors = measureFloors(*ctx, renderer, settings, last, scene, camera, a.repeats,
+                                   bandwidth);
           // The culling metrics (docs/lighting.md, "Culling modes"): one more frame, untimed,
           // with its tile lists and depth read back, against brute force over every light.
           const bool culled = !last.tiles.counts.empty();

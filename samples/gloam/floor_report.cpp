@@ -24,11 +24,13 @@ double floorBandwidth(Context& ctx) {
 
 std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& renderer,
                                               const Settings& settings, const Frame& last,
-                                              const Scene& scene, uint32_t repeats,
-                                              double bandwidthGBps) {
+                                              const Scene& scene, const Camera& camera,
+                                              uint32_t repeats, double bandwidthGBps) {
   floors::FloorFrame f;
   f.settings = settings;
   f.plan = renderer.plan();
+  f.scene = &scene;
+  f.viewProj = camera.projection(float(settings.width) / float(settings.height)) * camera.view();
   auto it = last.stats.counters.find("lights_per_tile_mean");
   f.lightsPerTileMean = it != last.stats.counters.end() ? it->second : 0.0;
   f.lights = uint32_t(scene.lights.size());

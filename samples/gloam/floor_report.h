@@ -17,11 +17,12 @@ struct FloorRow {
   uint64_t bytes = 0, operations = 0;  // the floor's (bench/floor_bench.h), for the roofline
 };
 
-// The floors of the frame `renderer` last planned (`last`: its stats), by pass key.
+// The floors of the frame `renderer` last planned (`last`: its stats), by pass key; the
+// G-buffer's floor draws `scene` from `camera`.
 std::map<std::string, FloorRow> measureFloors(Context& ctx, const Renderer& renderer,
                                               const Settings& settings, const Frame& last,
-                                              const Scene& scene, uint32_t repeats,
-                                              double bandwidthGBps);
+                                              const Scene& scene, const Camera& camera,
+                                              uint32_t repeats, double bandwidthGBps);
 
 // The device's bandwidth for the bandwidth floor: measured on a GPU, NaN on a CPU device
 // (lavapipe: its screen passes are bound by shader instructions, docs/benchmarks.md).

@@ -13,7 +13,9 @@
 #include "graph_run.h"
 #include "shared/color.h"
 #include "shared/octahedral.h"
+#include "frame/readback.h"
 #include "vk/device.h"
+#include "vk/resources.h"
 
 using namespace gloam;
 using gloam::test::GpuTest;
@@ -372,4 +374,49 @@ TEST(FloorBench, LightEvaluationsPerPixelCountTheTileListsOfCoveredPixelsOnly) {
   EXPECT_DOUBLE_EQ(floors::lightEvaluationsPerPixel(f, false, 9, 1), 7 * 10 / 8.0);
   f.aovs.clear();
   EXPECT_LT(floors::lightEvaluationsPerPixel(f, true, 9, 1), 0.0);
+}
+
+// The G-buffer's raster floor draws what the G-buffer pass draws: the same draws, triangles
+// and culling through the frame's camera give the same depth. On the `lights` demo (no
+// alpha-tested draw, whose discards the floor does not make) at 96x54 every pixel's coverage
+// matches and its view distance agrees within 1e-4 relative (the floor multiplies one
+// clip-from-object matrix, the real pass the model and then the view-projection).
+TEST_F(GpuTest, FloorRasterDrawsTheGBufferPassesDepth) {
+  Scene scene = Scene::demo("lights");
+  const Camera cam = scene.cameras.at(0);
+  Settings s;
+  s.width = 96, s.height = 54;
+  applyPreset(s, Preset::Balanced);
+  s.aovs = AovSet::of({Aov::Depth});
+  const Frame frame = Renderer(ctx, s).render(scene, cam);
+  const ImageData& want = *frame.find(Aov::Depth);
+
+  const floors::RasterGeometry geo =
+      floors::rasterGeometry(scene, cam.projection(96.0f / 54.0f) * cam.view());
+  ASSERT_GT(geo.draws.size(), 1u);
+  vk::Device& d = ctx->device();
+  vk::Buffer vb = vk::uploadBuffer(d, "test.raster_vertices", geo.positions.data(),
+                                   geo.positions.size() * 16, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  vk::Buffer ib = vk::uploadBuffer(d, "test.raster_indices", geo.indices.data(),
+                                   geo.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  vk::Buffer readback(d, "test.raster_depth", 96 * 54 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUsage::Readback);
+  graph::FrameGraph g;
+  const graph::ImageRef depth = floors::addGBufferRaster(
+      g, "floor/gbuffer", 96, 54, VK_FORMAT_R16G16B16A16_SFLOAT, vb, ib, geo.draws);
+  test::addDownload(g, depth, 0, test::importReadback(g, readback), 0);
+  test::runGraph(d, std::move(g), "raster floor test");
+  readback.invalidate();
+  const ImageData got = readback::depth(static_cast<const float*>(readback.mapped()), 96, 54,
+                                        cam.zNear, cam.zFar, cam.orthographic);
+  size_t covered = 0, coverage = 0, far = 0;
+  for (size_t i = 0; i < want.pixels.size(); ++i) {
+    const float a = want.pixels[i], b = got.pixels[i];
+    covered += a > 0.0f;
+    coverage += (a > 0.0f) != (b > 0.0f);
+    far += a > 0.0f && b > 0.0f && std::abs(a - b) > 1e-4f * a;
+  }
+  EXPECT_GT(covered, want.pixels.size() / 2);
+  EXPECT_EQ(coverage, 0u);
+  EXPECT_EQ(far, 0u);
 }

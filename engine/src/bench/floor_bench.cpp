@@ -5,7 +5,9 @@
 #include <cstring>
 
 #include "bench/floor_kernels.h"
+#include "gloam_spv.h"
 #include "graph/executor.h"
+#include "passes/gbuffer_pass.h"
 #include "passes/depth_pyramid_pass.h"
 #include "passes/light_culling_pass.h"
 #include "passes/ssao_pass.h"
@@ -172,13 +174,41 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
     graphs_.push_back(std::move(gr));
   };
 
-  // G-buffer: the bandwidth floor of its attachments, 24 B/px written (depth as R32F).
-  add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",
-      [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
-        addGBuffer(g, "floor/gbuffer", w, h, hdrFormat);
-        bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat));
-        ops = uint64_t(w) * h * 5;
-      });
+  // G-buffer: with the scene, its draws rastered with positions only and constant colours
+  // (the same triangles, depth test and attachments); else the bandwidth floor of its
+  // attachments, 24 B/px written (depth as R32F).
+  RasterGeometry raster;
+  if (f.scene && f.plan.has(PassId::GBuffer)) raster = rasterGeometry(*f.scene, f.viewProj);
+  const std::vector<RasterDraw>& rasterDraws = raster.draws;
+  const uint64_t rasterTriangles = raster.triangles, rasterVertexBytes = raster.vertexBytes;
+  if (!rasterDraws.empty()) {
+    rasterVertices_ = std::make_unique<vk::Buffer>(
+        vk::uploadBuffer(device, "floor.raster_vertices", raster.positions.data(),
+                         raster.positions.size() * 16, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT));
+    rasterIndices_ = std::make_unique<vk::Buffer>(
+        vk::uploadBuffer(device, "floor.raster_indices", raster.indices.data(),
+                         raster.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT));
+  }
+  if (!rasterDraws.empty()) {
+    add(PassId::GBuffer,
+        "the frame's " + std::to_string(rasterDraws.size()) + " opaque/masked draws (" +
+            std::to_string(rasterTriangles) +
+            " triangles), position-only vertices, one matrix each, constant depth-tested "
+            "writes of depth + gbuffer0..2 + hdr",
+        [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
+          addGBufferRaster(g, "floor/gbuffer", w, h, hdrFormat, *rasterVertices_,
+                           *rasterIndices_, rasterDraws);
+          bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat)) + rasterVertexBytes;
+          ops = uint64_t(w) * h * 5 + rasterTriangles * 3;
+        });
+  } else {
+    add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",
+        [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
+          addGBuffer(g, "floor/gbuffer", w, h, hdrFormat);
+          bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat));
+          ops = uint64_t(w) * h * 5;
+        });
+  }
 
   // Depth pyramid: per level the 2x2 texels below of both chains (the depth at mip 0), two
   // R32F writes: the real 2x2 reduction without its sky test.

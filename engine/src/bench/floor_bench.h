@@ -2,6 +2,7 @@
 // `gloam bench --floor`: the floor kernels (bench/floor_kernels.h) of the passes a real frame
 // ran, sized from that frame (settings, plan, lights per tile), each in a frame graph of its
 // own so that its timing scope is the floor alone, timed like the frame (timestamps, medians).
+#include <glm/glm.hpp>
 #include <map>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "gloam/frame.hpp"
 #include "gloam/frame_plan.hpp"
+#include "gloam/scene.hpp"
 #include "gloam/settings.hpp"
 
 namespace gloam::vk {
@@ -29,6 +31,11 @@ struct FloorFrame {
   // bench reads them from the tile counts and the depth); < 0: lightsPerTileMean +
   // directionalLights (tiled), lights (deferred).
   double lightsPerPixel = -1.0;
+  // The scene and camera the frame drew: the G-buffer's floor draws the same triangles (a
+  // position-only raster, floor_raster.vert/.frag). Without a scene it is the bandwidth
+  // kernel alone (floor_gbuffer.comp).
+  const Scene* scene = nullptr;
+  glm::mat4 viewProj{1.0f};
 };
 
 struct Floor {
@@ -58,6 +65,8 @@ class FloorBench {
   struct Graph;
   vk::Device& device_;
   std::unique_ptr<vk::Buffer> noise_;  // the inputs' content (see the constructor)
+  // The G-buffer raster floor's geometry: every mesh's positions (vec4) and indices.
+  std::unique_ptr<vk::Buffer> rasterVertices_, rasterIndices_;
   std::vector<Floor> floors_;
   std::vector<std::unique_ptr<Graph>> graphs_;
 };

@@ -3,6 +3,8 @@
 #include "gloam/error.hpp"
 #include "gloam_spv.h"
 #include "graph/executor.h"
+#include "passes/gbuffer_pass.h"
+#include "vk/resources.h"
 #include "shared/floor.h"
 
 namespace gloam::floors {
@@ -102,6 +104,78 @@ GBufferImages addGBuffer(graph::FrameGraph& g, const std::string& name, uint32_t
     graph::dispatch8x8(b, prog, push, w, h);
   });
   return out;
+}
+
+RasterGeometry rasterGeometry(const Scene& scene, const glm::mat4& viewProj) {
+  RasterGeometry r;
+  std::vector<std::pair<uint32_t, uint32_t>> meshAt;  // first index, vertex offset
+  for (const Mesh& m : scene.meshes) {
+    meshAt.push_back({uint32_t(r.indices.size()), uint32_t(r.positions.size())});
+    for (const Vertex& v : m.vertices) r.positions.push_back(glm::vec4(v.position, 1.0f));
+    r.indices.insert(r.indices.end(), m.indices.begin(), m.indices.end());
+  }
+  for (const Draw& d : scene.draws) {
+    if (d.mesh >= scene.meshes.size() || d.material >= scene.materials.size()) continue;
+    const Material& mat = scene.materials[d.material];
+    if (mat.alphaMode == AlphaMode::Blend) continue;
+    const Mesh& m = scene.meshes[d.mesh];
+    if (m.indices.empty()) continue;
+    r.draws.push_back({viewProj * d.transform, meshAt[d.mesh].first, uint32_t(m.indices.size()),
+                       int32_t(meshAt[d.mesh].second), mat.doubleSided,
+                       glm::determinant(glm::mat3(d.transform)) < 0.0f});
+    r.triangles += m.indices.size() / 3;
+    r.vertexBytes += m.vertices.size() * 16 + m.indices.size() * 4;
+  }
+  return r;
+}
+
+graph::ImageRef addGBufferRaster(graph::FrameGraph& g, const std::string& name, uint32_t w,
+                                 uint32_t h, VkFormat hdrFormat, vk::Buffer& vertices,
+                                 vk::Buffer& indices, const std::vector<RasterDraw>& draws) {
+  const graph::BufferRef vb = g.importBuffer(vertices), ib = g.importBuffer(indices);
+  graph::ImageRef depth;
+  g.addPass(name, [&](graph::PassBuilder& b) {
+    depth = b.createImage({"floor.depth", GBufferPass::kDepthFormat, w, h});
+    for (auto [n, format] : {std::pair{"floor.gbuffer0", GBufferPass::kGBuffer0Format},
+                             {"floor.gbuffer1", GBufferPass::kGBuffer1Format},
+                             {"floor.gbuffer2", GBufferPass::kGBuffer2Format},
+                             {"floor.hdr", hdrFormat}})
+      b.color(b.createImage({n, format, w, h}), graph::LoadOp::Clear);
+    b.depth(depth, graph::LoadOp::Clear, true, 0.0f);  // reversed-Z: 0 is the far plane
+    b.use(vb, vk::Use::VertexInput);
+    b.use(ib, vk::Use::VertexInput);
+    b.sideEffect();
+    graph::GraphicsProgram p;
+    p.name = "floor_raster";
+    p.vertex = spv::floor_raster_vert;
+    p.fragment = spv::floor_raster_frag;
+    p.pushBytes = sizeof(glm::mat4);
+    p.pushStages = VK_SHADER_STAGE_VERTEX_BIT;
+    p.vertexLayout.bindings = {{0, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
+    p.vertexLayout.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+    const graph::ProgramRef prog = b.program(p);
+    b.execute([=, draws = draws](graph::PassContext& c) {
+      VkCommandBuffer cmd = c.cmd();
+      const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+      const VkRect2D scissor{{0, 0}, {w, h}};
+      vkCmdSetViewport(cmd, 0, 1, &vp);
+      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      c.bind(prog);
+      const VkDeviceSize offset = 0;
+      const VkBuffer v = c.buffer(vb);
+      vkCmdBindVertexBuffers(cmd, 0, 1, &v, &offset);
+      vkCmdBindIndexBuffer(cmd, c.buffer(ib), 0, VK_INDEX_TYPE_UINT32);
+      for (const RasterDraw& d : draws) {
+        // As the real pass culls: back faces of single-sided draws, mirrored draws clockwise.
+        vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+        vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE
+                                          : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        c.push(prog, d.clipFromObject);
+        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+      }
+    });
+  });
+  return depth;
 }
 
 void addShading(graph::FrameGraph& g, const std::string& name, const ShadingInputs& in,

@@ -5,10 +5,16 @@
 // passes (engine/src/bench/floor_bench.h); docs/benchmarks.md ("Floors") tabulates what
 // each floor is. Every kernel writes its result to a storage image, so no work can be
 // dropped; tests/gpu/floor_test.cpp checks the results against a CPU computation.
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
+#include "gloam/scene.hpp"
 #include "graph/frame_graph.h"
+
+namespace gloam::vk {
+class Buffer;
+}
 
 namespace gloam::floors {
 
@@ -35,6 +41,33 @@ inline constexpr size_t kMaxGathers = 6;
 // The variant follows out0's format: R16F, R32F, RGBA16F or RGBA8.
 void addTaps(graph::FrameGraph& g, const std::string& name, const std::vector<Gather>& inputs,
              Target out0, Target out1 = {});
+
+// One draw of the G-buffer's raster floor: an index range of the floor's own buffers and its
+// clip-from-object matrix; culled as the real pass culls it.
+struct RasterDraw {
+  glm::mat4 clipFromObject{1.0f};
+  uint32_t firstIndex = 0, indexCount = 0;
+  int32_t vertexOffset = 0;
+  bool doubleSided = false, mirrored = false;
+};
+// The G-buffer's raster floor (floor_raster.vert/.frag): `draws` from `vertices` (vec4
+// positions) and `indices` into a D32 depth and the G-buffer's colour formats, reversed-Z
+// depth test, constant colours.
+// Returns the depth it drew (D32).
+graph::ImageRef addGBufferRaster(graph::FrameGraph& g, const std::string& name, uint32_t w,
+                                 uint32_t h, VkFormat hdrFormat, vk::Buffer& vertices,
+                                 vk::Buffer& indices, const std::vector<RasterDraw>& draws);
+// The raster floor's geometry for a scene seen through `viewProj`: every mesh's positions and
+// indices, and a draw per opaque or masked draw (the G-buffer pass's; blended ones are the
+// translucent pass's). Draws naming a missing mesh or material, or an empty mesh, are left out.
+struct RasterGeometry {
+  std::vector<glm::vec4> positions;
+  std::vector<uint32_t> indices;
+  std::vector<RasterDraw> draws;
+  uint64_t triangles = 0;    // over the draws
+  uint64_t vertexBytes = 0;  // positions and indices the draws read, once each
+};
+RasterGeometry rasterGeometry(const Scene& scene, const glm::mat4& viewProj);
 
 // The G-buffer floor: writes depth (R32F, the D32 buffer's 4 bytes), gbuffer0 (RGBA8),
 // gbuffer1 (RG16_SNORM), gbuffer2 (RGBA8) and hdr (the HDR format) once per pixel.

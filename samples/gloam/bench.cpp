@@ -151,6 +151,7 @@ int runBench(const BenchArgs& a) {
   JsonWriter j;
   j.beginObject();
   j.value("device", ctx->deviceName()).value("driver", ctx->driverInfo());
+  j.value("host_heap_kept", ctx->hostHeapKept());
   if (a.floor) j.value("bandwidth_gbps", bandwidth);
   j.beginArray("runs");
   std::printf("%-10s %-9s %-8s %6s %10s  %s\n", "scene", "preset", "mode", "lights", "frame_ms",
@@ -461,8 +462,9 @@ int runBench(const BenchArgs& a) {
   if (!a.json.empty()) writeText(a.json, j.str());
   std::printf(
       "(%ux%u, GPU ms from timestamps, medians of %u repeats after one warm-up frame; "
-      "%s)\n",
-      a.width, a.height, a.repeats, ctx->deviceName().c_str());
+      "%s%s)\n",
+      a.width, a.height, a.repeats, ctx->deviceName().c_str(),
+      ctx->hostHeapKept() ? "; host heap kept (GLOAM_KEEP_HOST_HEAP)" : "");
   if (a.floor) {
     if (std::isfinite(bandwidth))
       std::printf("(floors: same repeats, medians; bw ms = bytes / %.1f GB/s, measured by a "

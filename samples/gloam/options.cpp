@@ -307,6 +307,7 @@ std::string statsJson(const Context& ctx, const Settings& s, const std::string& 
   JsonWriter j;
   j.beginObject();
   j.value("device", ctx.deviceName()).value("driver", ctx.driverInfo());
+  j.value("host_heap_kept", ctx.hostHeapKept());
   j.value("width", s.width).value("height", s.height);
   j.value("preset", preset).value("mode", toString(s.mode));
   if (s.mode == LightingMode::Tiled) j.value("culling", toString(s.culling));

@@ -32,6 +32,16 @@ struct ContextOptions {
   // Receives every warning and error the validation layer reports (the CLI prints them
   // with their VUID). Called from the driver's thread; keep it short.
   std::function<void(const ValidationMessage&)> onMessage;
+  // On a CPU device (lavapipe) the device's memory and the rasterizer's per-frame bins live
+  // in this process's heap. glibc gives freed memory at the top of its heap back to the
+  // system once more than 128 KiB are free there, so every frame faults those pages in again:
+  // on the courtyard at 640x360 that was two thirds of the G-buffer pass (docs/embedding.md,
+  // "A CPU device's heap"). With this set and a CPU device, creating the context raises
+  // glibc's trim threshold to 256 MiB (mallopt(M_TRIM_THRESHOLD), process-wide; it also
+  // fixes glibc's mmap threshold at its 128 KiB default). No effect on other devices or other
+  // C libraries. A host that tunes its allocator itself sets it false; the environment
+  // variable GLOAM_KEEP_HOST_HEAP=0 does the same.
+  bool keepHostHeap = true;
 };
 
 // Handles a host application owns and lends to Gloam. Gloam never destroys them.
@@ -64,6 +74,8 @@ class Context {
   const std::string& deviceName() const;
   const std::string& driverInfo() const;
   bool validationEnabled() const;
+  // Whether creating this context raised glibc's trim threshold (ContextOptions::keepHostHeap).
+  bool hostHeapKept() const;
   bool ownsDevice() const;
   // Validation warnings and errors seen so far (tests assert this stays 0).
   uint32_t validationMessageCount() const;

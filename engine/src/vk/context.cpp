@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "gloam/error.hpp"
 #include "scene/gpu_scene.h"
@@ -18,6 +21,7 @@ namespace gloam {
 struct Context::State {
   // Uploaded scenes by geometry id; a view holds its scene, the context only finds it.
   std::map<uint64_t, std::weak_ptr<GpuScene>> scenes;
+  bool hostHeapKept = false;  // ContextOptions::keepHostHeap took effect
 };
 
 namespace {
@@ -25,6 +29,19 @@ namespace {
 bool envFlag(const char* name) {
   const char* v = std::getenv(name);
   return v && *v && std::strcmp(v, "0") != 0;
+}
+
+// ContextOptions::keepHostHeap: on a CPU device, keep freed heap pages instead of returning
+// them to the system each frame. Returns whether the threshold was raised.
+bool keepHostHeap(const VkPhysicalDeviceProperties& p, const ContextOptions& o) {
+  if (!o.keepHostHeap || p.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) return false;
+  const char* env = std::getenv("GLOAM_KEEP_HOST_HEAP");
+  if (env && std::strcmp(env, "0") == 0) return false;
+#if defined(__GLIBC__)
+  return mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1;
+#else
+  return false;
+#endif
 }
 
 std::string lower(std::string s) {
@@ -234,6 +251,7 @@ std::shared_ptr<Context> Context::createHeadless(const ContextOptions& optionsIn
   }
   ctx->device_->name(device, VK_OBJECT_TYPE_DEVICE, "gloam.device");
   ctx->device_->name(queue, VK_OBJECT_TYPE_QUEUE, "gloam.queue");
+  ctx->state_->hostHeapKept = keepHostHeap(chosenProps, options);
   return ctx;
 }
 
@@ -249,7 +267,12 @@ std::shared_ptr<Context> Context::borrow(const BorrowedDevice& host, const Conte
   ctx->device_ = std::make_unique<vk::Device>(
       host.instance, host.physicalDevice, host.device, host.queue, host.queueFamilyIndex,
       vk::Device::Owned{false, false}, host.debugUtilsEnabled, opts);
+  ctx->state_->hostHeapKept = keepHostHeap(p, opts);
   return ctx;
+}
+
+bool Context::hostHeapKept() const {
+  return state_->hostHeapKept;
 }
 
 const std::string& Context::deviceName() const {

@@ -1,6 +1,11 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdlib>
+#include <memory>
+#include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "gpu_fixture.h"
 #include "vk/device.h"
@@ -13,6 +18,37 @@ TEST_F(GpuTest, HeadlessContextHasValidationAndADevice) {
   EXPECT_TRUE(ctx->ownsDevice());
   EXPECT_FALSE(ctx->deviceName().empty());
   std::printf("device: %s, driver: %s\n", ctx->deviceName().c_str(), ctx->driverInfo().c_str());
+}
+
+// ContextOptions::keepHostHeap: on a CPU device (lavapipe) creating the context raises
+// glibc's trim threshold, so memory freed at the top of the heap stays mapped for the next
+// frame (docs/embedding.md, "A CPU device's heap"). Shown by glibc's own count of the heap's
+// size: 8 MiB of small blocks allocated and freed leave the heap as large as it was, where
+// glibc's default (128 KiB) would shrink it. Off for other devices, and when asked.
+TEST_F(GpuTest, ACpuDeviceKeepsTheHostHeap) {
+  if (ctx->device().properties().deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU)
+    GTEST_SKIP() << "not a CPU device: " << ctx->deviceName();
+  const char* env = std::getenv("GLOAM_KEEP_HOST_HEAP");
+  if (env && std::string(env) == "0") GTEST_SKIP() << "GLOAM_KEEP_HOST_HEAP=0 in the environment";
+  EXPECT_TRUE(ctx->hostHeapKept());
+#if defined(__GLIBC__)
+  std::vector<std::unique_ptr<char[]>> blocks;
+  for (int i = 0; i < 8192; ++i) {
+    blocks.emplace_back(new char[1024]);
+    blocks.back()[0] = char(i);  // touched: the pages are the process's
+  }
+  const size_t grown = mallinfo2().arena;
+  blocks.clear();
+  const size_t after = mallinfo2().arena;
+  std::printf("heap %zu bytes with the blocks, %zu after freeing them\n", grown, after);
+  EXPECT_GE(after + (1u << 20), grown) << "the freed top of the heap was given back";
+#endif
+}
+
+TEST(Context, KeepHostHeapIsOffWhenAsked) {
+  ContextOptions o;
+  o.keepHostHeap = false;
+  EXPECT_FALSE(Context::createHeadless(o)->hostHeapKept());
 }
 
 TEST(Context, UnknownDeviceNameIsAClearError) {

@@ -30,6 +30,9 @@ TEST_F(GpuTest, ACpuDeviceKeepsTheHostHeap) {
     GTEST_SKIP() << "not a CPU device: " << ctx->deviceName();
   const char* env = std::getenv("GLOAM_KEEP_HOST_HEAP");
   if (env && std::string(env) == "0") GTEST_SKIP() << "GLOAM_KEEP_HOST_HEAP=0 in the environment";
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator replaces glibc's (its mallopt does nothing)";
+#endif
   EXPECT_TRUE(ctx->hostHeapKept());
 #if defined(__GLIBC__)
   std::vector<std::unique_ptr<char[]>> blocks;

@@ -38,7 +38,7 @@ void main() {
   float roughness = clamp(sf.roughness, 0.0, 1.0);
   float occlusion = clamp(sf.occlusion, 0.0, 1.0);
   if (kMatchGBuffer) {
-    baseColor = srgbDecode(round(srgbEncode(baseColor) * 255.0) / 255.0);
+    baseColor = srgbDecode(round(srgbEncodeFast(baseColor) * 255.0) / 255.0);  // as gbuffer.frag
     metallic = round(metallic * 255.0) / 255.0;
     roughness = round(roughness * 255.0) / 255.0;
     occlusion = round(occlusion * 255.0) / 255.0;

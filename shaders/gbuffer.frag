@@ -46,7 +46,8 @@ void main() {
   SurfaceSample s = sampleMaterial(m, inUv.xy, inUv.zw, inColor, inNormal, inTangent, gl_FrontFacing);
   if (kAlphaMask && s.baseColor.a < m.alphaCutoff) discard;
   // The pow-free encode (shared/color.h: within 7e-5, so a byte differs from the exact
-  // encode's by one for 0.3 % of values); the exact one cost 2-3 ms of the pass on lavapipe.
+  // encode's by one for 0.3 % of values); the exact one cost the pass 1-4 ms at 1280x720 on
+  // lavapipe (docs/gbuffer.md).
   outGBuffer0 = vec4(srgbEncodeFast(s.baseColor.rgb), clamp(s.occlusion, 0.0, 1.0));
   outGBuffer1 = octEncode(s.normal);
   outGBuffer2 = vec4(clamp(s.roughness, 0.0, 1.0), clamp(s.metallic, 0.0, 1.0), 0.0, 0.0);

@@ -50,6 +50,7 @@ TEST_F(GpuTest, ACpuDeviceKeepsTheHostHeap) {
 
 TEST(Context, KeepHostHeapIsOffWhenAsked) {
   ContextOptions o;
+  o.validation = true;
   o.keepHostHeap = false;
   EXPECT_FALSE(Context::createHeadless(o)->hostHeapKept());
 }

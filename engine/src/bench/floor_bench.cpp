@@ -179,27 +179,23 @@ FloorBench::FloorBench(vk::Device& device, const FloorFrame& f) : device_(device
   // attachments, 24 B/px written (depth as R32F).
   RasterGeometry raster;
   if (f.scene && f.plan.has(PassId::GBuffer)) raster = rasterGeometry(*f.scene, f.viewProj);
-  const std::vector<RasterDraw>& rasterDraws = raster.draws;
-  const uint64_t rasterTriangles = raster.triangles, rasterVertexBytes = raster.vertexBytes;
-  if (!rasterDraws.empty()) {
+  if (!raster.draws.empty()) {
     rasterVertices_ = std::make_unique<vk::Buffer>(
         vk::uploadBuffer(device, "floor.raster_vertices", raster.positions.data(),
                          raster.positions.size() * 16, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT));
     rasterIndices_ = std::make_unique<vk::Buffer>(
         vk::uploadBuffer(device, "floor.raster_indices", raster.indices.data(),
                          raster.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT));
-  }
-  if (!rasterDraws.empty()) {
     add(PassId::GBuffer,
-        "the frame's " + std::to_string(rasterDraws.size()) + " opaque/masked draws (" +
-            std::to_string(rasterTriangles) +
+        "the frame's " + std::to_string(raster.draws.size()) + " opaque/masked draws (" +
+            std::to_string(raster.triangles) +
             " triangles), position-only vertices, one matrix each, constant depth-tested "
             "writes of depth + gbuffer0..2 + hdr",
         [&](graph::FrameGraph& g, Inputs&, uint64_t& bytes, uint64_t& ops) {
           addGBufferRaster(g, "floor/gbuffer", w, h, hdrFormat, *rasterVertices_,
-                           *rasterIndices_, rasterDraws);
-          bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat)) + rasterVertexBytes;
-          ops = uint64_t(w) * h * 5 + rasterTriangles * 3;
+                           *rasterIndices_, raster.draws);
+          bytes = uint64_t(w) * h * (16 + vk::formatBytes(hdrFormat)) + raster.vertexBytes;
+          ops = uint64_t(w) * h * 5 + raster.triangles * 3;
         });
   } else {
     add(PassId::GBuffer, "write depth + gbuffer0..2 + hdr once per pixel (24 B/px, no geometry)",

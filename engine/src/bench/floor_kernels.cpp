@@ -4,6 +4,7 @@
 #include "gloam_spv.h"
 #include "graph/executor.h"
 #include "passes/gbuffer_pass.h"
+#include "passes/scene_raster.h"
 #include "vk/resources.h"
 #include "shared/floor.h"
 
@@ -117,7 +118,8 @@ RasterGeometry rasterGeometry(const Scene& scene, const glm::mat4& viewProj) {
   for (const Draw& d : scene.draws) {
     if (d.mesh >= scene.meshes.size() || d.material >= scene.materials.size()) continue;
     const Material& mat = scene.materials[d.material];
-    if (mat.alphaMode == AlphaMode::Blend) continue;
+    // Blended and transmitting surfaces are the translucent pass's (GpuScene draws them there).
+    if (mat.alphaMode == AlphaMode::Blend || scene.transmits(d.material)) continue;
     const Mesh& m = scene.meshes[d.mesh];
     if (m.indices.empty()) continue;
     r.draws.push_back({viewProj * d.transform, meshAt[d.mesh].first, uint32_t(m.indices.size()),
@@ -156,10 +158,7 @@ graph::ImageRef addGBufferRaster(graph::FrameGraph& g, const std::string& name, 
     const graph::ProgramRef prog = b.program(p);
     b.execute([=, draws = draws](graph::PassContext& c) {
       VkCommandBuffer cmd = c.cmd();
-      const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-      const VkRect2D scissor{{0, 0}, {w, h}};
-      vkCmdSetViewport(cmd, 0, 1, &vp);
-      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      setScreenRaster(cmd, w, h);
       c.bind(prog);
       const VkDeviceSize offset = 0;
       const VkBuffer v = c.buffer(vb);

@@ -58,8 +58,8 @@ graph::ImageRef addGBufferRaster(graph::FrameGraph& g, const std::string& name, 
                                  uint32_t h, VkFormat hdrFormat, vk::Buffer& vertices,
                                  vk::Buffer& indices, const std::vector<RasterDraw>& draws);
 // The raster floor's geometry for a scene seen through `viewProj`: every mesh's positions and
-// indices, and a draw per opaque or masked draw (the G-buffer pass's; blended ones are the
-// translucent pass's). Draws naming a missing mesh or material, or an empty mesh, are left out.
+// indices, and a draw per opaque or masked draw (the G-buffer pass's; blended and transmitting
+// ones are the translucent pass's). Draws naming a missing mesh or material, or an empty mesh, are left out.
 struct RasterGeometry {
   std::vector<glm::vec4> positions;
   std::vector<uint32_t> indices;

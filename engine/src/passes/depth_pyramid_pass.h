@@ -18,9 +18,9 @@ struct DepthPyramidPass {
     graph::ImageRef closest;   // R32_SFLOAT, `levels` mips (+1 below with fullResClosest)
     graph::ImageRef farthest;  // R32_SFLOAT, `levels` mips
     uint32_t closestBase = 0;  // the mip of `closest` that is the pyramid's level 0
-    // The closest chain as a reader of the pyramid's levels binds it.
-    graph::SubRange closestLevels() const { return {closestBase, vk::kAll, 0, vk::kAll}; }
   };
+  // The closest chain as a reader of the pyramid's levels binds it (`base`: closestBase).
+  static graph::SubRange closestLevels(uint32_t base) { return {base, vk::kAll, 0, vk::kAll}; }
 
   // Mips of a full chain down to 1x1 for a w x h depth buffer (at least 1).
   static uint32_t fullChainLevels(uint32_t w, uint32_t h);

@@ -42,7 +42,7 @@ graph::BufferRef LightCullingPass::add(graph::FrameGraph& g, const Inputs& in, c
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(2, tiles, vk::Use::StorageBufferReadWriteCompute);
-    b.sampled(3, in.pyramidClosest, {in.pyramidClosestBase, vk::kAll, 0, vk::kAll});
+    b.sampled(3, in.pyramidClosest, DepthPyramidPass::closestLevels(in.pyramidClosestBase));
     b.sampled(4, in.pyramidFarthest);
     // The mask bins every pixel's depth: the pyramid's bounds alone cannot say where between
     // them the tile's surfaces are.

@@ -4,6 +4,7 @@
 
 #include "gloam_spv.h"
 #include "graph/executor.h"
+#include "passes/depth_pyramid_pass.h"
 #include "shared/gpu_types.h"
 
 namespace gloam {
@@ -55,7 +56,7 @@ graph::ImageRef SsaoPass::addAo(graph::FrameGraph& g, const Inputs& in, const Se
     commonInputs(b, in, in.noise);
     b.storage(4, aoRaw, vk::Use::StorageWriteCompute);
     if (half) {
-      b.sampled(5, in.pyramidClosest, {in.pyramidClosestBase, vk::kAll, 0, vk::kAll});
+      b.sampled(5, in.pyramidClosest, DepthPyramidPass::closestLevels(in.pyramidClosestBase));
       b.sampled(6, in.pyramidFarthest);
     }
     // The second depth layer (full resolution only: planFrame does not plan it for half).

@@ -13,6 +13,7 @@ gloam_add_shaders(TARGET gloam_shaders
     ${PROJECT_SOURCE_DIR}/shaders/light_culling.comp@CULL_BOXES
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp
     ${PROJECT_SOURCE_DIR}/shaders/shading.comp@HDR32
+    ${PROJECT_SOURCE_DIR}/shaders/shading_classify.comp
     ${PROJECT_SOURCE_DIR}/shaders/tonemap.comp
     ${PROJECT_SOURCE_DIR}/shaders/present.vert
     ${PROJECT_SOURCE_DIR}/shaders/present.frag

@@ -27,6 +27,14 @@ layout(constant_id = 5) const bool kShadows = true;
 // storage path is kept for devices whose maxTexelBufferElements cannot hold the lists
 // (planFrame's FramePlan::texelLightReads).
 layout(constant_id = 6) const bool kTexelReads = true;
+// Tile classes (FramePlan::shadingTileClasses, shaders/shading_classify.comp): 0 every pixel
+// (an 8x8 group per 8x8 pixels); 1 the tiles whose list holds a light, 2 the tiles whose list
+// is empty, each an indirect dispatch of (8x8 groups per tile, listed tiles). Class 2 has no
+// tile loop: llvmpipe runs a loop's body at least once per SIMD row, so an empty list still
+// cost one light evaluation per pixel (docs/lighting.md, "Empty tiles").
+layout(constant_id = 7) const uint kTileClass = 0u;
+// Directional lights exist: without them their loop is compiled out (for the same reason).
+layout(constant_id = 8) const bool kDirectional = true;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -51,6 +59,9 @@ layout(set = 0, binding = 11) uniform texture2D noiseTile;
 layout(set = 0, binding = 12, r16f) uniform writeonly image2D shadowOut;
 layout(set = 0, binding = 13) uniform textureBuffer lightTexels;  // 5 RGBA32F texels a light
 layout(set = 0, binding = 14) uniform utextureBuffer listTexels;  // the Tiles buffer's words
+// The tile classes' buffer (kTileClass > 0; else any uint buffer): dispatch arguments, then
+// the listed tiles, x | y << 16 (the lit ones, then from word 8 + tiles the empty ones).
+layout(set = 0, binding = 15) uniform utextureBuffer classTexels;
 
 GpuLight loadLight(uint i) {
   if (!kTexelReads) return lights[i];
@@ -132,8 +143,31 @@ void addLight(GpuLight light, bool directional, vec3 pos, vec3 n, vec3 v, vec3 b
   }
 }
 
+// The lit colour and the AOVs of pixel p.
+void store(ivec2 p, vec3 c) {
+  imageStore(hdr, p, vec4(sanitizeHdr(c), 1.0));
+  if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));
+  if (kWriteShadow) {
+    float vis = shadowWeight > 0.0 ? shadowLit / shadowWeight : 1.0;
+    imageStore(shadowOut, p, vec4(isnan(vis) ? 1.0 : clamp(vis, 0.0, 1.0)));
+  }
+}
+
+// The pixel of this invocation: its global ID, or, over listed tiles, the tile of slot
+// gl_WorkGroupID.y and the 8x8 block gl_WorkGroupID.x of it.
+ivec2 pixel() {
+  if (kTileClass == 0u) return ivec2(gl_GlobalInvocationID.xy);
+  const uint tiles = pc.extent.z * pc.extent.w;
+  const uint slot = kTileClass == 1u ? gl_WorkGroupID.y : tiles + gl_WorkGroupID.y;
+  const uint packed = texelFetch(classTexels, int(GLOAM_TILE_CLASS_HEADER_UINTS + slot)).r;
+  const uint blocks = kTileSize / 8u;
+  const uvec2 block = uvec2(gl_WorkGroupID.x % blocks, gl_WorkGroupID.x / blocks);
+  return ivec2(uvec2(packed & 0xFFFFu, packed >> 16u) * kTileSize + block * 8u +
+               gl_LocalInvocationID.xy);
+}
+
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = pixel();
   if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
   float d = texelFetch(depthImage, p, 0).r;
   if (!(d > 0.0)) {
@@ -162,23 +196,23 @@ void main() {
   if (kWriteDiffuse)
     diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
                                            camera.ambientGround.rgb, ao);
-  for (uint i = 0u; i < pc.lights.x; ++i) addLight(loadLight(i), true, pos, n, v, baseColor, rm, p);
+  if (kDirectional)
+    for (uint i = 0u; i < pc.lights.x; ++i)
+      addLight(loadLight(i), true, pos, n, v, baseColor, rm, p);
   if (kTiled) {
-    uvec2 tile = uvec2(p) / kTileSize;
-    uint tileIndex = tile.y * pc.extent.z + tile.x;
-    uint tiles = pc.extent.z * pc.extent.w;
-    uint count = listWord(tileIndex);
-    uint base = tiles + tileIndex * pc.lights.z;
-    for (uint i = 0u; i < count; ++i)
-      addLight(loadLight(listWord(base + i)), false, pos, n, v, baseColor, rm, p);
+    // The empty tiles' pipeline (kTileClass 2) evaluates no local light.
+    if (kTileClass != 2u) {
+      uvec2 tile = uvec2(p) / kTileSize;
+      uint tileIndex = tile.y * pc.extent.z + tile.x;
+      uint tiles = pc.extent.z * pc.extent.w;
+      uint count = listWord(tileIndex);
+      uint base = tiles + tileIndex * pc.lights.z;
+      for (uint i = 0u; i < count; ++i)
+        addLight(loadLight(listWord(base + i)), false, pos, n, v, baseColor, rm, p);
+    }
   } else {
     for (uint i = pc.lights.x; i < pc.lights.y; ++i)
       addLight(loadLight(i), false, pos, n, v, baseColor, rm, p);
   }
-  imageStore(hdr, p, vec4(sanitizeHdr(color), 1.0));
-  if (kWriteDiffuse) imageStore(diffuse, p, vec4(sanitizeHdr(diffuseSum), 1.0));
-  if (kWriteShadow) {
-    float vis = shadowWeight > 0.0 ? shadowLit / shadowWeight : 1.0;
-    imageStore(shadowOut, p, vec4(isnan(vis) ? 1.0 : clamp(vis, 0.0, 1.0)));
-  }
+  store(p, color);
 }

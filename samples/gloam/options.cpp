@@ -39,6 +39,7 @@ Settings makeSettings(uint32_t w, uint32_t h, const std::string& preset, bool hd
   s.ssr.diffuseOnly = l.ssrDiffuseOnly;
   s.ssr.compact = !l.noSsrCompact;
   s.ssr.fullResPyramid = l.ssrFullResPyramid;
+  s.tileClasses = !l.noTileClasses;
   const std::optional<SsrFallback> fallback = parseSsrFallback(l.ssrFallback);
   if (!fallback)
     throw Error("unknown --ssr-fallback '" + l.ssrFallback + "' (none, sky or probe)");
@@ -172,6 +173,9 @@ void addLightingOptions(CLI::App* cmd, LightingArgs& l, bool temporal) {
   cmd->add_flag("--no-ssr-compact", l.noSsrCompact,
                 "SSR: trace from every pixel's invocation instead of a list of the pixels below "
                 "the roughness cutoff (the same hits; for comparing their cost)");
+  cmd->add_flag("--no-tile-classes", l.noTileClasses,
+                "tiled shading: run the light loop in every tile instead of shading the tiles "
+                "that list no light without it (the same image; for comparing their cost)");
   cmd->add_flag("--ssr-full-res-pyramid", l.ssrFullResPyramid,
                 "SSR Hi-Z: one fetch per iteration from a full-resolution copy of the depth in "
                 "the pyramid's closest chain, instead of the depth buffer at level 0 (the same "

@@ -27,6 +27,7 @@ struct LightingArgs {
   bool ssrDiffuseOnly = false;
   bool noSsrCompact = false;
   bool ssrFullResPyramid = false;
+  bool noTileClasses = false;
   std::string ssrFallback = "none";
   std::string ssrProbe = "camera";  // --ssr-probe camera|centre|X,Y,Z
   std::optional<uint32_t> ssrProbeSize;

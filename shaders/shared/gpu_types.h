@@ -253,6 +253,9 @@ GLOAM_ASSERT_SIZE(GpuSsrPush, 80)
 
 // Per-tile light lists: a header, then counts[tiles], then indices[tiles * capacity].
 #define GLOAM_TILE_HEADER_UINTS 4
+// The shading pass's tile classes (shaders/shading_classify.comp): two indirect dispatches'
+// arguments (x, y, z, pad each), then a word per tile and class (lit tiles, then empty).
+#define GLOAM_TILE_CLASS_HEADER_UINTS 8
 // Invocations per tile's culling work group in the mask and boxes modes (bounds runs one
 // invocation per tile, shaders/light_culling.comp). 32, not 64: llvmpipe runs every SIMD row of a
 // group through each of the pass's three barriers and its one-lane tile setup, so fewer rows

@@ -296,6 +296,62 @@ TEST_F(GpuTest, ShadingReadsTheSameLightsAsTexelsAsFromStorageBuffers) {
   }
 }
 
+TEST_F(GpuTest, EmptyTilesShadeWithoutTheLightLoopAsWithIt) {
+  // FramePlan::shadingTileClasses: the tiles that list a light and those whose list is empty
+  // are listed (shading/classify) and shaded by two indirect dispatches, the second without
+  // the light loop. Every pixel must come out as from the one dispatch over every pixel
+  // (Settings::tileClasses off): a tile listed in the wrong class, or a pixel of a tile that
+  // neither dispatch reaches, would show here. Small lights leave most tiles empty; each
+  // tile size maps its 8x8 groups differently; the diffuse-only SSR image is written by both
+  // dispatches too.
+  const Scene scene = litCourtyard(12, 23, 0.4f, 1.5f);
+  const Camera cam = scene.cameras.at(0);
+  for (uint32_t tileSize : {8u, 16u, 32u}) {
+    SCOPED_TRACE("tile size " + std::to_string(tileSize));
+    Settings st;
+    st.width = 168;  // not a multiple of any tile size: edge tiles cover the border
+    st.height = 90;
+    st.tileSize = tileSize;
+    st.hdr32 = tileSize == 32;
+    st.ssr.diffuseOnly = true;
+    st.readTileLists = true;
+    st.aovs = AovSet::of({Aov::Depth, Aov::Reflection});
+    Renderer classed(ctx, st);
+    const Frame a = classed.render(scene, cam);
+    Settings one = st;
+    one.tileClasses = false;
+    Renderer single(ctx, one);
+    const Frame b = single.render(scene, cam);
+    ASSERT_TRUE(classed.plan().shadingTileClasses);
+    ASSERT_FALSE(single.plan().shadingTileClasses);
+    // Both classes must be there, among the tiles that hold geometry: count the tiles of
+    // each class with a covered pixel (depth > 0).
+    const TileLists& t = a.tiles;
+    const ImageData* depth = a.find(Aov::Depth);
+    ASSERT_NE(depth, nullptr);
+    std::vector<bool> covered(size_t(t.tilesX) * t.tilesY, false);
+    for (uint32_t y = 0; y < st.height; ++y)
+      for (uint32_t x = 0; x < st.width; ++x)
+        if (depth->pixels[size_t(y) * st.width + x] > 0.0f)
+          covered[(y / tileSize) * t.tilesX + x / tileSize] = true;
+    size_t lit = 0, empty = 0;
+    for (size_t i = 0; i < covered.size(); ++i)
+      if (covered[i]) (t.counts[i] > 0 ? lit : empty) += 1;
+    EXPECT_GT(lit, 0u);
+    EXPECT_GT(empty, 0u);
+    // Tolerance: the same arithmetic compiled into other pipelines (measured on lavapipe:
+    // bit-identical), relative 1e-6 of each pixel's value.
+    const double worst = worstRelativeDifference(a.beauty, b.beauty);
+    EXPECT_LT(worst, 1e-6);
+    const double worstReflection =
+        worstRelativeDifference(*a.find(Aov::Reflection), *b.find(Aov::Reflection));
+    EXPECT_LT(worstReflection, 1e-6);
+    std::printf("tile size %u: %zu lit and %zu empty covered tiles, worst relative difference "
+                "%.3g (beauty), %.3g (reflection)\n",
+                tileSize, lit, empty, worst, worstReflection);
+  }
+}
+
 TEST_F(GpuTest, MaskCullingBinsEveryPixelLikeTheCpu) {
   // The 32-bin depth mask of each tile against the same binning on the CPU, from the depth
   // AOV: bounds the tile's covered pixels' view depths, widened as the shader widens them

@@ -216,6 +216,51 @@ TEST(FramePlan, DeviceLimitsAreTheOnesGiven) {
   EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
 }
 
+TEST(FramePlan, EmptyTilesShadeApartWhereTheDeviceDispatchesAndViewsTheirLists) {
+  // Settings::tileClasses: tiled shading in two indirect dispatches over listed tiles, each
+  // class's tiles in y (maxComputeWorkGroupCount[1]) and the list (8 words, then 2 per tile)
+  // read as texels. Past either limit the one dispatch over every pixel stays, with a note.
+  const SceneFeatures f = test::glossyFeatures();
+  Settings s;
+  s.width = 1280;
+  s.height = 720;
+  DeviceLimits l = lavapipeLimits();
+  const FramePlan classes = planFrame(f, s, l);
+  ASSERT_TRUE(classes.tiledShading);
+  EXPECT_TRUE(classes.shadingTileClasses);
+  const uint32_t tiles = 80 * 45;  // 16 px tiles
+  s.tileClasses = false;
+  const FramePlan off = planFrame(f, s, l);
+  EXPECT_FALSE(off.shadingTileClasses);
+  EXPECT_EQ(off.passes, classes.passes);
+  s.tileClasses = true;
+  l.maxComputeWorkGroupCount[1] = tiles;  // exactly: still classes
+  EXPECT_TRUE(planFrame(f, s, l).shadingTileClasses);
+  l.maxComputeWorkGroupCount[1] = tiles - 1;
+  const FramePlan groups = planFrame(f, s, l);
+  EXPECT_FALSE(groups.shadingTileClasses);
+  const std::string groupNote = "shading: every tile runs the light loop (" +
+                                std::to_string(tiles) + " tiles exceed this device's " +
+                                std::to_string(tiles - 1) + " work groups per dispatch in y)";
+  EXPECT_NE(std::find(groups.notes.begin(), groups.notes.end(), groupNote), groups.notes.end());
+  l = lavapipeLimits();
+  // The tile lists (4 + 3600 x 257 words) need far more texels than the classes' 8 + 7200: a
+  // device whose views hold the lists holds the classes too, so only the classes' limit is
+  // tested here, with the lists read from storage buffers.
+  l.maxTexelBufferElements = 8 + 2 * tiles;
+  EXPECT_TRUE(planFrame(f, s, l).shadingTileClasses);
+  l.maxTexelBufferElements = 8 + 2 * tiles - 1;
+  const FramePlan texels = planFrame(f, s, l);
+  EXPECT_FALSE(texels.shadingTileClasses);
+  const std::string texelNote = "shading: every tile runs the light loop (the tile classes' " +
+                                std::to_string(8 + 2 * tiles) + " words exceed this device's " +
+                                std::to_string(8 + 2 * tiles - 1) + " texel-buffer elements)";
+  EXPECT_NE(std::find(texels.notes.begin(), texels.notes.end(), texelNote), texels.notes.end());
+  // Untiled shading has no tiles to sort.
+  s.mode = LightingMode::Deferred;
+  EXPECT_FALSE(planFrame(f, s, lavapipeLimits()).shadingTileClasses);
+}
+
 TEST(FramePlan, ShadingReadsTexelBuffersOnlyWhereTheDevicesViewsHoldTheLists) {
   // Texel-buffer views hold at most maxTexelBufferElements texels: 5 a light, one per word of
   // the tile lists. Past that the shading pass reads storage buffers instead, and says so.

@@ -92,6 +92,7 @@ std::vector<Settings> everyVariant() {
   add([](Settings& s) { s.ssr.diffuseOnly = true, s.ssr.readHits = true, s.ssr.hiz = false; });
   add([](Settings& s) { s.ssr.compact = false; });
   add([](Settings& s) { s.ssr.compact = false, s.ssr.hiz = false; });
+  add([](Settings& s) { s.tileClasses = false; });  // one tiled dispatch over every pixel
   add([](Settings& s) { s.mode = LightingMode::Deferred; });
   add([](Settings& s) { s.mode = LightingMode::Forward; });
   add([](Settings& s) { s.mode = LightingMode::Volumes; });
@@ -172,7 +173,8 @@ TEST(ShaderBindings, EveryPassDeclaresExactlyWhatItsShadersBind) {
         "depth_pyramid", "light_culling.tile16", "light_culling.mask.tile16",
         "light_culling.boxes.tile16", "ssao.4x3",
         "ssao.half.4x3", "ssao_blur",
-        "ssao_blur.half_upsample", "shading.tiled", "shading.deferred", "ssr.hiz", "ssr.linear",
+        "ssao_blur.half_upsample", "shading.tiled", "shading.tiled.lit", "shading.tiled.empty",
+        "shading.classify", "shading.deferred", "ssr.hiz", "ssr.linear",
         "ssr_composite", "translucent", "tonemap", "debug_view", "gbuffer.opaque.velocity",
         "gbuffer.mask.velocity", "temporal.ao.velocity", "temporal.ao.depth",
         "temporal.ssr.velocity.clamp", "temporal.ssr.depth.clamp",

@@ -61,6 +61,9 @@ struct FramePlan {
   // ShadingPass reads lights and tile lists as uniform texel buffers (they fit the device's
   // maxTexelBufferElements), else as storage buffers.
   bool texelLightReads = false;
+  // Tiled shading in two dispatches over listed tiles (Settings::tileClasses): those whose
+  // list holds a light, then those whose list is empty, without the light loop.
+  bool shadingTileClasses = false;
   bool velocityTarget = false;     // the G-buffer pass writes motion vectors (docs/temporal.md)
   uint32_t refractionLevels = 0;   // levels of the refraction source (0: not planned)
   AovSet aovs;                     // what will be read back

@@ -303,6 +303,10 @@ struct Settings {
   uint32_t tileSize = 16;       // 8, 16 or 32 pixels (a specialization constant)
   uint32_t tileCapacity = 256;  // lights per tile list; more are counted as overflow
   CullingMode culling = CullingMode::Bounds;  // why not mask yet: docs/lighting.md
+  // Tiled shading: tiles whose list is empty are shaded by a pipeline without the tile's
+  // light loop (FramePlan::shadingTileClasses, docs/lighting.md, "Empty tiles"); off: every
+  // pixel runs the loop, as a comparison. The same image either way.
+  bool tileClasses = true;
   // Illuminance (scene units) at which a light without a range is cut off.
   float lightCutoff = 0.01f;
   // Hemispherical ambient (multiplied by AO); the sky colour is ambientSky.

@@ -256,7 +256,7 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
          s.mode == LightingMode::Volumes ? p.directionalLights : p.lights,
          out.shadowAtlas ? s.shadows.contactSteps : 0u,
          out.shadowAtlas && plan.aovs.has(Aov::Shadow), bool(out.shadowAtlas),
-         plan.texelLightReads});
+         plan.texelLightReads, plan.shadingTileClasses});
     out.diffuse = shaded.diffuse;
     out.shadow = shaded.shadow;
   }
@@ -492,6 +492,7 @@ PureFrame describeFrame(const SceneFeatures& features, const Settings& settings,
   p.shadowMaps = &noMaps;
   p.shadowMapCount = &noMapCount;
   p.lights = features.lights;
+  p.directionalLights = features.directionalLights;
   p.raster = RasterVariants::of(features);
   f.outputs = buildFrame(g, f.plan, settings, in, p);
   if (readback) {

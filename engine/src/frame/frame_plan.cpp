@@ -9,6 +9,7 @@
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
 #include "passes/ssao_pass.h"
+#include "shared/gpu_types.h"
 
 namespace gloam {
 
@@ -413,6 +414,31 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
             std::to_string(std::max(lightTexels, listTexels)) + " texels of " +
             (listTexels > lightTexels ? "tile lists" : "lights") + " exceed this device's " +
             std::to_string(limits.maxTexelBufferElements) + " texel-buffer elements");
+    }
+    // Tiles that list no light shade without the light loop, which a CPU device runs once
+    // per SIMD row even where it lists nothing (docs/lighting.md, "Empty tiles"): planned
+    // where each class's tiles fit one column of work groups (8x8 groups of a tile in x,
+    // tiles in y) and the list (a word per tile and class after the two dispatches) fits a
+    // texel-buffer view.
+    if (plan.tiledShading && s.tileClasses) {
+      const uint64_t tiles =
+          uint64_t((w + s.tileSize - 1) / s.tileSize) * ((h + s.tileSize - 1) / s.tileSize);
+      const uint32_t groupsPerTile = (s.tileSize / 8) * (s.tileSize / 8);
+      const uint64_t words = GLOAM_TILE_CLASS_HEADER_UINTS + 2 * tiles;
+      const bool groups = tiles <= limits.maxComputeWorkGroupCount[1] &&
+                          groupsPerTile <= limits.maxComputeWorkGroupCount[0];
+      const bool texels = words <= limits.maxTexelBufferElements;
+      plan.shadingTileClasses = groups && texels;
+      if (!groups)
+        plan.notes.push_back("shading: every tile runs the light loop (" + std::to_string(tiles) +
+                             " tiles exceed this device's " +
+                             std::to_string(limits.maxComputeWorkGroupCount[1]) +
+                             " work groups per dispatch in y)");
+      else if (!texels)
+        plan.notes.push_back("shading: every tile runs the light loop (the tile classes' " +
+                             std::to_string(words) + " words exceed this device's " +
+                             std::to_string(limits.maxTexelBufferElements) +
+                             " texel-buffer elements)");
     }
     if (s.mode == LightingMode::Volumes && localLights > 0)
       plan.passes.push_back(PassId::LightVolumes);

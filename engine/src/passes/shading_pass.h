@@ -33,6 +33,9 @@ struct ShadingPass {
     // Read the lights and the tile lists as uniform texel buffers (FramePlan::texelLightReads),
     // else as storage buffers. Both are bound either way; a specialization constant picks.
     bool texelReads = false;
+    // Tiled: shade the tiles that list a light and the empty ones in two indirect dispatches,
+    // the second without the light loop (FramePlan::shadingTileClasses).
+    bool tileClasses = false;
   };
   struct Outputs {
     graph::ImageRef diffuse;  // writeDiffuse, else empty

@@ -166,16 +166,9 @@ ivec2 pixel() {
                gl_LocalInvocationID.xy);
 }
 
-void main() {
-  ivec2 p = pixel();
-  if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
-  float d = texelFetch(depthImage, p, 0).r;
-  if (!(d > 0.0)) {
-    imageStore(hdr, p, vec4(camera.ambientSky.rgb, 1.0));  // sky: the ambient's sky colour
-    if (kWriteDiffuse) imageStore(diffuse, p, vec4(camera.ambientSky.rgb, 1.0));
-    if (kWriteShadow) imageStore(shadowOut, p, vec4(1.0));
-    return;
-  }
+// The lit colour of the surface at pixel p, depth d > 0, into color (and diffuseSum and the
+// shadow weights).
+void shadeSurface(ivec2 p, float d) {
   vec4 gb0 = texelFetch(gbuffer0, p, 0);
   vec3 baseColor = srgbDecode(gb0.rgb);
   vec3 n = octDecode(texelFetch(gbuffer1, p, 0).rg);
@@ -190,8 +183,6 @@ void main() {
 
   vec3 emissive = imageLoad(hdr, p).rgb;
   color = emissive;
-  shadowWeight = 0.0;
-  shadowLit = 0.0;
   color += ambientEvaluate(n, baseColor, rm.y, camera.ambientSky.rgb, camera.ambientGround.rgb, ao);
   if (kWriteDiffuse)
     diffuseSum = emissive + ambientDiffuse(n, baseColor, rm.y, camera.ambientSky.rgb,
@@ -213,6 +204,23 @@ void main() {
   } else {
     for (uint i = pc.lights.x; i < pc.lights.y; ++i)
       addLight(loadLight(i), false, pos, n, v, baseColor, rm, p);
+  }
+}
+
+void main() {
+  ivec2 p = pixel();
+  if (any(greaterThanEqual(uvec2(p), pc.extent.xy))) return;
+  float d = texelFetch(depthImage, p, 0).r;
+  shadowWeight = 0.0;
+  shadowLit = 0.0;
+  if (d > 0.0) {
+    shadeSurface(p, d);
+  } else {
+    // The sky (or a NaN depth): the ambient's sky colour, shadow visibility 1. One store
+    // below for both sides: a CPU device runs both, and the sky's own stores cost 1 ms of the
+    // pass at 1280x720 (docs/lighting.md, "Empty tiles").
+    color = camera.ambientSky.rgb;
+    diffuseSum = camera.ambientSky.rgb;
   }
   store(p, color);
 }

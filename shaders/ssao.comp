@@ -209,29 +209,26 @@ void main() {
     clipDir.xy = (clipDir.xy + clipDir.w) * halfSize;
     vec4 clipStep = clipDir * stepLength;
     vec4 clipFirst = clipP + clipDir * (noise.y * stepLength);
-#ifdef DEPTH_BACK
-    float tPrev = -1.0;  // the view distance of the ray's previous sample (none at first)
-    vec2 prevSolid = vec2(-1.0);  // the previous sample's pixel's [surface, back face], if known
-#endif
+#ifndef DEPTH_BACK
+    // One layer: the steps without break or continue. A CPU device runs every step of every
+    // lane anyway (a break only masks lanes off, and its bookkeeping cost more than the
+    // steps: the pass is 36 % cheaper in this form, docs/ssao.md, "What a step computes"), so
+    // the march is straight-line code with two flags: the ray is still on screen (`alive`:
+    // every step so far was in front of the camera and inside the image) and it has met an
+    // occluder (`hit`). The AO is the marching form's: at the first occluder the ray stops
+    // occluded, off screen it stops open, over the sky and occluders nearer than the range
+    // check it goes on. In front of the camera and the near plane: clip.w > 0 and depth
+    // clip.z / clip.w below 1, for both projections (perspective clip.w is the view distance,
+    // orthographic 1).
+    bool alive = true, hit = false;
     for (uint s = 0u; s < kSteps; ++s) {
       vec4 clip = clipFirst + clipStep * float(s);
-#ifdef DEPTH_BACK
-      float tSample = clipViewDistance(clip);  // view distance of the sample
-      float tFrom = tPrev < 0.0 ? tSample : tPrev;  // the first sample stands alone
-      tPrev = tSample;
-      // Behind the camera (or the near plane): off screen.
-      if (!(tSample > camera.depthParams.x)) break;
-#else
-      // Behind the camera or the near plane: off screen. The sample's view distance is beyond
-      // the near plane where its depth clip.z / clip.w is below 1 with clip.w > 0, for both
-      // projections (perspective clip.w is the view distance, orthographic 1).
-      if (!(clip.w > 0.0 && clip.z < clip.w)) break;
-#endif
       float invW = 1.0 / clip.w;
       vec2 q = clip.xy * invW;  // in pixels
-      // Border check: ignore the ray.
-      if (any(lessThan(q, vec2(0.0))) || any(greaterThan(q, vec2(full)))) break;
-      ivec2 pix = min(ivec2(q), full - 1);
+      alive = alive && clip.w > 0.0 && clip.z < clip.w && all(greaterThanEqual(q, vec2(0.0))) &&
+              all(lessThanEqual(q, vec2(full)));
+      // Off screen or behind the camera the fetch reads a clamped texel; its result is unused.
+      ivec2 pix = clamp(ivec2(clamp(q, vec2(0.0), vec2(full))), ivec2(0), full - 1);
 #ifdef SSAO_HALF
       pix >>= 1;
       float ds = texelFetch(pyramidClosest, pix, 0).r;
@@ -246,29 +243,45 @@ void main() {
       float ds = texelFetch(depthImage, pix, 0).r;
       vec2 centre = vec2(pix) + 0.5;
 #endif
-#ifdef DEPTH_BACK
-      if (!(ds > 0.0)) prevSolid = vec2(-1.0);
-#endif
-      if (!(ds > 0.0)) continue;  // sky at that pixel: open
-#ifdef DEPTH_BACK
-      float tScene = viewDistance(ds);
-#endif
-      // The surface seen at that pixel, rebuilt at the pixel's centre.
       vec4 sc = vec4(centre, ds, 1.0);
       float height = dot(sc, planeAt) / dot(sc, wAt);
-#ifdef DEPTH_BACK
-      // Where the surface's back face is known (strictly behind it) and the sample is nearer
-      // the camera than P, the surface is an object in front of P, a solid of that thickness:
-      // the ray is occluded where its step, from the previous sample to this one, spans depths
-      // within [surface, back face], here or at the previous sample's pixel (a ray stepping
-      // over a thin object, on one side of it at one sample and on the other at the next,
-      // does not miss it); a step wholly behind the back face passes behind the object and
-      // the ray goes on. The first sample stands alone: a step from P itself crossed the
-      // neighbouring flutes of the courtyard's columns. Elsewhere one layer's rule stays:
-      // behind the surface is solid. The layer does not say what is hidden behind a back face
-      // (behind a sphere, the floor under the next one): treating all of it as free raised
-      // the courtyard's AO error (docs/ssao.md, "Second depth layer").
+      bool occluder = ds > 0.0 && ds > clip.z * invW && height > bias &&
+                      !(kRangeCheck && ds > dRange);
+      hit = hit || (alive && occluder);
+    }
+    if (hit) occluded += 1u;
+#else
+    // Two layers, in the same straight-line form. Where the surface's back face is known
+    // (strictly behind it) and the sample is nearer the camera than P, the surface is an
+    // object in front of P, a solid of that thickness: the ray is occluded where its step, from
+    // the previous sample to this one, spans depths within [surface, back face], here or at
+    // the previous sample's pixel (a ray stepping over a thin object, on one side of it at one
+    // sample and on the other at the next, does not miss it); a step wholly behind the back
+    // face passes behind the object and the ray goes on. The first sample stands alone: a step
+    // from P itself crossed the neighbouring flutes of the courtyard's columns. Elsewhere one
+    // layer's rule stays: behind the surface is solid. The layer does not say what is hidden
+    // behind a back face (behind a sphere, the floor under the next one): treating all of it
+    // as free raised the courtyard's AO error (docs/ssao.md, "Second depth layer").
+    float tPrev = -1.0;  // the view distance of the ray's previous sample (none at first)
+    vec2 prevSolid = vec2(-1.0);  // the previous sample's pixel's [surface, back face], if known
+    bool alive = true, hit = false;
+    for (uint s = 0u; s < kSteps; ++s) {
+      vec4 clip = clipFirst + clipStep * float(s);
+      float tSample = clipViewDistance(clip);  // view distance of the sample
+      float tFrom = tPrev < 0.0 ? tSample : tPrev;  // the first sample stands alone
+      tPrev = tSample;
+      float invW = 1.0 / clip.w;
+      vec2 q = clip.xy * invW;  // in pixels
+      // Behind the camera (or the near plane), or off screen: the ray stops, open.
+      alive = alive && tSample > camera.depthParams.x && all(greaterThanEqual(q, vec2(0.0))) &&
+              all(lessThanEqual(q, vec2(full)));
+      ivec2 pix = clamp(ivec2(clamp(q, vec2(0.0), vec2(full))), ivec2(0), full - 1);
+      float ds = texelFetch(depthImage, pix, 0).r;
       float db = texelFetch(depthBack, pix, 0).r;
+      bool surface = ds > 0.0;  // else the sky at that pixel: open
+      float tScene = viewDistance(ds);
+      vec4 sc = vec4(vec2(pix) + 0.5, ds, 1.0);
+      float height = dot(sc, planeAt) / dot(sc, wAt);
       bool known = db > 0.0 && db < ds && tSample < tPixel;
       vec2 solid = vec2(tScene, known ? viewDistance(db) : 0.0);
       float lo = min(tFrom, tSample), hi = max(tFrom, tSample);
@@ -276,26 +289,17 @@ void main() {
       // The step also leaves the previous sample's pixel: a solid known there that the step's
       // depths cross occludes too.
       bool crossedPrev = prevSolid.x >= 0.0 && hi > prevSolid.x && lo < prevSolid.y;
-      prevSolid = known && height > bias && !(kRangeCheck && tPixel - tScene > range)
+      bool nearerThanRange = tPixel - tScene > range;
+      prevSolid = surface && known && height > bias && !(kRangeCheck && nearerThanRange)
                       ? solid
                       : vec2(-1.0);
-      if (crossedPrev) {
-        occluded += 1u;
-        break;
-      }
-      bool nearerThanRange = tPixel - tScene > range;
-#else
-      bool inside = ds > clip.z * invW;  // the sample's depth (clip.w = 1 orthographic)
-      bool nearerThanRange = ds > dRange;
-#endif
-      if (inside && height > bias) {
-        // Range check: an occluder far in front of the pixel is another object. With the
-        // second layer it still bounds an open mesh, whose "back face" may be another object.
-        if (kRangeCheck && nearerThanRange) continue;
-        occluded += 1u;
-        break;
-      }
+      // Range check: an occluder far in front of the pixel is another object. With the second
+      // layer it still bounds an open mesh, whose "back face" may be another object.
+      bool occluder = inside && height > bias && !(kRangeCheck && nearerThanRange);
+      hit = hit || (alive && surface && (crossedPrev || occluder));
     }
+    if (hit) occluded += 1u;
+#endif
   }
   float ao = 1.0 - float(occluded) / float(kRays);
 #ifdef SSAO_TEMPORAL

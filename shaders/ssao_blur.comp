@@ -77,6 +77,7 @@ void blurPixel(ivec2 p, ivec2 origin) {
   }
 #endif
   float sum = 0.0, weight = 0.0;
+  const float invRange = 1.0 / (0.05 * tc);  // the depth weight's 5 % of the centre's distance
   for (int dy = -2; dy <= 1; ++dy) {
     for (int dx = -2; dx <= 1; ++dx) {
       int i = (local.y + dy) * kApron + local.x + dx;
@@ -85,11 +86,16 @@ void blurPixel(ivec2 p, ivec2 origin) {
       float ao = q.y;
       if (!(tq > 0.0) || ao < 0.0) continue;
       // Depth: linear falloff to 0 at a 5 % relative depth difference. Normal: cos^8.
-      float wd = max(1.0 - abs(tq - tc) / (0.05 * tc), 0.0);
+      float wd = max(1.0 - abs(tq - tc) * invRange, 0.0);
       float wq = wd;
       if (kNormalWeights) {
-        float cs = max(dot(octDecode(q.zw), nc), 0.0);
-        float c2 = cs * cs, c4 = c2 * c2;
+        // cos^2 of the angle to the centre's unit normal from the tap's unnormalised
+        // octahedral vector v: dot(v, nc)^2 / dot(v, v) where dot(v, nc) > 0, one division
+        // where the normalisation cost a square root and a division (5 % of the pass on
+        // lavapipe, docs/ssao.md).
+        vec3 v = octUnfold(q.zw);
+        float dn = max(dot(v, nc), 0.0);
+        float c2 = dn * dn / dot(v, v), c4 = c2 * c2;
         wq *= c4 * c4;
       }
       if (dx != 0 || dy != 0) wq *= shrink;

@@ -22,14 +22,20 @@ GLOAM_FN vec2 octEncode(vec3 n) {
   return p;
 }
 
-GLOAM_FN vec3 octDecode(vec2 e) {
+// The direction an octahedral code stands for, not yet normalised (its length is between
+// 1 / sqrt(3) and 1): octDecode without the normalisation, for callers that need only angles.
+GLOAM_FN vec3 octUnfold(vec2 e) {
   vec3 v = vec3(e.x, e.y, 1.0f - abs(e.x) - abs(e.y));
   if (v.z < 0.0) {
     vec2 folded = (vec2(1.0, 1.0) - abs(vec2(v.y, v.x))) * octSignNotZero(vec2(v.x, v.y));
     v.x = folded.x;
     v.y = folded.y;
   }
-  return normalize(v);
+  return v;
+}
+
+GLOAM_FN vec3 octDecode(vec2 e) {
+  return normalize(octUnfold(e));
 }
 
 GLOAM_NAMESPACE_END

@@ -35,6 +35,12 @@ layout(constant_id = 6) const bool kTexelReads = true;
 layout(constant_id = 7) const uint kTileClass = 0u;
 // Directional lights exist: without them their loop is compiled out (for the same reason).
 layout(constant_id = 8) const bool kDirectional = true;
+// Tiled with shadows where spot/point lights may have maps (ShadingPass::Settings::
+// shadowedLocal): the tile lists skip the lights with maps and run no shadow lookup; a loop
+// over GpuCamera::shadowedLocal (camera.shadowCounts.y lights) evaluates those with their
+// shadows. Every tile light paid for a shadow lookup before (the map's matrices gathered by a
+// per-lane index, the PCF loop), which tripled the pass (docs/shadows.md).
+layout(constant_id = 9) const bool kShadowedLocal = false;
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0, std140) uniform CameraBlock { GpuCamera camera; };
@@ -116,14 +122,20 @@ vec3 color;       // the lit colour, accumulated
 vec3 diffuseSum;  // its diffuse part (kWriteDiffuse)
 float shadowWeight, shadowLit;  // kWriteShadow: sum of the weights, and of weight x visibility
 
-// `directional` is a constant at each call (the directional loop, or the local lights' tile
-// list), so the other type's path is compiled out.
-void addLight(GpuLight light, bool directional, vec3 pos, vec3 n, vec3 v, vec3 baseColor, vec2 rm,
-              ivec2 p) {
+// How addLight treats shadows: look up the light's maps (if it has any), or none (a light
+// known to have none), or skip a light that has maps (its own loop adds it).
+const uint kShadowLookup = 0u, kNoShadow = 1u, kSkipShadowed = 2u;
+
+// `directional` and `shadowMode` are constants at each call (the directional loop, the local
+// lights' tile list, the shadowed lights' loop), so the other paths are compiled out.
+void addLight(GpuLight light, bool directional, uint shadowMode, vec3 pos, vec3 n, vec3 v,
+              vec3 baseColor, vec2 rm, ivec2 p) {
   BrdfLobes lobes = directional ? evalPackedDirectionalLobes(light, n, v, baseColor, rm.y, rm.x)
                                 : evalPackedLocalLobes(light, pos, n, v, baseColor, rm.y, rm.x);
-  float visible = kShadows ? shadowVisibility(light, pos, n) : 1.0;
-  if (kContactSteps > 0u && light.spot.w > 0.5 && visible > 0.0 &&
+  const bool lookup = kShadows && shadowMode == kShadowLookup;
+  float visible = lookup ? shadowVisibility(light, pos, n) : 1.0;
+  if (shadowMode == kSkipShadowed && light.spot.w > 0.5) visible = 0.0;
+  if (lookup && kContactSteps > 0u && light.spot.w > 0.5 && visible > 0.0 &&
       any(greaterThan(lobes.diffuse + lobes.specular, vec3(0.0)))) {
     vec3 toLight = light.positionRange.xyz - pos;
     vec3 l = directional ? -light.directionType.xyz : normalize(toLight);
@@ -132,7 +144,7 @@ void addLight(GpuLight light, bool directional, vec3 pos, vec3 n, vec3 v, vec3 b
   }
   color += (lobes.diffuse + lobes.specular) * visible;
   if (kWriteDiffuse) diffuseSum += lobes.diffuse * visible;
-  if (kWriteShadow && light.spot.w > 0.5) {
+  if (lookup && kWriteShadow && light.spot.w > 0.5) {
     float wt = lightShadowWeight(pos, n, light.positionRange.xyz, light.directionType.xyz,
                                  light.directionType.w, light.colorIntensity.rgb,
                                  light.positionRange.w, light.spot.x, light.spot.y);
@@ -189,7 +201,7 @@ void shadeSurface(ivec2 p, float d) {
                                            camera.ambientGround.rgb, ao);
   if (kDirectional)
     for (uint i = 0u; i < pc.lights.x; ++i)
-      addLight(loadLight(i), true, pos, n, v, baseColor, rm, p);
+      addLight(loadLight(i), true, kShadowLookup, pos, n, v, baseColor, rm, p);
   if (kTiled) {
     // The empty tiles' pipeline (kTileClass 2) evaluates no local light.
     if (kTileClass != 2u) {
@@ -198,12 +210,18 @@ void shadeSurface(ivec2 p, float d) {
       uint tiles = pc.extent.z * pc.extent.w;
       uint count = listWord(tileIndex);
       uint base = tiles + tileIndex * pc.lights.z;
+      // Without kShadowedLocal no spot or point light has a map (only directional ones may).
+      const uint mode = kShadowedLocal ? kSkipShadowed : kNoShadow;
       for (uint i = 0u; i < count; ++i)
-        addLight(loadLight(listWord(base + i)), false, pos, n, v, baseColor, rm, p);
+        addLight(loadLight(listWord(base + i)), false, mode, pos, n, v, baseColor, rm, p);
+      if (kShadowedLocal)
+        for (uint i = 0u; i < camera.shadowCounts.y; ++i)
+          addLight(loadLight(camera.shadowedLocal[i]), false, kShadowLookup, pos, n, v, baseColor,
+                   rm, p);
     }
   } else {
     for (uint i = pc.lights.x; i < pc.lights.y; ++i)
-      addLight(loadLight(i), false, pos, n, v, baseColor, rm, p);
+      addLight(loadLight(i), false, kShadowLookup, pos, n, v, baseColor, rm, p);
   }
 }
 

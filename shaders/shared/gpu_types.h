@@ -56,11 +56,15 @@ GLOAM_STRUCT(GpuCamera) {
   // Shadows: x normal bias (texels), y slope bias (texels), z PCF width (texels), w unused.
   // A light with a map holds its first map in GpuLight::spot.z and its count in spot.w.
   vec4 shadowParams;
-  uvec4 shadowCounts;  // x maps in use
+  uvec4 shadowCounts;  // x maps in use, y spot/point lights with maps (at most 4)
   vec4 contactParams;  // contact shadows: x length, y thickness (world units)
+  // The packed indices of the spot/point lights with maps (shadowCounts.y of them): tiled
+  // shading evaluates them in a loop of their own, with their shadows, and its tile lists
+  // without shadow lookups (shaders/shading.comp).
+  uvec4 shadowedLocal;
   GpuShadowMap shadowMaps[GLOAM_MAX_SHADOW_MAPS];
 };
-GLOAM_ASSERT_SIZE(GpuCamera, 6 * 64 + 12 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
+GLOAM_ASSERT_SIZE(GpuCamera, 6 * 64 + 13 * 16 + GLOAM_MAX_SHADOW_MAPS * 112)
 
 // ShadowPass (push constants): the map's matrix and the draw's placement.
 GLOAM_STRUCT(GpuShadowPush) {

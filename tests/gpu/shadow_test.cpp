@@ -569,3 +569,50 @@ TEST_F(GpuTest, MaskedCasterCastsOnlyItsOpaqueTexels) {
   EXPECT_LE(e.mae, 0.005);
   EXPECT_LE(e.wrong * double(e.pixels), 0.06 * double(shadowed));
 }
+
+// Tiled shading with spot and point lights that have maps (ShadingPass::Settings::
+// shadowedLocal): the tile lists skip those lights and run no shadow lookup, and a loop over
+// GpuCamera::shadowedLocal adds them with their shadows. The deferred mode still looks up
+// every light's maps in one loop over all lights, so it is the reference here: beauty and the
+// shadow AOV must agree, with four local lights shadowed (the most the settings allow: spot
+// and point, a cube each), the sun's cascades and contact shadows. A tile list that still
+// added a shadowed light, or a shadowed light left out, would show (both are bright).
+// Tolerance: the same terms summed in another order, relative 1e-5 for the beauty (HDR32);
+// one fp16 step at 1 (2^-11) for the R16F shadow AOV (measured: 3.4e-7 and one step).
+TEST_F(GpuTest, TiledShadowedLightsShadeAsEveryLightsLookup) {
+  const Scene scene = Scene::demo("courtyard", DemoOptions{});  // the sun and 64 point lights
+  const Camera cam = scene.cameras.at(0);
+  Settings st;
+  st.width = 160, st.height = 90;
+  st.hdr32 = true;
+  st.ssr.enabled = false;
+  st.shadows.enabled = true;
+  st.shadows.localLights = 4;
+  st.shadows.contactSteps = 4;
+  st.aovs = AovSet::of({Aov::Beauty, Aov::Shadow});
+  Renderer tiledRenderer(ctx, st);
+  const Frame tiled = tiledRenderer.render(scene, cam);
+  Settings deferred = st;
+  deferred.mode = LightingMode::Deferred;
+  const Frame reference = Renderer(ctx, deferred).render(scene, cam);
+  ASSERT_EQ(tiled.stats.shadowedLights.size(), 5u);  // the sun and four local lights
+  ASSERT_TRUE(tiledRenderer.plan().tiledShading);
+  double worst = 0.0, worstShadow = 0.0;
+  size_t shadowedPixels = 0;
+  for (size_t i = 0; i < tiled.beauty.pixels.size(); ++i) {
+    const double a = tiled.beauty.pixels[i], b = reference.beauty.pixels[i];
+    worst = std::max(worst, std::abs(a - b) / (std::abs(b) + 1e-6));
+  }
+  const ImageData& sa = *tiled.find(Aov::Shadow);
+  const ImageData& sb = *reference.find(Aov::Shadow);
+  for (size_t i = 0; i < sa.pixels.size(); ++i) {
+    worstShadow = std::max(worstShadow, double(std::abs(sa.pixels[i] - sb.pixels[i])));
+    if (sb.pixels[i] < 0.5f) ++shadowedPixels;
+  }
+  EXPECT_GT(shadowedPixels, 100u);  // the maps shadow something, or the check means little
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_LE(worstShadow, 1.0 / 2048.0);
+  std::printf("tiled vs deferred with 5 shadowed lights: worst relative difference %.3g "
+              "(beauty), %.3g (shadow AOV), %zu pixels in shadow\n",
+              worst, worstShadow, shadowedPixels);
+}

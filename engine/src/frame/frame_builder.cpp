@@ -256,7 +256,8 @@ FrameOutputs buildFrame(graph::FrameGraph& g, const FramePlan& plan, const Setti
          s.mode == LightingMode::Volumes ? p.directionalLights : p.lights,
          out.shadowAtlas ? s.shadows.contactSteps : 0u,
          out.shadowAtlas && plan.aovs.has(Aov::Shadow), bool(out.shadowAtlas),
-         plan.texelLightReads, plan.shadingTileClasses});
+         plan.texelLightReads, plan.shadingTileClasses,
+         plan.tiledShading && bool(out.shadowAtlas) && plan.shadowLocalLights > 0});
     out.diffuse = shaded.diffuse;
     out.shadow = shaded.shadow;
   }

@@ -463,7 +463,9 @@ struct Renderer::Impl {
     c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
     const ShadowSettings& sh = settings.shadows;
     c.shadowParams = glm::vec4(sh.normalBias, sh.slopeBias, float(sh.pcf), 0.0f);
-    c.shadowCounts = glm::uvec4(shadows.count, 0, 0, 0);
+    const uint32_t shadowedLocal = uint32_t(std::min<size_t>(shadows.packedLocal.size(), 4));
+    c.shadowCounts = glm::uvec4(shadows.count, shadowedLocal, 0, 0);
+    for (uint32_t i = 0; i < shadowedLocal; ++i) c.shadowedLocal[i] = shadows.packedLocal[i];
     c.contactParams = glm::vec4(sh.contactLength, sh.contactThickness, 0.0f, 0.0f);
     for (uint32_t i = 0; i < shadows.count; ++i) c.shadowMaps[i] = shadows.maps[i];
     // Only the maps in use: no shader reads past them (a light names maps below the count).

@@ -307,6 +307,7 @@ ShadowSetup planShadows(PackedLights& packed, const std::vector<Light>& sceneLig
       const float range = std::max(l.positionRange.w, 1e-4f);
       const bool spot = l.directionType.w > 0.5f;
       l.spot.z = float(next);
+      out.packedLocal.push_back(scored[j].second);
       out.sceneLights.push_back(scored[j].second < sceneIndex.size() ? sceneIndex[scored[j].second]
                                                                      : scored[j].second);
       if (spot) {

@@ -21,6 +21,8 @@ struct ShadowSetup {
   std::vector<std::string> notes;  // which lights got maps, and why (Stats::notes)
   std::vector<uint32_t>
       sceneLights;  // scene indices of the lights with maps (Stats::shadowedLights)
+  // Packed indices of the spot and point lights with maps (GpuCamera::shadowedLocal).
+  std::vector<uint32_t> packedLocal;
 };
 
 // Fills the plan's maps: `plan.shadowCascades` cascades for the brightest directional light,

@@ -76,6 +76,7 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
                        (directional ? "" : ".nodirectional") +
                        (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : "") +
                        (s.writeShadow ? ".shadow_aov" : "") + (s.shadows ? ".shadows" : "") +
+                       (s.shadowedLocal ? ".shadowed_local" : "") +
                        (s.texelReads ? "" : ".ssbo"),
                    s.hdr32 ? spv::shading_comp_HDR32 : spv::shading_comp,
                    {{0, s.tileSize},
@@ -86,7 +87,8 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
                     {5, s.shadows ? 1u : 0u},
                     {6, s.texelReads ? 1u : 0u},
                     {7, tileClass},
-                    {8, directional ? 1u : 0u}},
+                    {8, directional ? 1u : 0u},
+                    {9, s.shadowedLocal ? 1u : 0u}},
                    sizeof(shared::GpuShadingPush)});
     if (tileClass == 0) {
       graph::dispatch8x8(b, prog, push, s.width, s.height);

@@ -36,6 +36,10 @@ struct ShadingPass {
     // Tiled: shade the tiles that list a light and the empty ones in two indirect dispatches,
     // the second without the light loop (FramePlan::shadingTileClasses).
     bool tileClasses = false;
+    // Tiled with shadows: spot/point lights may have maps (FramePlan::shadowLocalLights > 0).
+    // They are evaluated, with their shadows, in a loop over GpuCamera::shadowedLocal, and the
+    // tile lists skip them without any shadow lookup.
+    bool shadowedLocal = false;
   };
   struct Outputs {
     graph::ImageRef diffuse;  // writeDiffuse, else empty

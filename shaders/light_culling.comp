@@ -160,10 +160,23 @@ void main() {
     barrier();
     uint chunk = min(64u, pc.lights.y - base);
     if (live) {
+      // The chunk's hits as a 64-bit mask, then the list from it in light order: a store per
+      // hit, where a store per test ran for every lane of every test on a CPU device (a
+      // masked store is a loop over the lanes): the 1024-light demo's culling 10.8-12.3 ->
+      // 6.4-6.6 ms at 1280x720 (docs/lighting.md).
+      uvec2 hits = uvec2(0u);
       for (uint j = 0u; j < chunk; ++j) {
         vec4 c = staged[j];
         vec3 d = c.xyz - clamp(c.xyz, lo, hi);
-        if (c.w > 0.0 && dot(d, d) <= c.w * c.w * (1.0 + 1e-4)) {
+        bool hit = c.w > 0.0 && dot(d, d) <= c.w * c.w * (1.0 + 1e-4);
+        uvec2 bit = j < 32u ? uvec2(1u << j, 0u) : uvec2(0u, 1u << (j - 32u));
+        hits |= hit ? bit : uvec2(0u);
+      }
+      for (uint w = 0u; w < 2u; ++w) {
+        uint bits = w == 0u ? hits.x : hits.y;
+        while (bits != 0u) {
+          uint j = uint(findLSB(bits)) + 32u * w;
+          bits &= bits - 1u;
           if (n < capacity) data[list + n] = base + j;
           ++n;
         }

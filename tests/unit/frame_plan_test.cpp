@@ -216,14 +216,22 @@ TEST(FramePlan, DeviceLimitsAreTheOnesGiven) {
   EXPECT_THROW(planFrame(opaqueOnly(), s, l), Error);
 }
 
+namespace {
+// Default settings at 1280x720 (tiled, 16 px tiles: 80 x 45 of them).
+Settings settings720p() {
+  Settings s;
+  s.width = 1280;
+  s.height = 720;
+  return s;
+}
+}  // namespace
+
 TEST(FramePlan, EmptyTilesShadeApartWhereTheDeviceDispatchesAndViewsTheirLists) {
   // Settings::tileClasses: tiled shading in two indirect dispatches over listed tiles, each
   // class's tiles in y (maxComputeWorkGroupCount[1]) and the list (8 words, then 2 per tile)
   // read as texels. Past either limit the one dispatch over every pixel stays, with a note.
   const SceneFeatures f = test::glossyFeatures();
-  Settings s;
-  s.width = 1280;
-  s.height = 720;
+  Settings s = settings720p();
   DeviceLimits l = lavapipeLimits();
   const FramePlan classes = planFrame(f, s, l);
   ASSERT_TRUE(classes.tiledShading);
@@ -265,9 +273,7 @@ TEST(FramePlan, ShadingReadsTexelBuffersOnlyWhereTheDevicesViewsHoldTheLists) {
   // Texel-buffer views hold at most maxTexelBufferElements texels: 5 a light, one per word of
   // the tile lists. Past that the shading pass reads storage buffers instead, and says so.
   const SceneFeatures f = test::glossyFeatures();
-  Settings s;
-  s.width = 1280;
-  s.height = 720;
+  Settings s = settings720p();
   DeviceLimits l = lavapipeLimits();
   const FramePlan texel = planFrame(f, s, l);
   ASSERT_TRUE(texel.tiledShading);

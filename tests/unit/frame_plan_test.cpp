@@ -236,6 +236,9 @@ TEST(FramePlan, EmptyTilesShadeApartWhereTheDeviceDispatchesAndViewsTheirLists) 
   const FramePlan classes = planFrame(f, s, l);
   ASSERT_TRUE(classes.tiledShading);
   EXPECT_TRUE(classes.shadingTileClasses);
+  const std::string planned = "shading: tiles listing no light shade without the light loop "
+                              "(shading/classify, then two indirect dispatches)";
+  EXPECT_NE(std::find(classes.notes.begin(), classes.notes.end(), planned), classes.notes.end());
   const uint32_t tiles = 80 * 45;  // 16 px tiles
   s.tileClasses = false;
   const FramePlan off = planFrame(f, s, l);

@@ -429,7 +429,10 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
                           groupsPerTile <= limits.maxComputeWorkGroupCount[0];
       const bool texels = words <= limits.maxTexelBufferElements;
       plan.shadingTileClasses = groups && texels;
-      if (!groups)
+      if (plan.shadingTileClasses)
+        plan.notes.push_back("shading: tiles listing no light shade without the light loop "
+                             "(shading/classify, then two indirect dispatches)");
+      else if (!groups)
         plan.notes.push_back("shading: every tile runs the light loop (" + std::to_string(tiles) +
                              " tiles exceed this device's " +
                              std::to_string(limits.maxComputeWorkGroupCount[1]) +

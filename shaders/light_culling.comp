@@ -169,7 +169,8 @@ void main() {
         vec4 c = staged[j];
         vec3 d = c.xyz - clamp(c.xyz, lo, hi);
         bool hit = c.w > 0.0 && dot(d, d) <= c.w * c.w * (1.0 + 1e-4);
-        uvec2 bit = j < 32u ? uvec2(1u << j, 0u) : uvec2(0u, 1u << (j - 32u));
+        uint b = 1u << (j & 31u);
+        uvec2 bit = j < 32u ? uvec2(b, 0u) : uvec2(0u, b);
         hits |= hit ? bit : uvec2(0u);
       }
       for (uint w = 0u; w < 2u; ++w) {

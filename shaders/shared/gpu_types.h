@@ -21,6 +21,8 @@ GLOAM_ASSERT_SIZE(GpuVertex, 64)
 // One shadow map, a tile of the shadow atlas (ShadowPass, shaders/lib/shadows.glsl).
 // 4 cascades + 4 local lights x 6 cube faces (a point light takes one map per face).
 #define GLOAM_MAX_SHADOW_MAPS 28
+// Spot/point lights with maps at most (ShadowSettings::localLights; GpuCamera::shadowedLocal).
+#define GLOAM_MAX_SHADOWED_LOCAL 4
 GLOAM_STRUCT(GpuShadowMap) {
   mat4 viewProj;  // world -> the map's clip space (reversed-Z: depth 1 nearest the light)
   vec4 rect;      // xy the tile's first texel in the atlas, z its size in texels, w unused
@@ -56,7 +58,7 @@ GLOAM_STRUCT(GpuCamera) {
   // Shadows: x normal bias (texels), y slope bias (texels), z PCF width (texels), w unused.
   // A light with a map holds its first map in GpuLight::spot.z and its count in spot.w.
   vec4 shadowParams;
-  uvec4 shadowCounts;  // x maps in use, y spot/point lights with maps (at most 4)
+  uvec4 shadowCounts;  // x maps in use, y spot/point lights with maps (GLOAM_MAX_SHADOWED_LOCAL)
   vec4 contactParams;  // contact shadows: x length, y thickness (world units)
   // The packed indices of the spot/point lights with maps (shadowCounts.y of them): tiled
   // shading evaluates them in a loop of their own, with their shadows, and its tile lists

@@ -8,8 +8,8 @@
 #include "passes/depth_pyramid_pass.h"
 #include "passes/gbuffer_pass.h"
 #include "passes/light_culling_pass.h"
+#include "passes/shading_pass.h"
 #include "passes/ssao_pass.h"
-#include "shared/gpu_types.h"
 
 namespace gloam {
 
@@ -424,7 +424,7 @@ FramePlan planFrame(const SceneFeatures& f, const Settings& s, const DeviceLimit
       const uint64_t tiles =
           uint64_t((w + s.tileSize - 1) / s.tileSize) * ((h + s.tileSize - 1) / s.tileSize);
       const uint32_t groupsPerTile = (s.tileSize / 8) * (s.tileSize / 8);
-      const uint64_t words = GLOAM_TILE_CLASS_HEADER_UINTS + 2 * tiles;
+      const uint64_t words = ShadingPass::tileClassWords(w, h, s.tileSize);
       const bool groups = tiles <= limits.maxComputeWorkGroupCount[1] &&
                           groupsPerTile <= limits.maxComputeWorkGroupCount[0];
       const bool texels = words <= limits.maxTexelBufferElements;

@@ -463,7 +463,12 @@ struct Renderer::Impl {
     c.lightCounts = glm::uvec4(packed.directionalCount, uint32_t(packed.lights.size()), 0, 0);
     const ShadowSettings& sh = settings.shadows;
     c.shadowParams = glm::vec4(sh.normalBias, sh.slopeBias, float(sh.pcf), 0.0f);
-    const uint32_t shadowedLocal = uint32_t(std::min<size_t>(shadows.packedLocal.size(), 4));
+    // At most ShadowSettings::localLights, which validation keeps within the camera's slots: a
+    // light left out here would be skipped by the tile lists and never added (shading.comp).
+    const uint32_t shadowedLocal = uint32_t(shadows.packedLocal.size());
+    if (shadowedLocal > GLOAM_MAX_SHADOWED_LOCAL)
+      throw Error("internal: " + std::to_string(shadowedLocal) + " spot/point lights with maps, " +
+                  "more than GpuCamera::shadowedLocal holds");
     c.shadowCounts = glm::uvec4(shadows.count, shadowedLocal, 0, 0);
     for (uint32_t i = 0; i < shadowedLocal; ++i) c.shadowedLocal[i] = shadows.packedLocal[i];
     c.contactParams = glm::vec4(sh.contactLength, sh.contactThickness, 0.0f, 0.0f);

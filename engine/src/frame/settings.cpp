@@ -5,6 +5,7 @@
 #include <string>
 
 #include "gloam/error.hpp"
+#include "shared/gpu_types.h"
 
 namespace gloam {
 
@@ -361,8 +362,9 @@ void validate(const Settings& s, uint32_t maxDimension) {
     throw Error("shadow cascades " + std::to_string(sh.cascades) + " must be 1..4");
   if (sh.pcf < 1 || sh.pcf > 7)
     throw Error("shadow PCF width " + std::to_string(sh.pcf) + " must be 1..7 texels");
-  if (sh.localLights > 4)
-    throw Error("shadowed spot lights " + std::to_string(sh.localLights) + " must be 0..4");
+  if (sh.localLights > GLOAM_MAX_SHADOWED_LOCAL)
+    throw Error("shadowed spot lights " + std::to_string(sh.localLights) + " must be 0.." +
+                std::to_string(GLOAM_MAX_SHADOWED_LOCAL));
   if (!(sh.normalBias >= 0.0f && sh.normalBias <= 64.0f) ||
       !(sh.slopeBias >= 0.0f && sh.slopeBias <= 64.0f))
     throw Error("shadow normal and slope biases must be in [0, 64] texels");

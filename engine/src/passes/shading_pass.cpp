@@ -6,6 +6,20 @@
 
 namespace gloam {
 
+uint64_t ShadingPass::tileClassWords(uint32_t w, uint32_t h, uint32_t tileSize) {
+  const uint64_t tiles = uint64_t((w + tileSize - 1) / tileSize) * ((h + tileSize - 1) / tileSize);
+  return GLOAM_TILE_CLASS_HEADER_UINTS + 2 * tiles;
+}
+
+namespace {
+// Which pixels a shading dispatch covers (shading.comp's kTileClass).
+enum class TileClass : uint32_t {
+  Every = 0,  // every pixel, 8x8 groups
+  Lit = 1,    // the listed tiles whose list holds a light
+  Empty = 2,  // the listed tiles whose list is empty: no light loop
+};
+}  // namespace
+
 ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, const Settings& s) {
   Outputs out;
   graph::ImageRef& diffuse = out.diffuse;
@@ -14,7 +28,6 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
   push.extent = glm::uvec4(s.width, s.height, (s.width + s.tileSize - 1) / s.tileSize,
                            (s.height + s.tileSize - 1) / s.tileSize);
   push.lights = glm::uvec4(s.directionalCount, s.lightCount, s.capacity, 0);
-  const uint64_t tiles = uint64_t(push.extent.z) * push.extent.w;
 
   // Tile classes (FramePlan::shadingTileClasses): the tiles whose list holds a light, and
   // those whose list is empty, each listed for an indirect dispatch of its own pipeline.
@@ -22,7 +35,7 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
   if (classes) {
     g.addPass("shading/classify", [&](graph::PassBuilder& b) {
       classList = b.createBuffer(
-          {"frame.shading_tiles", 4 * (GLOAM_TILE_CLASS_HEADER_UINTS + 2 * tiles)});
+          {"frame.shading_tiles", 4 * tileClassWords(s.width, s.height, s.tileSize)});
       b.storage(0, in.tiles, vk::Use::StorageBufferReadCompute);
       b.storage(1, classList, vk::Use::StorageBufferWriteCompute);
       const graph::ProgramRef prog = b.program({"shading.classify", spv::shading_classify_comp,
@@ -36,9 +49,8 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
     });
   }
 
-  // tileClass: 0 every pixel, 1 the tiles with a light, 2 the empty tiles (shading.comp).
-  auto shade = [&](graph::PassBuilder& b, uint32_t tileClass) {
-    if (tileClass < 2) {
+  auto shade = [&](graph::PassBuilder& b, TileClass tileClass) {
+    if (tileClass != TileClass::Empty) {
       if (s.writeDiffuse)
         diffuse =
             b.createImage({"frame.diffuse", VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height});
@@ -46,8 +58,8 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
         out.shadow = b.createImage({"frame.shadow", VK_FORMAT_R16_SFLOAT, s.width, s.height});
     }
     // The empty tiles' dispatch keeps what the first one wrote elsewhere.
-    const graph::Coverage coverage = tileClass == 2 ? graph::Coverage::Partial
-                                                    : graph::Coverage::Full;
+    const graph::Coverage coverage =
+        tileClass == TileClass::Empty ? graph::Coverage::Partial : graph::Coverage::Full;
     b.uniform(0, in.camera);
     b.storage(1, in.lights, vk::Use::StorageBufferReadCompute);
     b.storage(2, s.tiled ? in.tiles : in.lights, vk::Use::StorageBufferReadCompute);
@@ -72,7 +84,9 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
     const bool directional = s.directionalCount > 0;
     const graph::ProgramRef prog =
         b.program({std::string(s.tiled ? "shading.tiled" : "shading.deferred") +
-                       (tileClass == 1 ? ".lit" : tileClass == 2 ? ".empty" : "") +
+                       (tileClass == TileClass::Lit     ? ".lit"
+                        : tileClass == TileClass::Empty ? ".empty"
+                                                        : "") +
                        (directional ? "" : ".nodirectional") +
                        (s.contactSteps ? ".contact" + std::to_string(s.contactSteps) : "") +
                        (s.writeShadow ? ".shadow_aov" : "") + (s.shadows ? ".shadows" : "") +
@@ -86,16 +100,17 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
                     {4, s.writeShadow ? 1u : 0u},
                     {5, s.shadows ? 1u : 0u},
                     {6, s.texelReads ? 1u : 0u},
-                    {7, tileClass},
+                    {7, uint32_t(tileClass)},
                     {8, directional ? 1u : 0u},
                     {9, s.shadowedLocal ? 1u : 0u}},
                    sizeof(shared::GpuShadingPush)});
-    if (tileClass == 0) {
+    if (tileClass == TileClass::Every) {
       graph::dispatch8x8(b, prog, push, s.width, s.height);
       return;
     }
     const graph::BufferRef args = classList;
-    const VkDeviceSize offset = tileClass == 1 ? 0 : 16;  // the classify pass's two triples
+    // The classify pass's two triples: the lit tiles' at byte 0, the empty tiles' at 16.
+    const VkDeviceSize offset = tileClass == TileClass::Lit ? 0 : 16;
     b.execute([=](graph::PassContext& c) {
       c.bind(prog);
       c.push(prog, push);
@@ -105,10 +120,10 @@ ShadingPass::Outputs ShadingPass::add(graph::FrameGraph& g, const Inputs& in, co
   // Floor (gloam bench --floor, engine/src/bench/floor_bench.cpp, docs/benchmarks.md): decode
   // depth, gbuffer0..2 and AO, then lights-per-tile-mean + directional Lambert evaluations.
   if (!classes) {
-    g.addPass("shading", [&](graph::PassBuilder& b) { shade(b, 0); });
+    g.addPass("shading", [&](graph::PassBuilder& b) { shade(b, TileClass::Every); });
   } else {
-    g.addPass("shading/lit", [&](graph::PassBuilder& b) { shade(b, 1); });
-    g.addPass("shading/empty", [&](graph::PassBuilder& b) { shade(b, 2); });
+    g.addPass("shading/lit", [&](graph::PassBuilder& b) { shade(b, TileClass::Lit); });
+    g.addPass("shading/empty", [&](graph::PassBuilder& b) { shade(b, TileClass::Empty); });
   }
   return out;
 }

@@ -46,6 +46,10 @@ struct ShadingPass {
     graph::ImageRef shadow;   // writeShadow: "frame.shadow", R16F, else empty
   };
   static Outputs add(graph::FrameGraph& g, const Inputs& in, const Settings& s);
+  // Words of the tile classes' buffer (shaders/shading_classify.comp) for a w x h image: the
+  // two dispatches' arguments, then a word per tile and class. planFrame checks them against
+  // the texel-buffer limit; add() allocates them.
+  static uint64_t tileClassWords(uint32_t w, uint32_t h, uint32_t tileSize);
 };
 
 }  // namespace gloam
